@@ -1,0 +1,10 @@
+# Each example is a tutorial built with the library; its output is compared
+# with a committed golden file (tests/check-golden.sh) so it cannot rot.
+examples = {
+  'frac_signal': 'frac_signal.c',
+  'frac_accuracy': 'frac_accuracy.c',
+}
+example_exes = {}
+foreach name, source : examples
+  example_exes += {name: executable(name, source, dependencies: fracdamp_dep)}
+endforeach

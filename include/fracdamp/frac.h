@@ -1,0 +1,226 @@
+/* SPDX-License-Identifier: MIT */
+/**
+ * @file frac.h
+ * @brief The Caputo fractional derivative operator D^a, 0 < a < 1.
+ *
+ *     (D^a x)(t) = 1/Gamma(1-a) * integral_0^t x'(tau) (t - tau)^(-a) dtau
+ *
+ * One handle type, two backends:
+ *
+ * - **Maxwell bank** (change of variable z = y^2 (t - tau)): D^a x is the
+ *   integral over y > 0 of mu_a y^(2a-1) u_y(t), where each "Maxwell state"
+ *   obeys u_y' = x' - y^2 u_y, u_y(0) = 0, and mu_a = 2 sin(a pi) / pi.
+ *   A quadrature in y with nodes y_j and weights dy_j turns D^a into a finite
+ *   sum of ordinary first-order states:
+ *       D^a x ~= sum_j w_j u_j,   w_j = mu_a dy_j y_j^(2a-1),
+ *       u_j'  = x' - r_j u_j,     r_j = y_j^2.
+ *   Memory and cost per step are O(n) whatever the history length.
+ *
+ * - **Grunwald-Letnikov (GL)**: on a uniform grid t_i = i dt,
+ *       D^a x(t_i) ~= dt^(-a) sum_{k=0..i} g_k (x_{i-k} - x_0),
+ *       g_0 = 1, g_k = g_{k-1} (k - a - 1) / k.
+ *   Subtracting x_0 makes it the Caputo derivative (for x_0 = 0 it is the
+ *   Riemann-Liouville series of the seed paper, eq. 6). First order in dt;
+ *   cost per step grows with the history, O(N^2) for N samples.
+ *
+ * Two ways to use either backend on sampled data:
+ * - **streaming**: fd_frac_stream_begin(dt, x_0), then fd_frac_stream_push()
+ *   with each next sample, which returns D^a at that sample's time;
+ * - **bulk**: fd_frac_apply() on a whole uniformly sampled signal.
+ * The Maxwell backend treats the samples as a piecewise-linear signal and
+ * advances every state by its exact exponential update over each step, so
+ * stiff nodes (r_j dt >> 1) are safe.
+ *
+ * Handles are independent: functions taking a `const fd_frac *` may run
+ * concurrently on one handle; the others need exclusive access.
+ * Every function leaves its outputs and the handle unchanged when it returns
+ * an error.
+ */
+#ifndef FRACDAMP_FRAC_H
+#define FRACDAMP_FRAC_H
+
+#include <stddef.h>
+
+#include "alloc.h"
+#include "export.h"
+#include "status.h"
+
+FD_BEGIN_DECLS
+
+/** Opaque fractional-derivative operator. */
+typedef struct fd_frac fd_frac;
+
+/** The backend behind an fd_frac handle. Values only grow. */
+typedef enum fd_frac_backend {
+    FD_FRAC_MAXWELL = 1, /**< Maxwell bank of first-order states */
+    FD_FRAC_GL = 2       /**< Grunwald-Letnikov series over the history */
+} fd_frac_backend;
+
+/** Named Maxwell-bank grids. Values only grow. */
+typedef enum fd_frac_grid {
+    /**
+     * The seed paper's grid (its section 3): y in [0, 0.05] in 200 equal
+     * steps and [0.05, 20] in 100, right-endpoint rule, n = 300 states.
+     * Kept to reproduce the paper; it is coarse where the integrand lives and
+     * cuts y at 20, so D^a is biased by several percent (see docs/).
+     */
+    FD_FRAC_GRID_PAPER = 1
+} fd_frac_grid;
+
+/** Largest number of Maxwell states a bank may have (larger requests give FD_ESIZE). */
+#define FD_FRAC_MAX_STATES ((size_t)1 << 24)
+
+/**
+ * Maxwell bank from segments of y, the seed paper's rule (eq. 22): segment s
+ * covers [y_lo[s], y_hi[s]] with count[s] equal steps dy = (y_hi - y_lo) /
+ * count, nodes y = y_lo + j dy for j = 1..count (right endpoints), weight dy.
+ * @param alpha   order, 0 < alpha < 1
+ * @param nseg    number of segments, >= 1
+ * @return FD_OK; FD_ENULL (a pointer is NULL); FD_ENOTFINITE (alpha or a
+ *         bound is NaN/inf); FD_EDOMAIN (alpha outside (0, 1), y_lo < 0,
+ *         y_hi <= y_lo); FD_ESIZE (nseg or a count is 0, or the total exceeds
+ *         FD_FRAC_MAX_STATES); FD_ENOMEM.
+ */
+FD_API fd_status fd_frac_create_maxwell_segments(fd_frac **out, double alpha, size_t nseg,
+                                                 const double *y_lo, const double *y_hi,
+                                                 const size_t *count,
+                                                 const fd_allocator *alloc);
+
+/**
+ * Maxwell bank from arbitrary quadrature nodes y[j] > 0 and weights
+ * dy[j] > 0 in the variable y (the bank's weight is then
+ * mu_a dy[j] y[j]^(2a-1)). The arrays are copied.
+ * @return as fd_frac_create_maxwell_segments; FD_EDOMAIN for y or dy <= 0.
+ */
+FD_API fd_status fd_frac_create_maxwell_nodes(fd_frac **out, double alpha, size_t n,
+                                              const double *y, const double *dy,
+                                              const fd_allocator *alloc);
+
+/**
+ * Maxwell bank on a named grid.
+ * @return as fd_frac_create_maxwell_segments; FD_EDOMAIN for an unknown grid.
+ */
+FD_API fd_status fd_frac_create_maxwell_grid(fd_frac **out, double alpha, fd_frac_grid grid,
+                                             const fd_allocator *alloc);
+
+/**
+ * Grunwald-Letnikov operator. Its history grows as samples are pushed
+ * (geometric growth, amortised O(1) per sample).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (alpha outside (0, 1)); FD_ENOMEM.
+ */
+FD_API fd_status fd_frac_create_gl(fd_frac **out, double alpha, const fd_allocator *alloc);
+
+/**
+ * Deep copy of `src` (same backend, nodes, allocator hook), with its stream
+ * state reset: the copy needs fd_frac_stream_begin() before pushing.
+ * @return FD_OK; FD_ENULL; FD_ENOMEM.
+ */
+FD_API fd_status fd_frac_clone(const fd_frac *src, fd_frac **out);
+
+/** Free the operator and set `*op` to NULL. NULL and `*op == NULL` are no-ops. */
+FD_API void fd_frac_free(fd_frac **op);
+
+/** @return FD_OK and the order in `*alpha`; FD_ENULL. */
+FD_API fd_status fd_frac_alpha(const fd_frac *op, double *alpha);
+
+/** @return FD_OK and the backend in `*backend`; FD_ENULL. */
+FD_API fd_status fd_frac_get_backend(const fd_frac *op, fd_frac_backend *backend);
+
+/**
+ * Number of ordinary states the operator adds to a model: n for a Maxwell
+ * bank, 0 for GL (whose memory is its history, not a state vector).
+ * @return FD_OK; FD_ENULL.
+ */
+FD_API fd_status fd_frac_states(const fd_frac *op, size_t *n);
+
+/* ---- Maxwell-bank queries and kernels (FD_EBACKEND on a GL handle) ---- */
+
+/**
+ * Copy the quadrature nodes y_j and weights dy_j; `n` must equal
+ * fd_frac_states(). Either output may be NULL if not wanted, not both.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (n mismatch); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_nodes(const fd_frac *op, size_t n, double *y, double *dy);
+
+/**
+ * Copy the decay rates r_j = y_j^2 and combined weights
+ * w_j = mu_a dy_j y_j^(2a-1), so that D^a x ~= sum_j w_j u_j and
+ * u_j' = x' - r_j u_j. Either output may be NULL, not both.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (n mismatch); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_coefficients(const fd_frac *op, size_t n, double *rate,
+                                              double *weight);
+
+/**
+ * State derivatives du[j] = xdot - r_j u[j] for a state vector `u` of
+ * fd_frac_states() entries (for users who integrate the bank themselves).
+ * `u` and `du` may be the same array.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (xdot); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_derivs(const fd_frac *op, const double *u, double xdot,
+                                        double *du);
+
+/**
+ * D^a from a state vector: `*dax` = sum_j w_j u[j].
+ * @return FD_OK; FD_ENULL; FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_eval(const fd_frac *op, const double *u, double *dax);
+
+/**
+ * Steady-state frequency response of the bank, G(omega) = sum_j w_j
+ * i omega / (r_j + i omega), which approximates (i omega)^a =
+ * omega^a e^(i a pi / 2) for omega > 0. Real and imaginary parts go to
+ * `*re` and `*im`. Useful to judge a grid before using it.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (omega < 0); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_response(const fd_frac *op, double omega, double *re,
+                                          double *im);
+
+/* ---- Grunwald-Letnikov queries (FD_EBACKEND on a Maxwell handle) ---- */
+
+/**
+ * The first `n` GL coefficients g_0 .. g_{n-1} by the recursion of eq. (7).
+ * @return FD_OK; FD_ENULL; FD_ESIZE (n == 0); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_gl_coefficients(const fd_frac *op, size_t n, double *g);
+
+/* ---- Streaming over uniformly sampled data ---- */
+
+/**
+ * Start (or restart) a stream at t = 0 with sample `x0` and step `dt`.
+ * Discards any earlier stream. D^a at t = 0 is 0.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt or x0); FD_EDOMAIN (dt <= 0).
+ */
+FD_API fd_status fd_frac_stream_begin(fd_frac *op, double dt, double x0);
+
+/**
+ * Push the next sample x(t_{i+1}) and get D^a x at t_{i+1} in `*dax`.
+ * Maxwell: O(n) per call. GL: O(i) per call; the history may grow, and on
+ * FD_ENOMEM the stream is unchanged and the call may be retried.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (x); FD_ESTATE (no stream begun);
+ *         FD_ENOMEM (GL history growth).
+ */
+FD_API fd_status fd_frac_stream_push(fd_frac *op, double x, double *dax);
+
+/**
+ * Number of samples in the current stream (1 right after begin).
+ * @return FD_OK; FD_ENULL; FD_ESTATE (no stream begun).
+ */
+FD_API fd_status fd_frac_stream_length(const fd_frac *op, size_t *n);
+
+/* ---- Bulk ---- */
+
+/**
+ * D^a of a whole signal sampled at t_i = i dt, i = 0..n-1, into dax[0..n-1]
+ * (dax[0] = 0). Same arithmetic as streaming the samples, bit for bit; the
+ * handle's own stream is not touched. GL costs O(n^2).
+ * `x` and `dax` must not overlap.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt or a sample); FD_EDOMAIN
+ *         (dt <= 0); FD_ESIZE (n == 0); FD_ENOMEM.
+ */
+FD_API fd_status fd_frac_apply(const fd_frac *op, double dt, size_t n, const double *x,
+                               double *dax);
+
+FD_END_DECLS
+
+#endif /* FRACDAMP_FRAC_H */

@@ -1,0 +1,19 @@
+/* SPDX-License-Identifier: MIT */
+/**
+ * @file fracdamp.h
+ * @brief Umbrella header: include this one.
+ *
+ * libfracdamp computes responses of oscillators with fractional-derivative
+ * (viscoelastic) damping. All types are opaque handles; every fallible call
+ * returns an fd_status.
+ */
+#ifndef FRACDAMP_FRACDAMP_H
+#define FRACDAMP_FRACDAMP_H
+
+#include "export.h"
+#include "status.h"
+#include "version.h"
+#include "alloc.h"
+#include "frac.h"
+
+#endif /* FRACDAMP_FRACDAMP_H */

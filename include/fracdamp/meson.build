@@ -1,0 +1,22 @@
+fd_version_conf = configuration_data({
+  'FD_VERSION': fd_version,
+  'FD_VERSION_MAJOR': fd_version_parts[0],
+  'FD_VERSION_MINOR': fd_version_parts[1],
+  'FD_VERSION_PATCH': fd_version_parts[2],
+})
+fd_version_h = configure_file(
+  input: 'version.h.in',
+  output: 'version.h',
+  configuration: fd_version_conf,
+  install: true,
+  install_dir: get_option('includedir') / 'fracdamp',
+)
+
+fd_public_headers = files(
+  'alloc.h',
+  'export.h',
+  'frac.h',
+  'fracdamp.h',
+  'status.h',
+)
+install_headers(fd_public_headers, subdir: 'fracdamp')

@@ -1,0 +1,37 @@
+/* SPDX-License-Identifier: MIT */
+/**
+ * @file status.h
+ * @brief Status codes returned by every fallible libfracdamp function.
+ *
+ * ABI rule: values only grow. A retired value keeps its number as a
+ * placeholder and its message says so; numbers are never reused.
+ */
+#ifndef FRACDAMP_STATUS_H
+#define FRACDAMP_STATUS_H
+
+#include "export.h"
+
+FD_BEGIN_DECLS
+
+/** Result of a libfracdamp call. FD_OK is zero; every error is positive. */
+typedef enum fd_status {
+    FD_OK = 0,          /**< success */
+    FD_ENULL = 1,       /**< a required pointer argument is NULL */
+    FD_ENOTFINITE = 2,  /**< a numeric argument is NaN or infinite */
+    FD_EDOMAIN = 3,     /**< a numeric argument is outside its valid range */
+    FD_ESIZE = 4,       /**< a size or count is zero, too large, or overflows */
+    FD_ENOMEM = 5,      /**< memory allocation failed */
+    FD_EBACKEND = 6,    /**< operation not provided by this handle's backend */
+    FD_ESTATE = 7       /**< call not valid in the handle's current state */
+} fd_status;
+
+/**
+ * Human-readable description of a status code.
+ * @return a static, NUL-terminated English string; never NULL. Unknown codes
+ *         give "unknown status".
+ */
+FD_API const char *fd_status_string(fd_status status);
+
+FD_END_DECLS
+
+#endif /* FRACDAMP_STATUS_H */

@@ -1,0 +1,384 @@
+/* SPDX-License-Identifier: MIT */
+/* The fd_frac handle: argument checks, then dispatch to the backend table.
+ * Every check happens before anything is written, so an error leaves the
+ * handle and the outputs untouched. */
+#include <math.h>
+
+#include "frac_impl.h"
+
+static int alpha_status(double alpha)
+{
+    if (!isfinite(alpha))
+        return FD_ENOTFINITE;
+    if (!(alpha > 0.0 && alpha < 1.0))
+        return FD_EDOMAIN;
+    return FD_OK;
+}
+
+/* Allocate an empty handle with `ops`; the backend init fills it. */
+static fd_status frac_new(fd_frac **op, const fd_frac_ops *ops, double alpha,
+                          const fd_alloc_fns *fns)
+{
+    fd_frac *h = fns->malloc_fn(sizeof *h, fns->user);
+    if (!h)
+        return FD_ENOMEM;
+    h->ops = ops;
+    h->alloc = *fns;
+    h->alpha = alpha;
+    h->dt = 0.0;
+    h->stream_len = 0;
+    *op = h;
+    return FD_OK;
+}
+
+/* Create a Maxwell handle from validated nodes. */
+static fd_status maxwell_create(fd_frac **out, double alpha, size_t n, const double *y,
+                                const double *dy, const fd_allocator *alloc)
+{
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_frac *op;
+    fd_status st = frac_new(&op, &fd__maxwell_ops, alpha, &fns);
+    if (st != FD_OK)
+        return st;
+    st = fd__maxwell_init(op, n, y, dy);
+    if (st != FD_OK) {
+        fns.free_fn(op, fns.user);
+        return st;
+    }
+    *out = op;
+    return FD_OK;
+}
+
+fd_status fd_frac_create_maxwell_nodes(fd_frac **out, double alpha, size_t n,
+                                       const double *y, const double *dy,
+                                       const fd_allocator *alloc)
+{
+    if (!out || !y || !dy)
+        return FD_ENULL;
+    fd_status st = alpha_status(alpha);
+    if (st != FD_OK)
+        return st;
+    if (n == 0 || n > FD_FRAC_MAX_STATES)
+        return FD_ESIZE;
+    for (size_t j = 0; j < n; ++j)
+        if (!isfinite(y[j]) || !isfinite(dy[j]))
+            return FD_ENOTFINITE;
+    for (size_t j = 0; j < n; ++j)
+        if (!(y[j] > 0.0) || !(dy[j] > 0.0))
+            return FD_EDOMAIN;
+    return maxwell_create(out, alpha, n, y, dy, alloc);
+}
+
+fd_status fd_frac_create_maxwell_segments(fd_frac **out, double alpha, size_t nseg,
+                                          const double *y_lo, const double *y_hi,
+                                          const size_t *count, const fd_allocator *alloc)
+{
+    if (!out || !y_lo || !y_hi || !count)
+        return FD_ENULL;
+    fd_status st = alpha_status(alpha);
+    if (st != FD_OK)
+        return st;
+    if (nseg == 0)
+        return FD_ESIZE;
+    size_t n = 0;
+    for (size_t s = 0; s < nseg; ++s) {
+        if (!isfinite(y_lo[s]) || !isfinite(y_hi[s]))
+            return FD_ENOTFINITE;
+        if (!(y_lo[s] >= 0.0) || !(y_hi[s] > y_lo[s]))
+            return FD_EDOMAIN;
+        /* Compare before adding so the running total cannot wrap. */
+        if (count[s] == 0 || count[s] > FD_FRAC_MAX_STATES - n)
+            return FD_ESIZE;
+        n += count[s];
+    }
+    /* Nodes are generated into temporary arrays from the caller's allocator
+     * so that an allocation failure here is reported like any other. */
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    double *nodes = fd__alloc_array(&fns, n, 2 * sizeof(double));
+    if (!nodes)
+        return FD_ENOMEM;
+    double *y = nodes, *dy = nodes + n;
+    size_t j = 0;
+    for (size_t s = 0; s < nseg; ++s) {
+        const double step = (y_hi[s] - y_lo[s]) / (double)count[s];
+        for (size_t k = 1; k <= count[s]; ++k, ++j) {
+            y[j] = y_lo[s] + (double)k * step;
+            dy[j] = step;
+        }
+    }
+    st = maxwell_create(out, alpha, n, y, dy, alloc);
+    fd__free(&fns, nodes);
+    return st;
+}
+
+fd_status fd_frac_create_maxwell_grid(fd_frac **out, double alpha, fd_frac_grid grid,
+                                      const fd_allocator *alloc)
+{
+    switch (grid) {
+    case FD_FRAC_GRID_PAPER: {
+        /* Seed paper, section 3: 200 steps on [0, 0.05], 100 on [0.05, 20]. */
+        static const double lo[] = {0.0, 0.05};
+        static const double hi[] = {0.05, 20.0};
+        static const size_t count[] = {200, 100};
+        return fd_frac_create_maxwell_segments(out, alpha, 2, lo, hi, count, alloc);
+    }
+    }
+    if (!out)
+        return FD_ENULL;
+    return FD_EDOMAIN;
+}
+
+fd_status fd_frac_create_gl(fd_frac **out, double alpha, const fd_allocator *alloc)
+{
+    if (!out)
+        return FD_ENULL;
+    fd_status st = alpha_status(alpha);
+    if (st != FD_OK)
+        return st;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_frac *op;
+    st = frac_new(&op, &fd__gl_ops, alpha, &fns);
+    if (st != FD_OK)
+        return st;
+    st = fd__gl_init(op);
+    if (st != FD_OK) {
+        fns.free_fn(op, fns.user);
+        return st;
+    }
+    *out = op;
+    return FD_OK;
+}
+
+fd_status fd_frac_clone(const fd_frac *src, fd_frac **out)
+{
+    if (!src || !out)
+        return FD_ENULL;
+    fd_frac *op;
+    fd_status st = frac_new(&op, src->ops, src->alpha, &src->alloc);
+    if (st != FD_OK)
+        return st;
+    st = src->ops->copy(src, op);
+    if (st != FD_OK) {
+        src->alloc.free_fn(op, src->alloc.user);
+        return st;
+    }
+    *out = op;
+    return FD_OK;
+}
+
+void fd_frac_free(fd_frac **op)
+{
+    if (!op || !*op)
+        return;
+    fd_frac *h = *op;
+    const fd_alloc_fns fns = h->alloc;
+    h->ops->release(h);
+    fns.free_fn(h, fns.user);
+    *op = NULL;
+}
+
+fd_status fd_frac_alpha(const fd_frac *op, double *alpha)
+{
+    if (!op || !alpha)
+        return FD_ENULL;
+    *alpha = op->alpha;
+    return FD_OK;
+}
+
+fd_status fd_frac_get_backend(const fd_frac *op, fd_frac_backend *backend)
+{
+    if (!op || !backend)
+        return FD_ENULL;
+    *backend = op->ops->backend;
+    return FD_OK;
+}
+
+fd_status fd_frac_states(const fd_frac *op, size_t *n)
+{
+    if (!op || !n)
+        return FD_ENULL;
+    *n = op->ops->backend == FD_FRAC_MAXWELL ? op->b.mw.n : 0;
+    return FD_OK;
+}
+
+/* Common checks of the Maxwell query functions. */
+static fd_status maxwell_query_status(const fd_frac *op, size_t n, const void *a,
+                                      const void *b)
+{
+    if (!op || (!a && !b))
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    if (n != op->b.mw.n)
+        return FD_ESIZE;
+    return FD_OK;
+}
+
+static void copy_doubles(double *dst, const double *src, size_t n)
+{
+    if (dst)
+        for (size_t j = 0; j < n; ++j)
+            dst[j] = src[j];
+}
+
+fd_status fd_frac_maxwell_nodes(const fd_frac *op, size_t n, double *y, double *dy)
+{
+    fd_status st = maxwell_query_status(op, n, y, dy);
+    if (st != FD_OK)
+        return st;
+    copy_doubles(y, op->b.mw.y, n);
+    copy_doubles(dy, op->b.mw.dy, n);
+    return FD_OK;
+}
+
+fd_status fd_frac_maxwell_coefficients(const fd_frac *op, size_t n, double *rate,
+                                       double *weight)
+{
+    fd_status st = maxwell_query_status(op, n, rate, weight);
+    if (st != FD_OK)
+        return st;
+    copy_doubles(rate, op->b.mw.rate, n);
+    copy_doubles(weight, op->b.mw.weight, n);
+    return FD_OK;
+}
+
+fd_status fd_frac_maxwell_derivs(const fd_frac *op, const double *u, double xdot, double *du)
+{
+    if (!op || !u || !du)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    if (!isfinite(xdot))
+        return FD_ENOTFINITE;
+    const fd_maxwell *mw = &op->b.mw;
+    for (size_t j = 0; j < mw->n; ++j)
+        du[j] = xdot - mw->rate[j] * u[j];
+    return FD_OK;
+}
+
+fd_status fd_frac_maxwell_eval(const fd_frac *op, const double *u, double *dax)
+{
+    if (!op || !u || !dax)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    const fd_maxwell *mw = &op->b.mw;
+    double acc = 0.0;
+    for (size_t j = 0; j < mw->n; ++j)
+        acc += mw->weight[j] * u[j];
+    *dax = acc;
+    return FD_OK;
+}
+
+fd_status fd_frac_maxwell_response(const fd_frac *op, double omega, double *re, double *im)
+{
+    if (!op || !re || !im)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    if (!isfinite(omega))
+        return FD_ENOTFINITE;
+    if (omega < 0.0)
+        return FD_EDOMAIN;
+    /* i w / (r + i w) = (w^2 + i w r) / (r^2 + w^2), real arithmetic only. */
+    const fd_maxwell *mw = &op->b.mw;
+    const double w2 = omega * omega;
+    double acc_re = 0.0, acc_im = 0.0;
+    for (size_t j = 0; j < mw->n; ++j) {
+        const double r = mw->rate[j];
+        const double scale = mw->weight[j] / (r * r + w2);
+        acc_re += scale * w2;
+        acc_im += scale * omega * r;
+    }
+    *re = acc_re;
+    *im = acc_im;
+    return FD_OK;
+}
+
+fd_status fd_frac_gl_coefficients(const fd_frac *op, size_t n, double *g)
+{
+    if (!op || !g)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_GL)
+        return FD_EBACKEND;
+    if (n == 0)
+        return FD_ESIZE;
+    /* The handle caches the first `cap` coefficients; beyond them continue
+     * the same recursion, so every entry equals what a stream uses. */
+    const fd_gl *gl = &op->b.gl;
+    const size_t cached = n < gl->cap ? n : gl->cap;
+    copy_doubles(g, gl->coef, cached);
+    for (size_t k = cached; k < n; ++k)
+        g[k] = g[k - 1] * ((double)k - op->alpha - 1.0) / (double)k;
+    return FD_OK;
+}
+
+static fd_status step_status(double dt)
+{
+    if (!isfinite(dt))
+        return FD_ENOTFINITE;
+    if (!(dt > 0.0))
+        return FD_EDOMAIN;
+    return FD_OK;
+}
+
+fd_status fd_frac_stream_begin(fd_frac *op, double dt, double x0)
+{
+    if (!op)
+        return FD_ENULL;
+    if (!isfinite(x0))
+        return FD_ENOTFINITE;
+    fd_status st = step_status(dt);
+    if (st != FD_OK)
+        return st;
+    op->ops->begin(op, dt, x0);
+    op->dt = dt;
+    op->stream_len = 1;
+    return FD_OK;
+}
+
+fd_status fd_frac_stream_push(fd_frac *op, double x, double *dax)
+{
+    if (!op || !dax)
+        return FD_ENULL;
+    if (!isfinite(x))
+        return FD_ENOTFINITE;
+    if (op->stream_len == 0)
+        return FD_ESTATE;
+    double value;
+    fd_status st = op->ops->push(op, x, &value);
+    if (st != FD_OK)
+        return st;
+    ++op->stream_len;
+    *dax = value;
+    return FD_OK;
+}
+
+fd_status fd_frac_stream_length(const fd_frac *op, size_t *n)
+{
+    if (!op || !n)
+        return FD_ENULL;
+    if (op->stream_len == 0)
+        return FD_ESTATE;
+    *n = op->stream_len;
+    return FD_OK;
+}
+
+fd_status fd_frac_apply(const fd_frac *op, double dt, size_t n, const double *x, double *dax)
+{
+    if (!op || !x || !dax)
+        return FD_ENULL;
+    fd_status st = step_status(dt);
+    if (st != FD_OK)
+        return st;
+    /* The largest scratch is GL's two n-arrays; refuse sizes it cannot hold. */
+    if (n == 0 || n > SIZE_MAX / (2 * sizeof(double)))
+        return FD_ESIZE;
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(x[i]))
+            return FD_ENOTFINITE;
+    return op->ops->apply(op, dt, n, x, dax);
+}

@@ -1,0 +1,125 @@
+/* SPDX-License-Identifier: MIT */
+/* Grunwald-Letnikov backend: D^a x(t_i) ~= dt^(-a) sum_k g_k (x_{i-k} - x_0). */
+#include <math.h>
+
+#include "frac_impl.h"
+
+/* A first stream of a few thousand samples needs no reallocation. */
+#define GL_INITIAL_CAPACITY 1024
+
+/* g_k for k in [from, to), given g_{from-1} in g[from-1] (eq. 7). */
+static void gl_extend_coefficients(double alpha, double *g, size_t from, size_t to)
+{
+    for (size_t k = from; k < to; ++k)
+        g[k] = g[k - 1] * ((double)k - alpha - 1.0) / (double)k;
+}
+
+/* sum_{k=0..i} g_k h_{i-k}: the one history sum, shared by streaming and
+ * bulk so that both give the same bits. */
+static double gl_history_sum(const double *g, const double *hist, size_t i)
+{
+    double acc = 0.0;
+    for (size_t k = 0; k <= i; ++k)
+        acc += g[k] * hist[i - k];
+    return acc;
+}
+
+fd_status fd__gl_init(fd_frac *op)
+{
+    fd_gl *gl = &op->b.gl;
+    gl->hist = fd__alloc_array(&op->alloc, GL_INITIAL_CAPACITY, sizeof(double));
+    gl->coef = fd__alloc_array(&op->alloc, GL_INITIAL_CAPACITY, sizeof(double));
+    if (!gl->hist || !gl->coef) {
+        fd__free(&op->alloc, gl->hist);
+        fd__free(&op->alloc, gl->coef);
+        return FD_ENOMEM;
+    }
+    gl->cap = GL_INITIAL_CAPACITY;
+    gl->coef[0] = 1.0;
+    gl_extend_coefficients(op->alpha, gl->coef, 1, gl->cap);
+    gl->dt_pow = 1.0;
+    gl->x0 = 0.0;
+    return FD_OK;
+}
+
+static void gl_release(fd_frac *op)
+{
+    fd__free(&op->alloc, op->b.gl.hist);
+    fd__free(&op->alloc, op->b.gl.coef);
+}
+
+static fd_status gl_copy(const fd_frac *src, fd_frac *dst)
+{
+    (void)src;
+    return fd__gl_init(dst);
+}
+
+static void gl_begin(fd_frac *op, double dt, double x0)
+{
+    op->b.gl.dt_pow = pow(dt, -op->alpha);
+    op->b.gl.x0 = x0;
+    op->b.gl.hist[0] = 0.0;
+}
+
+/* Double the capacity of both arrays. Each realloc that succeeds is kept even
+ * if the other fails: the stream's contents are unchanged either way. */
+static fd_status gl_grow(fd_frac *op)
+{
+    fd_gl *gl = &op->b.gl;
+    if (gl->cap > SIZE_MAX / 2 / sizeof(double))
+        return FD_ESIZE;
+    const size_t cap = 2 * gl->cap;
+    double *hist = fd__realloc_array(&op->alloc, gl->hist, cap, sizeof(double));
+    if (!hist)
+        return FD_ENOMEM;
+    gl->hist = hist;
+    double *coef = fd__realloc_array(&op->alloc, gl->coef, cap, sizeof(double));
+    if (!coef)
+        return FD_ENOMEM;
+    gl->coef = coef;
+    gl_extend_coefficients(op->alpha, gl->coef, gl->cap, cap);
+    gl->cap = cap;
+    return FD_OK;
+}
+
+static fd_status gl_push(fd_frac *op, double x, double *dax)
+{
+    fd_gl *gl = &op->b.gl;
+    const size_t i = op->stream_len;
+    if (i == gl->cap) {
+        fd_status st = gl_grow(op);
+        if (st != FD_OK)
+            return st;
+    }
+    gl->hist[i] = x - gl->x0;
+    *dax = gl->dt_pow * gl_history_sum(gl->coef, gl->hist, i);
+    return FD_OK;
+}
+
+static fd_status gl_apply(const fd_frac *op, double dt, size_t n, const double *x,
+                          double *dax)
+{
+    double *scratch = fd__alloc_array(&op->alloc, n, 2 * sizeof(double));
+    if (!scratch)
+        return FD_ENOMEM;
+    double *g = scratch, *hist = scratch + n;
+    g[0] = 1.0;
+    gl_extend_coefficients(op->alpha, g, 1, n);
+    const double dt_pow = pow(dt, -op->alpha);
+    for (size_t i = 0; i < n; ++i)
+        hist[i] = x[i] - x[0];
+    dax[0] = 0.0;
+    for (size_t i = 1; i < n; ++i)
+        dax[i] = dt_pow * gl_history_sum(g, hist, i);
+    fd__free(&op->alloc, scratch);
+    return FD_OK;
+}
+
+const fd_frac_ops fd__gl_ops = {
+    .backend = FD_FRAC_GL,
+    .release = gl_release,
+    .copy = gl_copy,
+    .begin = gl_begin,
+    .push = gl_push,
+    .apply = gl_apply,
+};

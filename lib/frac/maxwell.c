@@ -1,0 +1,125 @@
+/* SPDX-License-Identifier: MIT */
+/* Maxwell-bank backend: D^a x ~= sum_j w_j u_j with u_j' = x' - r_j u_j. */
+#include <math.h>
+#include <string.h>
+
+#include "../core/constants.h"
+#include "frac_impl.h"
+
+static void maxwell_set_block(fd_maxwell *mw, double *block, size_t n)
+{
+    mw->n = n;
+    mw->y = block;
+    mw->dy = block + n;
+    mw->rate = block + 2 * n;
+    mw->weight = block + 3 * n;
+    mw->u = block + 4 * n;
+    mw->decay = block + 5 * n;
+    mw->gain = block + 6 * n;
+}
+
+fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy)
+{
+    const double a = op->alpha;
+    const double mu = 2.0 * sin(a * FD_PI) / FD_PI;
+    fd_maxwell *mw = &op->b.mw;
+    double *block = fd__alloc_array(&op->alloc, n, 7 * sizeof(double));
+    if (!block)
+        return FD_ENOMEM;
+    maxwell_set_block(mw, block, n);
+    for (size_t j = 0; j < n; ++j) {
+        mw->y[j] = y[j];
+        mw->dy[j] = dy[j];
+        mw->rate[j] = y[j] * y[j];
+        mw->weight[j] = mu * dy[j] * pow(y[j], 2.0 * a - 1.0);
+        /* y^2 overflows for y > ~1e154 and underflows to 0 for y < ~1e-154
+         * (the update divides by it); y^(2a-1) can overflow for tiny y and
+         * small a. Such a node cannot be represented: reject it. */
+        if (!(mw->rate[j] > 0.0) || !isfinite(mw->rate[j]) || !isfinite(mw->weight[j])) {
+            fd__free(&op->alloc, block);
+            return FD_EDOMAIN;
+        }
+    }
+    memset(mw->u, 0, 3 * n * sizeof(double));
+    mw->x_prev = 0.0;
+    return FD_OK;
+}
+
+static void maxwell_release(fd_frac *op) { fd__free(&op->alloc, op->b.mw.y); }
+
+static fd_status maxwell_copy(const fd_frac *src, fd_frac *dst)
+{
+    return fd__maxwell_init(dst, src->b.mw.n, src->b.mw.y, src->b.mw.dy);
+}
+
+/* Exact update over one step of a state driven by a constant x' = s:
+ * u(t + dt) = e^(-r dt) u(t) + s (1 - e^(-r dt)) / r. expm1 keeps the gain
+ * accurate (-> dt) for r dt << 1; for r dt >> 1 the state relaxes to s / r,
+ * so stiff nodes are unconditionally stable. */
+static void maxwell_prepare(size_t n, const double *rate, double dt, double *decay,
+                            double *gain)
+{
+    for (size_t j = 0; j < n; ++j) {
+        decay[j] = exp(-rate[j] * dt);
+        gain[j] = -expm1(-rate[j] * dt) / rate[j];
+    }
+}
+
+/* Advance all states by one step with slope s and return sum_j w_j u_j. One
+ * fixed summation order, shared by streaming and bulk, so they agree bit for
+ * bit. */
+static double maxwell_step(size_t n, double *u, const double *decay, const double *gain,
+                           const double *weight, double slope)
+{
+    double acc = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        u[j] = decay[j] * u[j] + gain[j] * slope;
+        acc += weight[j] * u[j];
+    }
+    return acc;
+}
+
+static void maxwell_begin(fd_frac *op, double dt, double x0)
+{
+    fd_maxwell *mw = &op->b.mw;
+    maxwell_prepare(mw->n, mw->rate, dt, mw->decay, mw->gain);
+    memset(mw->u, 0, mw->n * sizeof(double));
+    mw->x_prev = x0;
+}
+
+static fd_status maxwell_push(fd_frac *op, double x, double *dax)
+{
+    fd_maxwell *mw = &op->b.mw;
+    const double slope = (x - mw->x_prev) / op->dt;
+    *dax = maxwell_step(mw->n, mw->u, mw->decay, mw->gain, mw->weight, slope);
+    mw->x_prev = x;
+    return FD_OK;
+}
+
+static fd_status maxwell_apply(const fd_frac *op, double dt, size_t n, const double *x,
+                               double *dax)
+{
+    const fd_maxwell *mw = &op->b.mw;
+    double *scratch = fd__alloc_array(&op->alloc, mw->n, 3 * sizeof(double));
+    if (!scratch)
+        return FD_ENOMEM;
+    double *u = scratch, *decay = scratch + mw->n, *gain = scratch + 2 * mw->n;
+    maxwell_prepare(mw->n, mw->rate, dt, decay, gain);
+    memset(u, 0, mw->n * sizeof(double));
+    dax[0] = 0.0;
+    for (size_t i = 1; i < n; ++i) {
+        const double slope = (x[i] - x[i - 1]) / dt;
+        dax[i] = maxwell_step(mw->n, u, decay, gain, mw->weight, slope);
+    }
+    fd__free(&op->alloc, scratch);
+    return FD_OK;
+}
+
+const fd_frac_ops fd__maxwell_ops = {
+    .backend = FD_FRAC_MAXWELL,
+    .release = maxwell_release,
+    .copy = maxwell_copy,
+    .begin = maxwell_begin,
+    .push = maxwell_push,
+    .apply = maxwell_apply,
+};

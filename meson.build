@@ -1,0 +1,60 @@
+project('libfracdamp', 'c',
+  version: '1.0.0',
+  license: 'MIT',
+  meson_version: '>=1.0.0',
+  default_options: [
+    'c_std=c11',
+    'warning_level=3',
+    'default_library=both',
+    'buildtype=debugoptimized',
+  ],
+)
+
+# The soname changes only on an incompatible ABI change (docs/abi.md).
+fd_soversion = '1'
+fd_version = meson.project_version()
+fd_version_parts = fd_version.split('.')
+
+cc = meson.get_compiler('c')
+have_cpp = add_languages('cpp', required: false, native: false)
+
+m_dep = cc.find_library('m', required: false)
+
+add_project_arguments(
+  cc.get_supported_arguments(['-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
+                              '-Wconversion', '-Wno-sign-conversion', '-Wvla']),
+  language: 'c')
+
+subdir('include')
+subdir('lib')
+
+fracdamp_dep = declare_dependency(
+  link_with: libfracdamp,
+  include_directories: fd_public_inc,
+  dependencies: m_dep,
+)
+meson.override_dependency('fracdamp', fracdamp_dep)
+
+pkg = import('pkgconfig')
+pkg.generate(libfracdamp,
+  name: 'fracdamp',
+  filebase: 'fracdamp',
+  description: 'Oscillators with fractional-derivative damping: Maxwell-bank and Grunwald-Letnikov operators',
+  url: 'https://example.invalid/libfracdamp',
+  libraries_private: m_dep,
+)
+
+if get_option('examples')
+  subdir('examples')
+endif
+if get_option('tests')
+  subdir('tests')
+endif
+
+summary({
+  'version': fd_version,
+  'soversion': fd_soversion,
+  'C++ header test': have_cpp,
+  'tests': get_option('tests'),
+  'examples': get_option('examples'),
+}, section: 'libfracdamp')

@@ -1,0 +1,70 @@
+#!/bin/sh
+# Install the built tree into a temporary root and build consumers the way
+# users do: through `pkg-config fracdamp`, shared and --static, in C99, C11
+# and C++11, with -Wall -Wextra -pedantic -Werror. Then run them.
+# usage: install-test.sh BUILD_DIR SOURCE_DIR [SANITIZE]
+# SANITIZE is the build's b_sanitize value: consumers of a sanitized library
+# must link the sanitizer runtimes, which cannot be linked statically, so the
+# --static consumers are built only when it is "none".
+set -eu
+build=$1 src=$2 sanitize=${3:-none}
+CC=${CC:-cc}
+CXX=${CXX:-c++}
+root=$(mktemp -d)
+trap 'rm -rf "$root"' EXIT
+
+meson install -C "$build" --no-rebuild --quiet --destdir "$root" >/dev/null
+pc=$(find "$root" -name fracdamp.pc | head -n 1)
+[ -n "$pc" ] || { echo "fracdamp.pc was not installed"; exit 1; }
+# The sysroot prefixes the -I/-L paths of the .pc file with the temporary root.
+export PKG_CONFIG_SYSROOT_DIR="$root" PKG_CONFIG_LIBDIR="$(dirname "$pc")"
+unset PKG_CONFIG_PATH
+cflags=$(pkg-config --cflags fracdamp)
+libs=$(pkg-config --libs fracdamp)
+static_libs=$(pkg-config --static --libs fracdamp)
+libdir=$(pkg-config --variable=libdir fracdamp)
+# pkgconf already applies the sysroot to variables.
+
+# Installed layout: real file, soname link, development link.
+[ -f "$libdir/libfracdamp.so.1.0.0" ] && [ -L "$libdir/libfracdamp.so.1" ] &&
+    [ -L "$libdir/libfracdamp.so" ] && [ -f "$libdir/libfracdamp.a" ] ||
+    { echo "unexpected library layout in $libdir:"; ls -l "$libdir"; exit 1; }
+incdir=$(dirname "$(find "$root" -path '*/fracdamp/fracdamp.h' | head -n 1)")
+sh "$src/tests/abi/check-headers.sh" "$incdir"/*.h
+sh "$src/tests/abi/check-symbols.sh" "$libdir/libfracdamp.so.1" "$src/lib/fracdamp.map"
+
+strict="-Wall -Wextra -pedantic -Werror"
+[ "$sanitize" = none ] || strict="$strict -fsanitize=$sanitize"
+out="$root/bin"
+mkdir -p "$out"
+for std in c99 c11; do
+    # shellcheck disable=SC2086
+    $CC -std=$std $strict $cflags "$src/tests/headers/consumer.c" -o "$out/shared-$std" $libs
+    [ "$sanitize" = none ] || continue
+    # shellcheck disable=SC2086
+    $CC -std=$std $strict -static $cflags "$src/tests/headers/consumer.c" -o "$out/static-$std" $static_libs
+done
+# shellcheck disable=SC2086
+$CXX -std=c++11 $strict $cflags "$src/tests/headers/consumer.cpp" -o "$out/shared-cxx11" $libs
+if [ "$sanitize" = none ]; then
+    # shellcheck disable=SC2086
+    $CXX -std=c++11 $strict -static $cflags "$src/tests/headers/consumer.cpp" -o "$out/static-cxx11" $static_libs
+fi
+
+for exe in "$out"/shared-*; do
+    readelf -d "$exe" | grep -q 'NEEDED.*\[libfracdamp.so.1\]' ||
+        { echo "$exe does not link libfracdamp.so.1"; exit 1; }
+    LD_LIBRARY_PATH="$libdir" "$exe"
+done
+for exe in "$out"/static-*; do
+    [ -e "$exe" ] || continue
+    if readelf -d "$exe" 2>/dev/null | grep -q NEEDED; then
+        echo "$exe is not statically linked"; exit 1
+    fi
+    "$exe"
+done
+if [ "$sanitize" = none ]; then
+    echo "install test passed: shared and static consumers in C99, C11, C++11"
+else
+    echo "install test passed: shared consumers in C99, C11, C++11 (static skipped: -fsanitize=$sanitize)"
+fi

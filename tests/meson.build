@@ -1,0 +1,79 @@
+cmocka_dep = dependency('cmocka', version: '>=1.1')
+
+# TAP output lets meson (and our summary) count every cmocka case.
+cmocka_env = environment({'CMOCKA_MESSAGE_OUTPUT': 'TAP'})
+
+unit_tests = {
+  'core': 'unit/test_core.c',
+  'frac_args': 'unit/test_frac_args.c',
+  'gl': 'unit/test_gl.c',
+  'maxwell': 'unit/test_maxwell.c',
+  'alloc_fail': 'unit/test_alloc_fail.c',
+}
+foreach name, source : unit_tests
+  exe = executable('test_' + name, source,
+    dependencies: [fracdamp_dep, cmocka_dep],
+  )
+  test(name, exe, suite: 'unit', protocol: 'tap', env: cmocka_env, timeout: 120)
+endforeach
+
+# The public headers, compiled by strict consumers in the build tree.
+strict_args = ['-Wall', '-Wextra', '-pedantic', '-Werror']
+foreach std : ['c99', 'c11']
+  exe = executable('header_' + std, 'headers/consumer.c',
+    dependencies: fracdamp_dep,
+    c_args: strict_args,
+    override_options: ['c_std=' + std],
+  )
+  test('header_' + std, exe, suite: 'abi')
+endforeach
+if have_cpp
+  exe = executable('header_cxx11', 'headers/consumer.cpp',
+    dependencies: fracdamp_dep,
+    cpp_args: strict_args,
+    override_options: ['cpp_std=c++11'],
+  )
+  test('header_cxx11', exe, suite: 'abi')
+endif
+
+sh = find_program('sh')
+test('public_headers_opaque', sh,
+  args: [files('abi/check-headers.sh'), fd_public_headers, fd_version_h],
+  suite: 'abi')
+test('exported_symbols', sh,
+  args: [files('abi/check-symbols.sh'), libfracdamp.get_shared_lib(), fd_map],
+  suite: 'abi')
+
+abidw = find_program('abidw', required: get_option('abi_check'))
+abidiff = find_program('abidiff', required: get_option('abi_check'))
+# The baseline was produced by gcc's DWARF; another compiler describes the
+# same ABI differently, so the comparison only means something with gcc.
+if abidw.found() and abidiff.found() and cc.get_id() == 'gcc'
+  test('abi_baseline', sh,
+    args: [files('abi/check-abi.sh'), libfracdamp.get_shared_lib(),
+           files('abi/libfracdamp.abi'), meson.project_source_root() / 'include' / 'fracdamp'],
+    suite: 'abi', timeout: 120)
+endif
+
+test('install', sh,
+  args: [files('install/install-test.sh'), meson.project_build_root(), meson.project_source_root(),
+         get_option('b_sanitize')],
+  suite: 'install', timeout: 300, is_parallel: false)
+
+# `meson test --setup valgrind --suite unit` runs the unit tests under
+# memcheck; any error or leak fails the test.
+valgrind = find_program('valgrind', required: false)
+if valgrind.found()
+  add_test_setup('valgrind',
+    exe_wrapper: [valgrind, '--error-exitcode=1', '--leak-check=full',
+                  '--errors-for-leak-kinds=definite,indirect', '--quiet'],
+    timeout_multiplier: 10)
+endif
+
+if get_option('examples')
+  foreach name, exe : example_exes
+    test('example_' + name, sh,
+      args: [files('check-golden.sh'), exe, meson.project_source_root() / 'examples' / 'golden' / name + '.out'],
+      suite: 'examples')
+  endforeach
+endif

@@ -1,0 +1,50 @@
+#!/bin/sh
+# The whole test suite, from a fresh Debian 12 machine: installs what is
+# missing, then builds and tests four ways, all with warnings as errors:
+#   build/gcc    gcc, debugoptimized: every suite (unit, abi, install, examples)
+#   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer
+#   build/clang  clang: build and all suites but the gcc-only ABI baseline
+#   valgrind     the unit suite of build/gcc under memcheck
+# Ends with one line "N passed, N failed" over all of them; exit status 0
+# only if nothing failed.
+set -u
+cd "$(dirname "$0")/.."
+sh .ci/ensure-packages.sh meson ninja-build pkg-config gcc g++ clang libc6-dev \
+    libcmocka-dev abigail-tools valgrind python3 || exit 1
+
+status=0
+setup() { # DIR [meson options...]
+    dir=$1
+    shift
+    if [ -d "$dir" ]; then
+        meson setup --reconfigure "$dir" "$@" >/dev/null || meson setup --wipe "$dir" "$@" >/dev/null
+    else
+        meson setup "$dir" "$@" >/dev/null
+    fi
+}
+run() { # DIR [meson test options...]
+    dir=$1
+    shift
+    echo "== meson test -C $dir $*"
+    meson test -C "$dir" --print-errorlogs "$@" || status=1
+}
+
+setup build/gcc -Dwerror=true && ninja -C build/gcc >/dev/null || exit 1
+run build/gcc
+
+setup build/asan -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false &&
+    ninja -C build/asan >/dev/null || exit 1
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    run build/asan
+
+CC=clang CXX=clang++ setup build/clang -Dwerror=true && ninja -C build/clang >/dev/null || exit 1
+run build/clang
+
+# meson logs a test setup's run apart, in testlog-valgrind.json.
+run build/gcc --setup valgrind --suite unit
+
+logs="build/gcc/meson-logs/testlog.json build/asan/meson-logs/testlog.json"
+logs="$logs build/clang/meson-logs/testlog.json build/gcc/meson-logs/testlog-valgrind.json"
+# shellcheck disable=SC2086
+python3 tests/summarize.py $logs || status=1
+exit $status

@@ -1,0 +1,177 @@
+/* SPDX-License-Identifier: MIT */
+/* Allocation-failure injection: each scenario is run with the k-th
+ * allocation failing, for k = 0, 1, ... until it completes without
+ * reaching a failure. Every run must return FD_OK or FD_ENOMEM, never crash,
+ * and leave no live block once its handles are freed. This reaches every
+ * allocation site a scenario passes through, without listing them. */
+#include "fd_test.h"
+
+typedef fd_status (*scenario_fn)(const fd_allocator *alloc);
+
+static fd_status run_gl_stream(const fd_allocator *alloc)
+{
+    fd_frac *op = NULL;
+    fd_status st = fd_frac_create_gl(&op, 0.5, alloc);
+    if (st != FD_OK)
+        return st;
+    st = fd_frac_stream_begin(op, 0.01, 0.0);
+    /* 5000 samples force two history reallocations (1024 -> 2048 -> 4096 -> 8192). */
+    double d;
+    for (int i = 1; i < 5000 && st == FD_OK; ++i)
+        st = fd_frac_stream_push(op, 0.01 * i, &d);
+    fd_frac_free(&op);
+    return st;
+}
+
+static fd_status run_maxwell_segments(const fd_allocator *alloc)
+{
+    fd_frac *op = NULL;
+    fd_status st = fd_frac_create_maxwell_grid(&op, 0.3, FD_FRAC_GRID_PAPER, alloc);
+    if (st != FD_OK)
+        return st;
+    fd_frac *copy = NULL;
+    st = fd_frac_clone(op, &copy);
+    fd_frac_free(&op);
+    fd_frac_free(&copy);
+    return st;
+}
+
+static fd_status run_maxwell_nodes_and_apply(const fd_allocator *alloc)
+{
+    const double y[] = {0.5, 1.0, 2.0}, dy[] = {0.5, 0.5, 1.0};
+    double x[16], d[16];
+    for (int i = 0; i < 16; ++i)
+        x[i] = i * 0.1;
+    fd_frac *op = NULL;
+    fd_status st = fd_frac_create_maxwell_nodes(&op, 0.5, 3, y, dy, alloc);
+    if (st != FD_OK)
+        return st;
+    st = fd_frac_apply(op, 0.1, 16, x, d);
+    fd_frac_free(&op);
+    return st;
+}
+
+static fd_status run_gl_apply_and_clone(const fd_allocator *alloc)
+{
+    double x[16], d[16];
+    for (int i = 0; i < 16; ++i)
+        x[i] = i * 0.1;
+    fd_frac *op = NULL, *copy = NULL;
+    fd_status st = fd_frac_create_gl(&op, 0.5, alloc);
+    if (st == FD_OK)
+        st = fd_frac_apply(op, 0.1, 16, x, d);
+    if (st == FD_OK)
+        st = fd_frac_clone(op, &copy);
+    fd_frac_free(&op);
+    fd_frac_free(&copy);
+    return st;
+}
+
+static fd_status run_allocator_itself(const fd_allocator *alloc)
+{
+    (void)alloc;
+    return FD_OK;
+}
+
+static void inject(scenario_fn scenario, long min_sites)
+{
+    long k;
+    for (k = 0;; ++k) {
+        fd_test_heap heap = {0, 0, k, 0};
+        fd_allocator *a = NULL;
+        fd_status st = fd_allocator_create(&a, fd_test_malloc, fd_test_realloc, fd_test_free,
+                                           &heap);
+        if (st == FD_OK) {
+            st = scenario(a);
+            fd_allocator_free(&a);
+        }
+        if (heap.live != 0)
+            fail_msg("failure at allocation %ld leaked %ld block(s)", k, heap.live);
+        if (st == FD_OK && heap.calls <= k)
+            break; /* completed without reaching the failure: all sites covered */
+        if (st != FD_ENOMEM)
+            fail_msg("failure at allocation %ld gave %s, expected FD_ENOMEM", k,
+                     fd_status_string(st));
+    }
+    /* Guard against a scenario that stopped allocating through the hook. */
+    if (k < min_sites)
+        fail_msg("only %ld allocation sites reached, expected >= %ld", k, min_sites);
+}
+
+static void gl_stream_survives_every_failure(void **state)
+{
+    (void)state;
+    inject(run_gl_stream, 1 + 3 + 6); /* hook, handle + 2 arrays, 3 growths x 2 */
+}
+
+static void maxwell_grid_and_clone_survive_every_failure(void **state)
+{
+    (void)state;
+    inject(run_maxwell_segments, 1 + 3 + 2);
+}
+
+static void maxwell_apply_survives_every_failure(void **state)
+{
+    (void)state;
+    inject(run_maxwell_nodes_and_apply, 1 + 2 + 1);
+}
+
+static void gl_apply_and_clone_survive_every_failure(void **state)
+{
+    (void)state;
+    inject(run_gl_apply_and_clone, 1 + 3 + 1 + 3);
+}
+
+static void allocator_creation_survives_failure(void **state)
+{
+    (void)state;
+    inject(run_allocator_itself, 1);
+}
+
+static void failed_growth_keeps_the_stream(void **state)
+{
+    (void)state;
+    /* A push that fails to grow the history changes nothing; once memory is
+     * back, the same push succeeds and the stream equals an unhurt one. */
+    fd_test_heap heap = {0, 0, -1, 0};
+    fd_allocator *a = NULL;
+    assert_ok(fd_allocator_create(&a, fd_test_malloc, fd_test_realloc, fd_test_free, &heap));
+    fd_frac *op = NULL, *ref = NULL;
+    assert_ok(fd_frac_create_gl(&op, 0.4, a));
+    assert_ok(fd_frac_create_gl(&ref, 0.4, NULL));
+    assert_ok(fd_frac_stream_begin(op, 0.01, 1.0));
+    assert_ok(fd_frac_stream_begin(ref, 0.01, 1.0));
+    double v, w;
+    for (int i = 1; i < 1024; ++i) {
+        assert_ok(fd_frac_stream_push(op, 1.0 + sin(0.01 * i), &v));
+        assert_ok(fd_frac_stream_push(ref, 1.0 + sin(0.01 * i), &w));
+    }
+    heap.max_bytes = 1; /* every further allocation fails */
+    v = 42.0;
+    assert_status(fd_frac_stream_push(op, 2.0, &v), FD_ENOMEM);
+    assert_true(v == 42.0);
+    size_t len;
+    assert_ok(fd_frac_stream_length(op, &len));
+    assert_int_equal(len, 1024);
+    heap.max_bytes = 0;
+    assert_ok(fd_frac_stream_push(op, 2.0, &v));
+    assert_ok(fd_frac_stream_push(ref, 2.0, &w));
+    assert_true(v == w);
+    fd_frac_free(&op);
+    fd_frac_free(&ref);
+    fd_allocator_free(&a);
+    assert_int_equal(heap.live, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(allocator_creation_survives_failure),
+        cmocka_unit_test(gl_stream_survives_every_failure),
+        cmocka_unit_test(maxwell_grid_and_clone_survive_every_failure),
+        cmocka_unit_test(maxwell_apply_survives_every_failure),
+        cmocka_unit_test(gl_apply_and_clone_survive_every_failure),
+        cmocka_unit_test(failed_growth_keeps_the_stream),
+    };
+    return cmocka_run_group_tests_name("alloc_fail", tests, NULL, NULL);
+}
