@@ -7,7 +7,8 @@
  * so the relative error of an operator is a number, not an impression. This
  * program prints it at t = 1, 10, 100 (step dt = 0.01) for
  *   gl     Grunwald-Letnikov (first order in dt: error ~ dt / t),
- *   log    a Maxwell bank of 400 nodes, log-spaced on y in [1e-22, 1e22],
+ *   log    a Maxwell bank of 400 nodes, log-spaced on y in [1e-22, 1e22]
+ *          (fd_frac_create_maxwell_log, which adds the analytic tails),
  *   paper  the seed paper's 300-node grid.
  * docs/operator-accuracy.md discusses the table.
  */
@@ -25,24 +26,6 @@ static void check(fd_status st, const char *what)
         fprintf(stderr, "frac_accuracy: %s: %s\n", what, fd_status_string(st));
         exit(1);
     }
-}
-
-/* Trapezoid rule in s = ln y: nodes y_j = e^(s_j), weights dy_j = y_j ds. */
-static fd_frac *make_log_bank(double alpha, double y_min, double y_max, size_t n)
-{
-    double *y = malloc(n * sizeof *y), *dy = malloc(n * sizeof *dy);
-    if (!y || !dy)
-        check(FD_ENOMEM, "node arrays");
-    const double ds = (log(y_max) - log(y_min)) / (double)(n - 1);
-    for (size_t j = 0; j < n; ++j) {
-        y[j] = exp(log(y_min) + ds * (double)j);
-        dy[j] = y[j] * ds * ((j == 0 || j == n - 1) ? 0.5 : 1.0);
-    }
-    fd_frac *op = NULL;
-    check(fd_frac_create_maxwell_nodes(&op, alpha, n, y, dy, NULL), "log bank");
-    free(y);
-    free(dy);
-    return op;
 }
 
 int main(void)
@@ -63,7 +46,7 @@ int main(void)
         const double a = alphas[ia];
         fd_frac *op[3] = {NULL, NULL, NULL};
         check(fd_frac_create_gl(&op[0], a, NULL), "GL");
-        op[1] = make_log_bank(a, 1e-22, 1e22, 400);
+        check(fd_frac_create_maxwell_log(&op[1], a, 400, 1e-22, 1e22, NULL), "log bank");
         check(fd_frac_create_maxwell_grid(&op[2], a, FD_FRAC_GRID_PAPER, NULL), "paper grid");
         for (size_t ip = 0; ip < 3; ++ip) {
             const double p = powers[ip];

@@ -3,6 +3,7 @@
 examples = {
   'frac_signal': 'frac_signal.c',
   'frac_accuracy': 'frac_accuracy.c',
+  'duffing_methods': 'duffing_methods.c',
 }
 example_exes = {}
 foreach name, source : examples

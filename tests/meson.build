@@ -9,12 +9,25 @@ unit_tests = {
   'gl': 'unit/test_gl.c',
   'maxwell': 'unit/test_maxwell.c',
   'alloc_fail': 'unit/test_alloc_fail.c',
+  'model': 'unit/test_model.c',
+  'rk4': 'unit/test_rk4.c',
+  'newmark': 'unit/test_newmark.c',
+  'driver': 'unit/test_driver.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
     dependencies: [fracdamp_dep, cmocka_dep],
   )
   test(name, exe, suite: 'unit', protocol: 'tap', env: cmocka_env, timeout: 120)
+endforeach
+
+# Heavier numerical comparisons: every build runs them, valgrind does not.
+numerics_tests = {
+  'methods': 'unit/test_methods.c',
+}
+foreach name, source : numerics_tests
+  exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep])
+  test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300)
 endforeach
 
 # The public headers, compiled by strict consumers in the build tree.
@@ -77,3 +90,7 @@ if get_option('examples')
       suite: 'examples')
   endforeach
 endif
+
+test('cli_sample', sh,
+  args: [files('cli/test-sample.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)

@@ -97,6 +97,18 @@ FD_API fd_status fd_frac_create_maxwell_nodes(fd_frac **out, double alpha, size_
                                               const fd_allocator *alloc);
 
 /**
+ * Maxwell bank of `n` >= 2 nodes equally spaced in ln y on [y_min, y_max]
+ * (trapezoid rule in ln y, where the integrand is smooth), with the analytic
+ * tails of fd_frac_maxwell_set_tails() at y_min and y_max already set.
+ * A stepper that integrates the states explicitly (RK4) needs
+ * y_max^2 dt <= ~2.78; the exact updates of the stream and bulk calls do not.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (alpha outside (0, 1),
+ *         y_min <= 0, y_max <= y_min); FD_ESIZE (n < 2 or too large); FD_ENOMEM.
+ */
+FD_API fd_status fd_frac_create_maxwell_log(fd_frac **out, double alpha, size_t n, double y_min,
+                                            double y_max, const fd_allocator *alloc);
+
+/**
  * Maxwell bank on a named grid.
  * @return as fd_frac_create_maxwell_segments; FD_EDOMAIN for an unknown grid.
  */
@@ -152,6 +164,22 @@ FD_API fd_status fd_frac_maxwell_coefficients(const fd_frac *op, size_t n, doubl
                                               double *weight);
 
 /**
+ * Add the analytic tails of the y-integral outside the nodes, so that
+ *     D^a x ~= sum_j w_j u_j + k_e (x - x_0) + k_v x'
+ * with k_e = mu_a y_low^(2a) / (2a) (states with y < y_low barely decay:
+ * u_y ~= x - x_0 while y^2 t << 1) and k_v = mu_a y_high^(2a-2) / (2 - 2a)
+ * (states with y > y_high are quasi-static: u_y ~= x'/y^2). 0 for a cut-off
+ * means no tail on that side; (0, 0) removes both. The tails are used by the
+ * stream, bulk and response calls and by models built on the operator.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (negative, or
+ *         0 < y_high <= y_low); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_set_tails(fd_frac *op, double y_low, double y_high);
+
+/** @return FD_OK and the tail coefficients k_e, k_v (0 if none); FD_ENULL; FD_EBACKEND. */
+FD_API fd_status fd_frac_maxwell_tails(const fd_frac *op, double *k_elastic, double *k_viscous);
+
+/**
  * State derivatives du[j] = xdot - r_j u[j] for a state vector `u` of
  * fd_frac_states() entries (for users who integrate the bank themselves).
  * `u` and `du` may be the same array.
@@ -161,14 +189,15 @@ FD_API fd_status fd_frac_maxwell_derivs(const fd_frac *op, const double *u, doub
                                         double *du);
 
 /**
- * D^a from a state vector: `*dax` = sum_j w_j u[j].
+ * The bank's part of D^a from a state vector: `*dax` = sum_j w_j u[j]
+ * (add the tails of fd_frac_maxwell_tails() yourself).
  * @return FD_OK; FD_ENULL; FD_EBACKEND.
  */
 FD_API fd_status fd_frac_maxwell_eval(const fd_frac *op, const double *u, double *dax);
 
 /**
  * Steady-state frequency response of the bank, G(omega) = sum_j w_j
- * i omega / (r_j + i omega), which approximates (i omega)^a =
+ * i omega / (r_j + i omega) + k_e + i omega k_v, which approximates (i omega)^a =
  * omega^a e^(i a pi / 2) for omega > 0. Real and imaginary parts go to
  * `*re` and `*im`. Useful to judge a grid before using it.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (omega < 0); FD_EBACKEND.

@@ -15,5 +15,10 @@
 #include "version.h"
 #include "alloc.h"
 #include "frac.h"
+#include "forcing.h"
+#include "duffing.h"
+#include "rk4.h"
+#include "newmark.h"
+#include "driver.h"
 
 #endif /* FRACDAMP_FRACDAMP_H */

@@ -14,9 +14,14 @@ fd_version_h = configure_file(
 
 fd_public_headers = files(
   'alloc.h',
+  'driver.h',
+  'duffing.h',
   'export.h',
+  'forcing.h',
   'frac.h',
   'fracdamp.h',
+  'newmark.h',
+  'rk4.h',
   'status.h',
 )
 install_headers(fd_public_headers, subdir: 'fracdamp')

@@ -22,7 +22,9 @@ typedef enum fd_status {
     FD_ESIZE = 4,       /**< a size or count is zero, too large, or overflows */
     FD_ENOMEM = 5,      /**< memory allocation failed */
     FD_EBACKEND = 6,    /**< operation not provided by this handle's backend */
-    FD_ESTATE = 7       /**< call not valid in the handle's current state */
+    FD_ESTATE = 7,      /**< call not valid in the handle's current state */
+    FD_EDIVERGED = 8,   /**< the integrated state stopped being finite or exceeded its bound */
+    FD_ECANCELLED = 9   /**< a user callback asked to stop */
 } fd_status;
 
 /**

@@ -3,10 +3,6 @@
 
 #include "alloc_internal.h"
 
-struct fd_allocator {
-    fd_alloc_fns fns;
-};
-
 static void *libc_malloc(size_t size, void *user)
 {
     (void)user;

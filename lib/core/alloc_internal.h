@@ -16,6 +16,12 @@ typedef struct fd_alloc_fns {
     void *user;
 } fd_alloc_fns;
 
+/* The public hook is exactly the copied functions; library code that holds
+ * an fd_alloc_fns wraps it in one of these to create sub-handles. */
+struct fd_allocator {
+    fd_alloc_fns fns;
+};
+
 /* Copy the hook `a`, or the C library's functions when `a` is NULL. */
 void fd__alloc_init(fd_alloc_fns *fns, const fd_allocator *a);
 

@@ -11,7 +11,9 @@
     X(FD_ESIZE, "a size or count is zero, too large, or overflows")             \
     X(FD_ENOMEM, "memory allocation failed")                                    \
     X(FD_EBACKEND, "operation not provided by this handle's backend")           \
-    X(FD_ESTATE, "call not valid in the handle's current state")
+    X(FD_ESTATE, "call not valid in the handle's current state")                \
+    X(FD_EDIVERGED, "the integration diverged (state not finite or beyond its bound)") \
+    X(FD_ECANCELLED, "a user callback asked to stop")
 
 const char *fd_status_string(fd_status status)
 {

@@ -50,6 +50,59 @@ static fd_status maxwell_create(fd_frac **out, double alpha, size_t n, const dou
     return FD_OK;
 }
 
+/* Builders that generate their nodes fill temporary arrays, taken from the
+ * caller's allocator so that a failure there is reported like any other. */
+typedef void (*node_fill_fn)(size_t n, double *y, double *dy, const void *ctx);
+
+static fd_status maxwell_create_generated(fd_frac **out, double alpha, size_t n,
+                                          node_fill_fn fill, const void *ctx,
+                                          const fd_allocator *alloc)
+{
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    double *nodes = fd__alloc_array(&fns, n, 2 * sizeof(double));
+    if (!nodes)
+        return FD_ENOMEM;
+    fill(n, nodes, nodes + n, ctx);
+    fd_status st = maxwell_create(out, alpha, n, nodes, nodes + n, alloc);
+    fd__free(&fns, nodes);
+    return st;
+}
+
+typedef struct segments_spec {
+    size_t nseg;
+    const double *y_lo, *y_hi;
+    const size_t *count;
+} segments_spec;
+
+/* The paper's rule: right endpoints y_lo + k dy, k = 1..count, weight dy. */
+static void fill_segments(size_t n, double *y, double *dy, const void *ctx)
+{
+    (void)n;
+    const segments_spec *sp = ctx;
+    size_t j = 0;
+    for (size_t s = 0; s < sp->nseg; ++s) {
+        const double step = (sp->y_hi[s] - sp->y_lo[s]) / (double)sp->count[s];
+        for (size_t k = 1; k <= sp->count[s]; ++k, ++j) {
+            y[j] = sp->y_lo[s] + (double)k * step;
+            dy[j] = step;
+        }
+    }
+}
+
+/* Trapezoid rule in s = ln y on [range[0], range[1]]: the integrand
+ * y^(2a) u_y(t) is smooth in s and decays at both ends, where the tails
+ * take over. */
+static void fill_log(size_t n, double *y, double *dy, const void *ctx)
+{
+    const double *range = ctx;
+    const double s0 = log(range[0]), ds = (log(range[1]) - s0) / (double)(n - 1);
+    for (size_t j = 0; j < n; ++j) {
+        y[j] = j + 1 == n ? range[1] : exp(s0 + ds * (double)j);
+        dy[j] = y[j] * ds * ((j == 0 || j + 1 == n) ? 0.5 : 1.0);
+    }
+}
+
 fd_status fd_frac_create_maxwell_nodes(fd_frac **out, double alpha, size_t n,
                                        const double *y, const double *dy,
                                        const fd_allocator *alloc)
@@ -92,24 +145,28 @@ fd_status fd_frac_create_maxwell_segments(fd_frac **out, double alpha, size_t ns
             return FD_ESIZE;
         n += count[s];
     }
-    /* Nodes are generated into temporary arrays from the caller's allocator
-     * so that an allocation failure here is reported like any other. */
-    fd_alloc_fns fns;
-    fd__alloc_init(&fns, alloc);
-    double *nodes = fd__alloc_array(&fns, n, 2 * sizeof(double));
-    if (!nodes)
-        return FD_ENOMEM;
-    double *y = nodes, *dy = nodes + n;
-    size_t j = 0;
-    for (size_t s = 0; s < nseg; ++s) {
-        const double step = (y_hi[s] - y_lo[s]) / (double)count[s];
-        for (size_t k = 1; k <= count[s]; ++k, ++j) {
-            y[j] = y_lo[s] + (double)k * step;
-            dy[j] = step;
-        }
-    }
-    st = maxwell_create(out, alpha, n, y, dy, alloc);
-    fd__free(&fns, nodes);
+    const segments_spec spec = {nseg, y_lo, y_hi, count};
+    return maxwell_create_generated(out, alpha, n, fill_segments, &spec, alloc);
+}
+
+fd_status fd_frac_create_maxwell_log(fd_frac **out, double alpha, size_t n, double y_min,
+                                     double y_max, const fd_allocator *alloc)
+{
+    if (!out)
+        return FD_ENULL;
+    fd_status st = alpha_status(alpha);
+    if (st != FD_OK)
+        return st;
+    if (n < 2 || n > FD_FRAC_MAX_STATES)
+        return FD_ESIZE;
+    if (!isfinite(y_min) || !isfinite(y_max))
+        return FD_ENOTFINITE;
+    if (!(y_min > 0.0) || !(y_max > y_min))
+        return FD_EDOMAIN;
+    const double range[2] = {y_min, y_max};
+    st = maxwell_create_generated(out, alpha, n, fill_log, range, alloc);
+    if (st == FD_OK)
+        fd__maxwell_set_tails(*out, y_min, y_max);
     return st;
 }
 
@@ -245,6 +302,31 @@ fd_status fd_frac_maxwell_coefficients(const fd_frac *op, size_t n, double *rate
     return FD_OK;
 }
 
+fd_status fd_frac_maxwell_set_tails(fd_frac *op, double y_low, double y_high)
+{
+    if (!op)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    if (!isfinite(y_low) || !isfinite(y_high))
+        return FD_ENOTFINITE;
+    if (y_low < 0.0 || y_high < 0.0 || (y_high > 0.0 && y_high <= y_low))
+        return FD_EDOMAIN;
+    fd__maxwell_set_tails(op, y_low, y_high);
+    return FD_OK;
+}
+
+fd_status fd_frac_maxwell_tails(const fd_frac *op, double *k_elastic, double *k_viscous)
+{
+    if (!op || !k_elastic || !k_viscous)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    *k_elastic = op->b.mw.k_elastic;
+    *k_viscous = op->b.mw.k_viscous;
+    return FD_OK;
+}
+
 fd_status fd_frac_maxwell_derivs(const fd_frac *op, const double *u, double xdot, double *du)
 {
     if (!op || !u || !du)
@@ -293,8 +375,9 @@ fd_status fd_frac_maxwell_response(const fd_frac *op, double omega, double *re, 
         acc_re += scale * w2;
         acc_im += scale * omega * r;
     }
-    *re = acc_re;
-    *im = acc_im;
+    /* Tails: k_elastic + i w k_viscous. */
+    *re = acc_re + mw->k_elastic;
+    *im = acc_im + omega * mw->k_viscous;
     return FD_OK;
 }
 
@@ -352,7 +435,6 @@ fd_status fd_frac_stream_push(fd_frac *op, double x, double *dax)
     fd_status st = op->ops->push(op, x, &value);
     if (st != FD_OK)
         return st;
-    ++op->stream_len;
     *dax = value;
     return FD_OK;
 }

@@ -17,6 +17,10 @@ typedef struct fd_maxwell {
     double *y, *dy, *rate, *weight;
     double *u, *decay, *gain;
     double x_prev;
+    /* Analytic tails of the y-integral outside the nodes:
+     * D^a x += k_elastic (x - x_0) + k_viscous x'. Zero when not set. */
+    double k_elastic, k_viscous;
+    double x0; /* first sample of the current stream */
 } fd_maxwell;
 
 typedef struct fd_gl {
@@ -36,7 +40,7 @@ typedef struct fd_frac_ops {
     fd_status (*copy)(const fd_frac *src, fd_frac *dst);
     /* Reset the stream; arguments are validated. Cannot fail. */
     void (*begin)(fd_frac *op, double dt, double x0);
-    /* Advance the stream by one validated sample. */
+    /* Advance the stream by one validated sample (and count it). */
     fd_status (*push)(fd_frac *op, double x, double *dax);
     /* Bulk evaluation with arguments validated. */
     fd_status (*apply)(const fd_frac *op, double dt, size_t n, const double *x, double *dax);
@@ -60,6 +64,15 @@ extern const fd_frac_ops fd__gl_ops;
 /* Allocate a bank of n states in `op` (alpha set) and fill it from y and dy,
  * both validated; FD_EDOMAIN if a rate or weight is not finite. */
 fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy);
+/* Set the tails for validated cut-offs (0 = no tail on that side). */
+void fd__maxwell_set_tails(fd_frac *op, double y_low, double y_high);
 fd_status fd__gl_init(fd_frac *op);
+
+/* GL internals for the Newmark stepper, which needs the memory term
+ * R = sum_{k=1..len} g_k (x_{len-k} - x_0) of the next sample before that
+ * sample is known. Call order per sample: reserve, memory, append. */
+fd_status fd__gl_reserve(fd_frac *op); /* room for one more sample */
+double fd__gl_memory(const fd_frac *op);
+void fd__gl_append(fd_frac *op, double x);
 
 #endif /* FD_FRAC_IMPL_H */

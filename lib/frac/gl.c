@@ -14,12 +14,13 @@ static void gl_extend_coefficients(double alpha, double *g, size_t from, size_t 
         g[k] = g[k - 1] * ((double)k - alpha - 1.0) / (double)k;
 }
 
-/* sum_{k=0..i} g_k h_{i-k}: the one history sum, shared by streaming and
- * bulk so that both give the same bits. */
-static double gl_history_sum(const double *g, const double *hist, size_t i)
+/* The memory term sum_{k=1..i} g_k h_{i-k}: the part of the sum at sample i
+ * that is known before sample i arrives. Streaming, bulk and the Newmark
+ * stepper all use this one loop, so they agree bit for bit. */
+static double gl_memory_sum(const double *g, const double *hist, size_t i)
 {
     double acc = 0.0;
-    for (size_t k = 0; k <= i; ++k)
+    for (size_t k = 1; k <= i; ++k)
         acc += g[k] * hist[i - k];
     return acc;
 }
@@ -61,7 +62,8 @@ static void gl_begin(fd_frac *op, double dt, double x0)
     op->b.gl.hist[0] = 0.0;
 }
 
-/* Double the capacity of both arrays. Each realloc that succeeds is kept even
+/* Double the capacity of both arrays (the coefficients continue the
+ * recursion). Each realloc that succeeds is kept even
  * if the other fails: the stream's contents are unchanged either way. */
 static fd_status gl_grow(fd_frac *op)
 {
@@ -82,17 +84,31 @@ static fd_status gl_grow(fd_frac *op)
     return FD_OK;
 }
 
+fd_status fd__gl_reserve(fd_frac *op)
+{
+    return op->stream_len < op->b.gl.cap ? FD_OK : gl_grow(op);
+}
+
+double fd__gl_memory(const fd_frac *op)
+{
+    return gl_memory_sum(op->b.gl.coef, op->b.gl.hist, op->stream_len);
+}
+
+void fd__gl_append(fd_frac *op, double x)
+{
+    op->b.gl.hist[op->stream_len] = x - op->b.gl.x0;
+    ++op->stream_len;
+}
+
 static fd_status gl_push(fd_frac *op, double x, double *dax)
 {
-    fd_gl *gl = &op->b.gl;
-    const size_t i = op->stream_len;
-    if (i == gl->cap) {
-        fd_status st = gl_grow(op);
-        if (st != FD_OK)
-            return st;
-    }
-    gl->hist[i] = x - gl->x0;
-    *dax = gl->dt_pow * gl_history_sum(gl->coef, gl->hist, i);
+    fd_status st = fd__gl_reserve(op);
+    if (st != FD_OK)
+        return st;
+    const fd_gl *gl = &op->b.gl;
+    const double memory = fd__gl_memory(op);
+    *dax = gl->dt_pow * (gl->coef[0] * (x - gl->x0) + memory);
+    fd__gl_append(op, x);
     return FD_OK;
 }
 
@@ -110,7 +126,7 @@ static fd_status gl_apply(const fd_frac *op, double dt, size_t n, const double *
         hist[i] = x[i] - x[0];
     dax[0] = 0.0;
     for (size_t i = 1; i < n; ++i)
-        dax[i] = dt_pow * gl_history_sum(g, hist, i);
+        dax[i] = dt_pow * (g[0] * hist[i] + gl_memory_sum(g, hist, i));
     fd__free(&op->alloc, scratch);
     return FD_OK;
 }

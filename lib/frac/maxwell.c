@@ -42,6 +42,9 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
     }
     memset(mw->u, 0, 3 * n * sizeof(double));
     mw->x_prev = 0.0;
+    mw->x0 = 0.0;
+    mw->k_elastic = 0.0;
+    mw->k_viscous = 0.0;
     return FD_OK;
 }
 
@@ -49,7 +52,12 @@ static void maxwell_release(fd_frac *op) { fd__free(&op->alloc, op->b.mw.y); }
 
 static fd_status maxwell_copy(const fd_frac *src, fd_frac *dst)
 {
-    return fd__maxwell_init(dst, src->b.mw.n, src->b.mw.y, src->b.mw.dy);
+    fd_status st = fd__maxwell_init(dst, src->b.mw.n, src->b.mw.y, src->b.mw.dy);
+    if (st == FD_OK) {
+        dst->b.mw.k_elastic = src->b.mw.k_elastic;
+        dst->b.mw.k_viscous = src->b.mw.k_viscous;
+    }
+    return st;
 }
 
 /* Exact update over one step of a state driven by a constant x' = s:
@@ -85,14 +93,24 @@ static void maxwell_begin(fd_frac *op, double dt, double x0)
     maxwell_prepare(mw->n, mw->rate, dt, mw->decay, mw->gain);
     memset(mw->u, 0, mw->n * sizeof(double));
     mw->x_prev = x0;
+    mw->x0 = x0;
+}
+
+/* The tails' share of D^a at a sample: the stream reads x' as the slope of
+ * the step that ends there. */
+static double maxwell_tails(const fd_maxwell *mw, double x, double x0, double slope)
+{
+    return mw->k_elastic * (x - x0) + mw->k_viscous * slope;
 }
 
 static fd_status maxwell_push(fd_frac *op, double x, double *dax)
 {
     fd_maxwell *mw = &op->b.mw;
     const double slope = (x - mw->x_prev) / op->dt;
-    *dax = maxwell_step(mw->n, mw->u, mw->decay, mw->gain, mw->weight, slope);
+    *dax = maxwell_step(mw->n, mw->u, mw->decay, mw->gain, mw->weight, slope) +
+           maxwell_tails(mw, x, mw->x0, slope);
     mw->x_prev = x;
+    ++op->stream_len;
     return FD_OK;
 }
 
@@ -109,10 +127,23 @@ static fd_status maxwell_apply(const fd_frac *op, double dt, size_t n, const dou
     dax[0] = 0.0;
     for (size_t i = 1; i < n; ++i) {
         const double slope = (x[i] - x[i - 1]) / dt;
-        dax[i] = maxwell_step(mw->n, u, decay, gain, mw->weight, slope);
+        dax[i] = maxwell_step(mw->n, u, decay, gain, mw->weight, slope) +
+                 maxwell_tails(mw, x[i], x[0], slope);
     }
     fd__free(&op->alloc, scratch);
     return FD_OK;
+}
+
+void fd__maxwell_set_tails(fd_frac *op, double y_low, double y_high)
+{
+    const double a = op->alpha;
+    const double mu = 2.0 * sin(a * FD_PI) / FD_PI;
+    /* Below y_low, y^2 t << 1 and u_y ~= x - x_0: the integral of
+     * mu y^(2a-1) over [0, y_low] is mu y_low^(2a) / (2a). Above y_high the
+     * state is quasi-static, u_y ~= x'/y^2: the integral of mu y^(2a-3) over
+     * [y_high, inf) is mu y_high^(2a-2) / (2-2a). */
+    op->b.mw.k_elastic = y_low > 0.0 ? mu * pow(y_low, 2.0 * a) / (2.0 * a) : 0.0;
+    op->b.mw.k_viscous = y_high > 0.0 ? mu * pow(y_high, 2.0 * a - 2.0) / (2.0 - 2.0 * a) : 0.0;
 }
 
 const fd_frac_ops fd__maxwell_ops = {

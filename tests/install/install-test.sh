@@ -63,6 +63,12 @@ for exe in "$out"/static-*; do
     fi
     "$exe"
 done
+# The installed program runs against the installed library.
+prog=$(find "$root" -type f -name fracdamp -perm -u+x | head -n 1)
+[ -n "$prog" ] || { echo "the fracdamp program was not installed"; exit 1; }
+LD_LIBRARY_PATH="$libdir" "$prog" --version
+LD_LIBRARY_PATH="$libdir" "$prog" sample --forcing harmonic --t-end 0.01 >/dev/null
+
 if [ "$sanitize" = none ]; then
     echo "install test passed: shared and static consumers in C99, C11, C++11"
 else

@@ -92,26 +92,66 @@ static inline double fd_test_caputo_power(double p, double a, double t)
     return tgamma(p + 1.0) / tgamma(p + 1.0 - a) * pow(t, p - a);
 }
 
-/* A Maxwell bank accurate to ~1e-5 or better in D^a (measured, see the
- * tests): trapezoid rule in s = ln y on [ln lo, ln hi] with n nodes. */
+/* The library's log-spaced bank (trapezoid rule in ln y on [lo, hi], n
+ * nodes) without its analytic tails, so that tests measure the bare
+ * quadrature. */
 static inline fd_status fd_test_log_bank(fd_frac **out, double a, double lo, double hi,
                                          size_t n, const fd_allocator *alloc)
 {
-    double *y = malloc(n * sizeof *y), *dy = malloc(n * sizeof *dy);
-    if (!y || !dy) {
-        free(y);
-        free(dy);
-        return FD_ENOMEM;
-    }
-    const double h = (log(hi) - log(lo)) / (double)(n - 1);
-    for (size_t j = 0; j < n; ++j) {
-        y[j] = exp(log(lo) + h * (double)j);
-        dy[j] = y[j] * h * ((j == 0 || j == n - 1) ? 0.5 : 1.0); /* dy = y ds */
-    }
-    fd_status st = fd_frac_create_maxwell_nodes(out, a, n, y, dy, alloc);
-    free(y);
-    free(dy);
+    fd_status st = fd_frac_create_maxwell_log(out, a, n, lo, hi, alloc);
+    if (st == FD_OK)
+        st = fd_frac_maxwell_set_tails(*out, 0.0, 0.0);
     return st;
+}
+
+/* ---- Steady-state harmonic fit ----
+ * Least-squares fit x(t) ~= A cos(W t) + B sin(W t) over t >= t_from, fed by
+ * a driver's output callback. The amplitude is hypot(A, B) and the phase
+ * lag atan2(B, A), to compare with H(W). */
+typedef struct fd_test_fit {
+    double omega, t_from;
+    double sxc, sxs, scc, sss, scs;
+} fd_test_fit;
+
+static inline int fd_test_fit_output(double t, double x, double v, void *user)
+{
+    (void)v;
+    fd_test_fit *f = user;
+    if (t >= f->t_from) {
+        const double c = cos(f->omega * t), s = sin(f->omega * t);
+        f->sxc += x * c;
+        f->sxs += x * s;
+        f->scc += c * c;
+        f->sss += s * s;
+        f->scs += c * s;
+    }
+    return 0;
+}
+
+static inline void fd_test_fit_result(const fd_test_fit *f, double *amp, double *lag)
+{
+    const double det = f->scc * f->sss - f->scs * f->scs;
+    const double a = (f->sxc * f->sss - f->sxs * f->scs) / det;
+    const double b = (f->sxs * f->scc - f->sxc * f->scs) / det;
+    *amp = hypot(a, b);
+    *lag = atan2(b, a);
+}
+
+/* |H(W)| and the phase lag of H(W) = 1 / (w0^2 - W^2 + c G), G = g_re + i g_im
+ * (G = (iW)^a for the exact operator, fd_frac_maxwell_response for a bank). */
+static inline void fd_test_transfer(double w0, double c, double omega, double g_re, double g_im,
+                                    double *amp, double *lag)
+{
+    const double re = w0 * w0 - omega * omega + c * g_re, im = c * g_im;
+    *amp = 1.0 / hypot(re, im);
+    *lag = atan2(im, re);
+}
+
+static inline void fd_test_exact_transfer(double w0, double c, double a, double omega,
+                                          double *amp, double *lag)
+{
+    const double m = pow(omega, a), phi = a * 1.57079632679489661923;
+    fd_test_transfer(w0, c, omega, m * cos(phi), m * sin(phi), amp, lag);
 }
 
 #endif /* FD_TEST_H */

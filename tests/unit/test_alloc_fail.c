@@ -67,6 +67,85 @@ static fd_status run_gl_apply_and_clone(const fd_allocator *alloc)
     return st;
 }
 
+static fd_status run_log_bank(const fd_allocator *alloc)
+{
+    fd_frac *op = NULL;
+    fd_status st = fd_frac_create_maxwell_log(&op, 0.4, 16, 1e-3, 30.0, alloc);
+    fd_frac_free(&op);
+    return st;
+}
+
+/* Model, load, and a short driver run with each method. */
+static fd_status run_models_and_drivers(const fd_allocator *alloc)
+{
+    fd_frac *ops[2] = {NULL, NULL};
+    fd_duffing *m = NULL;
+    fd_forcing *f = NULL;
+    fd_driver *d = NULL;
+    fd_status st = fd_frac_create_maxwell_log(&ops[0], 0.4, 8, 1e-3, 20.0, alloc);
+    if (st == FD_OK)
+        st = fd_frac_create_gl(&ops[1], 0.4, alloc);
+    if (st == FD_OK)
+        st = fd_forcing_create_harmonic(&f, 1.0, 1.0, alloc);
+    for (int k = 0; k < 2 && st == FD_OK; ++k) {
+        st = fd_duffing_create(&m, 1.0, 1.0, 1.0, ops[k], alloc);
+        if (st == FD_OK)
+            st = fd_driver_create(&d, m, 0.005, alloc);
+        if (st == FD_OK)
+            st = fd_driver_run(d, f, 6.0); /* GL: 1200 samples, one history growth */
+        fd_driver_free(&d);
+        fd_duffing_free(&m);
+    }
+    fd_forcing_free(&f);
+    fd_frac_free(&ops[0]);
+    fd_frac_free(&ops[1]);
+    return st;
+}
+
+static int unit_oscillator(double t, const double *z, double *dz, void *user)
+{
+    (void)t;
+    (void)user;
+    dz[0] = z[1];
+    dz[1] = -z[0];
+    return 0;
+}
+
+static double step_load(double t, void *user)
+{
+    (void)user;
+    return t > 1.0 ? 1.0 : 0.0;
+}
+
+static fd_status run_steppers(const fd_allocator *alloc)
+{
+    fd_rk4 *rk = NULL;
+    fd_newmark *nm = NULL;
+    fd_frac *gl = NULL;
+    fd_duffing *m = NULL;
+    fd_forcing *f = NULL;
+    double z[2] = {1.0, 0.0};
+    fd_status st = fd_rk4_create(&rk, 2, unit_oscillator, NULL, alloc);
+    if (st == FD_OK)
+        st = fd_rk4_step(rk, 0.0, 0.1, z);
+    if (st == FD_OK)
+        st = fd_forcing_create_callback(&f, step_load, NULL, alloc);
+    if (st == FD_OK)
+        st = fd_frac_create_gl(&gl, 0.5, alloc);
+    if (st == FD_OK)
+        st = fd_duffing_create_physical(&m, 2.0, 1.0, 2.0, 0.5, gl, alloc);
+    if (st == FD_OK)
+        st = fd_newmark_create(&nm, m, f, 0.01, alloc);
+    for (int i = 0; i < 1100 && st == FD_OK; ++i)
+        st = fd_newmark_step(nm);
+    fd_newmark_free(&nm);
+    fd_duffing_free(&m);
+    fd_frac_free(&gl);
+    fd_forcing_free(&f);
+    fd_rk4_free(&rk);
+    return st;
+}
+
 static fd_status run_allocator_itself(const fd_allocator *alloc)
 {
     (void)alloc;
@@ -122,6 +201,26 @@ static void gl_apply_and_clone_survive_every_failure(void **state)
     inject(run_gl_apply_and_clone, 1 + 3 + 1 + 3);
 }
 
+static void log_bank_survives_every_failure(void **state)
+{
+    (void)state;
+    inject(run_log_bank, 1 + 3);
+}
+
+static void models_and_drivers_survive_every_failure(void **state)
+{
+    (void)state;
+    /* hook; 2 operators (2 + 3 blocks); load; per method: model (handle and
+     * operator copy), driver, run (state + stepper or history) */
+    inject(run_models_and_drivers, 12);
+}
+
+static void steppers_survive_every_failure(void **state)
+{
+    (void)state;
+    inject(run_steppers, 1 + 2 + 3 + 3 + 4);
+}
+
 static void allocator_creation_survives_failure(void **state)
 {
     (void)state;
@@ -172,6 +271,9 @@ int main(void)
         cmocka_unit_test(maxwell_apply_survives_every_failure),
         cmocka_unit_test(gl_apply_and_clone_survive_every_failure),
         cmocka_unit_test(failed_growth_keeps_the_stream),
+        cmocka_unit_test(log_bank_survives_every_failure),
+        cmocka_unit_test(models_and_drivers_survive_every_failure),
+        cmocka_unit_test(steppers_survive_every_failure),
     };
     return cmocka_run_group_tests_name("alloc_fail", tests, NULL, NULL);
 }

@@ -5,7 +5,8 @@
 #include "fd_test.h"
 
 static const fd_status all_status[] = {FD_OK,      FD_ENULL,    FD_ENOTFINITE, FD_EDOMAIN,
-                                       FD_ESIZE,   FD_ENOMEM,   FD_EBACKEND,   FD_ESTATE};
+                                       FD_ESIZE,   FD_ENOMEM,   FD_EBACKEND,   FD_ESTATE,
+                                       FD_EDIVERGED, FD_ECANCELLED};
 #define N_STATUS (sizeof all_status / sizeof all_status[0])
 
 static void status_strings_are_distinct(void **state)
@@ -33,6 +34,8 @@ static void status_values_are_frozen(void **state)
     assert_int_equal(FD_ENOMEM, 5);
     assert_int_equal(FD_EBACKEND, 6);
     assert_int_equal(FD_ESTATE, 7);
+    assert_int_equal(FD_EDIVERGED, 8);
+    assert_int_equal(FD_ECANCELLED, 9);
 }
 
 static void unknown_status_has_a_string(void **state)

@@ -204,6 +204,40 @@ static void apply_rejects_bad_input(void **state)
     fd_frac_free(&op);
 }
 
+static void log_bank_and_tails_reject_bad_input(void **state)
+{
+    (void)state;
+    fd_frac *op = SENTINEL_PTR;
+    assert_status(fd_frac_create_maxwell_log(NULL, 0.5, 8, 1e-3, 10, NULL), FD_ENULL);
+    assert_status(fd_frac_create_maxwell_log(&op, 1.0, 8, 1e-3, 10, NULL), FD_EDOMAIN);
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, 1, 1e-3, 10, NULL), FD_ESIZE);
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, SIZE_MAX, 1e-3, 10, NULL), FD_ESIZE);
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, 8, 0.0, 10, NULL), FD_EDOMAIN);
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, 8, 10, 10, NULL), FD_EDOMAIN);
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, 8, NAN, 10, NULL), FD_ENOTFINITE);
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, 8, 1e-3, INFINITY, NULL), FD_ENOTFINITE);
+    assert_ptr_equal(op, SENTINEL_PTR);
+    fd_frac *mw = NULL, *gl = NULL;
+    assert_ok(fd_frac_create_maxwell_log(&mw, 0.5, 8, 1e-3, 10, NULL));
+    assert_ok(fd_frac_create_gl(&gl, 0.5, NULL));
+    double ke = SENTINEL, kv = SENTINEL;
+    assert_status(fd_frac_maxwell_set_tails(NULL, 0, 0), FD_ENULL);
+    assert_status(fd_frac_maxwell_set_tails(gl, 0, 0), FD_EBACKEND);
+    assert_status(fd_frac_maxwell_set_tails(mw, -1, 0), FD_EDOMAIN);
+    assert_status(fd_frac_maxwell_set_tails(mw, 0, -1), FD_EDOMAIN);
+    assert_status(fd_frac_maxwell_set_tails(mw, 5, 5), FD_EDOMAIN);
+    assert_status(fd_frac_maxwell_set_tails(mw, NAN, 5), FD_ENOTFINITE);
+    assert_status(fd_frac_maxwell_set_tails(mw, 0, INFINITY), FD_ENOTFINITE);
+    assert_status(fd_frac_maxwell_tails(gl, &ke, &kv), FD_EBACKEND);
+    assert_status(fd_frac_maxwell_tails(mw, NULL, &kv), FD_ENULL);
+    assert_true(ke == SENTINEL && kv == SENTINEL);
+    assert_ok(fd_frac_maxwell_set_tails(mw, 0, 7)); /* viscous tail alone */
+    assert_ok(fd_frac_maxwell_tails(mw, &ke, &kv));
+    assert_true(ke == 0.0 && kv > 0.0);
+    fd_frac_free(&mw);
+    fd_frac_free(&gl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -214,6 +248,7 @@ int main(void)
         cmocka_unit_test(queries_reject_null_and_wrong_backend),
         cmocka_unit_test(stream_rejects_bad_input),
         cmocka_unit_test(apply_rejects_bad_input),
+        cmocka_unit_test(log_bank_and_tails_reject_bad_input),
     };
     return cmocka_run_group_tests_name("frac_args", tests, NULL, NULL);
 }

@@ -312,6 +312,81 @@ static void clone_is_deep_and_independent(void **state)
     fd_frac_free(&copy);
 }
 
+static void log_bank_with_tails_is_compact_and_accurate(void **state)
+{
+    (void)state;
+    /* 48 log nodes on [1e-4, 35] plus the analytic tails: the frequency
+     * response over the paper's band w in [0.05, 25] is within 2e-3 of
+     * (iw)^a: measured max 3.6e-4 (a = 0.3) and 1.15e-3 (a = 0.6). The
+     * tails carry the ranges y < 1e-4 and y > 35: without them the errors
+     * are 2.5e-2 and 1.6e-1, so removing them must make it worse. */
+    const double ws[] = {0.05, 0.2, 1.0, 5.0, 25.0};
+    const double as[] = {0.3, 0.6};
+    for (int ia = 0; ia < 2; ++ia) {
+        fd_frac *op = NULL;
+        assert_ok(fd_frac_create_maxwell_log(&op, as[ia], 48, 1e-4, 35.0, NULL));
+        size_t n;
+        assert_ok(fd_frac_states(op, &n));
+        assert_int_equal(n, 48);
+        double y[48], dy[48];
+        assert_ok(fd_frac_maxwell_nodes(op, n, y, dy));
+        assert_close(y[0], 1e-4, 0.0, 1e-15);
+        assert_true(y[47] == 35.0);
+        double worst_with = 0.0, worst_without = 0.0;
+        for (int k = 0; k < 5; ++k)
+            worst_with = fmax(worst_with, response_error(op, as[ia], ws[k]));
+        double ke, kv;
+        assert_ok(fd_frac_maxwell_tails(op, &ke, &kv));
+        const double mu = 2.0 * sin(as[ia] * PI) / PI;
+        assert_close(ke, mu * pow(1e-4, 2.0 * as[ia]) / (2.0 * as[ia]), 0.0, 1e-14);
+        assert_close(kv, mu * pow(35.0, 2.0 * as[ia] - 2.0) / (2.0 - 2.0 * as[ia]), 0.0, 1e-14);
+        assert_ok(fd_frac_maxwell_set_tails(op, 0.0, 0.0));
+        assert_ok(fd_frac_maxwell_tails(op, &ke, &kv));
+        assert_true(ke == 0.0 && kv == 0.0);
+        for (int k = 0; k < 5; ++k)
+            worst_without = fmax(worst_without, response_error(op, as[ia], ws[k]));
+        print_message("# a = %.1f: worst response error %.2e with tails, %.2e without\n", as[ia],
+                      worst_with, worst_without);
+        assert_true(worst_with < 2e-3);
+        assert_true(worst_without > 3.0 * worst_with);
+        fd_frac_free(&op);
+    }
+}
+
+static void tails_act_in_the_time_domain(void **state)
+{
+    (void)state;
+    /* On x = t (exact in time), the viscous tail adds k_v * 1 and the
+     * elastic tail k_e * t: stream and bulk both carry them. */
+    const double y[] = {1.0}, dy[] = {0.5};
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_maxwell_nodes(&op, 0.5, 1, y, dy, NULL));
+    double x[11], plain[11], tailed[11];
+    for (int i = 0; i <= 10; ++i)
+        x[i] = 0.1 * i;
+    assert_ok(fd_frac_apply(op, 0.1, 11, x, plain));
+    assert_ok(fd_frac_maxwell_set_tails(op, 0.01, 100.0));
+    double ke, kv;
+    assert_ok(fd_frac_maxwell_tails(op, &ke, &kv));
+    assert_ok(fd_frac_apply(op, 0.1, 11, x, tailed));
+    for (int i = 1; i <= 10; ++i)
+        assert_close(tailed[i] - plain[i], ke * x[i] + kv * 1.0, 1e-15, 1e-12);
+    double v;
+    assert_ok(fd_frac_stream_begin(op, 0.1, 0.0));
+    for (int i = 1; i <= 10; ++i) {
+        assert_ok(fd_frac_stream_push(op, x[i], &v));
+        assert_true(v == tailed[i]);
+    }
+    /* Clones keep the tails. */
+    fd_frac *copy = NULL;
+    double ke2, kv2;
+    assert_ok(fd_frac_clone(op, &copy));
+    assert_ok(fd_frac_maxwell_tails(copy, &ke2, &kv2));
+    assert_true(ke2 == ke && kv2 == kv);
+    fd_frac_free(&copy);
+    fd_frac_free(&op);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +400,8 @@ int main(void)
         cmocka_unit_test(stream_equals_bulk_bitwise),
         cmocka_unit_test(stiff_nodes_relax_exactly),
         cmocka_unit_test(clone_is_deep_and_independent),
+        cmocka_unit_test(log_bank_with_tails_is_compact_and_accurate),
+        cmocka_unit_test(tails_act_in_the_time_domain),
     };
     return cmocka_run_group_tests_name("maxwell", tests, NULL, NULL);
 }

@@ -1,0 +1,94 @@
+/* SPDX-License-Identifier: MIT */
+/**
+ * @file driver.h
+ * @brief Advance a Duffing model to t_end, with output and a divergence check.
+ *
+ * The driver picks the integrator from the model's operator: RK4 on the
+ * Maxwell bank's augmented ODE system, linear-acceleration Newmark on the GL
+ * series. Every run starts from the model's initial state at t = 0 and
+ * takes N = round(t_end / dt) steps of dt. Every `every`-th state, from
+ * step 0 (t = 0) on, goes to the output callback. After each step the state
+ * is checked: not finite, or |x| or |x'| above the bound (default 1e10),
+ * stops the run with FD_EDIVERGED instead of carrying NaN onwards.
+ */
+#ifndef FRACDAMP_DRIVER_H
+#define FRACDAMP_DRIVER_H
+
+#include <stddef.h>
+
+#include "alloc.h"
+#include "duffing.h"
+#include "export.h"
+#include "forcing.h"
+#include "status.h"
+
+FD_BEGIN_DECLS
+
+/** Receives one output state. Return 0 to go on; non-zero stops the run (FD_ECANCELLED). */
+typedef int (*fd_output_fn)(double t, double x, double v, void *user);
+
+/** Integration methods. Values only grow. */
+typedef enum fd_method {
+    FD_METHOD_RK4 = 1,    /**< classic RK4 on the Maxwell-bank system */
+    FD_METHOD_NEWMARK = 2 /**< linear-acceleration Newmark on the GL series */
+} fd_method;
+
+/** Opaque driver. */
+typedef struct fd_driver fd_driver;
+
+/**
+ * Driver for `model` with step dt. The model is borrowed: it must outlive the
+ * driver and not change while a run is in progress. With a Maxwell bank,
+ * RK4 is stable only if r_max dt <= 2.785 for the fastest state rate r_max
+ * (y_max^2); a larger dt is refused rather than left to blow up.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt); FD_EDOMAIN (dt <= 0, or dt
+ *         beyond RK4's stability limit for the bank); FD_ENOMEM.
+ */
+FD_API fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
+                                  const fd_allocator *alloc);
+
+/** Free the driver and set `*driver` to NULL. NULL and `*driver == NULL` are no-ops. */
+FD_API void fd_driver_free(fd_driver **driver);
+
+/** @return FD_OK and the method the model's operator implies; FD_ENULL. */
+FD_API fd_status fd_driver_method(const fd_driver *driver, fd_method *method);
+
+/**
+ * Send every `every`-th state (every >= 1) to `fn` (NULL: no output).
+ * @return FD_OK; FD_ENULL (driver); FD_ESIZE (every == 0).
+ */
+FD_API fd_status fd_driver_set_output(fd_driver *driver, size_t every, fd_output_fn fn,
+                                      void *user);
+
+/**
+ * Divergence bound on |x| and |x'|.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (bound <= 0).
+ */
+FD_API fd_status fd_driver_set_bound(fd_driver *driver, double bound);
+
+/**
+ * Newton correction of the Newmark increment (see fd_newmark_set_newton).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN; FD_EBACKEND (the
+ *         method is RK4, which needs none).
+ */
+FD_API fd_status fd_driver_set_newton(fd_driver *driver, unsigned max_iter, double tol);
+
+/**
+ * Run from t = 0 to t_end under `forcing` (borrowed; NULL = no load).
+ * @return FD_OK; FD_ENULL (driver); FD_ENOTFINITE (t_end); FD_EDOMAIN
+ *         (t_end < 0); FD_ESIZE (t_end / dt steps cannot be counted);
+ *         FD_EDIVERGED; FD_ECANCELLED (the output callback stopped it);
+ *         FD_ENOMEM.
+ */
+FD_API fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end);
+
+/**
+ * Time, displacement and velocity where the last run ended (or stopped); the
+ * initial state before any run. Any output but the driver may be NULL.
+ * @return FD_OK; FD_ENULL (driver).
+ */
+FD_API fd_status fd_driver_state(const fd_driver *driver, double *t, double *x, double *v);
+
+FD_END_DECLS
+
+#endif /* FRACDAMP_DRIVER_H */

@@ -1,0 +1,261 @@
+/* SPDX-License-Identifier: MIT */
+/* The oscillator options shared by the run subcommands: defaults, presets,
+ * validation, and the model and load they describe. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+/* A run may not exceed this many steps (the counter and the output would
+ * stop meaning anything long before), nor GL this many: its history costs
+ * 16 bytes and its sums O(N^2) work (1e7 steps: 160 MB, ~5e13 operations). */
+#define CLI_MAX_STEPS 1e10
+#define CLI_MAX_GL_STEPS 1e7
+/* RK4 is stable while r dt <= 2.785; the default log grid stays below. */
+#define RK4_LIMIT 2.785
+#define LOG_GRID_RDT 2.5
+#define LOG_GRID_N 48
+#define LOG_GRID_YMIN 1e-4
+
+void cli_run_defaults(cli_run *run)
+{
+    *run = (cli_run){
+        .preset = "paper1",
+        .method = "maxwell",
+        .grid = "paper",
+        .forcing = "spectral",
+        .out = NULL,
+        .alpha = 0.3,
+        .c = 1.0,
+        .omega0 = 1.0,
+        .eps = 2.0,
+        .dt = 0.002,
+        .t_end = 200.0,
+        .amp = 1.0,
+        .omega = 1.0,
+        .S0 = 1.0 / (2.0 * 3.14159265358979323846),
+        .dw = 0.05,
+        .bound = 1e10,
+        .every = 1,
+        .M = 500,
+        .seed = 1,
+    };
+}
+
+size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
+{
+    const cli_option all[] = {
+        {"preset", CLI_TEXT, &run->preset, "paper1 | paper2: the paper's parameter sets"},
+        {"alpha", CLI_DOUBLE, &run->alpha, "order a of D^a, 0 < a < 1"},
+        {"c", CLI_DOUBLE, &run->c, "fractional damping coefficient, >= 0"},
+        {"omega0", CLI_DOUBLE, &run->omega0, "natural frequency, >= 0"},
+        {"eps", CLI_DOUBLE, &run->eps, "cubic stiffness e0 (< 0: softening)"},
+        {"x0", CLI_DOUBLE, &run->x0, "initial displacement"},
+        {"v0", CLI_DOUBLE, &run->v0, "initial velocity"},
+        {"method", CLI_TEXT, &run->method, "maxwell (RK4 on a Maxwell bank) | gl (GL-Newmark)"},
+        {"grid", CLI_TEXT, &run->grid, "paper | log[:N[:YMIN:YMAX]] (Maxwell bank nodes)"},
+        {"dt", CLI_DOUBLE, &run->dt, "time step, > 0"},
+        {"t-end", CLI_DOUBLE, &run->t_end, "end time, >= 0"},
+        {"every", CLI_COUNT, &run->every, "write every K-th step, >= 1"},
+        {"forcing", CLI_TEXT, &run->forcing, "harmonic | spectral | white"},
+        {"amp", CLI_DOUBLE, &run->amp, "harmonic amplitude A of A cos(W t)"},
+        {"omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"},
+        {"S0", CLI_DOUBLE, &run->S0, "noise power spectral density, > 0"},
+        {"dw", CLI_DOUBLE, &run->dw, "spectral frequency step, > 0"},
+        {"M", CLI_COUNT, &run->M, "number of spectral harmonics, >= 1"},
+        {"seed", CLI_U64, &run->seed, "random seed"},
+        {"bound", CLI_DOUBLE, &run->bound, "divergence bound on |x| and |v|, > 0"},
+        {"newton", CLI_COUNT, &run->newton, "GL only: Newton iterations per step (0 = paper)"},
+        {"out", CLI_TEXT, &run->out, "output CSV file (default: standard output)"},
+    };
+    const size_t n = sizeof all / sizeof all[0];
+    for (size_t i = 0; i < n && i < cap; ++i)
+        opts[i] = all[i];
+    return n;
+}
+
+void cli_run_help(FILE *to)
+{
+    cli_run defaults;
+    cli_option opts[32];
+    cli_run_defaults(&defaults);
+    const size_t n = cli_run_options(&defaults, opts, 32);
+    for (size_t i = 0; i < n; ++i)
+        fprintf(to, "  --%-8s %s\n", opts[i].name, opts[i].help);
+    fprintf(to, "Defaults (preset paper1): --alpha 0.3 --c 1 --omega0 1 --eps 2 --x0 0 --v0 0\n"
+                "  --method maxwell --grid paper --dt 0.002 --t-end 200 --every 1\n"
+                "  --forcing spectral --S0 1/(2 pi) --dw 0.05 --M 500 --seed 1\n"
+                "  --amp 1 --omega 1 --bound 1e10 --newton 0. paper2: --alpha 0.6 --eps 4.\n"
+                "Grid log: N nodes log-spaced on [YMIN, YMAX] with analytic tails; defaults\n"
+                "  N = 48, YMIN = 1e-4, YMAX = sqrt(2.5 / dt) (RK4-stable).\n");
+}
+
+static const char *preset_value(int argc, char **argv, int first)
+{
+    const char *value = NULL;
+    for (int i = first; i < argc; ++i) {
+        if (strcmp(argv[i], "--preset") == 0 && i + 1 < argc)
+            value = argv[++i];
+        else if (strncmp(argv[i], "--preset=", 9) == 0)
+            value = argv[i] + 9;
+    }
+    return value;
+}
+
+int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run *run)
+{
+    const char *p = preset_value(argc, argv, first);
+    if (!p || strcmp(p, "paper1") == 0)
+        return CLI_EXIT_OK; /* the defaults are paper1 */
+    if (strcmp(p, "paper2") == 0) {
+        run->alpha = 0.6;
+        run->eps = 4.0;
+        return CLI_EXIT_OK;
+    }
+    return cli_usage_error(cmd, "preset", "unknown preset '%s' (paper1 | paper2)", p);
+}
+
+/* Parse "log[:N[:YMIN:YMAX]]". */
+static int parse_log_grid(const char *spec, double dt, size_t *n, double *ymin, double *ymax)
+{
+    *n = LOG_GRID_N;
+    *ymin = LOG_GRID_YMIN;
+    *ymax = sqrt(LOG_GRID_RDT / dt);
+    if (strcmp(spec, "log") == 0)
+        return 1;
+    if (strncmp(spec, "log:", 4) != 0)
+        return 0;
+    char *end;
+    const char *p = spec + 4;
+    if (*p < '0' || *p > '9')
+        return 0;
+    const unsigned long long count = strtoull(p, &end, 10);
+    if (count < 2 || count > 100000)
+        return 0;
+    *n = (size_t)count;
+    if (*end == '\0')
+        return 1;
+    if (*end != ':')
+        return 0;
+    *ymin = strtod(end + 1, &end);
+    if (*end != ':')
+        return 0;
+    *ymax = strtod(end + 1, &end);
+    return *end == '\0' && isfinite(*ymin) && isfinite(*ymax) && *ymin > 0.0 && *ymax > *ymin;
+}
+
+static int build_operator(const char *cmd, const cli_run *run, fd_frac **op)
+{
+    fd_status st;
+    if (strcmp(run->method, "gl") == 0) {
+        st = fd_frac_create_gl(op, run->alpha, NULL);
+    } else if (strcmp(run->grid, "paper") == 0) {
+        st = fd_frac_create_maxwell_grid(op, run->alpha, FD_FRAC_GRID_PAPER, NULL);
+    } else {
+        size_t n;
+        double ymin, ymax;
+        if (!parse_log_grid(run->grid, run->dt, &n, &ymin, &ymax))
+            return cli_usage_error(cmd, "grid",
+                                   "unknown grid '%s' (paper | log[:N[:YMIN:YMAX]], "
+                                   "2 <= N <= 100000, 0 < YMIN < YMAX)",
+                                   run->grid);
+        st = fd_frac_create_maxwell_log(op, run->alpha, n, ymin, ymax, NULL);
+    }
+    if (st != FD_OK) {
+        fprintf(stderr, "fracdamp %s: operator: %s\n", cmd, fd_status_string(st));
+        return st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
+    }
+    return CLI_EXIT_OK;
+}
+
+/* RK4's step limit for the bank, to name --dt when it is exceeded. */
+static double rk4_dt_limit(const fd_frac *op)
+{
+    size_t n = 0;
+    fd_frac_states(op, &n);
+    double *rate = malloc(n * sizeof *rate);
+    double r_max = 0.0;
+    if (rate && fd_frac_maxwell_coefficients(op, n, rate, NULL) == FD_OK)
+        for (size_t j = 0; j < n; ++j)
+            r_max = fmax(r_max, rate[j]);
+    free(rate);
+    return r_max > 0.0 ? RK4_LIMIT / r_max : INFINITY;
+}
+
+int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing)
+{
+    /* Values first, each naming its option; then the objects. */
+    if (!(run->alpha > 0.0 && run->alpha < 1.0))
+        return cli_usage_error(cmd, "alpha", "must be in (0, 1), got %g", run->alpha);
+    if (run->c < 0.0)
+        return cli_usage_error(cmd, "c", "must be >= 0, got %g", run->c);
+    if (run->omega0 < 0.0)
+        return cli_usage_error(cmd, "omega0", "must be >= 0, got %g", run->omega0);
+    if (strcmp(run->method, "maxwell") != 0 && strcmp(run->method, "gl") != 0)
+        return cli_usage_error(cmd, "method", "unknown method '%s' (maxwell | gl)", run->method);
+    if (!(run->dt > 0.0))
+        return cli_usage_error(cmd, "dt", "must be > 0, got %g", run->dt);
+    if (run->t_end < 0.0)
+        return cli_usage_error(cmd, "t-end", "must be >= 0, got %g", run->t_end);
+    if (run->every < 1)
+        return cli_usage_error(cmd, "every", "must be >= 1");
+    if (!(run->bound > 0.0))
+        return cli_usage_error(cmd, "bound", "must be > 0, got %g", run->bound);
+    if (run->omega < 0.0)
+        return cli_usage_error(cmd, "omega", "must be >= 0, got %g", run->omega);
+    if (!(run->S0 > 0.0))
+        return cli_usage_error(cmd, "S0", "must be > 0, got %g", run->S0);
+    if (!(run->dw > 0.0))
+        return cli_usage_error(cmd, "dw", "must be > 0, got %g", run->dw);
+    if (run->M < 1)
+        return cli_usage_error(cmd, "M", "must be >= 1");
+    const int is_gl = strcmp(run->method, "gl") == 0;
+    if (run->newton > 0 && !is_gl)
+        return cli_usage_error(cmd, "newton", "applies to --method gl only");
+    if (run->newton > 1000)
+        return cli_usage_error(cmd, "newton", "at most 1000 iterations, got %zu", run->newton);
+    const double steps = run->t_end / run->dt;
+    if (!(steps <= CLI_MAX_STEPS))
+        return cli_usage_error(cmd, "t-end", "%g / dt = %.3g steps exceeds the limit of %.0e",
+                               run->t_end, steps, CLI_MAX_STEPS);
+    if (is_gl && steps > CLI_MAX_GL_STEPS)
+        return cli_usage_error(cmd, "t-end",
+                               "%.3g GL steps exceed the limit of %.0e (GL needs O(N) memory "
+                               "and O(N^2) work; use --method maxwell)",
+                               steps, CLI_MAX_GL_STEPS);
+    const int harmonic = strcmp(run->forcing, "harmonic") == 0;
+    if (!harmonic) {
+        if (strcmp(run->forcing, "spectral") == 0 || strcmp(run->forcing, "white") == 0)
+            return cli_usage_error(cmd, "forcing",
+                                   "'%s' noise is not available in this version; use harmonic",
+                                   run->forcing);
+        return cli_usage_error(cmd, "forcing", "unknown forcing '%s' (harmonic | spectral | white)",
+                               run->forcing);
+    }
+
+    fd_frac *op = NULL;
+    int rc = build_operator(cmd, run, &op);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (!is_gl && run->dt > rk4_dt_limit(op)) {
+        rc = cli_usage_error(cmd, "dt",
+                             "%g is beyond RK4's stability limit %.3g for this grid "
+                             "(fastest Maxwell state); use a smaller --dt or another --grid",
+                             run->dt, rk4_dt_limit(op));
+        fd_frac_free(&op);
+        return rc;
+    }
+    fd_status st = fd_duffing_create(model, run->c, run->omega0, run->eps, op, NULL);
+    fd_frac_free(&op);
+    if (st == FD_OK)
+        st = fd_duffing_set_initial(*model, run->x0, run->v0);
+    if (st == FD_OK)
+        st = fd_forcing_create_harmonic(forcing, run->amp, run->omega, NULL);
+    if (st != FD_OK) {
+        fd_duffing_free(model);
+        fprintf(stderr, "fracdamp %s: %s\n", cmd, fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+    return CLI_EXIT_OK;
+}

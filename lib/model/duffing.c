@@ -1,0 +1,137 @@
+/* SPDX-License-Identifier: MIT */
+#include <math.h>
+
+#include "duffing_impl.h"
+
+static fd_status duffing_new(fd_duffing **out, double c, double omega0, double eps,
+                             double load_scale, const fd_frac *op, const fd_allocator *alloc)
+{
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_duffing *m = fns.malloc_fn(sizeof *m, fns.user);
+    if (!m)
+        return FD_ENOMEM;
+    fd_status st = fd_frac_clone(op, &m->op);
+    if (st != FD_OK) {
+        fns.free_fn(m, fns.user);
+        return st;
+    }
+    m->alloc = fns;
+    m->c = c;
+    m->omega0 = omega0;
+    m->eps = eps;
+    m->load_scale = load_scale;
+    m->x0 = 0.0;
+    m->v0 = 0.0;
+    *out = m;
+    return FD_OK;
+}
+
+fd_status fd_duffing_create(fd_duffing **out, double c, double omega0, double eps,
+                            const fd_frac *op, const fd_allocator *alloc)
+{
+    if (!out || !op)
+        return FD_ENULL;
+    if (!isfinite(c) || !isfinite(omega0) || !isfinite(eps))
+        return FD_ENOTFINITE;
+    if (c < 0.0 || omega0 < 0.0)
+        return FD_EDOMAIN;
+    return duffing_new(out, c, omega0, eps, 1.0, op, alloc);
+}
+
+fd_status fd_duffing_create_physical(fd_duffing **out, double m, double C, double k,
+                                     double eps_phys, const fd_frac *op,
+                                     const fd_allocator *alloc)
+{
+    if (!out || !op)
+        return FD_ENULL;
+    if (!isfinite(m) || !isfinite(C) || !isfinite(k) || !isfinite(eps_phys))
+        return FD_ENOTFINITE;
+    if (!(m > 0.0) || C < 0.0 || k < 0.0)
+        return FD_EDOMAIN;
+    /* Dividing by a tiny mass can overflow; such a model is not usable. */
+    const double c = C / m, omega0 = sqrt(k / m), eps = eps_phys / m;
+    if (!isfinite(c) || !isfinite(omega0) || !isfinite(eps) || !isfinite(1.0 / m))
+        return FD_EDOMAIN;
+    return duffing_new(out, c, omega0, eps, 1.0 / m, op, alloc);
+}
+
+void fd_duffing_free(fd_duffing **model)
+{
+    if (!model || !*model)
+        return;
+    fd_duffing *m = *model;
+    const fd_alloc_fns fns = m->alloc;
+    fd_frac_free(&m->op);
+    fns.free_fn(m, fns.user);
+    *model = NULL;
+}
+
+fd_status fd_duffing_set_initial(fd_duffing *model, double x0, double v0)
+{
+    if (!model)
+        return FD_ENULL;
+    if (!isfinite(x0) || !isfinite(v0))
+        return FD_ENOTFINITE;
+    model->x0 = x0;
+    model->v0 = v0;
+    return FD_OK;
+}
+
+fd_status fd_duffing_initial(const fd_duffing *model, double *x0, double *v0)
+{
+    if (!model || !x0 || !v0)
+        return FD_ENULL;
+    *x0 = model->x0;
+    *v0 = model->v0;
+    return FD_OK;
+}
+
+fd_status fd_duffing_parameters(const fd_duffing *model, double *c, double *omega0, double *eps,
+                                double *load_scale)
+{
+    if (!model)
+        return FD_ENULL;
+    if (c)
+        *c = model->c;
+    if (omega0)
+        *omega0 = model->omega0;
+    if (eps)
+        *eps = model->eps;
+    if (load_scale)
+        *load_scale = model->load_scale;
+    return FD_OK;
+}
+
+fd_status fd_duffing_operator(const fd_duffing *model, const fd_frac **op)
+{
+    if (!model || !op)
+        return FD_ENULL;
+    *op = model->op;
+    return FD_OK;
+}
+
+fd_status fd_duffing_state_size(const fd_duffing *model, size_t *dim)
+{
+    if (!model || !dim)
+        return FD_ENULL;
+    size_t n = 0;
+    fd_frac_states(model->op, &n);
+    *dim = 2 + n;
+    return FD_OK;
+}
+
+fd_status fd_duffing_initial_state(const fd_duffing *model, size_t dim, double *z)
+{
+    if (!model || !z)
+        return FD_ENULL;
+    size_t expect = 0;
+    fd_duffing_state_size(model, &expect);
+    if (dim != expect)
+        return FD_ESIZE;
+    z[0] = model->x0;
+    z[1] = model->v0;
+    for (size_t j = 2; j < dim; ++j)
+        z[j] = 0.0;
+    return FD_OK;
+}

@@ -1,0 +1,178 @@
+/* SPDX-License-Identifier: MIT */
+/* Classic RK4, hand-written: k1 = F(t, z), k2 = F(t + h/2, z + h/2 k1),
+ * k3 = F(t + h/2, z + h/2 k2), k4 = F(t + h, z + h k3),
+ * z += h/6 (k1 + 2 k2 + 2 k3 + k4). */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "../forcing/forcing_impl.h"
+#include "../frac/frac_impl.h"
+#include "../model/duffing_impl.h"
+#include "fracdamp/rk4.h"
+
+/* The Duffing + Maxwell system, copied from the model at creation. */
+typedef struct rk4_duffing {
+    double c, omega0_sq, eps, load_scale, x0;
+    double k_elastic, k_viscous;
+    size_t n;
+    const double *rate, *weight; /* in the stepper's block */
+    fd_forcing *forcing;         /* borrowed; NULL = no load */
+} rk4_duffing;
+
+struct fd_rk4 {
+    fd_alloc_fns alloc;
+    size_t dim;
+    fd_ode_fn rhs;
+    void *user;
+    /* One block: k1..k4, the stage point, and for Duffing the bank arrays. */
+    double *k1, *k2, *k3, *k4, *stage;
+    rk4_duffing duffing;
+};
+
+static int duffing_rhs(double t, const double *z, double *dz, void *user)
+{
+    const rk4_duffing *d = user;
+    const double x = z[0], v = z[1];
+    const double *u = z + 2;
+    double bank = 0.0;
+    for (size_t j = 0; j < d->n; ++j)
+        bank += d->weight[j] * u[j];
+    const double dax = bank + d->k_elastic * (x - d->x0) + d->k_viscous * v;
+    const double load = d->forcing ? d->load_scale * fd__forcing_value(d->forcing, t) : 0.0;
+    dz[0] = v;
+    dz[1] = load - d->c * dax - (d->omega0_sq + d->eps * x * x) * x;
+    double *du = dz + 2;
+    for (size_t j = 0; j < d->n; ++j)
+        du[j] = v - d->rate[j] * u[j];
+    return 0;
+}
+
+/* Allocate the stepper with `extra` more doubles after the five work arrays. */
+static fd_status rk4_new(fd_rk4 **out, size_t dim, size_t extra, const fd_allocator *alloc)
+{
+    if (dim > (SIZE_MAX / sizeof(double) - extra) / 5)
+        return FD_ESIZE;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_rk4 *s = fns.malloc_fn(sizeof *s, fns.user);
+    if (!s)
+        return FD_ENOMEM;
+    double *block = fd__alloc_array(&fns, 5 * dim + extra, sizeof(double));
+    if (!block) {
+        fns.free_fn(s, fns.user);
+        return FD_ENOMEM;
+    }
+    memset(s, 0, sizeof *s);
+    s->alloc = fns;
+    s->dim = dim;
+    s->k1 = block;
+    s->k2 = block + dim;
+    s->k3 = block + 2 * dim;
+    s->k4 = block + 3 * dim;
+    s->stage = block + 4 * dim;
+    *out = s;
+    return FD_OK;
+}
+
+fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
+                        const fd_allocator *alloc)
+{
+    if (!out || !rhs)
+        return FD_ENULL;
+    if (dim == 0)
+        return FD_ESIZE;
+    fd_rk4 *s;
+    fd_status st = rk4_new(&s, dim, 0, alloc);
+    if (st != FD_OK)
+        return st;
+    s->rhs = rhs;
+    s->user = user;
+    *out = s;
+    return FD_OK;
+}
+
+fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcing *forcing,
+                                const fd_allocator *alloc)
+{
+    if (!out || !model)
+        return FD_ENULL;
+    const fd_frac *op = model->op;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    const fd_maxwell *mw = &op->b.mw;
+    fd_rk4 *s;
+    fd_status st = rk4_new(&s, 2 + mw->n, 2 * mw->n, alloc);
+    if (st != FD_OK)
+        return st;
+    double *rate = s->k1 + 5 * s->dim, *weight = rate + mw->n;
+    memcpy(rate, mw->rate, mw->n * sizeof(double));
+    memcpy(weight, mw->weight, mw->n * sizeof(double));
+    s->duffing = (rk4_duffing){
+        .c = model->c,
+        .omega0_sq = model->omega0 * model->omega0,
+        .eps = model->eps,
+        .load_scale = model->load_scale,
+        .x0 = model->x0,
+        .k_elastic = mw->k_elastic,
+        .k_viscous = mw->k_viscous,
+        .n = mw->n,
+        .rate = rate,
+        .weight = weight,
+        .forcing = forcing,
+    };
+    s->rhs = duffing_rhs;
+    s->user = &s->duffing;
+    *out = s;
+    return FD_OK;
+}
+
+void fd_rk4_free(fd_rk4 **stepper)
+{
+    if (!stepper || !*stepper)
+        return;
+    fd_rk4 *s = *stepper;
+    const fd_alloc_fns fns = s->alloc;
+    fd__free(&fns, s->k1);
+    fns.free_fn(s, fns.user);
+    *stepper = NULL;
+}
+
+fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim)
+{
+    if (!stepper || !dim)
+        return FD_ENULL;
+    *dim = stepper->dim;
+    return FD_OK;
+}
+
+fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
+{
+    if (!s || !z)
+        return FD_ENULL;
+    if (!isfinite(t) || !isfinite(h))
+        return FD_ENOTFINITE;
+    if (!(h > 0.0))
+        return FD_EDOMAIN;
+    const size_t dim = s->dim;
+    const double half = 0.5 * h;
+    if (s->rhs(t, z, s->k1, s->user))
+        return FD_ECANCELLED;
+    for (size_t j = 0; j < dim; ++j)
+        s->stage[j] = z[j] + half * s->k1[j];
+    if (s->rhs(t + half, s->stage, s->k2, s->user))
+        return FD_ECANCELLED;
+    for (size_t j = 0; j < dim; ++j)
+        s->stage[j] = z[j] + half * s->k2[j];
+    if (s->rhs(t + half, s->stage, s->k3, s->user))
+        return FD_ECANCELLED;
+    for (size_t j = 0; j < dim; ++j)
+        s->stage[j] = z[j] + h * s->k3[j];
+    if (s->rhs(t + h, s->stage, s->k4, s->user))
+        return FD_ECANCELLED;
+    /* z is written only once every stage has succeeded. */
+    const double sixth = h / 6.0;
+    for (size_t j = 0; j < dim; ++j)
+        z[j] += sixth * (s->k1[j] + 2.0 * (s->k2[j] + s->k3[j]) + s->k4[j]);
+    return FD_OK;
+}

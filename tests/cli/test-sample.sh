@@ -1,0 +1,142 @@
+#!/bin/sh
+# fracdamp sample through the built program: its options, exit codes and CSV
+# header are a public contract. Each case prints one TAP line.
+# usage: test-sample.sh FRACDAMP_PROGRAM SOURCE_DIR
+set -u
+bin=$1 src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+n=0 failed=0
+pass() { n=$((n + 1)); echo "ok $n - $1"; }
+fail() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+
+# expect_usage DESC OPTION ARGS...: exit 2, one stderr line naming --OPTION, no file
+# (ARGS come after the default --out, so a case may give its own).
+expect_usage() {
+    desc=$1 opt=$2
+    shift 2
+    rm -f "$tmp/out.csv"
+    "$bin" sample --out "$tmp/out.csv" "$@" >"$tmp/stdout" 2>"$tmp/stderr"
+    rc=$?
+    lines=$(wc -l <"$tmp/stderr")
+    if [ $rc -ne 2 ]; then
+        fail "$desc" "exit $rc, expected 2" "$(cat "$tmp/stderr")"
+    elif [ "$lines" -ne 1 ] || ! grep -q -- "$opt" "$tmp/stderr"; then
+        fail "$desc" "stderr should be one line naming $opt:" "$(cat "$tmp/stderr")"
+    elif [ -e "$tmp/out.csv" ] || [ -n "$(ls "$tmp" | grep '\.tmp\.')" ]; then
+        fail "$desc" "an output file was left behind"
+    else
+        pass "$desc"
+    fi
+}
+
+h="--forcing harmonic --t-end 1"
+
+# Help and version.
+"$bin" --help >/dev/null && pass "--help exits 0" || fail "--help exits 0"
+"$bin" --version | grep -q '^fracdamp [0-9]' && pass "--version prints the version" ||
+    fail "--version prints the version"
+"$bin" sample --help | grep -q -- '--alpha' && pass "sample --help lists options" ||
+    fail "sample --help lists options"
+"$bin" >/dev/null 2>&1
+[ $? -eq 2 ] && pass "no command exits 2" || fail "no command exits 2"
+"$bin" bogus >/dev/null 2>&1
+[ $? -eq 2 ] && pass "unknown command exits 2" || fail "unknown command exits 2"
+
+# Bad input: exit 2, one line naming the option, no output file.
+expect_usage "unknown flag" "--bogus" $h --bogus 1
+expect_usage "missing value" "--dt" $h --dt
+expect_usage "not a number" "--dt" $h --dt abc
+expect_usage "trailing junk" "--dt" $h --dt 0.01x
+expect_usage "empty value" "--dt" $h --dt=
+expect_usage "leading blank" "--dt" $h --dt " 0.01"
+expect_usage "NaN" "--alpha" $h --alpha nan
+expect_usage "infinity" "--eps" $h --eps inf
+expect_usage "overflowing number" "--c" $h --c 1e400
+expect_usage "alpha = 0" "--alpha" $h --alpha 0
+expect_usage "alpha = 1" "--alpha" $h --alpha 1
+expect_usage "alpha > 1" "--alpha" $h --alpha 1.5
+expect_usage "dt = 0" "--dt" $h --dt 0
+expect_usage "dt < 0" "--dt" $h --dt -0.1
+expect_usage "t-end < 0" "--t-end" --forcing harmonic --t-end -1
+expect_usage "every = 0" "--every" $h --every 0
+expect_usage "every negative" "--every" $h --every -3
+expect_usage "every fractional" "--every" $h --every 1.5
+expect_usage "M = 0" "--M" $h --M 0
+expect_usage "omega0 < 0" "--omega0" $h --omega0 -1
+expect_usage "c < 0" "--c" $h --c -1
+expect_usage "unknown method" "--method" $h --method euler
+expect_usage "unknown grid" "--grid" $h --grid fine
+expect_usage "malformed log grid" "--grid" $h --grid log:1
+expect_usage "unknown forcing" "--forcing" --forcing sawtooth
+expect_usage "spectral forcing not yet available" "--forcing" --forcing spectral
+expect_usage "white forcing not yet available" "--forcing" --forcing white
+expect_usage "unknown preset" "--preset" $h --preset paper3
+expect_usage "seed not a number" "--seed" $h --seed x
+expect_usage "seed beyond 64 bits" "--seed" $h --seed 18446744073709551616
+expect_usage "step count overflows" "--t-end" --forcing harmonic --t-end 1e300
+expect_usage "GL step count needs absurd memory" "--t-end" --forcing harmonic --method gl --t-end 1e5 --dt 1e-4
+expect_usage "dt beyond RK4 stability" "--dt" $h --dt 0.01
+expect_usage "newton with RK4" "--newton" $h --newton 3
+expect_usage "output directory missing" "--out" $h --out "$tmp/no/such/dir/x.csv"
+
+# Divergence: exit 3, no file, and an existing file is left untouched.
+echo keep >"$tmp/keep.csv"
+"$bin" sample --forcing harmonic --eps -1 --amp 5 --omega 0.5 --t-end 100 --out "$tmp/keep.csv" \
+    2>"$tmp/stderr"
+rc=$?
+if [ $rc -eq 3 ] && [ "$(cat "$tmp/keep.csv")" = keep ] && grep -q diverged "$tmp/stderr" &&
+    [ -z "$(ls "$tmp" | grep '\.tmp\.')" ]; then
+    pass "divergence exits 3 and leaves the old file"
+else
+    fail "divergence exits 3 and leaves the old file" "exit $rc" "$(cat "$tmp/stderr")"
+fi
+
+# Success: header, row count, first row, stdout by default, --opt=value.
+"$bin" sample --forcing=harmonic --t-end 1 --every 50 --out "$tmp/ok.csv"
+rc=$?
+rows=$(wc -l <"$tmp/ok.csv")
+if [ $rc -eq 0 ] && [ "$(head -n 1 "$tmp/ok.csv")" = "t,x,v" ] && [ "$rows" -eq 12 ] &&
+    [ "$(sed -n 2p "$tmp/ok.csv")" = "0,0,0" ]; then
+    pass "CSV header t,x,v and one row every K steps from t = 0"
+else
+    fail "CSV header t,x,v and one row every K steps from t = 0" "exit $rc, $rows lines"
+fi
+"$bin" sample --forcing harmonic --t-end 1 --every 50 >"$tmp/stdout.csv"
+cmp -s "$tmp/stdout.csv" "$tmp/ok.csv" && pass "standard output by default" ||
+    fail "standard output by default"
+"$bin" sample --preset paper2 --forcing harmonic --t-end 1 --every 50 >"$tmp/p2.csv"
+"$bin" sample --alpha 0.6 --eps 4 --forcing harmonic --t-end 1 --every 50 >"$tmp/p2b.csv"
+cmp -s "$tmp/p2.csv" "$tmp/p2b.csv" && ! cmp -s "$tmp/p2.csv" "$tmp/ok.csv" &&
+    pass "preset paper2 is a = 0.6, eps = 4" || fail "preset paper2 is a = 0.6, eps = 4"
+"$bin" sample --preset paper2 --alpha 0.3 --eps 2 --forcing harmonic --t-end 1 --every 50 >"$tmp/p1.csv"
+cmp -s "$tmp/p1.csv" "$tmp/ok.csv" && pass "explicit options override the preset" ||
+    fail "explicit options override the preset"
+
+# Steady state against |H(W)| (e0 = 0), both methods: the issue's check
+# (GL, W = 0.7, t-end 150, dt = 0.002) and more a and W at dt = 0.005.
+# Measured errors: GL <= 9e-4, log grid <= 2e-4 at dt = 0.002.
+amp() { # W a FILE
+    awk -F, -v W="$1" -v a="$2" -v T0="$(awk -v W="$1" 'BEGIN { print 150 - 8 * atan2(0, -1) / W }')" \
+        -f "$src/tests/cli/amplitude.awk" "$3"
+}
+within() { awk -v e="$1" -v tol="$2" 'BEGIN { exit !(e < tol && e > -tol) }'; }
+"$bin" sample --method gl --eps 0 --forcing harmonic --omega 0.7 --t-end 150 --out "$tmp/h.csv"
+e=$(amp 0.7 0.3 "$tmp/h.csv")
+within "$e" 0.005 && pass "GL amplitude at W = 0.7 within 0.5 % of |H| ($e)" ||
+    fail "GL amplitude at W = 0.7 within 0.5 % of |H|" "relative error $e"
+for a in 0.3 0.6; do
+    for W in 0.5 1.5 3; do
+        for m in gl "maxwell --grid log"; do
+            # shellcheck disable=SC2086
+            "$bin" sample --method $m --alpha $a --eps 0 --forcing harmonic --omega $W \
+                --dt 0.005 --t-end 150 --every 2 --out "$tmp/h.csv"
+            e=$(amp $W $a "$tmp/h.csv")
+            within "$e" 0.005 && pass "$m amplitude a = $a, W = $W within 0.5 % ($e)" ||
+                fail "$m amplitude a = $a, W = $W within 0.5 %" "relative error $e"
+        done
+    done
+done
+
+echo "1..$n"
+[ $failed -eq 0 ]
