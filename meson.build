@@ -19,6 +19,7 @@ cc = meson.get_compiler('c')
 have_cpp = add_languages('cpp', required: false, native: false)
 
 m_dep = cc.find_library('m', required: false)
+threads_dep = dependency('threads')
 
 add_project_arguments(
   cc.get_supported_arguments(['-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
@@ -31,7 +32,7 @@ subdir('lib')
 fracdamp_dep = declare_dependency(
   link_with: libfracdamp,
   include_directories: fd_public_inc,
-  dependencies: m_dep,
+  dependencies: [m_dep, threads_dep],
 )
 meson.override_dependency('fracdamp', fracdamp_dep)
 
@@ -41,7 +42,7 @@ pkg.generate(libfracdamp,
   filebase: 'fracdamp',
   description: 'Oscillators with fractional-derivative damping: Maxwell-bank and Grunwald-Letnikov operators',
   url: 'https://example.invalid/libfracdamp',
-  libraries_private: m_dep,
+  libraries_private: [m_dep, threads_dep],
 )
 
 if get_option('examples')

@@ -4,6 +4,7 @@ examples = {
   'frac_signal': 'frac_signal.c',
   'frac_accuracy': 'frac_accuracy.c',
   'duffing_methods': 'duffing_methods.c',
+  'ensemble_variance': 'ensemble_variance.c',
 }
 example_exes = {}
 foreach name, source : examples

@@ -5,11 +5,13 @@ fd_sources = files(
   'core/status.c',
   'core/version.c',
   'driver/driver.c',
+  'ensemble/ensemble.c',
   'forcing/forcing.c',
   'frac/frac.c',
   'frac/gl.c',
   'frac/maxwell.c',
   'model/duffing.c',
+  'rng/rng.c',
   'step/newmark.c',
   'step/rk4.c',
 )
@@ -22,14 +24,15 @@ libfracdamp = library('fracdamp', fd_sources,
   gnu_symbol_visibility: 'hidden',
   link_args: ['-Wl,--version-script=' + (meson.current_source_dir() / 'fracdamp.map')],
   link_depends: fd_map,
-  dependencies: m_dep,
+  dependencies: [m_dep, threads_dep],
   install: true,
 )
 
 # The fracdamp program. It sees only the public headers and links the shared
 # library, so it can use nothing but the public API.
 fracdamp_exe = executable('fracdamp',
-  files('cli/main.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c', 'cli/sample.c'),
+  files('cli/ensemble.c', 'cli/main.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
+        'cli/sample.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),
   dependencies: m_dep,

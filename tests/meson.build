@@ -13,6 +13,8 @@ unit_tests = {
   'rk4': 'unit/test_rk4.c',
   'newmark': 'unit/test_newmark.c',
   'driver': 'unit/test_driver.c',
+  'noise': 'unit/test_noise.c',
+  'ensemble': 'unit/test_ensemble.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -93,4 +95,8 @@ endif
 
 test('cli_sample', sh,
   args: [files('cli/test-sample.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
+test('cli_ensemble', sh,
+  args: [files('cli/test-ensemble.sh'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 300)

@@ -4,16 +4,25 @@
  * @brief The load f(t) on a model: one seam for every kind of excitation.
  *
  * An fd_forcing is an opaque handle evaluated at any time t. It is built
- * from a user callback, or from one of the built-in loads (harmonic now;
- * random loads plug into the same handle). Steppers and drivers take an
- * fd_forcing; they evaluate it at the times they need (RK4: t, t + h/2,
+ * from a user callback or is one of the built-in loads: harmonic, and two
+ * Gaussian random loads, the spectral representation of white noise (seed
+ * paper, eq. 29) and band-limited white noise. Steppers and drivers take an
+ * fd_forcing and evaluate it at the times they need (RK4: t, t + h/2,
  * t + h; Newmark: the grid points).
+ *
+ * A random load is one sample of its process, fixed by (seed, sample): the
+ * same pair gives the same load on any machine and thread, whatever the
+ * order of evaluation. fd_forcing_reseed() moves a handle to another
+ * sample without reallocating; ensembles use sample = 0, 1, 2, ...
  *
  * Evaluation may update internal caches of built-in loads, hence a non-const
  * handle: give each thread its own.
  */
 #ifndef FRACDAMP_FORCING_H
 #define FRACDAMP_FORCING_H
+
+#include <stddef.h>
+#include <stdint.h>
 
 #include "alloc.h"
 #include "export.h"
@@ -45,6 +54,55 @@ FD_API fd_status fd_forcing_create_callback(fd_forcing **out, fd_forcing_fn fn, 
 FD_API fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, double omega,
                                             const fd_allocator *alloc);
 
+/** Largest number of harmonics of a spectral load (larger requests give FD_ESIZE). */
+#define FD_FORCING_MAX_HARMONICS ((size_t)1 << 24)
+
+/**
+ * Spectral representation of Gaussian white noise of (two-sided) power
+ * spectral density S0, E[W(t1) W(t2)] = 2 pi S0 delta(t1 - t2), seed paper
+ * eq. (29):
+ *     w(t) = sum_{k=1..M} sqrt(4 S0 dw) cos(k dw t + phi_k),
+ * phi_k uniform in [0, 2 pi) from the stream (seed, sample). Its variance is
+ * 2 S0 dw M, its band [dw, M dw], and it is periodic with period 2 pi / dw.
+ * Steppers on a uniform grid get its values from an exact rotation
+ * recurrence, re-anchored with direct cos/sin every 1024 grid points
+ * (measured agreement with the direct sum: docs/noise.md); fd_forcing_eval
+ * sums the M cosines directly.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (S0 <= 0, dw <= 0);
+ *         FD_ESIZE (M == 0 or too large); FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, size_t M,
+                                            uint64_t seed, uint64_t sample,
+                                            const fd_allocator *alloc);
+
+/**
+ * Band-limited Gaussian white noise of power spectral density S0 for a time
+ * step dt: independent normal values w_i of variance 2 pi S0 / dt, one per
+ * step, held over the step [i dt, (i + 1) dt). Convention for the steppers:
+ * RK4 uses w_i at all of its stages in step i (t_i, t_i + h/2 and the end
+ * point t_i + h), Newmark uses w_i at node t_i. Use the integration step as
+ * dt. w_i is a pure function of (seed, sample, i).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (S0 <= 0, dt <= 0);
+ *         FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64_t seed,
+                                         uint64_t sample, const fd_allocator *alloc);
+
+/**
+ * Make this handle sample `sample` of seed `seed` of its process (no
+ * allocation). A deterministic load (callback, harmonic) is unchanged.
+ * @return FD_OK; FD_ENULL.
+ */
+FD_API fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample);
+
+/**
+ * Independent copy (same kind, parameters, sample and allocator hook), e.g.
+ * one per thread. A callback copy calls the same function with the same
+ * `user`, which must then be safe to call from several threads.
+ * @return FD_OK; FD_ENULL; FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out);
+
 /** Free the load and set `*forcing` to NULL. NULL and `*forcing == NULL` are no-ops. */
 FD_API void fd_forcing_free(fd_forcing **forcing);
 
@@ -53,6 +111,16 @@ FD_API void fd_forcing_free(fd_forcing **forcing);
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t).
  */
 FD_API fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value);
+
+/**
+ * Bulk values on a uniform grid: values[m] = f((first + m) delta),
+ * m = 0..n-1, through the same path as the steppers (for spectral noise, the
+ * rotation recurrence). For white noise a grid point t = i dt gets w_i.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (delta <= 0); FD_ESIZE
+ *         (n == 0 or the indices overflow).
+ */
+FD_API fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, size_t n,
+                                   double *values);
 
 FD_END_DECLS
 

@@ -20,5 +20,6 @@
 #include "rk4.h"
 #include "newmark.h"
 #include "driver.h"
+#include "ensemble.h"
 
 #endif /* FRACDAMP_FRACDAMP_H */

@@ -16,6 +16,7 @@ fd_public_headers = files(
   'alloc.h',
   'driver.h',
   'duffing.h',
+  'ensemble.h',
   'export.h',
   'forcing.h',
   'frac.h',

@@ -74,6 +74,9 @@ int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run 
  * allocated. */
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing);
 
+/* The load the run options describe (sample 0 of seed --seed). */
+fd_status cli_build_load(const cli_run *run, fd_forcing **forcing);
+
 /* Print the help of the run options to `to`. */
 void cli_run_help(FILE *to);
 
@@ -95,5 +98,6 @@ void cli_output_discard(cli_output *out);
 
 /* Subcommands. */
 int cli_sample(int argc, char **argv);
+int cli_ensemble(int argc, char **argv);
 
 #endif /* FRACDAMP_CLI_H */

@@ -9,6 +9,7 @@ static void usage(FILE *to)
     fprintf(to, "usage: fracdamp COMMAND [options]\n"
                 "Commands:\n"
                 "  sample    integrate one response and write it as CSV\n"
+                "  ensemble  Monte Carlo statistics over many random-load samples\n"
                 "Run 'fracdamp COMMAND --help' for its options; 'fracdamp --version'.\n");
 }
 
@@ -29,6 +30,8 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "sample") == 0)
         return cli_sample(argc, argv);
+    if (strcmp(cmd, "ensemble") == 0)
+        return cli_ensemble(argc, argv);
     fprintf(stderr, "fracdamp: unknown command '%s' (see fracdamp --help)\n", cmd);
     return CLI_EXIT_USAGE;
 }

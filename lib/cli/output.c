@@ -74,6 +74,8 @@ int cli_output_commit(cli_output *out, const char *cmd)
 
 void cli_output_discard(cli_output *out)
 {
+    if (out->fp == stdout)
+        fflush(stdout); /* nothing to remove: what is written is written */
     if (out->fp && out->fp != stdout)
         fclose(out->fp);
     out->fp = NULL;

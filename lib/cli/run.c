@@ -58,13 +58,14 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"dt", CLI_DOUBLE, &run->dt, "time step, > 0"},
         {"t-end", CLI_DOUBLE, &run->t_end, "end time, >= 0"},
         {"every", CLI_COUNT, &run->every, "write every K-th step, >= 1"},
-        {"forcing", CLI_TEXT, &run->forcing, "harmonic | spectral | white"},
+        {"forcing", CLI_TEXT, &run->forcing,
+         "harmonic | spectral (eq. 29: S0, dw, M) | white (variance 2 pi S0 / dt)"},
         {"amp", CLI_DOUBLE, &run->amp, "harmonic amplitude A of A cos(W t)"},
         {"omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"},
         {"S0", CLI_DOUBLE, &run->S0, "noise power spectral density, > 0"},
         {"dw", CLI_DOUBLE, &run->dw, "spectral frequency step, > 0"},
         {"M", CLI_COUNT, &run->M, "number of spectral harmonics, >= 1"},
-        {"seed", CLI_U64, &run->seed, "random seed"},
+        {"seed", CLI_U64, &run->seed, "random seed (sample i of an ensemble uses (seed, i))"},
         {"bound", CLI_DOUBLE, &run->bound, "divergence bound on |x| and |v|, > 0"},
         {"newton", CLI_COUNT, &run->newton, "GL only: Newton iterations per step (0 = paper)"},
         {"out", CLI_TEXT, &run->out, "output CSV file (default: standard output)"},
@@ -183,6 +184,15 @@ static double rk4_dt_limit(const fd_frac *op)
     return r_max > 0.0 ? RK4_LIMIT / r_max : INFINITY;
 }
 
+fd_status cli_build_load(const cli_run *run, fd_forcing **forcing)
+{
+    if (strcmp(run->forcing, "spectral") == 0)
+        return fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed, 0, NULL);
+    if (strcmp(run->forcing, "white") == 0)
+        return fd_forcing_create_white(forcing, run->S0, run->dt, run->seed, 0, NULL);
+    return fd_forcing_create_harmonic(forcing, run->amp, run->omega, NULL);
+}
+
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing)
 {
     /* Values first, each naming its option; then the objects. */
@@ -224,15 +234,13 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
                                "%.3g GL steps exceed the limit of %.0e (GL needs O(N) memory "
                                "and O(N^2) work; use --method maxwell)",
                                steps, CLI_MAX_GL_STEPS);
-    const int harmonic = strcmp(run->forcing, "harmonic") == 0;
-    if (!harmonic) {
-        if (strcmp(run->forcing, "spectral") == 0 || strcmp(run->forcing, "white") == 0)
-            return cli_usage_error(cmd, "forcing",
-                                   "'%s' noise is not available in this version; use harmonic",
-                                   run->forcing);
+    if (strcmp(run->forcing, "harmonic") != 0 && strcmp(run->forcing, "spectral") != 0 &&
+        strcmp(run->forcing, "white") != 0)
         return cli_usage_error(cmd, "forcing", "unknown forcing '%s' (harmonic | spectral | white)",
                                run->forcing);
-    }
+    if (strcmp(run->forcing, "spectral") == 0 && run->M > FD_FORCING_MAX_HARMONICS)
+        return cli_usage_error(cmd, "M", "at most %zu harmonics, got %zu",
+                               (size_t)FD_FORCING_MAX_HARMONICS, run->M);
 
     fd_frac *op = NULL;
     int rc = build_operator(cmd, run, &op);
@@ -251,7 +259,7 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     if (st == FD_OK)
         st = fd_duffing_set_initial(*model, run->x0, run->v0);
     if (st == FD_OK)
-        st = fd_forcing_create_harmonic(forcing, run->amp, run->omega, NULL);
+        st = cli_build_load(run, forcing);
     if (st != FD_OK) {
         fd_duffing_free(model);
         fprintf(stderr, "fracdamp %s: %s\n", cmd, fd_status_string(st));

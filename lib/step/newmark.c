@@ -36,9 +36,10 @@ struct fd_newmark {
     double x, v, a, load, memory; /* load = s f(t_i), memory = R_i */
 };
 
-static double load_at(const fd_newmark *s, double t)
+/* s f at the node t_i = i h. */
+static double load_at(const fd_newmark *s, size_t i)
 {
-    return s->forcing ? s->model.load_scale * fd__forcing_value(s->forcing, t) : 0.0;
+    return s->forcing ? s->model.load_scale * fd__forcing_node_load(s->forcing, i, s->h) : 0.0;
 }
 
 static void newmark_start(fd_newmark *s)
@@ -47,7 +48,7 @@ static void newmark_start(fd_newmark *s)
     s->i = 0;
     s->x = s->model.x0;
     s->v = s->model.v0;
-    s->load = load_at(s, 0.0);
+    s->load = load_at(s, 0);
     s->memory = 0.0; /* R_0: no history */
     /* Equation of motion at t = 0, where S_0 = g_0 d_0 = 0. */
     s->a = s->load - fd__duffing_spring(&s->model, s->x);
@@ -137,10 +138,9 @@ fd_status fd_newmark_step(fd_newmark *s)
         return st;
     const double h = s->h, ch = s->ch, g0 = 1.0;
     const fd_duffing *m = &s->model;
-    const double t_next = (double)(s->i + 1) * h;
     const double memory_next = fd__gl_memory(s->gl); /* R_{i+1}: the one sum */
     const double pseudo_force = memory_next - s->memory; /* P_i, eq. (10) */
-    const double load_next = load_at(s, t_next);
+    const double load_next = load_at(s, s->i + 1);
     const double dload = load_next - s->load;
 
     /* Eqs. (11)-(13): one solve with the tangent stiffness at x_i. */

@@ -30,22 +30,20 @@ struct fd_rk4 {
     rk4_duffing duffing;
 };
 
-static int duffing_rhs(double t, const double *z, double *dz, void *user)
+/* z' for the Duffing + Maxwell system under the given load s f. */
+static void duffing_deriv(const rk4_duffing *d, double load, const double *z, double *dz)
 {
-    const rk4_duffing *d = user;
     const double x = z[0], v = z[1];
     const double *u = z + 2;
     double bank = 0.0;
     for (size_t j = 0; j < d->n; ++j)
         bank += d->weight[j] * u[j];
     const double dax = bank + d->k_elastic * (x - d->x0) + d->k_viscous * v;
-    const double load = d->forcing ? d->load_scale * fd__forcing_value(d->forcing, t) : 0.0;
     dz[0] = v;
     dz[1] = load - d->c * dax - (d->omega0_sq + d->eps * x * x) * x;
     double *du = dz + 2;
     for (size_t j = 0; j < d->n; ++j)
         du[j] = v - d->rate[j] * u[j];
-    return 0;
 }
 
 /* Allocate the stepper with `extra` more doubles after the five work arrays. */
@@ -121,7 +119,7 @@ fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcin
         .weight = weight,
         .forcing = forcing,
     };
-    s->rhs = duffing_rhs;
+    s->rhs = NULL; /* marks the built-in Duffing system */
     s->user = &s->duffing;
     *out = s;
     return FD_OK;
@@ -146,6 +144,41 @@ fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim)
     return FD_OK;
 }
 
+static void rk4_combine(size_t dim, double h, const double *k1, const double *k2,
+                        const double *k3, const double *k4, double *z)
+{
+    const double sixth = h / 6.0;
+    for (size_t j = 0; j < dim; ++j)
+        z[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+}
+
+/* The Duffing system: its three loads (t, t + h/2, t + h) are fetched once
+ * per step through the forcing's per-step path (grid cache for spectral
+ * noise, the held value for white noise). */
+static void rk4_duffing_step(fd_rk4 *s, double t, double h, double *z)
+{
+    const rk4_duffing *d = &s->duffing;
+    const size_t dim = s->dim;
+    const double half = 0.5 * h;
+    double load[3] = {0.0, 0.0, 0.0};
+    if (d->forcing) {
+        fd__forcing_step_loads(d->forcing, t, h, load);
+        for (int k = 0; k < 3; ++k)
+            load[k] *= d->load_scale;
+    }
+    duffing_deriv(d, load[0], z, s->k1);
+    for (size_t j = 0; j < dim; ++j)
+        s->stage[j] = z[j] + half * s->k1[j];
+    duffing_deriv(d, load[1], s->stage, s->k2);
+    for (size_t j = 0; j < dim; ++j)
+        s->stage[j] = z[j] + half * s->k2[j];
+    duffing_deriv(d, load[1], s->stage, s->k3);
+    for (size_t j = 0; j < dim; ++j)
+        s->stage[j] = z[j] + h * s->k3[j];
+    duffing_deriv(d, load[2], s->stage, s->k4);
+    rk4_combine(dim, h, s->k1, s->k2, s->k3, s->k4, z);
+}
+
 fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
 {
     if (!s || !z)
@@ -156,6 +189,10 @@ fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
         return FD_EDOMAIN;
     const size_t dim = s->dim;
     const double half = 0.5 * h;
+    if (!s->rhs) {
+        rk4_duffing_step(s, t, h, z);
+        return FD_OK;
+    }
     if (s->rhs(t, z, s->k1, s->user))
         return FD_ECANCELLED;
     for (size_t j = 0; j < dim; ++j)
@@ -171,8 +208,6 @@ fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
     if (s->rhs(t + h, s->stage, s->k4, s->user))
         return FD_ECANCELLED;
     /* z is written only once every stage has succeeded. */
-    const double sixth = h / 6.0;
-    for (size_t j = 0; j < dim; ++j)
-        z[j] += sixth * (s->k1[j] + 2.0 * (s->k2[j] + s->k3[j]) + s->k4[j]);
+    rk4_combine(dim, h, s->k1, s->k2, s->k3, s->k4, z);
     return FD_OK;
 }

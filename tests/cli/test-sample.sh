@@ -69,8 +69,9 @@ expect_usage "unknown method" "--method" $h --method euler
 expect_usage "unknown grid" "--grid" $h --grid fine
 expect_usage "malformed log grid" "--grid" $h --grid log:1
 expect_usage "unknown forcing" "--forcing" --forcing sawtooth
-expect_usage "spectral forcing not yet available" "--forcing" --forcing spectral
-expect_usage "white forcing not yet available" "--forcing" --forcing white
+expect_usage "spectral M = 0" "--M" --t-end 1 --M 0
+expect_usage "spectral dw = 0" "--dw" --t-end 1 --dw 0
+expect_usage "S0 < 0" "--S0" --t-end 1 --forcing white --S0 -1
 expect_usage "unknown preset" "--preset" $h --preset paper3
 expect_usage "seed not a number" "--seed" $h --seed x
 expect_usage "seed beyond 64 bits" "--seed" $h --seed 18446744073709551616
@@ -112,6 +113,22 @@ cmp -s "$tmp/p2.csv" "$tmp/p2b.csv" && ! cmp -s "$tmp/p2.csv" "$tmp/ok.csv" &&
 "$bin" sample --preset paper2 --alpha 0.3 --eps 2 --forcing harmonic --t-end 1 --every 50 >"$tmp/p1.csv"
 cmp -s "$tmp/p1.csv" "$tmp/ok.csv" && pass "explicit options override the preset" ||
     fail "explicit options override the preset"
+
+# Random loads: the default spectral load and white noise are reproducible
+# by seed and differ between seeds.
+for forcing in spectral white; do
+    "$bin" sample --forcing $forcing --t-end 2 --seed 5 --out "$tmp/r1.csv" &&
+        "$bin" sample --forcing $forcing --t-end 2 --seed 5 --out "$tmp/r2.csv" &&
+        "$bin" sample --forcing $forcing --t-end 2 --seed 6 --out "$tmp/r3.csv"
+    rc=$?
+    if [ $rc -eq 0 ] && cmp -s "$tmp/r1.csv" "$tmp/r2.csv" && ! cmp -s "$tmp/r1.csv" "$tmp/r3.csv"; then
+        pass "--forcing $forcing: same seed same file, other seed other file"
+    else
+        fail "--forcing $forcing: same seed same file, other seed other file" "exit $rc"
+    fi
+done
+"$bin" sample --method gl --t-end 2 --out "$tmp/gl.csv" && [ "$(wc -l <"$tmp/gl.csv")" -eq 1002 ] &&
+    pass "GL-Newmark under the default spectral load" || fail "GL-Newmark under the default spectral load"
 
 # Steady state against |H(W)| (e0 = 0), both methods: the issue's check
 # (GL, W = 0.7, t-end 150, dt = 0.002) and more a and W at dt = 0.005.

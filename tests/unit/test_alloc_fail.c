@@ -146,6 +146,44 @@ static fd_status run_steppers(const fd_allocator *alloc)
     return st;
 }
 
+/* Noise handles and a one-thread ensemble (pilot and main pass, workers,
+ * per-run stepper state): every allocation the engine makes. */
+static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
+{
+    fd_frac *op = NULL;
+    fd_duffing *m = NULL;
+    fd_forcing *spec = NULL, *white = NULL, *copy = NULL;
+    fd_ensemble *e = NULL;
+    fd_status st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc);
+    if (st == FD_OK)
+        st = fd_forcing_create_white(&white, 0.2, 0.01, 1, 0, alloc);
+    if (st == FD_OK)
+        st = fd_forcing_clone(spec, &copy);
+    if (st == FD_OK)
+        st = fd_frac_create_maxwell_log(&op, 0.5, 6, 1e-2, 10.0, alloc);
+    if (st == FD_OK)
+        st = fd_duffing_create(&m, 1.0, 1.0, 1.0, op, alloc);
+    if (st == FD_OK)
+        st = fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc);
+    if (st == FD_OK)
+        st = fd_ensemble_set_samples(e, 2);
+    if (st == FD_OK)
+        st = fd_ensemble_set_threads(e, 1);
+    if (st == FD_OK)
+        st = fd_ensemble_run(e);
+    if (st == FD_OK) {
+        double v;
+        st = fd_ensemble_stationary(e, NULL, &v, NULL, NULL);
+    }
+    fd_ensemble_free(&e);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+    fd_forcing_free(&copy);
+    fd_forcing_free(&white);
+    fd_forcing_free(&spec);
+    return st;
+}
+
 static fd_status run_allocator_itself(const fd_allocator *alloc)
 {
     (void)alloc;
@@ -221,6 +259,15 @@ static void steppers_survive_every_failure(void **state)
     inject(run_steppers, 1 + 2 + 3 + 3 + 4);
 }
 
+static void noise_and_ensemble_survive_every_failure(void **state)
+{
+    (void)state;
+    /* hook; spectral (block, handle), white, clone (2); bank (3); model (2);
+     * ensemble; per pass: results or workers arrays, forcing copy, driver,
+     * per-run state and stepper */
+    inject(run_noise_and_ensemble, 20);
+}
+
 static void allocator_creation_survives_failure(void **state)
 {
     (void)state;
@@ -274,6 +321,7 @@ int main(void)
         cmocka_unit_test(log_bank_survives_every_failure),
         cmocka_unit_test(models_and_drivers_survive_every_failure),
         cmocka_unit_test(steppers_survive_every_failure),
+        cmocka_unit_test(noise_and_ensemble_survive_every_failure),
     };
     return cmocka_run_group_tests_name("alloc_fail", tests, NULL, NULL);
 }

@@ -98,10 +98,115 @@ static void maxwell_converges_to_gl_as_the_bank_is_refined(void **state)
     }
 }
 
+/* Exact stationary variances of the linear oscillator under eq. (29):
+ * sum_k 2 S0 dw |H(w_k)|^2 (x) and the same with w_k^2 (x'). */
+static void exact_variances(double a, double S0, double dw, size_t M, double *vx, double *vv)
+{
+    *vx = *vv = 0.0;
+    for (size_t k = 1; k <= M; ++k) {
+        const double w = (double)k * dw, m = pow(w, a), phi = a * 1.5707963267948966;
+        const double re = 1.0 - w * w + m * cos(phi), im = m * sin(phi);
+        const double h2 = 1.0 / (re * re + im * im);
+        *vx += 2.0 * S0 * dw * h2;
+        *vv += 2.0 * S0 * dw * w * w * h2;
+    }
+}
+
+static void linear_stationary_variance_matches_the_exact_value(void **state)
+{
+    (void)state;
+    /* Tolerance by construction, not by luck: with a window of exactly one
+     * period T = 2 pi / dw of the spectral load, the cross terms
+     * cos(theta_k + phi_k) cos(theta_l + phi_l), k != l, of x^2 integrate to
+     * zero for every draw of the phases, so each sample's window average is
+     * the exact variance up to (i) the method's own error (GL: O(dt), the
+     * bank: its quadrature), (ii) the transient left at t_stat, and (iii)
+     * the window being a grid sum. The Monte Carlo error vanishes; 4 samples
+     * suffice. Measured (S0 = 1/(2 pi), dw = 0.2, M = 50, t_stat = 30):
+     * GL at dt = 0.002: +3.3e-4 .. +1.0e-3; Maxwell (48 log states) at
+     * dt = 0.005: -4.0e-4 .. +3.2e-4. Bounds 2e-3 and 1.5e-3. */
+    const double S0 = 1.0 / (2.0 * 3.141592653589793), dw = 0.2, T = 2.0 * 3.141592653589793 / dw;
+    const size_t M = 50;
+    const double as[] = {0.3, 0.6};
+    for (int ia = 0; ia < 2; ++ia)
+        for (int gl = 0; gl < 2; ++gl) {
+            const double a = as[ia], dt = gl ? 0.002 : 0.005;
+            fd_frac *op = NULL;
+            if (gl)
+                assert_ok(fd_frac_create_gl(&op, a, NULL));
+            else
+                assert_ok(fd_frac_create_maxwell_log(&op, a, 48, 1e-4, sqrt(2.5 / dt), NULL));
+            fd_duffing *m = NULL;
+            assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
+            fd_forcing *load = NULL;
+            assert_ok(fd_forcing_create_spectral(&load, S0, dw, M, 0, 0, NULL));
+            fd_ensemble *e = NULL;
+            assert_ok(fd_ensemble_create(&e, m, load, dt, 30.0 + T, NULL));
+            assert_ok(fd_ensemble_set_samples(e, 4));
+            assert_ok(fd_ensemble_set_window(e, 30.0));
+            assert_ok(fd_ensemble_run(e));
+            double vx, vv, ex, ev;
+            assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, &vv));
+            exact_variances(a, S0, dw, M, &ex, &ev);
+            print_message("# a = %.1f %s: var x %+.2e, var v %+.2e (relative error)\n", a,
+                          gl ? "GL-Newmark" : "Maxwell", vx / ex - 1.0, vv / ev - 1.0);
+            const double tol = gl ? 2e-3 : 1.5e-3;
+            assert_close(vx, ex, 0.0, tol);
+            assert_close(vv, ev, 0.0, tol);
+            fd_ensemble_free(&e);
+            fd_forcing_free(&load);
+            fd_duffing_free(&m);
+            fd_frac_free(&op);
+        }
+}
+
+static void fixed_time_variance_is_within_monte_carlo_error(void **state)
+{
+    (void)state;
+    /* At one fixed time the ensemble variance is a genuine Monte Carlo
+     * estimate. x(t) is a sum of M = 50 independent random-phase cosines,
+     * nearly Gaussian, so Var(x^2) ~= 2 sigma^4 and the estimate's relative
+     * standard error is sqrt(2 / N) = 0.071 for N = 400; the average over 8
+     * rows 4 s apart (beyond the response's correlation time, ~2 s) reduces
+     * it to ~0.025. Bound: 4 standard errors of the single-row value, 0.28,
+     * on each row, and 0.1 on the average. */
+    const double S0 = 1.0 / (2.0 * 3.141592653589793), dw = 0.2;
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_maxwell_log(&op, 0.6, 32, 1e-3, 20.0, NULL));
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, S0, dw, 50, 0, 0, NULL));
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, m, load, 0.005, 62.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 400));
+    assert_ok(fd_ensemble_set_every(e, 800)); /* rows every 4 s */
+    assert_ok(fd_ensemble_run(e));
+    double var[16], ex, ev;
+    size_t rows;
+    assert_ok(fd_ensemble_rows(e, &rows));
+    assert_int_equal(rows, 16);
+    assert_ok(fd_ensemble_moments(e, rows, NULL, NULL, var, NULL, NULL));
+    exact_variances(0.6, S0, dw, 50, &ex, &ev);
+    double avg = 0.0;
+    for (size_t r = 8; r < 16; ++r) {
+        assert_close(var[r], ex, 0.0, 0.28);
+        avg += var[r] / 8.0;
+    }
+    print_message("# fixed-time variance, 8-row average: %+.3f relative\n", avg / ex - 1.0);
+    assert_close(avg, ex, 0.0, 0.1);
+    fd_ensemble_free(&e);
+    fd_forcing_free(&load);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(maxwell_converges_to_gl_as_the_bank_is_refined),
+        cmocka_unit_test(linear_stationary_variance_matches_the_exact_value),
+        cmocka_unit_test(fixed_time_variance_is_within_monte_carlo_error),
     };
     return cmocka_run_group_tests_name("methods", tests, NULL, NULL);
 }

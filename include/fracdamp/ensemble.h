@@ -1,0 +1,153 @@
+/* SPDX-License-Identifier: MIT */
+/**
+ * @file ensemble.h
+ * @brief Monte Carlo ensembles: N samples of a model under a random load,
+ *        with response statistics, on any number of threads.
+ *
+ * Sample i runs the model from its initial state under the load reseeded to
+ * (seed, i) (fd_forcing_reseed), with the method the model's operator
+ * implies (as fd_driver). The engine streams: its memory depends on the
+ * number of output rows and threads, never on N. Statistics:
+ *
+ * - per output row t_r = r K dt (every K steps from t = 0): the mean and the
+ *   variance (unbiased, divisor N - 1; 0 for N = 1) of x and x' over the
+ *   samples, by Welford's update;
+ * - over the stationary window [t_stat, t_end]: the pooled mean and variance
+ *   of x and x' (all samples, all rows in the window) and their histograms,
+ *   normalised as pdfs, with the Gaussian pdf of the same mean and variance.
+ *
+ * Samples are merged strictly in sample order, so every result is bitwise
+ * identical for any thread count and any run. The histogram range is fixed
+ * by fd_ensemble_set_range() or, by default, from a pilot run of the first
+ * min(N, 8) samples (their window's range widened by 25 % on each side);
+ * values outside it are counted (fd_ensemble_outside) and still enter the
+ * moments.
+ */
+#ifndef FRACDAMP_ENSEMBLE_H
+#define FRACDAMP_ENSEMBLE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "alloc.h"
+#include "duffing.h"
+#include "export.h"
+#include "forcing.h"
+#include "status.h"
+
+FD_BEGIN_DECLS
+
+/** Opaque ensemble. */
+typedef struct fd_ensemble fd_ensemble;
+
+/**
+ * Progress: `done` of `total` samples merged. Called from worker threads,
+ * one call at a time, with done = 1, 2, ..., total. Return 0 to go on;
+ * non-zero cancels the run (FD_ECANCELLED) as soon as the running samples
+ * notice.
+ */
+typedef int (*fd_progress_fn)(size_t done, size_t total, void *user);
+
+/**
+ * Ensemble of `model` (borrowed, read-only while running) under `load`
+ * (borrowed; each thread works on its own copy) with step dt up to t_end.
+ * Defaults: 1000 samples, seed 1, all online cores, every step written,
+ * window from t_end / 2, 100 bins, divergence bound 1e10.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (dt <= 0, t_end < 0);
+ *         FD_ESIZE (too many steps); FD_ENOMEM.
+ */
+FD_API fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model,
+                                    const fd_forcing *load, double dt, double t_end,
+                                    const fd_allocator *alloc);
+
+/** Free the ensemble and set `*ensemble` to NULL. NULL and `*ensemble == NULL` are no-ops. */
+FD_API void fd_ensemble_free(fd_ensemble **ensemble);
+
+/** Number of samples, >= 1. @return FD_OK; FD_ENULL; FD_ESIZE. */
+FD_API fd_status fd_ensemble_set_samples(fd_ensemble *ensemble, size_t samples);
+
+/** Seed of the samples' loads. @return FD_OK; FD_ENULL. */
+FD_API fd_status fd_ensemble_set_seed(fd_ensemble *ensemble, uint64_t seed);
+
+/**
+ * Worker threads; 0 means all online cores. The results do not depend on it.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (more than 4096).
+ */
+FD_API fd_status fd_ensemble_set_threads(fd_ensemble *ensemble, size_t threads);
+
+/** Output every K-th step, K >= 1. @return FD_OK; FD_ENULL; FD_ESIZE. */
+FD_API fd_status fd_ensemble_set_every(fd_ensemble *ensemble, size_t every);
+
+/**
+ * Start of the stationary window, 0 <= t_stat <= t_end.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN.
+ */
+FD_API fd_status fd_ensemble_set_window(fd_ensemble *ensemble, double t_stat);
+
+/** Histogram bins, 1 .. 1e6. @return FD_OK; FD_ENULL; FD_ESIZE. */
+FD_API fd_status fd_ensemble_set_bins(fd_ensemble *ensemble, size_t bins);
+
+/**
+ * Fixed histogram ranges [x_lo, x_hi] and [v_lo, v_hi] instead of the pilot's.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (empty range).
+ */
+FD_API fd_status fd_ensemble_set_range(fd_ensemble *ensemble, double x_lo, double x_hi,
+                                       double v_lo, double v_hi);
+
+/** Divergence bound, as fd_driver_set_bound. */
+FD_API fd_status fd_ensemble_set_bound(fd_ensemble *ensemble, double bound);
+
+/** Newton correction for GL-Newmark, as fd_driver_set_newton. */
+FD_API fd_status fd_ensemble_set_newton(fd_ensemble *ensemble, unsigned max_iter, double tol);
+
+/** Progress callback (NULL: none). @return FD_OK; FD_ENULL (ensemble). */
+FD_API fd_status fd_ensemble_set_progress(fd_ensemble *ensemble, fd_progress_fn fn, void *user);
+
+/**
+ * Run all samples. Earlier results are discarded.
+ * @return FD_OK; FD_ENULL; FD_EDIVERGED (a sample diverged: the smallest such
+ *         index is in fd_ensemble_failed_sample, whatever the thread count);
+ *         FD_ECANCELLED; FD_ENOMEM; FD_EDOMAIN (the model's method refuses
+ *         dt, as fd_driver_create).
+ */
+FD_API fd_status fd_ensemble_run(fd_ensemble *ensemble);
+
+/** Output rows per sample (t = 0 included). @return FD_OK; FD_ENULL. */
+FD_API fd_status fd_ensemble_rows(const fd_ensemble *ensemble, size_t *rows);
+
+/**
+ * Copy the per-row statistics; `rows` must equal fd_ensemble_rows(). Any
+ * output array may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE (no successful run).
+ */
+FD_API fd_status fd_ensemble_moments(const fd_ensemble *ensemble, size_t rows, double *t,
+                                     double *mean_x, double *var_x, double *mean_v,
+                                     double *var_v);
+
+/**
+ * Pooled mean and variance over the stationary window. Any output may be NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_stationary(const fd_ensemble *ensemble, double *mean_x,
+                                        double *var_x, double *mean_v, double *var_v);
+
+/**
+ * The window's pdfs: bin centres x[b], v[b], histogram pdfs (count / (all
+ * window values * bin width)) and the Gaussian pdfs of the pooled mean and
+ * variance. `bins` must equal the configured count; any array may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_pdf(const fd_ensemble *ensemble, size_t bins, double *x,
+                                 double *pdf_x, double *gauss_x, double *v, double *pdf_v,
+                                 double *gauss_v);
+
+/** Window values of x and of x' outside the histogram ranges. @return FD_OK; FD_ENULL; FD_ESTATE. */
+FD_API fd_status fd_ensemble_outside(const fd_ensemble *ensemble, uint64_t *x_outside,
+                                     uint64_t *v_outside);
+
+/** After FD_EDIVERGED: the smallest diverged sample index. @return FD_OK; FD_ENULL; FD_ESTATE. */
+FD_API fd_status fd_ensemble_failed_sample(const fd_ensemble *ensemble, size_t *sample);
+
+FD_END_DECLS
+
+#endif /* FRACDAMP_ENSEMBLE_H */

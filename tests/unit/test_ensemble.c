@@ -1,0 +1,369 @@
+/* SPDX-License-Identifier: MIT */
+/* The ensemble engine: statistics against a direct computation, thread
+ * invariance, memory independent of N, progress, cancellation, errors. */
+#include <string.h>
+
+#include "fd_test.h"
+
+#define PI 3.14159265358979323846
+
+typedef struct rig {
+    fd_frac *op;
+    fd_duffing *model;
+    fd_forcing *load;
+} rig;
+
+static void rig_make(rig *r, int gl, double eps)
+{
+    if (gl)
+        assert_ok(fd_frac_create_gl(&r->op, 0.5, NULL));
+    else
+        assert_ok(fd_frac_create_maxwell_log(&r->op, 0.5, 16, 1e-3, 15.0, NULL));
+    assert_ok(fd_duffing_create(&r->model, 1.0, 1.0, eps, r->op, NULL));
+    assert_ok(fd_forcing_create_spectral(&r->load, 1.0 / (2.0 * PI), 0.2, 40, 0, 0, NULL));
+}
+
+static void rig_free(rig *r)
+{
+    fd_forcing_free(&r->load);
+    fd_duffing_free(&r->model);
+    fd_frac_free(&r->op);
+}
+
+/* Everything the ensemble reports, for byte comparison. */
+typedef struct results {
+    double mom[5][201];
+    double pdf[6][20];
+    double stat[4];
+    uint64_t outside[2];
+} results;
+
+static fd_status run(const rig *r, size_t samples, size_t threads, results *out)
+{
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, r->model, r->load, 0.01, 10.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, samples));
+    assert_ok(fd_ensemble_set_threads(e, threads));
+    assert_ok(fd_ensemble_set_every(e, 5));
+    assert_ok(fd_ensemble_set_bins(e, 20));
+    assert_ok(fd_ensemble_set_seed(e, 77));
+    fd_status st = fd_ensemble_run(e);
+    if (st == FD_OK) {
+        size_t rows;
+        assert_ok(fd_ensemble_rows(e, &rows));
+        assert_int_equal(rows, 201);
+        memset(out, 0, sizeof *out);
+        assert_ok(fd_ensemble_moments(e, rows, out->mom[0], out->mom[1], out->mom[2],
+                                      out->mom[3], out->mom[4]));
+        assert_ok(fd_ensemble_pdf(e, 20, out->pdf[0], out->pdf[1], out->pdf[2], out->pdf[3],
+                                  out->pdf[4], out->pdf[5]));
+        assert_ok(fd_ensemble_stationary(e, &out->stat[0], &out->stat[1], &out->stat[2],
+                                         &out->stat[3]));
+        assert_ok(fd_ensemble_outside(e, &out->outside[0], &out->outside[1]));
+    }
+    fd_ensemble_free(&e);
+    return st;
+}
+
+typedef struct trace {
+    double x[201], v[201];
+    size_t n;
+} trace;
+
+static int keep(double t, double x, double v, void *user)
+{
+    (void)t;
+    trace *tr = user;
+    tr->x[tr->n] = x;
+    tr->v[tr->n] = v;
+    ++tr->n;
+    return 0;
+}
+
+static void statistics_match_a_direct_computation(void **state)
+{
+    (void)state;
+    /* Sample i is the driver under the load reseeded to (seed, i): rerun
+     * them one by one and compute the moments in the plainest way. Two-pass
+     * formulas and Welford agree to ~1e-15 relative here; bound 1e-12. */
+    rig r;
+    rig_make(&r, 0, 1.0);
+    results res;
+    assert_ok(run(&r, 5, 2, &res));
+    static trace tr[5];
+    fd_driver *d = NULL;
+    assert_ok(fd_driver_create(&d, r.model, 0.01, NULL));
+    for (int i = 0; i < 5; ++i) {
+        tr[i].n = 0;
+        assert_ok(fd_forcing_reseed(r.load, 77, (uint64_t)i));
+        assert_ok(fd_driver_set_output(d, 5, keep, &tr[i]));
+        assert_ok(fd_driver_run(d, r.load, 10.0));
+    }
+    double wsum = 0.0, wsq = 0.0, wn = 0.0;
+    for (size_t k = 0; k < 201; ++k) {
+        double m = 0.0, s = 0.0;
+        for (int i = 0; i < 5; ++i)
+            m += tr[i].x[k] / 5.0;
+        for (int i = 0; i < 5; ++i)
+            s += (tr[i].x[k] - m) * (tr[i].x[k] - m) / 4.0;
+        assert_close(res.mom[0][k], 0.05 * (double)k, 1e-12, 0.0);
+        assert_close(res.mom[1][k], m, 1e-12, 1e-12);
+        assert_close(res.mom[2][k], s, 1e-12, 1e-12);
+        if (k >= 100) /* window from t_end / 2 = 5 s: rows 100..200 */
+            for (int i = 0; i < 5; ++i) {
+                wsum += tr[i].x[k];
+                wsq += tr[i].x[k] * tr[i].x[k];
+                wn += 1.0;
+            }
+    }
+    const double wmean = wsum / wn, wvar = (wsq - wn * wmean * wmean) / (wn - 1.0);
+    assert_close(res.stat[0], wmean, 1e-12, 1e-12);
+    assert_close(res.stat[1], wvar, 1e-12, 1e-10);
+    /* The pdf and what fell outside account for every window value. */
+    const double width = res.pdf[0][1] - res.pdf[0][0];
+    double mass = 0.0;
+    for (int b = 0; b < 20; ++b)
+        mass += res.pdf[1][b] * width;
+    assert_close(mass + (double)res.outside[0] / wn, 1.0, 1e-12, 0.0);
+    fd_driver_free(&d);
+    rig_free(&r);
+}
+
+static void results_do_not_depend_on_the_thread_count(void **state)
+{
+    (void)state;
+    const int methods[] = {0, 1};
+    for (int k = 0; k < 2; ++k) {
+        rig r;
+        rig_make(&r, methods[k], 2.0);
+        static results one, two, three;
+        assert_ok(run(&r, 7, 1, &one));
+        assert_ok(run(&r, 7, 2, &two));
+        assert_ok(run(&r, 7, 3, &three));
+        assert_int_equal(memcmp(&one, &two, sizeof one), 0);
+        assert_int_equal(memcmp(&one, &three, sizeof one), 0);
+        rig_free(&r);
+    }
+}
+
+/* Peak of live bytes through the hook: a size header per block. */
+typedef struct tracker {
+    size_t live, peak;
+} tracker;
+
+static void *track_malloc(size_t size, void *user)
+{
+    tracker *t = user;
+    size_t *p = malloc(size + sizeof(max_align_t));
+    if (!p)
+        return NULL;
+    *p = size;
+    t->live += size;
+    t->peak = t->live > t->peak ? t->live : t->peak;
+    return (char *)p + sizeof(max_align_t);
+}
+
+static void track_free(void *ptr, void *user)
+{
+    if (!ptr)
+        return;
+    tracker *t = user;
+    size_t *p = (size_t *)(void *)((char *)ptr - sizeof(max_align_t));
+    t->live -= *p;
+    free(p);
+}
+
+static void *track_realloc(void *ptr, size_t size, void *user)
+{
+    void *q = track_malloc(size, user);
+    if (q && ptr) {
+        const size_t old = *(size_t *)(void *)((char *)ptr - sizeof(max_align_t));
+        memcpy(q, ptr, old < size ? old : size);
+        track_free(ptr, user);
+    }
+    return q;
+}
+
+static size_t peak_bytes(const rig *r, size_t samples, size_t threads)
+{
+    tracker t = {0, 0};
+    fd_allocator *hook = NULL;
+    assert_ok(fd_allocator_create(&hook, track_malloc, track_realloc, track_free, &t));
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, r->model, r->load, 0.01, 10.0, hook));
+    assert_ok(fd_ensemble_set_samples(e, samples));
+    assert_ok(fd_ensemble_set_threads(e, threads));
+    assert_ok(fd_ensemble_run(e));
+    fd_ensemble_free(&e);
+    fd_allocator_free(&hook);
+    assert_int_equal(t.live, 0);
+    return t.peak;
+}
+
+static void memory_does_not_grow_with_the_sample_count(void **state)
+{
+    (void)state;
+    /* One thread: the allocation sequence does not depend on N at all, so
+     * the peak is the same to the byte. Two threads: the workers' per-run
+     * allocations may or may not overlap in time, which moves the peak by
+     * about one run's state (~1.3 kB measured), whatever N; bound 10 %. */
+    rig r;
+    rig_make(&r, 0, 1.0);
+    const size_t one_4 = peak_bytes(&r, 4, 1), one_64 = peak_bytes(&r, 64, 1);
+    const size_t two_4 = peak_bytes(&r, 4, 2), two_64 = peak_bytes(&r, 64, 2);
+    print_message("# peak bytes, 1 thread: %zu (N = 4), %zu (N = 64); 2 threads: %zu, %zu\n",
+                  one_4, one_64, two_4, two_64);
+    assert_int_equal(one_4, one_64);
+    assert_true((double)two_64 <= 1.1 * (double)two_4);
+    rig_free(&r);
+}
+
+typedef struct progress_log {
+    size_t calls, last, total, stop_at;
+} progress_log;
+
+static int on_progress(size_t done, size_t total, void *user)
+{
+    progress_log *p = user;
+    if (done != p->last + 1)
+        p->last = SIZE_MAX; /* out of order: poisons the check below */
+    else
+        p->last = done;
+    p->total = total;
+    ++p->calls;
+    return p->stop_at && done >= p->stop_at;
+}
+
+static void progress_is_reported_in_order_and_can_cancel(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r, 0, 1.0);
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 2.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 12));
+    assert_ok(fd_ensemble_set_threads(e, 2));
+    progress_log p = {0};
+    assert_ok(fd_ensemble_set_progress(e, on_progress, &p));
+    assert_ok(fd_ensemble_run(e));
+    assert_int_equal(p.calls, 12);
+    assert_int_equal(p.last, 12);
+    assert_int_equal(p.total, 12);
+    p = (progress_log){.stop_at = 3};
+    assert_status(fd_ensemble_run(e), FD_ECANCELLED);
+    assert_int_equal(p.calls, 3);
+    double v;
+    assert_status(fd_ensemble_stationary(e, NULL, &v, NULL, NULL), FD_ESTATE);
+    fd_ensemble_free(&e);
+    rig_free(&r);
+}
+
+static void divergence_names_the_first_sample(void **state)
+{
+    (void)state;
+    /* A softening spring (eps = -1) under strong noise: some samples
+     * escape. The reported sample is the smallest diverging index for any
+     * thread count. */
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_maxwell_log(&op, 0.5, 16, 1e-3, 15.0, NULL));
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 0.2, 1.0, -1.0, op, NULL));
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, 0.5, 0.2, 40, 0, 0, NULL));
+    size_t first[2];
+    for (size_t th = 1; th <= 2; ++th) {
+        fd_ensemble *e = NULL;
+        assert_ok(fd_ensemble_create(&e, m, load, 0.01, 30.0, NULL));
+        assert_ok(fd_ensemble_set_samples(e, 16));
+        assert_ok(fd_ensemble_set_threads(e, th));
+        assert_ok(fd_ensemble_set_range(e, -5, 5, -5, 5));
+        assert_status(fd_ensemble_run(e), FD_EDIVERGED);
+        assert_ok(fd_ensemble_failed_sample(e, &first[th - 1]));
+        fd_ensemble_free(&e);
+    }
+    assert_int_equal(first[0], first[1]);
+    /* That sample alone diverges under the driver too, and none before it. */
+    fd_driver *d = NULL;
+    assert_ok(fd_driver_create(&d, m, 0.01, NULL));
+    for (size_t i = 0; i <= first[0]; ++i) {
+        assert_ok(fd_forcing_reseed(load, 1, i));
+        assert_status(fd_driver_run(d, load, 30.0), i == first[0] ? FD_EDIVERGED : FD_OK);
+    }
+    fd_driver_free(&d);
+    fd_forcing_free(&load);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+}
+
+static void ensemble_rejects_bad_input(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r, 0, 1.0);
+    fd_ensemble *e = (fd_ensemble *)(uintptr_t)0x1234;
+    assert_status(fd_ensemble_create(NULL, r.model, r.load, 0.01, 1, NULL), FD_ENULL);
+    assert_status(fd_ensemble_create(&e, NULL, r.load, 0.01, 1, NULL), FD_ENULL);
+    assert_status(fd_ensemble_create(&e, r.model, NULL, 0.01, 1, NULL), FD_ENULL);
+    assert_status(fd_ensemble_create(&e, r.model, r.load, 0.0, 1, NULL), FD_EDOMAIN);
+    assert_status(fd_ensemble_create(&e, r.model, r.load, 0.01, -1, NULL), FD_EDOMAIN);
+    assert_status(fd_ensemble_create(&e, r.model, r.load, NAN, 1, NULL), FD_ENOTFINITE);
+    assert_status(fd_ensemble_create(&e, r.model, r.load, 1e-300, 1e300, NULL), FD_ESIZE);
+    assert_ptr_equal(e, (fd_ensemble *)(uintptr_t)0x1234);
+    assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 1.0, NULL));
+    assert_status(fd_ensemble_set_samples(e, 0), FD_ESIZE);
+    assert_status(fd_ensemble_set_threads(e, 5000), FD_ESIZE);
+    assert_status(fd_ensemble_set_every(e, 0), FD_ESIZE);
+    assert_status(fd_ensemble_set_bins(e, 0), FD_ESIZE);
+    assert_status(fd_ensemble_set_window(e, 2.0), FD_EDOMAIN);
+    assert_status(fd_ensemble_set_window(e, -1.0), FD_EDOMAIN);
+    assert_status(fd_ensemble_set_window(e, NAN), FD_ENOTFINITE);
+    assert_status(fd_ensemble_set_range(e, 1, 1, 0, 1), FD_EDOMAIN);
+    assert_status(fd_ensemble_set_range(e, 0, 1, 0, INFINITY), FD_ENOTFINITE);
+    assert_status(fd_ensemble_set_bound(e, 0), FD_EDOMAIN);
+    assert_status(fd_ensemble_set_newton(e, 3, 0.0), FD_EDOMAIN);
+    assert_status(fd_ensemble_set_samples(NULL, 1), FD_ENULL);
+    assert_status(fd_ensemble_set_seed(NULL, 1), FD_ENULL);
+    assert_status(fd_ensemble_set_progress(NULL, NULL, NULL), FD_ENULL);
+    assert_status(fd_ensemble_run(NULL), FD_ENULL);
+    double v[400];
+    uint64_t o1, o2;
+    size_t rows = 0, failed;
+    assert_ok(fd_ensemble_rows(e, &rows));
+    assert_int_equal(rows, 101);
+    assert_status(fd_ensemble_moments(e, rows, v, NULL, NULL, NULL, NULL), FD_ESTATE);
+    assert_status(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL), FD_ESTATE);
+    assert_status(fd_ensemble_outside(e, &o1, &o2), FD_ESTATE);
+    assert_status(fd_ensemble_failed_sample(e, &failed), FD_ESTATE);
+    assert_ok(fd_ensemble_set_samples(e, 2));
+    assert_ok(fd_ensemble_run(e));
+    assert_status(fd_ensemble_moments(e, rows + 1, v, NULL, NULL, NULL, NULL), FD_ESIZE);
+    assert_status(fd_ensemble_pdf(e, 99, v, NULL, NULL, NULL, NULL, NULL), FD_ESIZE);
+    assert_status(fd_ensemble_outside(e, NULL, &o2), FD_ENULL);
+    assert_status(fd_ensemble_failed_sample(e, &failed), FD_ESTATE);
+    fd_ensemble_free(&e);
+    fd_ensemble_free(NULL);
+    /* RK4 stability applies to the ensemble's dt as to the driver's. */
+    fd_frac *paper = NULL;
+    fd_duffing *pm = NULL;
+    assert_ok(fd_frac_create_maxwell_grid(&paper, 0.5, FD_FRAC_GRID_PAPER, NULL));
+    assert_ok(fd_duffing_create(&pm, 1, 1, 1, paper, NULL));
+    assert_ok(fd_ensemble_create(&e, pm, r.load, 0.01, 1.0, NULL));
+    assert_status(fd_ensemble_run(e), FD_EDOMAIN);
+    fd_ensemble_free(&e);
+    fd_duffing_free(&pm);
+    fd_frac_free(&paper);
+    rig_free(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(statistics_match_a_direct_computation),
+        cmocka_unit_test(results_do_not_depend_on_the_thread_count),
+        cmocka_unit_test(memory_does_not_grow_with_the_sample_count),
+        cmocka_unit_test(progress_is_reported_in_order_and_can_cancel),
+        cmocka_unit_test(divergence_names_the_first_sample),
+        cmocka_unit_test(ensemble_rejects_bad_input),
+    };
+    return cmocka_run_group_tests_name("ensemble", tests, NULL, NULL);
+}
