@@ -4,10 +4,12 @@
  *
  * Workers claim sample indices from a shared counter and integrate them
  * independently (each with its own load copy and driver). A finished sample
- * is merged into the statistics only when every smaller index has been:
- * the merge order is the sample order, whatever thread finished first, so
- * the floating-point sums are the same bits on 1 or 64 threads. Memory: one
- * row buffer per worker plus the per-row accumulators, independent of N.
+ * waits in a small reorder buffer and is merged into the statistics only
+ * when every smaller index has been: the merge order is the sample order,
+ * whatever thread finished first, so the floating-point sums are the same
+ * bits on 1 or 64 threads, and no worker idles waiting for a slower one.
+ * Memory: two row buffers per worker plus the per-row accumulators,
+ * independent of N.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -263,17 +265,34 @@ typedef enum pass_kind {
     PASS_MAIN,  /* statistics, merged in sample order */
 } pass_kind;
 
+/* One finished sample waiting to be merged: its rows and its window summary. */
+typedef struct result {
+    size_t sample;
+    double *xv; /* rows x 2: x, v */
+    size_t filled;
+    moments wx, wv;
+    histogram hx, hv;
+} result;
+
 typedef struct pass {
     fd_ensemble *e;
     pass_kind kind;
     size_t end;       /* samples [0, end) */
     size_t first_row; /* first row in the window */
     pthread_mutex_t lock;
-    pthread_cond_t merged;
+    pthread_cond_t changed;
     size_t next_claim, next_merge;
     size_t fail_at; /* smallest failed sample, or end */
     fd_status fail_status;
     int cancelled;
+    /* Reorder buffer: `slots` results; a finished sample i waits in
+     * slot[i % slots] until every smaller sample is merged. A worker claims
+     * sample i only while i < next_merge + slots, so slots never collide, and
+     * memory is bounded by `slots`, not by N. */
+    size_t slots;
+    result **slot;  /* slots entries, NULL = empty */
+    result **spare; /* free results, a stack */
+    size_t nspare;
     double x_min, x_max, v_min, v_max; /* pilot */
 } pass;
 
@@ -281,70 +300,81 @@ typedef struct worker {
     pass *p;
     fd_forcing *load;
     fd_driver *driver;
-    double *xv; /* rows x 2 */
-    size_t filled;
-    histogram hx, hv;
-    moments wx, wv;
-    fd_status setup;
+    result *r; /* being filled by the driver's output */
 } worker;
 
 static int worker_output(double t, double x, double v, void *user)
 {
     (void)t;
-    worker *w = user;
-    w->xv[2 * w->filled] = x;
-    w->xv[2 * w->filled + 1] = v;
-    ++w->filled;
+    result *r = ((worker *)user)->r;
+    r->xv[2 * r->filled] = x;
+    r->xv[2 * r->filled + 1] = v;
+    ++r->filled;
     return 0;
 }
 
-/* Everything a worker computes from its sample outside the lock. */
-static void worker_summarise(worker *w)
+/* Everything computed from one sample outside the lock. */
+static void result_summarise(result *r, const pass *p)
 {
-    const fd_ensemble *e = w->p->e;
-    const size_t first = w->p->first_row;
-    w->wx = w->wv = (moments){0.0, 0.0, 0.0};
-    if (w->p->kind == PASS_MAIN) {
-        memset(w->hx.count, 0, 2 * e->bins * sizeof(uint64_t));
-        w->hx.outside = w->hv.outside = 0;
+    const fd_ensemble *e = p->e;
+    r->wx = r->wv = (moments){0.0, 0.0, 0.0};
+    if (p->kind == PASS_MAIN) {
+        memset(r->hx.count, 0, 2 * e->bins * sizeof(uint64_t));
+        r->hx.outside = r->hv.outside = 0;
     }
-    for (size_t r = first; r < w->filled; ++r) {
-        const double x = w->xv[2 * r], v = w->xv[2 * r + 1];
-        moments_add(&w->wx, x);
-        moments_add(&w->wv, v);
-        if (w->p->kind == PASS_MAIN) {
-            histogram_add(&w->hx, e->bins, x);
-            histogram_add(&w->hv, e->bins, v);
+    for (size_t k = p->first_row; k < r->filled; ++k) {
+        const double x = r->xv[2 * k], v = r->xv[2 * k + 1];
+        moments_add(&r->wx, x);
+        moments_add(&r->wv, v);
+        if (p->kind == PASS_MAIN) {
+            histogram_add(&r->hx, e->bins, x);
+            histogram_add(&r->hv, e->bins, v);
         }
     }
 }
 
 /* Under the lock, in sample order. */
-static void merge_sample(worker *w)
+static void merge_result(pass *p, const result *r)
 {
-    fd_ensemble *e = w->p->e;
-    for (size_t r = 0; r < e->rows; ++r) {
-        moments_add(&e->row_x[r], w->xv[2 * r]);
-        moments_add(&e->row_v[r], w->xv[2 * r + 1]);
+    fd_ensemble *e = p->e;
+    if (p->kind == PASS_PILOT) {
+        for (size_t k = p->first_row; k < r->filled; ++k) {
+            p->x_min = fmin(p->x_min, r->xv[2 * k]);
+            p->x_max = fmax(p->x_max, r->xv[2 * k]);
+            p->v_min = fmin(p->v_min, r->xv[2 * k + 1]);
+            p->v_max = fmax(p->v_max, r->xv[2 * k + 1]);
+        }
+        return;
     }
-    moments_merge(&e->win_x, &w->wx);
-    moments_merge(&e->win_v, &w->wv);
+    for (size_t k = 0; k < e->rows; ++k) {
+        moments_add(&e->row_x[k], r->xv[2 * k]);
+        moments_add(&e->row_v[k], r->xv[2 * k + 1]);
+    }
+    moments_merge(&e->win_x, &r->wx);
+    moments_merge(&e->win_v, &r->wv);
     for (size_t b = 0; b < e->bins; ++b) {
-        e->hist_x.count[b] += w->hx.count[b];
-        e->hist_v.count[b] += w->hv.count[b];
+        e->hist_x.count[b] += r->hx.count[b];
+        e->hist_v.count[b] += r->hv.count[b];
     }
-    e->hist_x.outside += w->hx.outside;
-    e->hist_v.outside += w->hv.outside;
+    e->hist_x.outside += r->hx.outside;
+    e->hist_v.outside += r->hv.outside;
 }
 
-static void merge_pilot(worker *w)
+/* Under the lock: merge every waiting sample that is next in order. */
+static void merge_ready(pass *p)
 {
-    pass *p = w->p;
-    for (size_t r = p->first_row; r < w->filled; ++r) {
-        p->x_min = fmin(p->x_min, w->xv[2 * r]);
-        p->x_max = fmax(p->x_max, w->xv[2 * r]);
-        p->v_min = fmin(p->v_min, w->xv[2 * r + 1]);
-        p->v_max = fmax(p->v_max, w->xv[2 * r + 1]);
+    fd_ensemble *e = p->e;
+    for (;;) {
+        result *r = p->slot[p->next_merge % p->slots];
+        if (!r || r->sample != p->next_merge || p->next_merge >= p->fail_at || p->cancelled)
+            return;
+        merge_result(p, r);
+        p->slot[p->next_merge % p->slots] = NULL;
+        p->spare[p->nspare++] = r;
+        ++p->next_merge;
+        if (p->kind == PASS_MAIN && e->progress &&
+            e->progress(p->next_merge, e->samples, e->progress_user) != 0)
+            p->cancelled = 1;
     }
 }
 
@@ -353,63 +383,48 @@ static void *worker_main(void *arg)
     worker *w = arg;
     pass *p = w->p;
     fd_ensemble *e = p->e;
+    pthread_mutex_lock(&p->lock);
     for (;;) {
-        pthread_mutex_lock(&p->lock);
-        const size_t i = p->next_claim;
-        if (p->cancelled || i >= p->fail_at) {
-            pthread_mutex_unlock(&p->lock);
+        while (!p->cancelled && p->next_claim < p->fail_at &&
+               (p->nspare == 0 || p->next_claim >= p->next_merge + p->slots))
+            pthread_cond_wait(&p->changed, &p->lock);
+        if (p->cancelled || p->next_claim >= p->fail_at)
             break;
-        }
-        ++p->next_claim;
+        const size_t i = p->next_claim++;
+        w->r = p->spare[--p->nspare];
         pthread_mutex_unlock(&p->lock);
 
+        w->r->sample = i;
+        w->r->filled = 0;
         fd_forcing_reseed(w->load, e->seed, i);
-        w->filled = 0;
-        fd_status st = fd_driver_run(w->driver, w->load, e->t_end);
+        const fd_status st = fd_driver_run(w->driver, w->load, e->t_end);
         if (st == FD_OK)
-            worker_summarise(w);
+            result_summarise(w->r, p);
 
         pthread_mutex_lock(&p->lock);
-        if (st != FD_OK) {
-            if (i < p->fail_at) {
+        if (st == FD_OK && i < p->fail_at) {
+            p->slot[i % p->slots] = w->r;
+            merge_ready(p);
+        } else {
+            if (st != FD_OK && i < p->fail_at) {
                 p->fail_at = i;
                 p->fail_status = st;
             }
-            pthread_cond_broadcast(&p->merged);
-            pthread_mutex_unlock(&p->lock);
-            continue; /* smaller samples may still need this thread */
+            p->spare[p->nspare++] = w->r;
         }
-        if (p->kind == PASS_PILOT) {
-            merge_pilot(w);
-            pthread_mutex_unlock(&p->lock);
-            continue;
-        }
-        while (p->next_merge != i && i < p->fail_at && !p->cancelled)
-            pthread_cond_wait(&p->merged, &p->lock);
-        if (p->next_merge == i && i < p->fail_at && !p->cancelled) {
-            merge_sample(w);
-            ++p->next_merge;
-            if (e->progress && e->progress(p->next_merge, e->samples, e->progress_user) != 0)
-                p->cancelled = 1;
-            pthread_cond_broadcast(&p->merged);
-        }
-        pthread_mutex_unlock(&p->lock);
+        w->r = NULL;
+        pthread_cond_broadcast(&p->changed);
     }
+    pthread_mutex_unlock(&p->lock);
     return NULL;
 }
 
-static fd_status worker_setup(worker *w, pass *p, uint64_t *counts)
+static fd_status worker_setup(worker *w, pass *p)
 {
     fd_ensemble *e = p->e;
     const fd_allocator hook = {e->alloc};
     memset(w, 0, sizeof *w);
     w->p = p;
-    w->hx.count = counts;
-    w->hv.count = counts + e->bins;
-    w->hx.lo = e->hist_x.lo;
-    w->hx.width = e->hist_x.width;
-    w->hv.lo = e->hist_v.lo;
-    w->hv.width = e->hist_v.width;
     fd_status st = fd_forcing_clone(e->load, &w->load);
     if (st == FD_OK)
         st = fd_driver_create(&w->driver, e->model, e->dt, &hook);
@@ -438,46 +453,82 @@ static size_t thread_count(const fd_ensemble *e, size_t work)
     return n < work ? n : work;
 }
 
+/* Everything a pass allocates, in one place so that one path frees it. */
+typedef struct pass_memory {
+    worker *workers;
+    pthread_t *tids;
+    result *results;
+    result **pointers; /* slot[] then spare[] */
+    double *rows;
+    uint64_t *counts;
+} pass_memory;
+
+static void pass_memory_free(const fd_alloc_fns *fns, pass_memory *m)
+{
+    fd__free(fns, m->workers);
+    fd__free(fns, m->tids);
+    fd__free(fns, m->results);
+    fd__free(fns, m->pointers);
+    fd__free(fns, m->rows);
+    fd__free(fns, m->counts);
+}
+
 static fd_status run_pass(fd_ensemble *e, pass_kind kind, size_t end, size_t first_row)
 {
     const size_t nthreads = thread_count(e, end);
+    const size_t slots = 2 * nthreads;
     pass p = {
         .e = e, .kind = kind, .end = end, .first_row = first_row, .fail_at = end,
-        .fail_status = FD_OK,
+        .fail_status = FD_OK, .slots = slots,
         .x_min = INFINITY, .x_max = -INFINITY, .v_min = INFINITY, .v_max = -INFINITY,
     };
-    /* Per worker: the worker, its row buffer, its two histograms. */
-    worker *workers = fd__alloc_array(&e->alloc, nthreads, sizeof(worker));
-    if (workers)
-        memset(workers, 0, nthreads * sizeof(worker));
-    double *buffers = fd__alloc_array(&e->alloc, nthreads, 2 * e->rows * sizeof(double));
-    uint64_t *counts = fd__alloc_array(&e->alloc, nthreads, 2 * e->bins * sizeof(uint64_t));
-    pthread_t *tids = fd__alloc_array(&e->alloc, nthreads, sizeof(pthread_t));
-    fd_status st = workers && buffers && counts && tids ? FD_OK : FD_ENOMEM;
+    pass_memory mem = {
+        .workers = fd__alloc_array(&e->alloc, nthreads, sizeof(worker)),
+        .tids = fd__alloc_array(&e->alloc, nthreads, sizeof(pthread_t)),
+        .results = fd__alloc_array(&e->alloc, slots, sizeof(result)),
+        .pointers = fd__alloc_array(&e->alloc, slots, 2 * sizeof(result *)),
+        .rows = fd__alloc_array(&e->alloc, slots, 2 * e->rows * sizeof(double)),
+        .counts = fd__alloc_array(&e->alloc, slots, 2 * e->bins * sizeof(uint64_t)),
+    };
+    fd_status st = mem.workers && mem.tids && mem.results && mem.pointers && mem.rows && mem.counts
+                       ? FD_OK
+                       : FD_ENOMEM;
     size_t ready = 0; /* workers set up, to be released */
-    while (st == FD_OK && ready < nthreads) {
-        worker *w = &workers[ready];
-        st = worker_setup(w, &p, counts + 2 * e->bins * ready);
-        w->xv = buffers + 2 * e->rows * ready;
-        if (st != FD_OK)
-            worker_release(w);
-        else
-            ++ready;
+    if (st == FD_OK) {
+        p.slot = mem.pointers;
+        p.spare = mem.pointers + slots;
+        for (size_t k = 0; k < slots; ++k) {
+            result *r = &mem.results[k];
+            memset(r, 0, sizeof *r);
+            r->xv = mem.rows + 2 * e->rows * k;
+            r->hx = (histogram){e->hist_x.lo, e->hist_x.width, mem.counts + 2 * e->bins * k, 0};
+            r->hv = (histogram){e->hist_v.lo, e->hist_v.width, r->hx.count + e->bins, 0};
+            p.slot[k] = NULL;
+            p.spare[k] = r;
+        }
+        p.nspare = slots;
+        while (st == FD_OK && ready < nthreads) {
+            st = worker_setup(&mem.workers[ready], &p);
+            if (st != FD_OK)
+                worker_release(&mem.workers[ready]);
+            else
+                ++ready;
+        }
     }
     if (st == FD_OK) {
         pthread_mutex_init(&p.lock, NULL);
-        pthread_cond_init(&p.merged, NULL);
+        pthread_cond_init(&p.changed, NULL);
         /* Worker 0 is this thread. A thread that cannot be started only
          * means fewer workers: the results do not depend on their number. */
         size_t started = 1;
         for (size_t k = 1; k < nthreads; ++k, ++started)
-            if (pthread_create(&tids[k], NULL, worker_main, &workers[k]) != 0)
+            if (pthread_create(&mem.tids[k], NULL, worker_main, &mem.workers[k]) != 0)
                 break;
-        worker_main(&workers[0]);
+        worker_main(&mem.workers[0]);
         for (size_t k = 1; k < started; ++k)
-            pthread_join(tids[k], NULL);
+            pthread_join(mem.tids[k], NULL);
         pthread_mutex_destroy(&p.lock);
-        pthread_cond_destroy(&p.merged);
+        pthread_cond_destroy(&p.changed);
         if (p.fail_at < end) {
             e->failed_sample = p.fail_at;
             st = p.fail_status;
@@ -486,7 +537,7 @@ static fd_status run_pass(fd_ensemble *e, pass_kind kind, size_t end, size_t fir
         }
     }
     for (size_t k = 0; k < ready; ++k)
-        worker_release(&workers[k]);
+        worker_release(&mem.workers[k]);
     if (st == FD_OK && kind == PASS_PILOT) {
         const double wx = p.x_max > p.x_min ? p.x_max - p.x_min : 1.0;
         const double wv = p.v_max > p.v_min ? p.v_max - p.v_min : 1.0;
@@ -495,10 +546,7 @@ static fd_status run_pass(fd_ensemble *e, pass_kind kind, size_t end, size_t fir
         e->v_lo = p.v_min - PILOT_MARGIN * wv;
         e->v_hi = p.v_max + PILOT_MARGIN * wv;
     }
-    fd__free(&e->alloc, tids);
-    fd__free(&e->alloc, counts);
-    fd__free(&e->alloc, buffers);
-    fd__free(&e->alloc, workers);
+    pass_memory_free(&e->alloc, &mem);
     return st;
 }
 
