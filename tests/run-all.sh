@@ -10,7 +10,7 @@
 set -u
 cd "$(dirname "$0")/.."
 sh .ci/ensure-packages.sh meson ninja-build pkg-config gcc g++ clang libc6-dev \
-    libcmocka-dev abigail-tools valgrind python3 || exit 1
+    libcmocka-dev abigail-tools valgrind python3 gnuplot-nox || exit 1
 
 status=0
 setup() { # DIR [meson options...]
