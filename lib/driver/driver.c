@@ -14,8 +14,6 @@
  * grows without bound, so such a step is refused up front. */
 #define RK4_STABILITY_LIMIT 2.785
 
-/* Step counts beyond 2^53 cannot be told apart in double time. */
-#define DRIVER_MAX_STEPS 9007199254740992.0
 
 static double fastest_rate(const fd_frac *op)
 {
@@ -105,10 +103,9 @@ fd_status fd_driver_set_bound(fd_driver *driver, double bound)
 {
     if (!driver)
         return FD_ENULL;
-    if (!isfinite(bound))
-        return FD_ENOTFINITE;
-    if (!(bound > 0.0))
-        return FD_EDOMAIN;
+    fd_status st = fd__bound_status(bound);
+    if (st != FD_OK)
+        return st;
     driver->bound = bound;
     return FD_OK;
 }
@@ -196,7 +193,7 @@ fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end)
     if (t_end < 0.0)
         return FD_EDOMAIN;
     const double steps = round(t_end / driver->dt);
-    if (!(steps <= DRIVER_MAX_STEPS) || steps > (double)SIZE_MAX)
+    if (!(steps <= FD_MAX_STEPS) || steps > (double)SIZE_MAX)
         return FD_ESIZE;
     return driver->method == FD_METHOD_RK4 ? run_rk4(driver, forcing, (size_t)steps)
                                            : run_newmark(driver, forcing, (size_t)steps);

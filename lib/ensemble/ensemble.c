@@ -28,7 +28,6 @@
 #define ENSEMBLE_MAX_BINS 1000000
 #define PILOT_SAMPLES 8
 #define PILOT_MARGIN 0.25
-#define DRIVER_MAX_STEPS 9007199254740992.0
 
 /* Running mean and sum of squared deviations (Welford / Chan). */
 typedef struct moments {
@@ -103,7 +102,7 @@ fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model, const f
         return FD_ENOTFINITE;
     if (!(dt > 0.0) || t_end < 0.0)
         return FD_EDOMAIN;
-    if (!(round(t_end / dt) <= DRIVER_MAX_STEPS))
+    if (!(round(t_end / dt) <= FD_MAX_STEPS))
         return FD_ESIZE;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
@@ -229,10 +228,9 @@ fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 {
     if (!e)
         return FD_ENULL;
-    if (!isfinite(bound))
-        return FD_ENOTFINITE;
-    if (!(bound > 0.0))
-        return FD_EDOMAIN;
+    fd_status st = fd__bound_status(bound);
+    if (st != FD_OK)
+        return st;
     e->bound = bound;
     return FD_OK;
 }

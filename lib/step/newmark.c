@@ -109,6 +109,15 @@ fd_status fd__newton_status(unsigned max_iter, double tol)
     return FD_OK;
 }
 
+fd_status fd__bound_status(double bound)
+{
+    if (!isfinite(bound))
+        return FD_ENOTFINITE;
+    if (!(bound > 0.0))
+        return FD_EDOMAIN;
+    return FD_OK;
+}
+
 fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double tol)
 {
     if (!stepper)
