@@ -22,6 +22,8 @@ int cli_output_open(cli_output *out, const char *cmd, const char *option, const 
         return CLI_EXIT_OK;
     }
     const size_t len = strlen(path);
+    if (len == 0)
+        return cli_usage_error(cmd, option, "needs a file name (or - for standard output)");
     out->final_path = malloc(len + 1);
     out->temp_path = malloc(len + sizeof ".tmp.XXXXXX");
     if (!out->final_path || !out->temp_path) {

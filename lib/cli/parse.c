@@ -57,7 +57,8 @@ static int assign(const char *cmd, const cli_option *opt, const char *value)
         return CLI_EXIT_OK;
     case CLI_COUNT:
         if (!parse_u64(value, &u) || u > SIZE_MAX)
-            return cli_usage_error(cmd, opt->name, "'%s' is not a whole number >= 0", value);
+            return cli_usage_error(cmd, opt->name, "'%s' is not a whole number in 0 .. %zu", value,
+                                   (size_t)SIZE_MAX);
         *(size_t *)opt->target = (size_t)u;
         return CLI_EXIT_OK;
     case CLI_U64:

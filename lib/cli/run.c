@@ -12,6 +12,9 @@
  * 16 bytes and its sums O(N^2) work (1e7 steps: 160 MB, ~5e13 operations). */
 #define CLI_MAX_STEPS 1e10
 #define CLI_MAX_GL_STEPS 1e7
+/* A spectral load costs 7 flops per harmonic per grid point and 40 bytes per
+ * harmonic: a million is already 40 MB and ~1e12 operations per 200 s run. */
+#define CLI_MAX_HARMONICS 1000000
 /* RK4 is stable while r dt <= 2.785; the default log grid stays below. */
 #define RK4_LIMIT 2.785
 #define LOG_GRID_RDT 2.5
@@ -64,7 +67,7 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"},
         {"S0", CLI_DOUBLE, &run->S0, "noise power spectral density, > 0"},
         {"dw", CLI_DOUBLE, &run->dw, "spectral frequency step, > 0"},
-        {"M", CLI_COUNT, &run->M, "number of spectral harmonics, >= 1"},
+        {"M", CLI_COUNT, &run->M, "number of spectral harmonics, 1 .. 1000000"},
         {"seed", CLI_U64, &run->seed, "random seed (sample i of an ensemble uses (seed, i))"},
         {"bound", CLI_DOUBLE, &run->bound, "divergence bound on |x| and |v|, > 0"},
         {"newton", CLI_COUNT, &run->newton, "GL only: Newton iterations per step (0 = paper)"},
@@ -238,9 +241,9 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
         strcmp(run->forcing, "white") != 0)
         return cli_usage_error(cmd, "forcing", "unknown forcing '%s' (harmonic | spectral | white)",
                                run->forcing);
-    if (strcmp(run->forcing, "spectral") == 0 && run->M > FD_FORCING_MAX_HARMONICS)
-        return cli_usage_error(cmd, "M", "at most %zu harmonics, got %zu",
-                               (size_t)FD_FORCING_MAX_HARMONICS, run->M);
+    if (strcmp(run->forcing, "spectral") == 0 && run->M > CLI_MAX_HARMONICS)
+        return cli_usage_error(cmd, "M", "at most %d harmonics, got %zu", CLI_MAX_HARMONICS,
+                               run->M);
 
     fd_frac *op = NULL;
     int rc = build_operator(cmd, run, &op);

@@ -80,6 +80,9 @@ expect_usage "GL step count needs absurd memory" "--t-end" --forcing harmonic --
 expect_usage "dt beyond RK4 stability" "--dt" $h --dt 0.01
 expect_usage "newton with RK4" "--newton" $h --newton 3
 expect_usage "output directory missing" "--out" $h --out "$tmp/no/such/dir/x.csv"
+expect_usage "empty output name" "--out" $h --out ""
+expect_usage "absurd harmonic count" "--M" --t-end 1 --M 10000000
+expect_usage "count beyond 64 bits" "--every" $h --every 99999999999999999999
 
 # Divergence: exit 3, no file, and an existing file is left untouched.
 echo keep >"$tmp/keep.csv"
