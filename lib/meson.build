@@ -12,6 +12,7 @@ fd_sources = files(
   'frac/maxwell.c',
   'model/duffing.c',
   'rng/rng.c',
+  'step/etd4.c',
   'step/newmark.c',
   'step/rk4.c',
 )

@@ -26,6 +26,7 @@ endforeach
 # Heavier numerical comparisons: every build runs them, valgrind does not.
 numerics_tests = {
   'methods': 'unit/test_methods.c',
+  'etd4': 'unit/test_etd4.c',
 }
 foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep])

@@ -3,9 +3,11 @@
  * @file driver.h
  * @brief Advance a Duffing model to t_end, with output and a divergence check.
  *
- * The driver picks the integrator from the model's operator: RK4 on the
- * Maxwell bank's augmented ODE system, linear-acceleration Newmark on the GL
- * series. Every run starts from the model's initial state at t = 0 and
+ * The driver picks the integrator from the model's operator: on a Maxwell
+ * bank, classic RK4 if it is stable there (r_max dt <= 2.785 for the fastest
+ * state rate r_max), else ETD-RK4 (fd_etd4), which is stable for any bank;
+ * linear-acceleration Newmark on the GL series. fd_driver_set_method()
+ * chooses explicitly. Every run starts from the model's initial state at t = 0 and
  * takes N = round(t_end / dt) steps of dt. Every `every`-th state, from
  * step 0 (t = 0) on, goes to the output callback. After each step the state
  * is checked: not finite, or |x| or |x'| above the bound (default 1e10),
@@ -29,8 +31,9 @@ typedef int (*fd_output_fn)(double t, double x, double v, void *user);
 
 /** Integration methods. Values only grow. */
 typedef enum fd_method {
-    FD_METHOD_RK4 = 1,    /**< classic RK4 on the Maxwell-bank system */
-    FD_METHOD_NEWMARK = 2 /**< linear-acceleration Newmark on the GL series */
+    FD_METHOD_RK4 = 1,     /**< classic RK4 on the Maxwell-bank system */
+    FD_METHOD_NEWMARK = 2, /**< linear-acceleration Newmark on the GL series */
+    FD_METHOD_ETDRK4 = 3   /**< exponential RK4 on the Maxwell-bank system (fd_etd4) */
 } fd_method;
 
 /** Opaque driver. */
@@ -38,11 +41,8 @@ typedef struct fd_driver fd_driver;
 
 /**
  * Driver for `model` with step dt. The model is borrowed: it must outlive the
- * driver and not change while a run is in progress. With a Maxwell bank,
- * RK4 is stable only if r_max dt <= 2.785 for the fastest state rate r_max
- * (y_max^2); a larger dt is refused rather than left to blow up.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt); FD_EDOMAIN (dt <= 0, or dt
- *         beyond RK4's stability limit for the bank); FD_ENOMEM.
+ * driver and not change while a run is in progress.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt); FD_EDOMAIN (dt <= 0); FD_ENOMEM.
  */
 FD_API fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
                                   const fd_allocator *alloc);
@@ -50,8 +50,16 @@ FD_API fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, doub
 /** Free the driver and set `*driver` to NULL. NULL and `*driver == NULL` are no-ops. */
 FD_API void fd_driver_free(fd_driver **driver);
 
-/** @return FD_OK and the method the model's operator implies; FD_ENULL. */
+/** @return FD_OK and the method in use; FD_ENULL. */
 FD_API fd_status fd_driver_method(const fd_driver *driver, fd_method *method);
+
+/**
+ * Choose the integration method.
+ * @return FD_OK; FD_ENULL; FD_EBACKEND (Newmark for a Maxwell bank, or RK4 or
+ *         ETD-RK4 for a GL operator); FD_EDOMAIN (RK4 where r_max dt > 2.785:
+ *         it would be unstable); FD_ESIZE (an unknown method).
+ */
+FD_API fd_status fd_driver_set_method(fd_driver *driver, fd_method method);
 
 /**
  * Send every `every`-th state (every >= 1) to `fn` (NULL: no output).

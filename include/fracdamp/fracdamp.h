@@ -18,6 +18,7 @@
 #include "forcing.h"
 #include "duffing.h"
 #include "rk4.h"
+#include "etd4.h"
 #include "newmark.h"
 #include "driver.h"
 #include "ensemble.h"

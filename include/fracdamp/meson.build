@@ -17,6 +17,7 @@ fd_public_headers = files(
   'driver.h',
   'duffing.h',
   'ensemble.h',
+  'etd4.h',
   'export.h',
   'forcing.h',
   'frac.h',

@@ -6,12 +6,13 @@
 #include "../frac/frac_impl.h"
 #include "../step/step_internal.h"
 #include "fracdamp/driver.h"
+#include "fracdamp/etd4.h"
 #include "fracdamp/newmark.h"
 #include "fracdamp/rk4.h"
 
 /* Classic RK4 is stable for a decay rate r only while r dt <= 2.785 (the
- * real-axis end of its stability region); a Maxwell state faster than that
- * grows without bound, so such a step is refused up front. */
+ * real-axis end of its stability region); with a faster Maxwell state the
+ * driver uses ETD-RK4, which integrates the decay exactly. */
 #define RK4_STABILITY_LIMIT 2.785
 
 
@@ -49,8 +50,6 @@ fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
     fd_frac_backend backend;
     fd_duffing_operator(model, &op);
     fd_frac_get_backend(op, &backend);
-    if (backend == FD_FRAC_MAXWELL && fastest_rate(op) * dt > RK4_STABILITY_LIMIT)
-        return FD_EDOMAIN;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_driver *d = fns.malloc_fn(sizeof *d, fns.user);
@@ -59,7 +58,9 @@ fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
     *d = (fd_driver){
         .alloc = fns,
         .model = model,
-        .method = backend == FD_FRAC_MAXWELL ? FD_METHOD_RK4 : FD_METHOD_NEWMARK,
+        .method = backend == FD_FRAC_GL                                   ? FD_METHOD_NEWMARK
+                  : fastest_rate(op) * dt <= RK4_STABILITY_LIMIT ? FD_METHOD_RK4
+                                                                 : FD_METHOD_ETDRK4,
         .dt = dt,
         .bound = 1e10,
         .every = 1,
@@ -84,6 +85,36 @@ fd_status fd_driver_method(const fd_driver *driver, fd_method *method)
     if (!driver || !method)
         return FD_ENULL;
     *method = driver->method;
+    return FD_OK;
+}
+
+fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
+{
+    if (!driver)
+        return FD_ENULL;
+    const fd_frac *op;
+    fd_frac_backend backend;
+    fd_duffing_operator(driver->model, &op);
+    fd_frac_get_backend(op, &backend);
+    switch (method) {
+    case FD_METHOD_NEWMARK:
+        if (backend != FD_FRAC_GL)
+            return FD_EBACKEND;
+        break;
+    case FD_METHOD_RK4:
+        if (backend != FD_FRAC_MAXWELL)
+            return FD_EBACKEND;
+        if (fastest_rate(op) * driver->dt > RK4_STABILITY_LIMIT)
+            return FD_EDOMAIN;
+        break;
+    case FD_METHOD_ETDRK4:
+        if (backend != FD_FRAC_MAXWELL)
+            return FD_EBACKEND;
+        break;
+    default:
+        return FD_ESIZE;
+    }
+    driver->method = method;
     return FD_OK;
 }
 
@@ -137,26 +168,31 @@ static fd_status driver_visit(fd_driver *d, size_t step, double x, double v)
     return FD_OK;
 }
 
-static fd_status run_rk4(fd_driver *d, fd_forcing *forcing, size_t steps)
+/* RK4 or ETD-RK4 on the Maxwell-bank state z = [x, v, u_1 .. u_n]. */
+static fd_status run_bank(fd_driver *d, fd_forcing *forcing, size_t steps)
 {
     const fd_allocator hook = {d->alloc};
     fd_rk4 *rk = NULL;
+    fd_etd4 *etd = NULL;
     size_t dim = 0;
     fd_duffing_state_size(d->model, &dim);
     fd_status st = FD_ENOMEM;
     double *z = fd__alloc_array(&d->alloc, dim, sizeof(double));
     if (z)
-        st = fd_rk4_create_duffing(&rk, d->model, forcing, &hook);
+        st = d->method == FD_METHOD_RK4 ? fd_rk4_create_duffing(&rk, d->model, forcing, &hook)
+                                         : fd_etd4_create(&etd, d->model, forcing, &hook);
     if (st == FD_OK) {
         fd_duffing_initial_state(d->model, dim, z);
         st = driver_visit(d, 0, z[0], z[1]);
         for (size_t i = 1; i <= steps && st == FD_OK; ++i) {
-            st = fd_rk4_step(rk, (double)(i - 1) * d->dt, d->dt, z);
+            const double t = (double)(i - 1) * d->dt;
+            st = rk ? fd_rk4_step(rk, t, d->dt, z) : fd_etd4_step(etd, t, d->dt, z);
             if (st == FD_OK)
                 st = driver_visit(d, i, z[0], z[1]);
         }
     }
     fd_rk4_free(&rk);
+    fd_etd4_free(&etd);
     fd__free(&d->alloc, z);
     return st;
 }
@@ -195,8 +231,8 @@ fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end)
     const double steps = round(t_end / driver->dt);
     if (!(steps <= FD_MAX_STEPS) || steps > (double)SIZE_MAX)
         return FD_ESIZE;
-    return driver->method == FD_METHOD_RK4 ? run_rk4(driver, forcing, (size_t)steps)
-                                           : run_newmark(driver, forcing, (size_t)steps);
+    return driver->method == FD_METHOD_NEWMARK ? run_newmark(driver, forcing, (size_t)steps)
+                                               : run_bank(driver, forcing, (size_t)steps);
 }
 
 fd_status fd_driver_state(const fd_driver *driver, double *t, double *x, double *v)

@@ -138,6 +138,21 @@ static fd_status run_steppers(const fd_allocator *alloc)
         st = fd_newmark_create(&nm, m, f, 0.01, alloc);
     for (int i = 0; i < 1100 && st == FD_OK; ++i)
         st = fd_newmark_step(nm);
+    fd_frac *bank = NULL;
+    fd_duffing *mb = NULL;
+    fd_etd4 *etd = NULL;
+    double zb[6] = {0.1, 0.0, 0.0, 0.0, 0.0, 0.0};
+    if (st == FD_OK)
+        st = fd_frac_create_maxwell_log(&bank, 0.5, 4, 1e-2, 1e3, alloc);
+    if (st == FD_OK)
+        st = fd_duffing_create(&mb, 1.0, 1.0, 1.0, bank, alloc);
+    if (st == FD_OK)
+        st = fd_etd4_create(&etd, mb, f, alloc);
+    if (st == FD_OK)
+        st = fd_etd4_step(etd, 0.0, 0.01, zb);
+    fd_etd4_free(&etd);
+    fd_duffing_free(&mb);
+    fd_frac_free(&bank);
     fd_newmark_free(&nm);
     fd_duffing_free(&m);
     fd_frac_free(&gl);
@@ -256,7 +271,7 @@ static void models_and_drivers_survive_every_failure(void **state)
 static void steppers_survive_every_failure(void **state)
 {
     (void)state;
-    inject(run_steppers, 1 + 2 + 3 + 3 + 4);
+    inject(run_steppers, 1 + 2 + 3 + 3 + 4 + 3 + 2 + 2);
 }
 
 static void noise_and_ensemble_survive_every_failure(void **state)

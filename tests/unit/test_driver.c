@@ -133,8 +133,8 @@ static void driver_rejects_bad_input(void **state)
     assert_status(fd_driver_create(&d, m, 0.0, NULL), FD_EDOMAIN);
     assert_status(fd_driver_create(&d, m, -1.0, NULL), FD_EDOMAIN);
     assert_status(fd_driver_create(&d, m, NAN, NULL), FD_ENOTFINITE);
-    /* Paper grid: r_max = 400, so RK4 needs dt <= 2.785 / 400 = 0.00696. */
-    assert_status(fd_driver_create(&d, m, 0.007, NULL), FD_EDOMAIN);
+    /* Paper grid: r_max = 400, so RK4 needs dt <= 2.785 / 400 = 0.00696;
+     * beyond, the driver takes ETD-RK4 (tests/unit/test_etd4.c). */
     assert_ptr_equal(d, (fd_driver *)(uintptr_t)0x1234);
     assert_ok(fd_driver_create(&d, m, 0.005, NULL));
     fd_method method;

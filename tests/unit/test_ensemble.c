@@ -342,13 +342,15 @@ static void ensemble_rejects_bad_input(void **state)
     assert_status(fd_ensemble_failed_sample(e, &failed), FD_ESTATE);
     fd_ensemble_free(&e);
     fd_ensemble_free(NULL);
-    /* RK4 stability applies to the ensemble's dt as to the driver's. */
+    /* Beyond RK4's stability limit the ensemble, like the driver, uses
+     * ETD-RK4 rather than refusing. */
     fd_frac *paper = NULL;
     fd_duffing *pm = NULL;
     assert_ok(fd_frac_create_maxwell_grid(&paper, 0.5, FD_FRAC_GRID_PAPER, NULL));
     assert_ok(fd_duffing_create(&pm, 1, 1, 1, paper, NULL));
     assert_ok(fd_ensemble_create(&e, pm, r.load, 0.01, 1.0, NULL));
-    assert_status(fd_ensemble_run(e), FD_EDOMAIN);
+    assert_ok(fd_ensemble_set_samples(e, 2));
+    assert_ok(fd_ensemble_run(e));
     fd_ensemble_free(&e);
     fd_duffing_free(&pm);
     fd_frac_free(&paper);

@@ -1,0 +1,193 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * ETD-RK4 (Cox & Matthews, J. Comput. Phys. 176, 2002) on z' = L z + N(t, z)
+ * with L = diag(0, 0, -r_1 .. -r_n). For a component with L = lambda and
+ * z = lambda h:
+ *     a = e^(z/2) u + Q N(u),        b = e^(z/2) u + Q N(a),
+ *     c = e^(z/2) a + Q (2 N(b) - N(u)),
+ *     u+ = e^z u + f1 N(u) + 2 f2 (N(a) + N(b)) + f3 N(c),
+ * Q = (h/2) phi_1(z/2), f1 = h (phi_1 - 3 phi_2 + 4 phi_3),
+ * f2 = h (phi_2 - 2 phi_3), f3 = h (-phi_2 + 4 phi_3), all at z.
+ * At lambda = 0: Q = h/2 and f1 = f2 = f3 = h/6, which is classic RK4; so
+ * x and x' follow classic RK4, and for the states N is simply x'.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "../forcing/forcing_impl.h"
+#include "../frac/frac_impl.h"
+#include "../model/duffing_impl.h"
+#include "fracdamp/etd4.h"
+
+struct fd_etd4 {
+    fd_alloc_fns alloc;
+    double c, omega0_sq, eps, load_scale, x0, k_elastic, k_viscous;
+    size_t n;
+    fd_forcing *forcing;
+    /* One block of 11 n: rate, weight; the per-h coefficients E, E2, Q,
+     * f1, f2, f3; the stage states ua, ub, uc. */
+    double *rate, *weight, *E, *E2, *Q, *f1, *f2, *f3, *ua, *ub, *uc;
+    double h_cached; /* step the coefficients belong to; 0 = none */
+};
+
+/* phi_1, phi_2, phi_3 at z <= 0 (real). */
+static void phi123(double z, double *p1, double *p2, double *p3)
+{
+    if (fabs(z) < 1.0) {
+        /* phi_k(z) = sum_n z^n / (n + k)!; 20 terms give < 1e-19 at |z| < 1. */
+        double s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        double term1 = 1.0, term2 = 0.5, term3 = 1.0 / 6.0; /* z^0 / k! */
+        for (int n = 0; n < 20; ++n) {
+            s1 += term1;
+            s2 += term2;
+            s3 += term3;
+            term1 *= z / (double)(n + 2);
+            term2 *= z / (double)(n + 3);
+            term3 *= z / (double)(n + 4);
+        }
+        *p1 = s1;
+        *p2 = s2;
+        *p3 = s3;
+        return;
+    }
+    /* phi_{k+1} = (phi_k - 1/k!) / z from phi_0 = e^z: for |z| >= 1 the
+     * subtractions lose at most a few bits. */
+    *p1 = expm1(z) / z;
+    *p2 = (*p1 - 1.0) / z;
+    *p3 = (*p2 - 0.5) / z;
+}
+
+static void etd4_prepare(fd_etd4 *s, double h)
+{
+    for (size_t j = 0; j < s->n; ++j) {
+        const double z = -s->rate[j] * h;
+        double p1, p2, p3, q1, q2, q3;
+        phi123(z, &p1, &p2, &p3);
+        phi123(0.5 * z, &q1, &q2, &q3);
+        s->E[j] = exp(z);
+        s->E2[j] = exp(0.5 * z);
+        s->Q[j] = 0.5 * h * q1;
+        s->f1[j] = h * (p1 - 3.0 * p2 + 4.0 * p3);
+        s->f2[j] = h * (p2 - 2.0 * p3);
+        s->f3[j] = h * (-p2 + 4.0 * p3);
+    }
+    s->h_cached = h;
+}
+
+fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *forcing,
+                         const fd_allocator *alloc)
+{
+    if (!out || !model)
+        return FD_ENULL;
+    const fd_frac *op = model->op;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    const fd_maxwell *mw = &op->b.mw;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_etd4 *s = fns.malloc_fn(sizeof *s, fns.user);
+    if (!s)
+        return FD_ENOMEM;
+    double *block = fd__alloc_array(&fns, mw->n, 11 * sizeof(double));
+    if (!block) {
+        fns.free_fn(s, fns.user);
+        return FD_ENOMEM;
+    }
+    const size_t n = mw->n;
+    *s = (fd_etd4){
+        .alloc = fns,
+        .c = model->c,
+        .omega0_sq = model->omega0 * model->omega0,
+        .eps = model->eps,
+        .load_scale = model->load_scale,
+        .x0 = model->x0,
+        .k_elastic = mw->k_elastic,
+        .k_viscous = mw->k_viscous,
+        .n = n,
+        .forcing = forcing,
+        .rate = block,
+        .weight = block + n,
+        .E = block + 2 * n,
+        .E2 = block + 3 * n,
+        .Q = block + 4 * n,
+        .f1 = block + 5 * n,
+        .f2 = block + 6 * n,
+        .f3 = block + 7 * n,
+        .ua = block + 8 * n,
+        .ub = block + 9 * n,
+        .uc = block + 10 * n,
+    };
+    memcpy(s->rate, mw->rate, n * sizeof(double));
+    memcpy(s->weight, mw->weight, n * sizeof(double));
+    *out = s;
+    return FD_OK;
+}
+
+void fd_etd4_free(fd_etd4 **stepper)
+{
+    if (!stepper || !*stepper)
+        return;
+    fd_etd4 *s = *stepper;
+    const fd_alloc_fns fns = s->alloc;
+    fd__free(&fns, s->rate);
+    fns.free_fn(s, fns.user);
+    *stepper = NULL;
+}
+
+/* x'' = s f - c D^a x - q(x) at a stage (x, v, u). */
+static double accel(const fd_etd4 *s, double load, double x, double v, const double *u)
+{
+    double bank = 0.0;
+    for (size_t j = 0; j < s->n; ++j)
+        bank += s->weight[j] * u[j];
+    const double dax = bank + s->k_elastic * (x - s->x0) + s->k_viscous * v;
+    return load - s->c * dax - (s->omega0_sq + s->eps * x * x) * x;
+}
+
+fd_status fd_etd4_step(fd_etd4 *s, double t, double h, double *z)
+{
+    if (!s || !z)
+        return FD_ENULL;
+    if (!isfinite(t) || !isfinite(h))
+        return FD_ENOTFINITE;
+    if (!(h > 0.0))
+        return FD_EDOMAIN;
+    if (h != s->h_cached)
+        etd4_prepare(s, h);
+    double load[3] = {0.0, 0.0, 0.0};
+    if (s->forcing) {
+        fd__forcing_step_loads(s->forcing, t, h, load);
+        for (int k = 0; k < 3; ++k)
+            load[k] *= s->load_scale;
+    }
+    const size_t n = s->n;
+    const double half = 0.5 * h;
+    double *u = z + 2, *ua = s->ua, *ub = s->ub, *uc = s->uc;
+    const double x = z[0], v = z[1];
+
+    const double acc_u = accel(s, load[0], x, v, u);
+    const double xa = x + half * v, va = v + half * acc_u;
+    for (size_t j = 0; j < n; ++j)
+        ua[j] = s->E2[j] * u[j] + s->Q[j] * v;
+
+    const double acc_a = accel(s, load[1], xa, va, ua);
+    const double xb = x + half * va, vb = v + half * acc_a;
+    for (size_t j = 0; j < n; ++j)
+        ub[j] = s->E2[j] * u[j] + s->Q[j] * va;
+
+    const double acc_b = accel(s, load[1], xb, vb, ub);
+    const double xc = x + h * vb, vc = v + h * acc_b;
+    const double drive_c = 2.0 * vb - v;
+    for (size_t j = 0; j < n; ++j)
+        uc[j] = s->E2[j] * ua[j] + s->Q[j] * drive_c;
+
+    const double acc_c = accel(s, load[2], xc, vc, uc);
+    const double sixth = h / 6.0;
+    z[0] = x + sixth * (v + 2.0 * (va + vb) + vc);
+    z[1] = v + sixth * (acc_u + 2.0 * (acc_a + acc_b) + acc_c);
+    const double vab = va + vb;
+    for (size_t j = 0; j < n; ++j)
+        u[j] = s->E[j] * u[j] + s->f1[j] * v + 2.0 * s->f2[j] * vab + s->f3[j] * vc;
+    return FD_OK;
+}
