@@ -5,8 +5,8 @@
  *        with response statistics, on any number of threads.
  *
  * Sample i runs the model from its initial state under the load reseeded to
- * (seed, i) (fd_forcing_reseed), with the method the model's operator
- * implies (as fd_driver). The engine streams: its memory depends on the
+ * (seed, i) (fd_forcing_reseed), with the method fd_driver would choose
+ * (Newmark for GL; RK4 for a Maxwell bank, ETD-RK4 where RK4 is unstable). The engine streams: its memory depends on the
  * number of output rows and threads, never on N. Statistics:
  *
  * - per output row t_r = r K dt (every K steps from t = 0): the mean and the
@@ -107,8 +107,7 @@ FD_API fd_status fd_ensemble_set_progress(fd_ensemble *ensemble, fd_progress_fn 
  * Run all samples. Earlier results are discarded.
  * @return FD_OK; FD_ENULL; FD_EDIVERGED (a sample diverged: the smallest such
  *         index is in fd_ensemble_failed_sample, whatever the thread count);
- *         FD_ECANCELLED; FD_ENOMEM; FD_EDOMAIN (the model's method refuses
- *         dt, as fd_driver_create).
+ *         FD_ECANCELLED; FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_run(fd_ensemble *ensemble);
 
