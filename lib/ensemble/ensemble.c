@@ -548,13 +548,18 @@ static fd_status run_pass(fd_ensemble *e, pass_kind kind, size_t end, size_t fir
     return st;
 }
 
+/* Output rows per sample: every K-th of round(t_end / dt) steps, and t = 0. */
+static size_t row_count(const fd_ensemble *e)
+{
+    return (size_t)round(e->t_end / e->dt) / e->every + 1;
+}
+
 fd_status fd_ensemble_run(fd_ensemble *e)
 {
     if (!e)
         return FD_ENULL;
     release_results(e);
-    const size_t steps = (size_t)round(e->t_end / e->dt);
-    e->rows = steps / e->every + 1;
+    e->rows = row_count(e);
     /* First row r with r K dt >= t_stat (up to rounding of the grid). */
     const double r_stat = ceil(e->t_stat / (e->dt * (double)e->every) - 1e-9);
     const size_t first_row = r_stat > 0.0 ? (size_t)r_stat : 0;
@@ -601,8 +606,7 @@ fd_status fd_ensemble_rows(const fd_ensemble *e, size_t *rows)
 {
     if (!e || !rows)
         return FD_ENULL;
-    const size_t steps = (size_t)round(e->t_end / e->dt);
-    *rows = steps / e->every + 1;
+    *rows = row_count(e);
     return FD_OK;
 }
 
