@@ -5,6 +5,7 @@ examples = {
   'frac_accuracy': 'frac_accuracy.c',
   'duffing_methods': 'duffing_methods.c',
   'ensemble_variance': 'ensemble_variance.c',
+  'accuracy_study': 'accuracy_study.c',
 }
 example_exes = {}
 foreach name, source : examples

@@ -7,6 +7,7 @@ fd_sources = files(
   'driver/driver.c',
   'ensemble/ensemble.c',
   'forcing/forcing.c',
+  'frac/compact.c',
   'frac/frac.c',
   'frac/gl.c',
   'frac/maxwell.c',

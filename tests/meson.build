@@ -27,6 +27,7 @@ endforeach
 numerics_tests = {
   'methods': 'unit/test_methods.c',
   'etd4': 'unit/test_etd4.c',
+  'compact': 'unit/test_compact.c',
 }
 foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep])

@@ -29,6 +29,8 @@ samples are the first $ngl Maxwell samples, phase for phase); dt = 0.002,
 
 - Maxwell bank: RK4 on the paper's grid (200 steps on y in [0, 0.05], 100 on
   [0.05, 20], n = 300 states), $n samples per set.
+- Maxwell bank, compact: ours, \`--grid compact\` (kernel within 1e-6 of
+  t^-a/Gamma(1-a) on [dt, t_end], 20-27 states), ETD-RK4, $n samples per set.
 - GL-Newmark: Grunwald-Letnikov series with the linear-acceleration Newmark
   method (one history sum per step), $ngl samples per set.
 
@@ -38,12 +40,15 @@ samples are the first $ngl Maxwell samples, phase for phase); dt = 0.002,
 |---|---|---|---|---|---|
 MD
 for s in 1 2; do
-    for m in maxwell gl; do
-        k=$([ $m = maxwell ] && echo "$n" || echo "$ngl")
+    for m in maxwell compact gl; do
+        k=$([ $m = gl ] && echo "$ngl" || echo "$n")
         w=$(cat "$data/set${s}_$m.time")
-        one=$(cat "$data/set${s}_sample_$m.time")
-        name=$([ $m = maxwell ] && echo "Maxwell, paper grid" || echo "GL-Newmark")
-        echo "| $s | $name | $k | $(fmt "$w" %.1f) s | $(awk -v w="$w" -v t="$threads" -v k="$k" 'BEGIN { printf "%.3f", w * t / k }') s | $(fmt "$one" %.2f) s |"
+        case $m in
+        maxwell) name="Maxwell, paper grid"; one="$(fmt "$(cat "$data/set${s}_sample_maxwell.time")" %.2f) s" ;;
+        compact) name="Maxwell, compact bank"; one="-" ;;
+        gl) name="GL-Newmark"; one="$(fmt "$(cat "$data/set${s}_sample_gl.time")" %.2f) s" ;;
+        esac
+        echo "| $s | $name | $k | $(fmt "$w" %.1f) s | $(awk -v w="$w" -v t="$threads" -v k="$k" 'BEGIN { printf "%.3f", w * t / k }') s | $one |"
     done
 done
 cat <<MD
@@ -58,18 +63,21 @@ as t_end^2, the Maxwell bank's as t_end.
 
 Same samples for both methods (the first $ngl):
 
-| set | E[x^2] Maxwell | E[x^2] GL | difference | E[x'^2] Maxwell | E[x'^2] GL | difference |
-|---|---|---|---|---|---|---|
+| set | E[x^2] GL | paper grid | difference | compact | difference | E[x'^2] GL | paper grid | difference | compact | difference |
+|---|---|---|---|---|---|---|---|---|---|---|
 MD
 for s in 1 2; do
-    mx=$(m2 "$data/set${s}_stats_maxwell_sub.csv" 1) gx=$(m2 "$data/set${s}_stats_gl.csv" 1)
-    mv=$(m2 "$data/set${s}_stats_maxwell_sub.csv" 3) gv=$(m2 "$data/set${s}_stats_gl.csv" 3)
-    echo "| $s | $mx | $gx | $(rel "$mx" "$gx") | $mv | $gv | $(rel "$mv" "$gv") |"
+    gx=$(m2 "$data/set${s}_stats_gl.csv" 1) gv=$(m2 "$data/set${s}_stats_gl.csv" 3)
+    mx=$(m2 "$data/set${s}_stats_maxwell_sub.csv" 1) mv=$(m2 "$data/set${s}_stats_maxwell_sub.csv" 3)
+    cx=$(m2 "$data/set${s}_stats_compact_sub.csv" 1) cv=$(m2 "$data/set${s}_stats_compact_sub.csv" 3)
+    echo "| $s | $gx | $mx | $(rel "$mx" "$gx") | $cx | $(rel "$cx" "$gx") | $gv | $mv | $(rel "$mv" "$gv") | $cv | $(rel "$cv" "$gv") |"
 done
 cat <<MD
 
-All $n Maxwell samples: E[x^2] = $(m2 "$data/set1_stats_maxwell.csv" 1) (set 1), $(m2 "$data/set2_stats_maxwell.csv" 1) (set 2);
+All $n samples, paper grid: E[x^2] = $(m2 "$data/set1_stats_maxwell.csv" 1) (set 1), $(m2 "$data/set2_stats_maxwell.csv" 1) (set 2);
 E[x'^2] = $(m2 "$data/set1_stats_maxwell.csv" 3) (set 1), $(m2 "$data/set2_stats_maxwell.csv" 3) (set 2).
+All $n samples, compact bank: E[x^2] = $(m2 "$data/set1_stats_compact.csv" 1) (set 1), $(m2 "$data/set2_stats_compact.csv" 1) (set 2);
+E[x'^2] = $(m2 "$data/set1_stats_compact.csv" 3) (set 1), $(m2 "$data/set2_stats_compact.csv" 3) (set 2).
 
 ## Control: e0 = 0 against the exact linear variances
 
@@ -80,15 +88,19 @@ H(w) = 1 / (1 - w^2 + (iw)^a). 4 samples per method, $(awk -v T="$t_end" 'BEGIN 
     else printf "window [t_end / 2, t_end] (t_end is shorter than the load'"'"'s period %.2f s, so these 4 samples carry Monte Carlo error and a start-up transient: not a measure of the methods)", P
 }').
 
-| set (a) | var x exact | Maxwell | error | GL | error | var x' exact | Maxwell | error | GL | error |
-|---|---|---|---|---|---|---|---|---|---|---|
+| set (a) | quantity | exact | paper grid | error | compact | error | GL | error |
+|---|---|---|---|---|---|---|---|---|
 MD
 for s in 1 2; do
     a=$([ $s = 1 ] && echo 0.3 || echo 0.6)
-    ex=$(col "$data/set${s}_control_exact.csv" 1) ev=$(col "$data/set${s}_control_exact.csv" 2)
-    mx=$(col "$data/set${s}_control_maxwell.csv" 2) mv=$(col "$data/set${s}_control_maxwell.csv" 4)
-    gx=$(col "$data/set${s}_control_gl.csv" 2) gv=$(col "$data/set${s}_control_gl.csv" 4)
-    echo "| $s ($a) | $(fmt "$ex") | $(fmt "$mx") | $(rel "$mx" "$ex") | $(fmt "$gx") | $(rel "$gx" "$ex") | $(fmt "$ev") | $(fmt "$mv") | $(rel "$mv" "$ev") | $(fmt "$gv") | $(rel "$gv" "$ev") |"
+    for q in x v; do
+        ce=$([ $q = x ] && echo 1 || echo 2) cs=$([ $q = x ] && echo 2 || echo 4)
+        e=$(col "$data/set${s}_control_exact.csv" "$ce")
+        m=$(col "$data/set${s}_control_maxwell.csv" "$cs")
+        c=$(col "$data/set${s}_control_compact.csv" "$cs")
+        g=$(col "$data/set${s}_control_gl.csv" "$cs")
+        echo "| $s ($a) | var $q | $(fmt "$e") | $(fmt "$m") | $(rel "$m" "$e") | $(fmt "$c") | $(awk -v a="$c" -v b="$e" 'BEGIN { printf "%+.4f %%", 100 * (a / b - 1) }') | $(fmt "$g") | $(rel "$g" "$e") |"
+    done
 done
 cat <<MD
 

@@ -7,7 +7,8 @@
 #
 # usage: examples/paper/reproduce.sh [--samples N] [--gl-samples N]
 #            [--threads N] [--out DIR]
-#   --samples N     Maxwell-bank samples per parameter set (default 1000)
+#   --samples N     Maxwell-bank samples per parameter set (default 1000), with
+#                   the paper's grid and with the compact bank of ours
 #   --gl-samples N  GL-Newmark samples per set (default 100: a GL sample costs
 #                   ~3 s against ~0.2 s, so all 1000 would take ~55 minutes
 #                   on 2 cores; the first N samples have the same phases as
@@ -95,6 +96,12 @@ for s in "${sets[@]}"; do
     log "set $s: Maxwell bank on the GL samples ($gl_samples)"
     "$fracdamp" ensemble "${p[@]}" --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
         --out "$data/set${s}_moments_maxwell_sub.csv" --stats "$data/set${s}_stats_maxwell_sub.csv"
+    log "set $s: compact Maxwell bank (tol 1e-6), $samples samples"
+    run_timed "set${s}_compact" "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$samples" "${thread_opt[@]}" \
+        --every "$every" --out "$data/set${s}_moments_compact.csv" --pdf "$data/set${s}_pdf_compact.csv" \
+        --stats "$data/set${s}_stats_compact.csv"
+    "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
+        --out /dev/null --stats "$data/set${s}_stats_compact_sub.csv"
     log "set $s: GL-Newmark, $gl_samples samples"
     run_timed "set${s}_gl" "$fracdamp" ensemble "${p[@]}" --method gl --samples "$gl_samples" "${thread_opt[@]}" \
         --every "$every" --out "$data/set${s}_moments_gl.csv" --pdf "$data/set${s}_pdf_gl.csv" \
@@ -105,8 +112,10 @@ for s in "${sets[@]}"; do
     # vanish for every sample: 4 samples measure the method, not the draw.
     t_stat=$(awk -v T="$t_end" -v P="$period" 'BEGIN { s = T - P; printf "%.10f", (s > 0 ? s : T / 2) }')
     log "set $s: control run at e0 = 0"
-    for m in maxwell gl; do
-        "$fracdamp" ensemble --alpha "$a" --eps 0 "${common[@]}" --method $m --samples 4 "${thread_opt[@]}" \
+    for m in maxwell gl compact; do
+        how=(--method "$m")
+        [ $m = compact ] && how=(--method maxwell --grid compact)
+        "$fracdamp" ensemble --alpha "$a" --eps 0 "${common[@]}" "${how[@]}" --samples 4 "${thread_opt[@]}" \
             --every 5 --t-stat "$t_stat" --out /dev/null --stats "$data/set${s}_control_$m.csv"
     done
     awk -v a="$a" 'BEGIN {

@@ -108,6 +108,42 @@ FD_API fd_status fd_frac_create_maxwell_nodes(fd_frac **out, double alpha, size_
 FD_API fd_status fd_frac_create_maxwell_log(fd_frac **out, double alpha, size_t n, double y_min,
                                             double y_max, const fd_allocator *alloc);
 
+/** Most states a compact bank may have. */
+#define FD_FRAC_COMPACT_MAX_STATES 64
+/** Orders and tolerances a compact bank is built for. */
+#define FD_FRAC_COMPACT_MIN_ALPHA 0.02
+#define FD_FRAC_COMPACT_MAX_ALPHA 0.98
+#define FD_FRAC_COMPACT_MIN_TOL 1e-10
+
+/**
+ * Compact Maxwell bank: the fewest exponentials (found by a deterministic
+ * search) whose kernel sum_j w_j e^(-r_j t) matches t^(-a)/Gamma(1-a) to a
+ * relative error <= tol at every t in [dt, horizon] (checked on 4000
+ * log-spaced points; fd_frac_maxwell_kernel_error measures it). Trapezoid
+ * rule in ln r with analytic weights, the slow states merged into a few by a
+ * Gauss rule of their moments (positive weights: the damping stays
+ * passive), the fast ones folded into the viscous tail. Measured for
+ * horizon / dt = 1e5: 14-19 states at 1e-4, 19-28 at 1e-6, 26-34 at 1e-8
+ * over a in [0.05, 0.95] (docs/accuracy.md). Its fastest states have
+ * r dt ~ 6-22: step it with ETD-RK4 (fd_etd4; fd_driver does so).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (alpha outside
+ *         [0.02, 0.98], dt <= 0, horizon <= dt, tol outside [1e-10, 1));
+ *         FD_ESIZE (horizon / dt > 1e9, or tol needs more than
+ *         FD_FRAC_COMPACT_MAX_STATES states); FD_ENOMEM.
+ */
+FD_API fd_status fd_frac_create_maxwell_compact(fd_frac **out, double alpha, double dt,
+                                                double horizon, double tol,
+                                                const fd_allocator *alloc);
+
+/**
+ * Max relative error of the bank's kernel k_e + sum_j w_j e^(-r_j t) against
+ * t^(-a)/Gamma(1-a) over 4000 log-spaced t in [t_min, t_max].
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (t_min <= 0,
+ *         t_max <= t_min); FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_kernel_error(const fd_frac *op, double t_min, double t_max,
+                                              double *max_rel_err);
+
 /**
  * Maxwell bank on a named grid.
  * @return as fd_frac_create_maxwell_segments; FD_EDOMAIN for an unknown grid.

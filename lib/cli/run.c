@@ -57,7 +57,8 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"x0", CLI_DOUBLE, &run->x0, "initial displacement"},
         {"v0", CLI_DOUBLE, &run->v0, "initial velocity"},
         {"method", CLI_TEXT, &run->method, "maxwell (RK4 on a Maxwell bank) | gl (GL-Newmark)"},
-        {"grid", CLI_TEXT, &run->grid, "paper | log[:N[:YMIN:YMAX]] (Maxwell bank nodes)"},
+        {"grid", CLI_TEXT, &run->grid,
+         "paper | compact[:TOL] | log[:N[:YMIN:YMAX]] (Maxwell bank nodes)"},
         {"dt", CLI_DOUBLE, &run->dt, "time step, > 0"},
         {"t-end", CLI_DOUBLE, &run->t_end, "end time, >= 0"},
         {"every", CLI_COUNT, &run->every, "write every K-th step, >= 1"},
@@ -91,6 +92,8 @@ void cli_run_help(FILE *to)
                 "  --method maxwell --grid paper --dt 0.002 --t-end 200 --every 1\n"
                 "  --forcing spectral --S0 1/(2 pi) --dw 0.05 --M 500 --seed 1\n"
                 "  --amp 1 --omega 1 --bound 1e10 --newton 0. paper2: --alpha 0.6 --eps 4.\n"
+                "Grid compact: the fewest states whose kernel is within TOL (default 1e-6)\n"
+                "  of t^-a / Gamma(1-a) on [dt, t-end]; stepped by ETD-RK4.\n"
                 "Grid log: N nodes log-spaced on [YMIN, YMAX] with analytic tails; defaults\n"
                 "  N = 48, YMIN = 1e-4, YMAX = sqrt(2.5 / dt) (RK4-stable).\n");
 }
@@ -149,20 +152,47 @@ static int parse_log_grid(const char *spec, double dt, size_t *n, double *ymin, 
     return *end == '\0' && isfinite(*ymin) && isfinite(*ymax) && *ymin > 0.0 && *ymax > *ymin;
 }
 
+/* Parse "compact[:TOL]"; the default tolerance is 1e-6. */
+static int parse_compact_grid(const char *spec, double *tol)
+{
+    *tol = 1e-6;
+    if (strcmp(spec, "compact") == 0)
+        return 1;
+    if (strncmp(spec, "compact:", 8) != 0 || spec[8] == '\0')
+        return 0;
+    char *end;
+    *tol = strtod(spec + 8, &end);
+    return *end == '\0' && isfinite(*tol) && *tol >= FD_FRAC_COMPACT_MIN_TOL && *tol < 1.0;
+}
+
 static int build_operator(const char *cmd, const cli_run *run, fd_frac **op)
 {
     fd_status st;
+    double tol;
     if (strcmp(run->method, "gl") == 0) {
         st = fd_frac_create_gl(op, run->alpha, NULL);
     } else if (strcmp(run->grid, "paper") == 0) {
         st = fd_frac_create_maxwell_grid(op, run->alpha, FD_FRAC_GRID_PAPER, NULL);
+    } else if (strncmp(run->grid, "compact", 7) == 0) {
+        if (!parse_compact_grid(run->grid, &tol))
+            return cli_usage_error(cmd, "grid", "'%s': expected compact or compact:TOL with "
+                                                "1e-10 <= TOL < 1", run->grid);
+        if (!(run->t_end > run->dt))
+            return cli_usage_error(cmd, "grid", "a compact bank needs --t-end > --dt");
+        st = fd_frac_create_maxwell_compact(op, run->alpha, run->dt, run->t_end, tol, NULL);
+        if (st == FD_EDOMAIN)
+            return cli_usage_error(cmd, "alpha", "a compact bank needs 0.02 <= a <= 0.98, got %g",
+                                   run->alpha);
+        if (st == FD_ESIZE)
+            return cli_usage_error(cmd, "grid", "'%s' needs more than %d states for this "
+                                                "--t-end / --dt", run->grid, FD_FRAC_COMPACT_MAX_STATES);
     } else {
         size_t n;
         double ymin, ymax;
         if (!parse_log_grid(run->grid, run->dt, &n, &ymin, &ymax))
             return cli_usage_error(cmd, "grid",
-                                   "unknown grid '%s' (paper | log[:N[:YMIN:YMAX]], "
-                                   "2 <= N <= 100000, 0 < YMIN < YMAX)",
+                                   "unknown grid '%s' (paper | compact[:TOL] | "
+                                   "log[:N[:YMIN:YMAX]], 2 <= N <= 100000, 0 < YMIN < YMAX)",
                                    run->grid);
         st = fd_frac_create_maxwell_log(op, run->alpha, n, ymin, ymax, NULL);
     }
@@ -249,7 +279,9 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     int rc = build_operator(cmd, run, &op);
     if (rc != CLI_EXIT_OK)
         return rc;
-    if (!is_gl && run->dt > rk4_dt_limit(op)) {
+    /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
+     * Other banks are stepped by ETD-RK4 where RK4 would be unstable. */
+    if (!is_gl && strcmp(run->grid, "paper") == 0 && run->dt > rk4_dt_limit(op)) {
         rc = cli_usage_error(cmd, "dt",
                              "%g is beyond RK4's stability limit %.3g for this grid "
                              "(fastest Maxwell state); use a smaller --dt or another --grid",

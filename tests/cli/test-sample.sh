@@ -68,6 +68,9 @@ expect_usage "c < 0" "--c" $h --c -1
 expect_usage "unknown method" "--method" $h --method euler
 expect_usage "unknown grid" "--grid" $h --grid fine
 expect_usage "malformed log grid" "--grid" $h --grid log:1
+expect_usage "malformed compact grid" "--grid" $h --grid compact:abc
+expect_usage "compact tolerance out of range" "--grid" $h --grid compact:2
+expect_usage "compact bank for a tiny a" "--alpha" $h --grid compact --alpha 0.01
 expect_usage "unknown forcing" "--forcing" --forcing sawtooth
 expect_usage "spectral M = 0" "--M" --t-end 1 --M 0
 expect_usage "spectral dw = 0" "--dw" --t-end 1 --dw 0
@@ -147,7 +150,7 @@ within "$e" 0.005 && pass "GL amplitude at W = 0.7 within 0.5 % of |H| ($e)" ||
     fail "GL amplitude at W = 0.7 within 0.5 % of |H|" "relative error $e"
 for a in 0.3 0.6; do
     for W in 0.5 1.5 3; do
-        for m in gl "maxwell --grid log"; do
+        for m in gl "maxwell --grid log" "maxwell --grid compact"; do
             # shellcheck disable=SC2086
             "$bin" sample --method $m --alpha $a --eps 0 --forcing harmonic --omega $W \
                 --dt 0.005 --t-end 150 --every 2 --out "$tmp/h.csv"

@@ -25,7 +25,8 @@ for f in "$out"/fig*.png; do
     fi
 done
 [ $n -ge 12 ] || { echo "only $n figures"; status=1; }
-for section in "## Cost" "## Stationary second moments" "## Control: e0 = 0" "| 2 | GL-Newmark | 2 |"; do
+for section in "## Cost" "## Stationary second moments" "## Control: e0 = 0" "| 2 | GL-Newmark | 2 |" \
+    "| 2 | Maxwell, compact bank | 4 |"; do
     grep -qF -- "$section" "$out/report.md" || { echo "report.md lacks '$section'"; status=1; }
 done
 # Every table cell is filled: no empty "||" and no "nan".

@@ -160,6 +160,43 @@ static void linear_stationary_variance_matches_the_exact_value(void **state)
         }
 }
 
+static void compact_bank_variance_is_within_1e_4(void **state)
+{
+    (void)state;
+    /* The compact bank (tol 1e-6, horizon 200 s) at the paper's dt = 0.002
+     * under the paper's load (dw = 0.05, M = 500), window of one full load
+     * period [200 - 2 pi / dw, 200] so the random phases cancel (4 samples
+     * suffice, see above). Measured -1.5e-5 / -2.1e-5 (a = 0.3, x / x') and
+     * -7.0e-5 / -3.4e-5 (a = 0.6); the issue's bound is 1e-4. */
+    const double S0 = 1.0 / (2.0 * 3.141592653589793), dw = 0.05, T = 2.0 * 3.141592653589793 / dw;
+    const double as[] = {0.3, 0.6};
+    for (int ia = 0; ia < 2; ++ia) {
+        fd_frac *op = NULL;
+        assert_ok(fd_frac_create_maxwell_compact(&op, as[ia], 0.002, 200.0, 1e-6, NULL));
+        fd_duffing *m = NULL;
+        assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
+        fd_forcing *load = NULL;
+        assert_ok(fd_forcing_create_spectral(&load, S0, dw, 500, 0, 0, NULL));
+        fd_ensemble *e = NULL;
+        assert_ok(fd_ensemble_create(&e, m, load, 0.002, 200.0, NULL));
+        assert_ok(fd_ensemble_set_samples(e, 4));
+        assert_ok(fd_ensemble_set_every(e, 5));
+        assert_ok(fd_ensemble_set_window(e, 200.0 - T));
+        assert_ok(fd_ensemble_run(e));
+        double vx, vv, ex, ev;
+        assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, &vv));
+        exact_variances(as[ia], S0, dw, 500, &ex, &ev);
+        print_message("# compact bank, a = %.1f: var x %+.2e, var v %+.2e (relative error)\n",
+                      as[ia], vx / ex - 1.0, vv / ev - 1.0);
+        assert_close(vx, ex, 0.0, 1e-4);
+        assert_close(vv, ev, 0.0, 1e-4);
+        fd_ensemble_free(&e);
+        fd_forcing_free(&load);
+        fd_duffing_free(&m);
+        fd_frac_free(&op);
+    }
+}
+
 static void fixed_time_variance_is_within_monte_carlo_error(void **state)
 {
     (void)state;
@@ -207,6 +244,7 @@ int main(void)
         cmocka_unit_test(maxwell_converges_to_gl_as_the_bank_is_refined),
         cmocka_unit_test(linear_stationary_variance_matches_the_exact_value),
         cmocka_unit_test(fixed_time_variance_is_within_monte_carlo_error),
+        cmocka_unit_test(compact_bank_variance_is_within_1e_4),
     };
     return cmocka_run_group_tests_name("methods", tests, NULL, NULL);
 }
