@@ -34,7 +34,7 @@ libfracdamp = library('fracdamp', fd_sources,
 # library, so it can use nothing but the public API.
 fracdamp_exe = executable('fracdamp',
   files('cli/ensemble.c', 'cli/main.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
-        'cli/sample.c'),
+        'cli/sample.c', 'cli/table.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),
   dependencies: m_dep,

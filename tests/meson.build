@@ -15,6 +15,7 @@ unit_tests = {
   'driver': 'unit/test_driver.c',
   'noise': 'unit/test_noise.c',
   'ensemble': 'unit/test_ensemble.c',
+  'table': 'unit/test_table.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -106,3 +107,7 @@ test('cli_ensemble', sh,
 test('paper_pipeline', sh,
   args: [files('paper/test-reproduce.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'paper', timeout: 300, is_parallel: false)
+
+test('cli_file', sh,
+  args: [files('cli/test-file.sh'), fracdamp_exe],
+  suite: 'cli', protocol: 'tap', timeout: 300)

@@ -103,6 +103,29 @@ FD_API fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t 
  */
 FD_API fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out);
 
+/** Interpolation of a tabulated load. Values only grow. */
+typedef enum fd_interp {
+    FD_INTERP_LINEAR = 1, /**< piecewise linear: exact on linear data, second order */
+    FD_INTERP_CUBIC = 2   /**< natural cubic spline: C^2, fourth order inside the record */
+} fd_interp;
+
+/** Largest number of samples of a tabulated load (larger requests give FD_ESIZE). */
+#define FD_FORCING_MAX_SAMPLES ((size_t)1 << 28)
+
+/**
+ * Load tabulated at n >= 2 samples (t[i], f[i]), t strictly increasing,
+ * uniform or not (a recorded accelerogram, a measured force). Between
+ * samples it is interpolated, so RK4's half steps are well defined; outside
+ * [t[0], t[n-1]] the load is 0 (the record has not started or has ended).
+ * The arrays are copied.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (a t or f value); FD_EDOMAIN (t not
+ *         strictly increasing, unknown interp); FD_ESIZE (n < 2 or too large);
+ *         FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t,
+                                         const double *f, fd_interp interp,
+                                         const fd_allocator *alloc);
+
 /** Free the load and set `*forcing` to NULL. NULL and `*forcing == NULL` are no-ops. */
 FD_API void fd_forcing_free(fd_forcing **forcing);
 

@@ -25,6 +25,7 @@ typedef enum cli_kind {
     CLI_COUNT,  /* integer >= 0, as size_t */
     CLI_U64,    /* integer >= 0, as uint64_t */
     CLI_TEXT,   /* any string */
+    CLI_FLAG,   /* no value: sets an int to 1 */
 } cli_kind;
 
 typedef struct cli_option {
@@ -55,9 +56,10 @@ int cli_wants_help(int argc, char **argv, int first);
 typedef struct cli_run {
     const char *preset, *method, *grid, *forcing, *out;
     double alpha, c, omega0, eps, x0, v0;
-    double dt, t_end, amp, omega, S0, dw, bound;
+    double dt, t_end, amp, omega, S0, dw, bound, scale;
     size_t every, M, newton;
     uint64_t seed;
+    int base; /* --base: the record is a ground acceleration; load = -a_g */
 } cli_run;
 
 /* Defaults of the paper's first parameter set. */
@@ -74,8 +76,10 @@ int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run 
  * allocated. */
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing);
 
-/* The load the run options describe (sample 0 of seed --seed). */
-fd_status cli_build_load(const cli_run *run, fd_forcing **forcing);
+/* Read --forcing file:PATH (CSV "t,f"); exit code, with one line naming
+ * --forcing and the line number on error. */
+int cli_load_table(const char *cmd, const char *path, double scale, int base, double t_end,
+                   fd_forcing **forcing);
 
 /* Print the help of the run options to `to`. */
 void cli_run_help(FILE *to);

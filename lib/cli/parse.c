@@ -70,6 +70,8 @@ static int assign(const char *cmd, const cli_option *opt, const char *value)
     case CLI_TEXT:
         *(const char **)opt->target = value;
         return CLI_EXIT_OK;
+    case CLI_FLAG:
+        break;
     }
     return CLI_EXIT_USAGE;
 }
@@ -95,6 +97,12 @@ int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_optio
             fprintf(stderr, "fracdamp %s: unknown option '--%.*s' (see fracdamp %s --help)\n",
                     cmd, (int)len, name, cmd);
             return CLI_EXIT_USAGE;
+        }
+        if (opt->kind == CLI_FLAG) {
+            if (eq)
+                return cli_usage_error(cmd, opt->name, "takes no value");
+            *(int *)opt->target = 1;
+            continue;
         }
         const char *value;
         if (eq) {

@@ -40,6 +40,7 @@ void cli_run_defaults(cli_run *run)
         .S0 = 1.0 / (2.0 * 3.14159265358979323846),
         .dw = 0.05,
         .bound = 1e10,
+        .scale = 1.0,
         .every = 1,
         .M = 500,
         .seed = 1,
@@ -63,7 +64,10 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"t-end", CLI_DOUBLE, &run->t_end, "end time, >= 0"},
         {"every", CLI_COUNT, &run->every, "write every K-th step, >= 1"},
         {"forcing", CLI_TEXT, &run->forcing,
-         "harmonic | spectral (eq. 29: S0, dw, M) | white (variance 2 pi S0 / dt)"},
+         "harmonic | spectral (eq. 29: S0, dw, M) | white (variance 2 pi S0 / dt) |\n"
+         "             file:PATH (CSV 't,f', linear interpolation, must cover [0, t-end])"},
+        {"scale", CLI_DOUBLE, &run->scale, "file loads: multiply the values (e.g. 9.81: g to m/s^2)"},
+        {"base", CLI_FLAG, &run->base, "file loads: the record is a ground acceleration; load = -a_g"},
         {"amp", CLI_DOUBLE, &run->amp, "harmonic amplitude A of A cos(W t)"},
         {"omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"},
         {"S0", CLI_DOUBLE, &run->S0, "noise power spectral density, > 0"},
@@ -217,7 +221,7 @@ static double rk4_dt_limit(const fd_frac *op)
     return r_max > 0.0 ? RK4_LIMIT / r_max : INFINITY;
 }
 
-fd_status cli_build_load(const cli_run *run, fd_forcing **forcing)
+static fd_status cli_build_load(const cli_run *run, fd_forcing **forcing)
 {
     if (strcmp(run->forcing, "spectral") == 0)
         return fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed, 0, NULL);
@@ -267,18 +271,37 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
                                "%.3g GL steps exceed the limit of %.0e (GL needs O(N) memory "
                                "and O(N^2) work; use --method maxwell)",
                                steps, CLI_MAX_GL_STEPS);
+    const int from_file = strncmp(run->forcing, "file:", 5) == 0;
     if (strcmp(run->forcing, "harmonic") != 0 && strcmp(run->forcing, "spectral") != 0 &&
-        strcmp(run->forcing, "white") != 0)
-        return cli_usage_error(cmd, "forcing", "unknown forcing '%s' (harmonic | spectral | white)",
+        strcmp(run->forcing, "white") != 0 && !from_file)
+        return cli_usage_error(cmd, "forcing",
+                               "unknown forcing '%s' (harmonic | spectral | white | file:PATH)",
                                run->forcing);
+    if (from_file && run->forcing[5] == '\0')
+        return cli_usage_error(cmd, "forcing", "file: needs a path");
+    if (!(run->scale != 0.0))
+        return cli_usage_error(cmd, "scale", "must not be 0");
+    if ((run->base || run->scale != 1.0) && !from_file)
+        return cli_usage_error(cmd, run->base ? "base" : "scale", "applies to --forcing file:PATH only");
     if (strcmp(run->forcing, "spectral") == 0 && run->M > CLI_MAX_HARMONICS)
         return cli_usage_error(cmd, "M", "at most %d harmonics, got %zu", CLI_MAX_HARMONICS,
                                run->M);
 
+    /* A file is read before anything else is built: its errors are the
+     * user's to fix and name --forcing with a line number. */
+    fd_forcing *record = NULL;
+    if (from_file) {
+        int rc_file = cli_load_table(cmd, run->forcing + 5, run->scale, run->base, run->t_end,
+                                     &record);
+        if (rc_file != CLI_EXIT_OK)
+            return rc_file;
+    }
     fd_frac *op = NULL;
     int rc = build_operator(cmd, run, &op);
-    if (rc != CLI_EXIT_OK)
+    if (rc != CLI_EXIT_OK) {
+        fd_forcing_free(&record);
         return rc;
+    }
     /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
      * Other banks are stepped by ETD-RK4 where RK4 would be unstable. */
     if (!is_gl && strcmp(run->grid, "paper") == 0 && run->dt > rk4_dt_limit(op)) {
@@ -287,15 +310,21 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
                              "(fastest Maxwell state); use a smaller --dt or another --grid",
                              run->dt, rk4_dt_limit(op));
         fd_frac_free(&op);
+        fd_forcing_free(&record);
         return rc;
     }
     fd_status st = fd_duffing_create(model, run->c, run->omega0, run->eps, op, NULL);
     fd_frac_free(&op);
     if (st == FD_OK)
         st = fd_duffing_set_initial(*model, run->x0, run->v0);
-    if (st == FD_OK)
+    if (st == FD_OK && record) {
+        *forcing = record;
+        record = NULL;
+    } else if (st == FD_OK) {
         st = cli_build_load(run, forcing);
+    }
     if (st != FD_OK) {
+        fd_forcing_free(&record);
         fd_duffing_free(model);
         fprintf(stderr, "fracdamp %s: %s\n", cmd, fd_status_string(st));
         return CLI_EXIT_RUNTIME;

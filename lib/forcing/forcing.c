@@ -226,6 +226,106 @@ static uint64_t white_index(const fd_white *w, double t)
     return s > 0.0 ? (uint64_t)s : 0;
 }
 
+/* ---- Tabulated loads ---- */
+
+/* Natural cubic spline: second derivatives m with m_0 = m_{n-1} = 0 from the
+ * tridiagonal system h_{i-1} m_{i-1} + 2 (h_{i-1} + h_i) m_i + h_i m_{i+1}
+ * = 6 (slope_i - slope_{i-1}), solved by elimination (diagonally dominant,
+ * so no pivoting). `work` holds n doubles. */
+static void spline_second_derivatives(size_t n, const double *t, const double *f, double *m,
+                                      double *work)
+{
+    m[0] = m[n - 1] = 0.0;
+    if (n < 3)
+        return;
+    double *c = work; /* modified super-diagonal */
+    double prev_slope = (f[1] - f[0]) / (t[1] - t[0]);
+    for (size_t i = 1; i + 1 < n; ++i) {
+        const double h0 = t[i] - t[i - 1], h1 = t[i + 1] - t[i];
+        const double slope = (f[i + 1] - f[i]) / h1;
+        const double diag = 2.0 * (h0 + h1) - (i > 1 ? h0 * c[i - 1] : 0.0);
+        const double rhs = 6.0 * (slope - prev_slope) - (i > 1 ? h0 * m[i - 1] : 0.0);
+        c[i] = h1 / diag;
+        m[i] = rhs / diag;
+        prev_slope = slope;
+    }
+    for (size_t i = n - 2; i >= 1; --i)
+        m[i] -= c[i] * m[i + 1];
+}
+
+fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t, const double *f,
+                                  fd_interp interp, const fd_allocator *alloc)
+{
+    if (!out || !t || !f)
+        return FD_ENULL;
+    if (n < 2 || n > FD_FORCING_MAX_SAMPLES)
+        return FD_ESIZE;
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(t[i]) || !isfinite(f[i]))
+            return FD_ENOTFINITE;
+    for (size_t i = 1; i < n; ++i)
+        if (!(t[i] > t[i - 1]))
+            return FD_EDOMAIN;
+    if (interp != FD_INTERP_LINEAR && interp != FD_INTERP_CUBIC)
+        return FD_EDOMAIN;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    double *block = fd__alloc_array(&fns, n, 4 * sizeof(double));
+    if (!block)
+        return FD_ENOMEM;
+    fd_forcing *fc;
+    fd_status st = forcing_new(&fc, FD_FORCING_TABLE, &fns);
+    if (st != FD_OK) {
+        fd__free(&fns, block);
+        return st;
+    }
+    fd_table *tb = &fc->p.table;
+    tb->n = n;
+    tb->t = block;
+    tb->f = block + n;
+    tb->m = block + 2 * n;
+    tb->interp = interp;
+    tb->last = 0;
+    memcpy(tb->t, t, n * sizeof(double));
+    memcpy(tb->f, f, n * sizeof(double));
+    memset(tb->m, 0, n * sizeof(double));
+    if (interp == FD_INTERP_CUBIC)
+        spline_second_derivatives(n, tb->t, tb->f, tb->m, block + 3 * n);
+    *out = fc;
+    return FD_OK;
+}
+
+static double table_value(fd_table *tb, double t)
+{
+    if (!(t >= tb->t[0]) || !(t <= tb->t[tb->n - 1]))
+        return 0.0;
+    /* Steppers read in time order: try the previous interval and its
+     * neighbour before a binary search. */
+    size_t i = tb->last;
+    if (!(tb->t[i] <= t && t <= tb->t[i + 1])) {
+        if (i + 2 < tb->n && tb->t[i + 1] <= t && t <= tb->t[i + 2]) {
+            ++i;
+        } else {
+            size_t lo = 0, hi = tb->n - 1;
+            while (hi - lo > 1) {
+                const size_t mid = lo + (hi - lo) / 2;
+                if (tb->t[mid] <= t)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            i = lo;
+        }
+        tb->last = i;
+    }
+    const double h = tb->t[i + 1] - tb->t[i];
+    const double u = (t - tb->t[i]) / h, v = 1.0 - u;
+    double value = v * tb->f[i] + u * tb->f[i + 1];
+    if (tb->interp == FD_INTERP_CUBIC)
+        value += h * h / 6.0 * ((v * v * v - v) * tb->m[i] + (u * u * u - u) * tb->m[i + 1]);
+    return value;
+}
+
 /* ---- Common ---- */
 
 void fd_forcing_free(fd_forcing **forcing)
@@ -236,6 +336,8 @@ void fd_forcing_free(fd_forcing **forcing)
     const fd_alloc_fns fns = f->alloc;
     if (f->kind == FD_FORCING_SPECTRAL)
         fd__free(&fns, f->p.spectral.phase);
+    if (f->kind == FD_FORCING_TABLE)
+        fd__free(&fns, f->p.table.t);
     fns.free_fn(f, fns.user);
     *forcing = NULL;
 }
@@ -245,9 +347,11 @@ fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
     if (!src || !out)
         return FD_ENULL;
     double *block = NULL;
-    if (src->kind == FD_FORCING_SPECTRAL) {
-        block = fd__alloc_array(&src->alloc, spectral_block_len(src->p.spectral.M),
-                                sizeof(double));
+    if (src->kind == FD_FORCING_SPECTRAL || src->kind == FD_FORCING_TABLE) {
+        block = src->kind == FD_FORCING_SPECTRAL
+                    ? fd__alloc_array(&src->alloc, spectral_block_len(src->p.spectral.M),
+                                      sizeof(double))
+                    : fd__alloc_array(&src->alloc, src->p.table.n, 4 * sizeof(double));
         if (!block)
             return FD_ENOMEM;
     }
@@ -258,7 +362,14 @@ fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
         return st;
     }
     *f = *src;
-    if (block) {
+    if (block && src->kind == FD_FORCING_TABLE) {
+        const size_t n = src->p.table.n;
+        memcpy(block, src->p.table.t, 3 * n * sizeof(double)); /* t, f, m are contiguous */
+        f->p.table.t = block;
+        f->p.table.f = block + n;
+        f->p.table.m = block + 2 * n;
+        f->p.table.last = 0;
+    } else if (block) {
         spectral_set_block(&f->p.spectral, block);
         memcpy(f->p.spectral.phase, src->p.spectral.phase, src->p.spectral.M * sizeof(double));
         f->p.spectral.delta = 0.0;
@@ -292,6 +403,8 @@ double fd__forcing_value(fd_forcing *forcing, double t)
         return spectral_direct(&forcing->p.spectral, t);
     case FD_FORCING_WHITE:
         return white_step(&forcing->p.white, white_index(&forcing->p.white, t));
+    case FD_FORCING_TABLE:
+        return table_value(&forcing->p.table, t);
     }
     return NAN; /* unreachable: kinds are set only by the constructors */
 }
@@ -329,6 +442,7 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
         break;
     case FD_FORCING_CALLBACK:
     case FD_FORCING_HARMONIC:
+    case FD_FORCING_TABLE:
         break;
     }
     return fd__forcing_value(forcing, (double)i * h);

@@ -16,6 +16,7 @@ typedef enum fd_forcing_kind {
     FD_FORCING_HARMONIC,
     FD_FORCING_SPECTRAL,
     FD_FORCING_WHITE,
+    FD_FORCING_TABLE,
 } fd_forcing_kind;
 
 /* Values of the spectral sum on a uniform grid t_n = n delta are made in
@@ -45,6 +46,13 @@ typedef struct fd_white {
     fd_rng_key key;
 } fd_white;
 
+typedef struct fd_table {
+    size_t n;
+    double *t, *f, *m; /* one block; m: spline second derivatives (cubic) */
+    fd_interp interp;
+    size_t last; /* interval of the previous lookup: steppers read in order */
+} fd_table;
+
 struct fd_forcing {
     fd_forcing_kind kind;
     fd_alloc_fns alloc;
@@ -59,6 +67,7 @@ struct fd_forcing {
         } harmonic;
         fd_spectral spectral;
         fd_white white;
+        fd_table table;
     } p;
 };
 

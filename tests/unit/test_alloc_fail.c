@@ -169,7 +169,15 @@ static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
     fd_duffing *m = NULL;
     fd_forcing *spec = NULL, *white = NULL, *copy = NULL;
     fd_ensemble *e = NULL;
-    fd_status st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc);
+    fd_forcing *table = NULL, *table_copy = NULL;
+    const double tt[] = {0.0, 1.0, 2.0, 3.0}, ff[] = {0.0, 1.0, 0.0, -1.0};
+    fd_status st = fd_forcing_create_table(&table, 4, tt, ff, FD_INTERP_CUBIC, alloc);
+    if (st == FD_OK)
+        st = fd_forcing_clone(table, &table_copy);
+    fd_forcing_free(&table_copy);
+    fd_forcing_free(&table);
+    if (st == FD_OK)
+        st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc);
     if (st == FD_OK)
         st = fd_forcing_create_white(&white, 0.2, 0.01, 1, 0, alloc);
     if (st == FD_OK)
@@ -280,7 +288,7 @@ static void noise_and_ensemble_survive_every_failure(void **state)
     /* hook; spectral (block, handle), white, clone (2); bank (3); model (2);
      * ensemble; per pass: results or workers arrays, forcing copy, driver,
      * per-run state and stepper */
-    inject(run_noise_and_ensemble, 20);
+    inject(run_noise_and_ensemble, 24);
 }
 
 static void allocator_creation_survives_failure(void **state)

@@ -1,0 +1,75 @@
+#!/bin/sh
+# --forcing file:PATH through the built program: a record end to end with
+# --base and --scale, and every malformed file its own case (exit 2, one
+# line naming --forcing and the line number, no output file).
+# usage: test-file.sh FRACDAMP_PROGRAM
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+n=0 failed=0
+pass() { n=$((n + 1)); echo "ok $n - $1"; }
+fail() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+
+# A record of cos(0.7 t) every 0.01 s with comments and blank lines.
+awk 'BEGIN { print "# recorded: nowhere"; print ""; print "t,f";
+             for (i = 0; i <= 20000; i++) printf "%.2f,%.10f\n", i * 0.01, cos(0.7 * i * 0.01) }' >"$tmp/rec.csv"
+
+run() { "$bin" sample --eps 0 --t-end 150 --every 100 "$@"; }
+run --forcing "file:$tmp/rec.csv" --out "$tmp/file.csv" &&
+    run --forcing harmonic --omega 0.7 --out "$tmp/harm.csv"
+# Linear interpolation at 0.01 s of cos(0.7 t): error <= h^2 W^2 / 8 = 6e-6.
+gap=$(paste -d, "$tmp/file.csv" "$tmp/harm.csv" | awk -F, 'NR > 1 { d = $2 - $5; if (d < 0) d = -d; if (d > m) m = d } END { print m + 0 }')
+awk -v g="$gap" 'BEGIN { exit !(g < 2e-5) }' && pass "a record drives the model like the load it samples ($gap)" ||
+    fail "a record drives the model like the load it samples" "max difference $gap"
+run --forcing "file:$tmp/rec.csv" --base --scale 9.81 --out "$tmp/base.csv"
+gap=$(paste -d, "$tmp/file.csv" "$tmp/base.csv" | awk -F, 'NR > 1 { d = -9.81 * $2 - $5; if (d < 0) d = -d; if (d > m) m = d } END { print m + 0 }')
+awk -v g="$gap" 'BEGIN { exit !(g < 1e-12) }' && pass "--base --scale 9.81 makes the load -9.81 a_g" ||
+    fail "--base --scale 9.81 makes the load -9.81 a_g" "max difference $gap"
+
+# bad_file DESC LINE-PATTERN CONTENT-COMMAND: the file, then the checks.
+bad_file() {
+    desc=$1 pattern=$2
+    shift 2
+    "$@" >"$tmp/bad.csv"
+    rm -f "$tmp/out.csv"
+    "$bin" sample --forcing "file:$tmp/bad.csv" --t-end 1 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+    rc=$?
+    if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- '--forcing' "$tmp/err" &&
+        grep -qE -- "$pattern" "$tmp/err" && [ ! -e "$tmp/out.csv" ]; then
+        pass "$desc"
+    else
+        fail "$desc" "exit $rc" "$(cat "$tmp/err")"
+    fi
+}
+bad_file "non-numeric value, line named" "bad.csv:3:" printf 't,f\n0,1\n0.5,abc\n2,1\n'
+bad_file "trailing junk in a number" "bad.csv:2:" printf 't,f\n0,1x\n2,1\n'
+bad_file "t not increasing" "bad.csv:4:.*increasing" printf 't,f\n0,1\n1,2\n1,3\n2,1\n'
+bad_file "t decreasing" "bad.csv:3:.*increasing" printf 't,f\n0,1\n-1,2\n2,1\n'
+bad_file "NaN value" "bad.csv:3:" printf 't,f\n0,1\n1,nan\n2,1\n'
+bad_file "infinite time" "bad.csv:3:" printf 't,f\n0,1\ninf,1\n'
+bad_file "empty file" "empty" printf ''
+bad_file "only comments" "empty" printf '# nothing\n\n'
+bad_file "header only" "fewer than two" printf 't,f\n'
+bad_file "missing header" "bad.csv:1:.*header" printf '0,1\n2,1\n'
+bad_file "wrong header" "bad.csv:1:.*header" printf 'time,force\n0,1\n2,1\n'
+bad_file "missing column" "bad.csv:3:.*two columns" printf 't,f\n0,1\n1\n2,1\n'
+bad_file "extra column" "bad.csv:2:.*two columns" printf 't,f\n0,1,2\n2,1\n'
+bad_file "empty field" "bad.csv:2:" printf 't,f\n0,\n2,1\n'
+bad_file "record starts after 0" "covers" printf 't,f\n0.5,1\n2,1\n'
+bad_file "record ends before t-end" "covers" printf 't,f\n0,1\n0.5,1\n'
+bad_file "a long line of garbage" "bad.csv:2:.*too long" sh -c 'printf "t,f\n"; head -c 100000 /dev/zero | tr "\0" "x"'
+bad_file "binary garbage" "bad.csv:1:" head -c 200000 /dev/urandom
+
+"$bin" sample --forcing "file:$tmp/none.csv" --t-end 1 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--forcing' "$tmp/err" && [ ! -e "$tmp/out.csv" ] &&
+    pass "missing file" || fail "missing file" "$(cat "$tmp/err")"
+"$bin" sample --forcing harmonic --base --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--base' "$tmp/err" && pass "--base without a file" || fail "--base without a file"
+"$bin" sample --forcing "file:$tmp/rec.csv" --scale 0 --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--scale' "$tmp/err" && pass "--scale 0" || fail "--scale 0"
+"$bin" sample --forcing "file:$tmp/rec.csv" --base=1 --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--base' "$tmp/err" && pass "--base takes no value" || fail "--base takes no value"
+
+echo "1..$n"
+[ $failed -eq 0 ]
