@@ -22,7 +22,7 @@
 
 struct fd_etd4 {
     fd_alloc_fns alloc;
-    double c, omega0_sq, eps, load_scale, x0, k_elastic, k_viscous;
+    fd_bank_system sys;
     size_t n;
     fd_forcing *forcing;
     /* One block of 11 n: rate, weight; the per-h coefficients E, E2, Q,
@@ -83,27 +83,19 @@ fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *for
     const fd_frac *op = model->op;
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
-    const fd_maxwell *mw = &op->b.mw;
+    const size_t n = op->b.mw.n;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_etd4 *s = fns.malloc_fn(sizeof *s, fns.user);
     if (!s)
         return FD_ENOMEM;
-    double *block = fd__alloc_array(&fns, mw->n, 11 * sizeof(double));
+    double *block = fd__alloc_array(&fns, n, 11 * sizeof(double));
     if (!block) {
         fns.free_fn(s, fns.user);
         return FD_ENOMEM;
     }
-    const size_t n = mw->n;
     *s = (fd_etd4){
         .alloc = fns,
-        .c = model->c,
-        .omega0_sq = model->omega0 * model->omega0,
-        .eps = model->eps,
-        .load_scale = model->load_scale,
-        .x0 = model->x0,
-        .k_elastic = mw->k_elastic,
-        .k_viscous = mw->k_viscous,
         .n = n,
         .forcing = forcing,
         .rate = block,
@@ -118,8 +110,7 @@ fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *for
         .ub = block + 9 * n,
         .uc = block + 10 * n,
     };
-    memcpy(s->rate, mw->rate, n * sizeof(double));
-    memcpy(s->weight, mw->weight, n * sizeof(double));
+    fd__bank_system_init(&s->sys, model, s->rate, s->weight);
     *out = s;
     return FD_OK;
 }
@@ -135,14 +126,9 @@ void fd_etd4_free(fd_etd4 **stepper)
     *stepper = NULL;
 }
 
-/* x'' = s f - c D^a x - q(x) at a stage (x, v, u). */
 static double accel(const fd_etd4 *s, double load, double x, double v, const double *u)
 {
-    double bank = 0.0;
-    for (size_t j = 0; j < s->n; ++j)
-        bank += s->weight[j] * u[j];
-    const double dax = bank + s->k_elastic * (x - s->x0) + s->k_viscous * v;
-    return load - s->c * dax - (s->omega0_sq + s->eps * x * x) * x;
+    return fd__bank_accel(&s->sys, load, x, v, u);
 }
 
 fd_status fd_etd4_step(fd_etd4 *s, double t, double h, double *z)
@@ -159,7 +145,7 @@ fd_status fd_etd4_step(fd_etd4 *s, double t, double h, double *z)
     if (s->forcing) {
         fd__forcing_step_loads(s->forcing, t, h, load);
         for (int k = 0; k < 3; ++k)
-            load[k] *= s->load_scale;
+            load[k] *= s->sys.load_scale;
     }
     const size_t n = s->n;
     const double half = 0.5 * h;

@@ -11,15 +11,6 @@
 #include "../model/duffing_impl.h"
 #include "fracdamp/rk4.h"
 
-/* The Duffing + Maxwell system, copied from the model at creation. */
-typedef struct rk4_duffing {
-    double c, omega0_sq, eps, load_scale, x0;
-    double k_elastic, k_viscous;
-    size_t n;
-    const double *rate, *weight; /* in the stepper's block */
-    fd_forcing *forcing;         /* borrowed; NULL = no load */
-} rk4_duffing;
-
 struct fd_rk4 {
     fd_alloc_fns alloc;
     size_t dim;
@@ -27,20 +18,17 @@ struct fd_rk4 {
     void *user;
     /* One block: k1..k4, the stage point, and for Duffing the bank arrays. */
     double *k1, *k2, *k3, *k4, *stage;
-    rk4_duffing duffing;
+    fd_bank_system duffing;
+    fd_forcing *forcing; /* borrowed; NULL = no load */
 };
 
 /* z' for the Duffing + Maxwell system under the given load s f. */
-static void duffing_deriv(const rk4_duffing *d, double load, const double *z, double *dz)
+static void duffing_deriv(const fd_bank_system *d, double load, const double *z, double *dz)
 {
-    const double x = z[0], v = z[1];
-    const double *u = z + 2;
-    double bank = 0.0;
-    for (size_t j = 0; j < d->n; ++j)
-        bank += d->weight[j] * u[j];
-    const double dax = bank + d->k_elastic * (x - d->x0) + d->k_viscous * v;
+    const double v = z[1];
     dz[0] = v;
-    dz[1] = load - d->c * dax - (d->omega0_sq + d->eps * x * x) * x;
+    dz[1] = fd__bank_accel(d, load, z[0], v, z + 2);
+    const double *u = z + 2;
     double *du = dz + 2;
     for (size_t j = 0; j < d->n; ++j)
         du[j] = v - d->rate[j] * u[j];
@@ -98,27 +86,14 @@ fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcin
     const fd_frac *op = model->op;
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
-    const fd_maxwell *mw = &op->b.mw;
+    const size_t n = op->b.mw.n;
     fd_rk4 *s;
-    fd_status st = rk4_new(&s, 2 + mw->n, 2 * mw->n, alloc);
+    fd_status st = rk4_new(&s, 2 + n, 2 * n, alloc);
     if (st != FD_OK)
         return st;
-    double *rate = s->k1 + 5 * s->dim, *weight = rate + mw->n;
-    memcpy(rate, mw->rate, mw->n * sizeof(double));
-    memcpy(weight, mw->weight, mw->n * sizeof(double));
-    s->duffing = (rk4_duffing){
-        .c = model->c,
-        .omega0_sq = model->omega0 * model->omega0,
-        .eps = model->eps,
-        .load_scale = model->load_scale,
-        .x0 = model->x0,
-        .k_elastic = mw->k_elastic,
-        .k_viscous = mw->k_viscous,
-        .n = mw->n,
-        .rate = rate,
-        .weight = weight,
-        .forcing = forcing,
-    };
+    double *rate = s->k1 + 5 * s->dim;
+    fd__bank_system_init(&s->duffing, model, rate, rate + n);
+    s->forcing = forcing;
     s->rhs = NULL; /* marks the built-in Duffing system */
     s->user = &s->duffing;
     *out = s;
@@ -157,12 +132,12 @@ static void rk4_combine(size_t dim, double h, const double *k1, const double *k2
  * noise, the held value for white noise). */
 static void rk4_duffing_step(fd_rk4 *s, double t, double h, double *z)
 {
-    const rk4_duffing *d = &s->duffing;
+    const fd_bank_system *d = &s->duffing;
     const size_t dim = s->dim;
     const double half = 0.5 * h;
     double load[3] = {0.0, 0.0, 0.0};
-    if (d->forcing) {
-        fd__forcing_step_loads(d->forcing, t, h, load);
+    if (s->forcing) {
+        fd__forcing_step_loads(s->forcing, t, h, load);
         for (int k = 0; k < 3; ++k)
             load[k] *= d->load_scale;
     }
