@@ -76,6 +76,44 @@ FD_API fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double 
                                             const fd_allocator *alloc);
 
 /**
+ * One-sided power spectral density S(omega) of a load, omega > 0; must return
+ * a finite value >= 0. The process variance is the integral of S over
+ * (0, inf). (The paper's white noise of two-sided density S0 is S = 2 S0.)
+ */
+typedef double (*fd_psd_fn)(double omega, void *user);
+
+/**
+ * Spectral representation of a Gaussian process of one-sided PSD S:
+ *     w(t) = sum_{k=1..M} sqrt(2 S(k dw) dw) cos(k dw t + phi_k),
+ * phi_k from the stream (seed, sample) exactly as fd_forcing_create_spectral
+ * (which is this with S = 2 S0). S is evaluated once per harmonic, here.
+ * Variance: sum_k S(k dw) dw; period 2 pi / dw.
+ * @return FD_OK; FD_ENULL (out or psd); FD_ENOTFINITE (dw); FD_EDOMAIN
+ *         (dw <= 0, S(k dw) negative or not finite); FD_ESIZE (M); FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *user,
+                                                double dw, size_t M, uint64_t seed,
+                                                uint64_t sample, const fd_allocator *alloc);
+
+/**
+ * Kanai-Tajimi ground-acceleration PSD (one-sided), filtered white noise of
+ * level S0 through a soil layer of frequency wg and damping ratio zg:
+ *     S(w) = S0 (1 + 4 zg^2 r^2) / ((1 - r^2)^2 + 4 zg^2 r^2),  r = w / wg.
+ * @return S(w); NaN for a negative or non-finite argument or parameter.
+ */
+FD_API double fd_psd_kanai_tajimi(double omega, double S0, double wg, double zg);
+
+/**
+ * Clough-Penzien PSD: Kanai-Tajimi times the high-pass filter
+ *     r_f^4 / ((1 - r_f^2)^2 + 4 zf^2 r_f^2),  r_f = w / wf,
+ * which removes the Kanai-Tajimi spectrum's unbounded low-frequency
+ * displacement.
+ * @return S(w); NaN for a negative or non-finite argument or parameter.
+ */
+FD_API double fd_psd_clough_penzien(double omega, double S0, double wg, double zg, double wf,
+                                    double zf);
+
+/**
  * Band-limited Gaussian white noise of power spectral density S0 for a time
  * step dt: independent normal values w_i of variance 2 pi S0 / dt, one per
  * step, held over the step [i dt, (i + 1) dt). Convention for the steppers:

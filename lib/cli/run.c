@@ -2,6 +2,7 @@
 /* The oscillator options shared by the run subcommands: defaults, presets,
  * validation, and the model and load they describe. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,6 +29,7 @@ void cli_run_defaults(cli_run *run)
         .method = "maxwell",
         .grid = "paper",
         .forcing = "spectral",
+        .psd = "white",
         .out = NULL,
         .alpha = 0.3,
         .c = 1.0,
@@ -70,7 +72,10 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"base", CLI_FLAG, &run->base, "file loads: the record is a ground acceleration; load = -a_g"},
         {"amp", CLI_DOUBLE, &run->amp, "harmonic amplitude A of A cos(W t)"},
         {"omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"},
-        {"S0", CLI_DOUBLE, &run->S0, "noise power spectral density, > 0"},
+        {"S0", CLI_DOUBLE, &run->S0, "two-sided density of the underlying white noise, > 0"},
+        {"psd", CLI_TEXT, &run->psd,
+         "spectral load's shape: white | kanai-tajimi:WG,ZG |\n"
+         "             clough-penzien:WG,ZG,WF,ZF (one-sided PSD 2 S0 x filter)"},
         {"dw", CLI_DOUBLE, &run->dw, "spectral frequency step, > 0"},
         {"M", CLI_COUNT, &run->M, "number of spectral harmonics, 1 .. 1000000"},
         {"seed", CLI_U64, &run->seed, "random seed (sample i of an ensemble uses (seed, i))"},
@@ -221,8 +226,48 @@ static double rk4_dt_limit(const fd_frac *op)
     return r_max > 0.0 ? RK4_LIMIT / r_max : INFINITY;
 }
 
+/* --psd presets: parameters parsed once; the PSD callback reads them. */
+typedef struct cli_psd {
+    int kind; /* 0 white, 1 Kanai-Tajimi, 2 Clough-Penzien */
+    double S0, wg, zg, wf, zf;
+} cli_psd;
+
+static int parse_psd(const char *spec, cli_psd *p)
+{
+    char tail;
+    if (strcmp(spec, "white") == 0) {
+        p->kind = 0;
+        return 1;
+    }
+    if (strncmp(spec, "kanai-tajimi:", 13) == 0) {
+        p->kind = 1;
+        return sscanf(spec + 13, "%lf,%lf%c", &p->wg, &p->zg, &tail) == 2 && isfinite(p->wg) &&
+               isfinite(p->zg) && p->wg > 0.0 && p->zg >= 0.0;
+    }
+    if (strncmp(spec, "clough-penzien:", 15) == 0) {
+        p->kind = 2;
+        return sscanf(spec + 15, "%lf,%lf,%lf,%lf%c", &p->wg, &p->zg, &p->wf, &p->zf, &tail) ==
+                   4 &&
+               isfinite(p->wg) && isfinite(p->zg) && isfinite(p->wf) && isfinite(p->zf) &&
+               p->wg > 0.0 && p->zg >= 0.0 && p->wf > 0.0 && p->zf >= 0.0;
+    }
+    return 0;
+}
+
+static double psd_value(double w, void *user)
+{
+    const cli_psd *p = user;
+    const double level = 2.0 * p->S0; /* one-sided */
+    return p->kind == 1 ? fd_psd_kanai_tajimi(w, level, p->wg, p->zg)
+                        : fd_psd_clough_penzien(w, level, p->wg, p->zg, p->wf, p->zf);
+}
+
 static fd_status cli_build_load(const cli_run *run, fd_forcing **forcing)
 {
+    cli_psd psd = {0, run->S0, 0, 0, 0, 0};
+    if (strcmp(run->forcing, "spectral") == 0 && parse_psd(run->psd, &psd) && psd.kind != 0)
+        return fd_forcing_create_spectral_psd(forcing, psd_value, &psd, run->dw, run->M,
+                                              run->seed, 0, NULL);
     if (strcmp(run->forcing, "spectral") == 0)
         return fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed, 0, NULL);
     if (strcmp(run->forcing, "white") == 0)
@@ -281,6 +326,14 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
         return cli_usage_error(cmd, "forcing", "file: needs a path");
     if (!(run->scale != 0.0))
         return cli_usage_error(cmd, "scale", "must not be 0");
+    cli_psd psd_check;
+    if (!parse_psd(run->psd, &psd_check))
+        return cli_usage_error(cmd, "psd",
+                               "'%s': expected white, kanai-tajimi:WG,ZG or "
+                               "clough-penzien:WG,ZG,WF,ZF (WG, WF > 0; ZG, ZF >= 0)",
+                               run->psd);
+    if (psd_check.kind != 0 && strcmp(run->forcing, "spectral") != 0)
+        return cli_usage_error(cmd, "psd", "applies to --forcing spectral only");
     if ((run->base || run->scale != 1.0) && !from_file)
         return cli_usage_error(cmd, run->base ? "base" : "scale", "applies to --forcing file:PATH only");
     if (strcmp(run->forcing, "spectral") == 0 && run->M > CLI_MAX_HARMONICS)

@@ -69,9 +69,11 @@ static void spectral_set_block(fd_spectral *sp, double *block)
     sp->rot_re = block + 3 * M;
     sp->rot_im = block + 4 * M;
     sp->values = block + 5 * M;
+    sp->amp_k = sp->amp_k ? block + 5 * M + FD_SPECTRAL_BLOCK : NULL;
 }
 
-static size_t spectral_block_len(size_t M) { return 5 * M + FD_SPECTRAL_BLOCK; }
+/* phase, z (2), rot (2), values, and room for per-harmonic amplitudes. */
+static size_t spectral_block_len(size_t M) { return 6 * M + FD_SPECTRAL_BLOCK; }
 
 /* Phases from the sample's own stream, k = 1..M in order. */
 static void spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample)
@@ -113,6 +115,7 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
     sp->dw = dw;
     sp->period = 2.0 * FD_PI / dw;
     sp->M = M;
+    sp->amp_k = NULL;
     spectral_set_block(sp, block);
     f->seed = seed;
     f->sample = sample;
@@ -121,12 +124,88 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
     return FD_OK;
 }
 
+fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *user, double dw,
+                                         size_t M, uint64_t seed, uint64_t sample,
+                                         const fd_allocator *alloc)
+{
+    if (!out || !psd)
+        return FD_ENULL;
+    if (!isfinite(dw))
+        return FD_ENOTFINITE;
+    if (!(dw > 0.0))
+        return FD_EDOMAIN;
+    if (M == 0 || M > FD_FORCING_MAX_HARMONICS)
+        return FD_ESIZE;
+    if (!isfinite((double)M * dw))
+        return FD_EDOMAIN;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    double *block = fd__alloc_array(&fns, spectral_block_len(M), sizeof(double));
+    if (!block)
+        return FD_ENOMEM;
+    double *amps = block + 5 * M + FD_SPECTRAL_BLOCK;
+    for (size_t k = 0; k < M; ++k) {
+        const double S = psd((double)(k + 1) * dw, user);
+        amps[k] = sqrt(2.0 * S * dw);
+        if (!(S >= 0.0) || !isfinite(amps[k])) {
+            fd__free(&fns, block);
+            return FD_EDOMAIN;
+        }
+    }
+    fd_forcing *f;
+    fd_status st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    if (st != FD_OK) {
+        fd__free(&fns, block);
+        return st;
+    }
+    fd_spectral *sp = &f->p.spectral;
+    sp->amp = 0.0;
+    sp->dw = dw;
+    sp->period = 2.0 * FD_PI / dw;
+    sp->M = M;
+    sp->amp_k = amps; /* marks the coloured case; set_block keeps it in place */
+    spectral_set_block(sp, block);
+    f->seed = seed;
+    f->sample = sample;
+    spectral_draw(sp, seed, sample);
+    *out = f;
+    return FD_OK;
+}
+
+static int psd_args_ok(double omega, double S0, double w, double z)
+{
+    return isfinite(omega) && isfinite(S0) && isfinite(w) && isfinite(z) && omega >= 0.0 &&
+           S0 >= 0.0 && w > 0.0 && z >= 0.0;
+}
+
+double fd_psd_kanai_tajimi(double omega, double S0, double wg, double zg)
+{
+    if (!psd_args_ok(omega, S0, wg, zg))
+        return NAN;
+    const double r2 = (omega / wg) * (omega / wg), q = 4.0 * zg * zg * r2;
+    return S0 * (1.0 + q) / ((1.0 - r2) * (1.0 - r2) + q);
+}
+
+double fd_psd_clough_penzien(double omega, double S0, double wg, double zg, double wf, double zf)
+{
+    if (!psd_args_ok(omega, S0, wg, zg) || !psd_args_ok(omega, S0, wf, zf))
+        return NAN;
+    const double rf2 = (omega / wf) * (omega / wf);
+    return fd_psd_kanai_tajimi(omega, S0, wg, zg) * rf2 * rf2 /
+           ((1.0 - rf2) * (1.0 - rf2) + 4.0 * zf * zf * rf2);
+}
+
 /* Direct sum, used off the grid. t is reduced modulo the period first: the
  * sum is exactly periodic and smaller arguments keep cos accurate. */
 static double spectral_direct(const fd_spectral *sp, double t)
 {
     const double tr = fmod(t, sp->period);
     double acc = 0.0;
+    if (sp->amp_k) {
+        for (size_t k = 0; k < sp->M; ++k)
+            acc += sp->amp_k[k] * cos((double)(k + 1) * sp->dw * tr + sp->phase[k]);
+        return acc;
+    }
     for (size_t k = 0; k < sp->M; ++k)
         acc += cos((double)(k + 1) * sp->dw * tr + sp->phase[k]);
     return sp->amp * acc;
@@ -149,12 +228,23 @@ static void spectral_fill(fd_spectral *sp, uint64_t n0)
          * machine, and room for the compiler to use vector adds. */
         double acc[4] = {0.0, 0.0, 0.0, 0.0};
         size_t k = 0;
-        for (; k + 4 <= M; k += 4)
-            for (size_t j = 0; j < 4; ++j)
-                acc[j] += zr[k + j];
-        for (; k < M; ++k)
-            acc[0] += zr[k];
-        sp->values[m] = sp->amp * ((acc[0] + acc[1]) + (acc[2] + acc[3]));
+        if (sp->amp_k) {
+            /* Coloured spectrum: each harmonic has its own amplitude. */
+            const double *ak = sp->amp_k;
+            for (; k + 4 <= M; k += 4)
+                for (size_t j = 0; j < 4; ++j)
+                    acc[j] += ak[k + j] * zr[k + j];
+            for (; k < M; ++k)
+                acc[0] += ak[k] * zr[k];
+            sp->values[m] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+        } else {
+            for (; k + 4 <= M; k += 4)
+                for (size_t j = 0; j < 4; ++j)
+                    acc[j] += zr[k + j];
+            for (; k < M; ++k)
+                acc[0] += zr[k];
+            sp->values[m] = sp->amp * ((acc[0] + acc[1]) + (acc[2] + acc[3]));
+        }
         for (k = 0; k < M; ++k) {
             const double re = zr[k] * rr[k] - zi[k] * ri[k];
             const double im = zr[k] * ri[k] + zi[k] * rr[k];
@@ -372,6 +462,9 @@ fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
     } else if (block) {
         spectral_set_block(&f->p.spectral, block);
         memcpy(f->p.spectral.phase, src->p.spectral.phase, src->p.spectral.M * sizeof(double));
+        if (src->p.spectral.amp_k)
+            memcpy(f->p.spectral.amp_k, src->p.spectral.amp_k,
+                   src->p.spectral.M * sizeof(double));
         f->p.spectral.delta = 0.0;
         f->p.spectral.filled = 0;
     }

@@ -31,6 +31,7 @@ typedef struct fd_spectral {
     double period; /* 2 pi / dw: the sample repeats with it */
     size_t M;
     double *phase; /* M phases in [0, 2 pi); one block with the arrays below */
+    double *amp_k; /* per-harmonic amplitudes, or NULL: all equal to amp */
     /* Grid cache. */
     double delta;  /* grid step; 0 = no grid yet */
     uint64_t n0;   /* first grid index held in values[] */

@@ -75,6 +75,11 @@ expect_usage "unknown forcing" "--forcing" --forcing sawtooth
 expect_usage "spectral M = 0" "--M" --t-end 1 --M 0
 expect_usage "spectral dw = 0" "--dw" --t-end 1 --dw 0
 expect_usage "S0 < 0" "--S0" --t-end 1 --forcing white --S0 -1
+expect_usage "unknown PSD" "--psd" --t-end 1 --psd pink
+expect_usage "malformed Kanai-Tajimi" "--psd" --t-end 1 --psd kanai-tajimi:15
+expect_usage "Kanai-Tajimi with junk" "--psd" --t-end 1 --psd kanai-tajimi:15,0.6x
+expect_usage "Clough-Penzien with a negative damping" "--psd" --t-end 1 --psd clough-penzien:15,0.6,1.5,-1
+expect_usage "a PSD with a harmonic load" "--psd" $h --psd kanai-tajimi:15,0.6
 expect_usage "unknown preset" "--preset" $h --preset paper3
 expect_usage "seed not a number" "--seed" $h --seed x
 expect_usage "seed beyond 64 bits" "--seed" $h --seed 18446744073709551616
@@ -133,6 +138,10 @@ for forcing in spectral white; do
         fail "--forcing $forcing: same seed same file, other seed other file" "exit $rc"
     fi
 done
+"$bin" sample --t-end 2 --psd kanai-tajimi:15.6,0.6 --out "$tmp/kt.csv" &&
+    "$bin" sample --t-end 2 --psd clough-penzien:15.6,0.6,1.5,0.6 --out "$tmp/cp.csv" &&
+    ! cmp -s "$tmp/kt.csv" "$tmp/cp.csv" && ! cmp -s "$tmp/kt.csv" "$tmp/r1.csv" &&
+    pass "--psd kanai-tajimi and clough-penzien loads" || fail "--psd kanai-tajimi and clough-penzien loads"
 "$bin" sample --method gl --t-end 2 --out "$tmp/gl.csv" && [ "$(wc -l <"$tmp/gl.csv")" -eq 1002 ] &&
     pass "GL-Newmark under the default spectral load" || fail "GL-Newmark under the default spectral load"
 

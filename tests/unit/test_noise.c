@@ -239,6 +239,101 @@ static void clone_is_independent(void **state)
     fd_forcing_free(&h);
 }
 
+typedef struct psd_params {
+    int kind; /* 0 Kanai-Tajimi, 1 Clough-Penzien, 2 constant */
+    double S0;
+} psd_params;
+
+static double psd_of(double w, void *user)
+{
+    const psd_params *p = user;
+    if (p->kind == 0)
+        return fd_psd_kanai_tajimi(w, p->S0, 3.0, 0.4);
+    if (p->kind == 1)
+        return fd_psd_clough_penzien(w, p->S0, 3.0, 0.4, 0.5, 0.7);
+    return p->S0;
+}
+
+static void coloured_spectrum_has_its_psd(void **state)
+{
+    (void)state;
+    /* Over one period at N > 2M points the DFT of each harmonic is exact:
+     * |X_k| = N A_k / 2 with A_k = sqrt(2 S(k dw) dw), whatever the phases.
+     * Relative tolerance 1e-9 (rounding of N-term sums). */
+    const double dw = 0.2, T = 2.0 * PI / dw;
+    const size_t M = 60, N = 512;
+    double w[512];
+    for (int kind = 0; kind < 2; ++kind) {
+        psd_params p = {kind, 0.3};
+        fd_forcing *f = NULL;
+        assert_ok(fd_forcing_create_spectral_psd(&f, psd_of, &p, dw, M, 4, 2, NULL));
+        assert_ok(fd_forcing_values(f, T / (double)N, 0, N, w));
+        for (size_t k = 1; k <= M; k += 3) {
+            double re = 0.0, im = 0.0;
+            for (size_t n = 0; n < N; ++n) {
+                const double arg = 2.0 * PI * (double)(k * n % N) / (double)N;
+                re += w[n] * cos(arg);
+                im -= w[n] * sin(arg);
+            }
+            const double A = sqrt(2.0 * psd_of((double)k * dw, &p) * dw);
+            assert_close(hypot(re, im), A * (double)N / 2.0, 1e-12 * (double)N, 1e-9);
+        }
+        /* Bulk and direct paths agree for coloured spectra too. */
+        double direct;
+        assert_ok(fd_forcing_eval(f, 37.0 * T / (double)N, &direct));
+        assert_close(direct, w[37], 1e-12, 0.0);
+        fd_forcing *copy = NULL;
+        assert_ok(fd_forcing_clone(f, &copy));
+        double again[512];
+        assert_ok(fd_forcing_values(copy, T / (double)N, 0, N, again));
+        assert_int_equal(memcmp(w, again, sizeof w), 0);
+        fd_forcing_free(&copy);
+        fd_forcing_free(&f);
+    }
+    /* The paper's white noise is the constant S = 2 S0. */
+    psd_params white = {2, 2.0 * S0_PAPER};
+    fd_forcing *a = NULL, *b = NULL;
+    assert_ok(fd_forcing_create_spectral_psd(&a, psd_of, &white, 0.05, 500, 1, 0, NULL));
+    assert_ok(fd_forcing_create_spectral(&b, S0_PAPER, 0.05, 500, 1, 0, NULL));
+    double va[300], vb[300];
+    assert_ok(fd_forcing_values(a, 0.001, 0, 300, va));
+    assert_ok(fd_forcing_values(b, 0.001, 0, 300, vb));
+    for (int i = 0; i < 300; ++i)
+        assert_close(va[i], vb[i], 1e-12, 0.0);
+    fd_forcing_free(&a);
+    fd_forcing_free(&b);
+}
+
+static double negative_psd(double w, void *user)
+{
+    (void)user;
+    return w > 1.0 ? -1.0 : 1.0;
+}
+
+static void psd_presets_follow_their_formulas(void **state)
+{
+    (void)state;
+    /* Kanai-Tajimi: S0 at w = 0, S0 (1 + 4 zg^2) / (4 zg^2) at w = wg. */
+    assert_close(fd_psd_kanai_tajimi(0.0, 2.0, 3.0, 0.4), 2.0, 0.0, 1e-15);
+    assert_close(fd_psd_kanai_tajimi(3.0, 2.0, 3.0, 0.4), 2.0 * (1.0 + 0.64) / 0.64, 0.0, 1e-15);
+    /* Clough-Penzien vanishes at w = 0 and tends to Kanai-Tajimi far above wf. */
+    assert_true(fd_psd_clough_penzien(0.0, 2.0, 3.0, 0.4, 0.5, 0.7) == 0.0);
+    assert_close(fd_psd_clough_penzien(500.0, 2.0, 3.0, 0.4, 0.5, 0.7),
+                 fd_psd_kanai_tajimi(500.0, 2.0, 3.0, 0.4), 0.0, 1e-5);
+    assert_true(isnan(fd_psd_kanai_tajimi(-1.0, 1.0, 3.0, 0.4)));
+    assert_true(isnan(fd_psd_kanai_tajimi(1.0, 1.0, 0.0, 0.4)));
+    assert_true(isnan(fd_psd_clough_penzien(1.0, 1.0, 3.0, 0.4, NAN, 0.7)));
+    fd_forcing *f = (fd_forcing *)(uintptr_t)0x1234;
+    psd_params p = {0, 1.0};
+    assert_status(fd_forcing_create_spectral_psd(NULL, psd_of, &p, 0.1, 10, 0, 0, NULL), FD_ENULL);
+    assert_status(fd_forcing_create_spectral_psd(&f, NULL, &p, 0.1, 10, 0, 0, NULL), FD_ENULL);
+    assert_status(fd_forcing_create_spectral_psd(&f, psd_of, &p, 0.0, 10, 0, 0, NULL), FD_EDOMAIN);
+    assert_status(fd_forcing_create_spectral_psd(&f, psd_of, &p, 0.1, 0, 0, 0, NULL), FD_ESIZE);
+    assert_status(fd_forcing_create_spectral_psd(&f, negative_psd, NULL, 0.1, 20, 0, 0, NULL),
+                  FD_EDOMAIN);
+    assert_ptr_equal(f, (fd_forcing *)(uintptr_t)0x1234);
+}
+
 static void noise_rejects_bad_input(void **state)
 {
     (void)state;
@@ -285,6 +380,8 @@ int main(void)
         cmocka_unit_test(white_noise_is_held_over_the_step),
         cmocka_unit_test(clone_is_independent),
         cmocka_unit_test(noise_rejects_bad_input),
+        cmocka_unit_test(coloured_spectrum_has_its_psd),
+        cmocka_unit_test(psd_presets_follow_their_formulas),
     };
     return cmocka_run_group_tests_name("noise", tests, NULL, NULL);
 }
