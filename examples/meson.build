@@ -6,6 +6,7 @@ examples = {
   'duffing_methods': 'duffing_methods.c',
   'ensemble_variance': 'ensemble_variance.c',
   'accuracy_study': 'accuracy_study.c',
+  'ground_motion': 'ground_motion.c',
 }
 example_exes = {}
 foreach name, source : examples

@@ -16,6 +16,7 @@ unit_tests = {
   'noise': 'unit/test_noise.c',
   'ensemble': 'unit/test_ensemble.c',
   'table': 'unit/test_table.c',
+  'excitation': 'unit/test_excitation.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -94,6 +95,18 @@ if get_option('examples')
       args: [files('check-golden.sh'), exe, meson.project_source_root() / 'examples' / 'golden' / name + '.out'],
       suite: 'examples')
   endforeach
+endif
+
+if get_option('examples')
+  # The command-line tutorial: a record written, read back, and a road.
+  test('example_excitations', find_program('bash'),
+    args: ['-c', '"$1" "$2" "$3" > "$4.now" && diff -u "$5" "$4.now"', 'golden',
+           files('../examples/excitations.sh'), meson.project_build_root(),
+           meson.current_build_dir() / 'excitations-tmp',
+           meson.current_build_dir() / 'excitations',
+           meson.project_source_root() / 'examples' / 'golden' / 'excitations.out'],
+    depends: [example_exes['ground_motion'], fracdamp_exe],
+    suite: 'examples', timeout: 300)
 endif
 
 test('cli_sample', sh,

@@ -4,11 +4,13 @@
  * @brief The load f(t) on a model: one seam for every kind of excitation.
  *
  * An fd_forcing is an opaque handle evaluated at any time t. It is built
- * from a user callback or is one of the built-in loads: harmonic, and two
- * Gaussian random loads, the spectral representation of white noise (seed
- * paper, eq. 29) and band-limited white noise. Steppers and drivers take an
- * fd_forcing and evaluate it at the times they need (RK4: t, t + h/2,
- * t + h; Newmark: the grid points).
+ * from a user callback or is one of the built-in loads: harmonic, tabulated
+ * (a recorded accelerogram), and Gaussian random loads: the spectral
+ * representation (seed paper, eq. 29) of white noise or of any PSD
+ * (Kanai-Tajimi, Clough-Penzien, ISO 8608 road, user), band-limited white
+ * noise, and any of them uniformly modulated by an envelope g(t). Steppers
+ * and drivers take an fd_forcing and evaluate it at the times they need
+ * (RK4: t, t + h/2, t + h; Newmark: the grid points).
  *
  * A random load is one sample of its process, fixed by (seed, sample): the
  * same pair gives the same load on any machine and thread, whatever the
@@ -114,6 +116,32 @@ FD_API double fd_psd_clough_penzien(double omega, double S0, double wg, double z
                                     double zf);
 
 /**
+ * ISO 8608 road roughness as a time-domain PSD. The standard gives the
+ * one-sided displacement PSD of the profile in spatial frequency n
+ * (cycles/m), G_d(n) = G_d(n0) (n / n0)^-2, n0 = 0.1 cycles/m, waviness 2.
+ * A wheel at speed V (m/s) sees the temporal frequency omega = 2 pi n V
+ * (rad/s); conserving the variance, G_d(n) dn = S(omega) domega, so the
+ * profile height under the wheel has the one-sided PSD
+ *     S(omega) = 2 pi V n0^2 G_d(n0) / omega^2      (m^2 per rad/s).
+ * `derivative` = 0, 1, 2 returns the PSD of the height, its velocity or its
+ * acceleration (times omega^(2 derivative)); the acceleration, with S in
+ * (m/s^2)^2 per rad/s, is the load of a model written in the wheel's
+ * relative coordinate (docs/excitations.md).
+ * @param gd_n0 G_d(n0) in m^3 (fd_iso8608_class_gd() for classes A-H).
+ * @return S(omega); NaN for omega <= 0, gd_n0 < 0, speed <= 0, a
+ *         non-finite argument, or derivative outside 0..2.
+ */
+FD_API double fd_psd_iso8608(double omega, double gd_n0, double speed, int derivative);
+
+/**
+ * The geometric-mean G_d(n0) of ISO 8608 road class 'A' .. 'H' (upper case
+ * or lower case): 16e-6 m^3 for A, four times more for each class after it
+ * (H: 16e-6 * 4^7 m^3).
+ * @return G_d(n0) in m^3; NaN for another character.
+ */
+FD_API double fd_iso8608_class_gd(char road_class);
+
+/**
  * Band-limited Gaussian white noise of power spectral density S0 for a time
  * step dt: independent normal values w_i of variance 2 pi S0 / dt, one per
  * step, held over the step [i dt, (i + 1) dt). Convention for the steppers:
@@ -163,6 +191,60 @@ typedef enum fd_interp {
 FD_API fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t,
                                          const double *f, fd_interp interp,
                                          const fd_allocator *alloc);
+
+/**
+ * An envelope g(t) of a uniformly modulated load g(t) w(t); should return a
+ * finite value (a non-finite one makes the integration report FD_EDIVERGED).
+ */
+typedef double (*fd_envelope_fn)(double t, void *user);
+
+/**
+ * Shinozuka-Sato envelope, normalised to a peak of 1:
+ *     g(t) = (e^(-b1 t) - e^(-b2 t)) / (e^(-b1 t*) - e^(-b2 t*)),  t >= 0,
+ * g = 0 for t < 0, with the peak at t* = ln(b2 / b1) / (b2 - b1).
+ * @return g(t); NaN unless 0 < b1 < b2, all finite, and t not NaN.
+ */
+FD_API double fd_envelope_shinozuka_sato(double t, double b1, double b2);
+
+/**
+ * Trapezoidal envelope with corners at the times t1 <= t2 < t3: a linear
+ * rise from 0 at t = 0 to 1 at t1, 1 until t2, a linear decay to 0 at t3,
+ * and 0 before 0 and after t3 (t1 = 0: no rise).
+ * @return g(t); NaN unless 0 <= t1 <= t2 < t3, all finite, and t not NaN.
+ */
+FD_API double fd_envelope_trapezoid(double t, double t1, double t2, double t3);
+
+/**
+ * Uniformly modulated load g(t) w(t): the handle keeps its own copy of
+ * `inner`, allocated through `alloc` (the caller keeps and frees the
+ * original). Reseeding or
+ * cloning the result reseeds or clones that copy, so modulated noise works
+ * in ensembles like any random load. The steppers read w on its fast grid
+ * path and multiply by g at the same times. `fn` and `user` must stay
+ * valid while the handle lives.
+ * @return FD_OK; FD_ENULL (out, inner or fn); FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_modulated(fd_forcing **out, const fd_forcing *inner,
+                                             fd_envelope_fn fn, void *user,
+                                             const fd_allocator *alloc);
+
+/**
+ * fd_forcing_create_modulated() with fd_envelope_shinozuka_sato(t, b1, b2).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (not 0 < b1 < b2);
+ *         FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_shinozuka_sato(fd_forcing **out, const fd_forcing *inner,
+                                                  double b1, double b2,
+                                                  const fd_allocator *alloc);
+
+/**
+ * fd_forcing_create_modulated() with fd_envelope_trapezoid(t, t1, t2, t3).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (not
+ *         0 <= t1 <= t2 < t3); FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner,
+                                             double t1, double t2, double t3,
+                                             const fd_allocator *alloc);
 
 /** Free the load and set `*forcing` to NULL. NULL and `*forcing == NULL` are no-ops. */
 FD_API void fd_forcing_free(fd_forcing **forcing);

@@ -54,7 +54,7 @@ int cli_wants_help(int argc, char **argv, int first);
 /* ---- Oscillator runs (sample; ensembles later) ---- */
 
 typedef struct cli_run {
-    const char *preset, *method, *grid, *forcing, *out, *psd;
+    const char *preset, *method, *grid, *forcing, *out, *psd, *envelope;
     double alpha, c, omega0, eps, x0, v0;
     double dt, t_end, amp, omega, S0, dw, bound, scale;
     size_t every, M, newton;

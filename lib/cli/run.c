@@ -30,6 +30,7 @@ void cli_run_defaults(cli_run *run)
         .grid = "paper",
         .forcing = "spectral",
         .psd = "white",
+        .envelope = "none",
         .out = NULL,
         .alpha = 0.3,
         .c = 1.0,
@@ -75,7 +76,12 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"S0", CLI_DOUBLE, &run->S0, "two-sided density of the underlying white noise, > 0"},
         {"psd", CLI_TEXT, &run->psd,
          "spectral load's shape: white | kanai-tajimi:WG,ZG |\n"
-         "             clough-penzien:WG,ZG,WF,ZF (one-sided PSD 2 S0 x filter)"},
+         "             clough-penzien:WG,ZG,WF,ZF (one-sided PSD 2 S0 x filter) |\n"
+         "             iso8608:CLASS,V (road acceleration under a wheel at V m/s;\n"
+         "             CLASS A..H or G_d(n0) in m^3; --S0 unused)"},
+        {"envelope", CLI_TEXT, &run->envelope,
+         "modulation g(t) of the load: none | shinozuka-sato:B1,B2 (0 < B1 < B2,\n"
+         "             peak 1) | trapezoid:T1,T2,T3 (0 <= T1 <= T2 < T3: rise, hold, end)"},
         {"dw", CLI_DOUBLE, &run->dw, "spectral frequency step, > 0"},
         {"M", CLI_COUNT, &run->M, "number of spectral harmonics, 1 .. 1000000"},
         {"seed", CLI_U64, &run->seed, "random seed (sample i of an ensemble uses (seed, i))"},
@@ -227,25 +233,46 @@ static double rk4_dt_limit(const fd_frac *op)
 }
 
 /* --psd presets: parameters parsed once; the PSD callback reads them. */
+enum { PSD_WHITE, PSD_KANAI_TAJIMI, PSD_CLOUGH_PENZIEN, PSD_ISO8608 };
 typedef struct cli_psd {
-    int kind; /* 0 white, 1 Kanai-Tajimi, 2 Clough-Penzien */
+    int kind;
     double S0, wg, zg, wf, zf;
+    double gd, speed; /* ISO 8608: G_d(n0) in m^3, vehicle speed in m/s */
 } cli_psd;
+
+/* "CLASS,V": a class letter A..H or a number G_d(n0) > 0, then V > 0. */
+static int parse_iso8608(const char *spec, cli_psd *p)
+{
+    char tail;
+    if (((spec[0] >= 'A' && spec[0] <= 'H') || (spec[0] >= 'a' && spec[0] <= 'h')) &&
+        spec[1] == ',') {
+        p->gd = fd_iso8608_class_gd(spec[0]);
+        if (sscanf(spec + 2, "%lf%c", &p->speed, &tail) != 1)
+            return 0;
+    } else if (sscanf(spec, "%lf,%lf%c", &p->gd, &p->speed, &tail) != 2) {
+        return 0;
+    }
+    return isfinite(p->gd) && isfinite(p->speed) && p->gd > 0.0 && p->speed > 0.0;
+}
 
 static int parse_psd(const char *spec, cli_psd *p)
 {
     char tail;
     if (strcmp(spec, "white") == 0) {
-        p->kind = 0;
+        p->kind = PSD_WHITE;
         return 1;
     }
+    if (strncmp(spec, "iso8608:", 8) == 0) {
+        p->kind = PSD_ISO8608;
+        return parse_iso8608(spec + 8, p);
+    }
     if (strncmp(spec, "kanai-tajimi:", 13) == 0) {
-        p->kind = 1;
+        p->kind = PSD_KANAI_TAJIMI;
         return sscanf(spec + 13, "%lf,%lf%c", &p->wg, &p->zg, &tail) == 2 && isfinite(p->wg) &&
                isfinite(p->zg) && p->wg > 0.0 && p->zg >= 0.0;
     }
     if (strncmp(spec, "clough-penzien:", 15) == 0) {
-        p->kind = 2;
+        p->kind = PSD_CLOUGH_PENZIEN;
         return sscanf(spec + 15, "%lf,%lf,%lf,%lf%c", &p->wg, &p->zg, &p->wf, &p->zf, &tail) ==
                    4 &&
                isfinite(p->wg) && isfinite(p->zg) && isfinite(p->wf) && isfinite(p->zf) &&
@@ -258,14 +285,66 @@ static double psd_value(double w, void *user)
 {
     const cli_psd *p = user;
     const double level = 2.0 * p->S0; /* one-sided */
-    return p->kind == 1 ? fd_psd_kanai_tajimi(w, level, p->wg, p->zg)
-                        : fd_psd_clough_penzien(w, level, p->wg, p->zg, p->wf, p->zf);
+    switch (p->kind) {
+    case PSD_KANAI_TAJIMI:
+        return fd_psd_kanai_tajimi(w, level, p->wg, p->zg);
+    case PSD_CLOUGH_PENZIEN:
+        return fd_psd_clough_penzien(w, level, p->wg, p->zg, p->wf, p->zf);
+    default:
+        return fd_psd_iso8608(w, p->gd, p->speed, 2); /* acceleration under the wheel */
+    }
+}
+
+/* --envelope: 0 none, 1 Shinozuka-Sato (b1, b2), 2 trapezoid (t1, t2, t3). */
+typedef struct cli_envelope {
+    int kind;
+    double prm[3];
+} cli_envelope;
+
+static int parse_envelope(const char *spec, cli_envelope *e)
+{
+    char tail;
+    if (strcmp(spec, "none") == 0) {
+        e->kind = 0;
+        return 1;
+    }
+    if (strncmp(spec, "shinozuka-sato:", 15) == 0) {
+        e->kind = 1;
+        return sscanf(spec + 15, "%lf,%lf%c", &e->prm[0], &e->prm[1], &tail) == 2 &&
+               isfinite(e->prm[0]) && isfinite(e->prm[1]) && e->prm[0] > 0.0 &&
+               e->prm[1] > e->prm[0];
+    }
+    if (strncmp(spec, "trapezoid:", 10) == 0) {
+        e->kind = 2;
+        return sscanf(spec + 10, "%lf,%lf,%lf%c", &e->prm[0], &e->prm[1], &e->prm[2], &tail) ==
+                   3 &&
+               isfinite(e->prm[0]) && isfinite(e->prm[1]) && isfinite(e->prm[2]) &&
+               e->prm[0] >= 0.0 && e->prm[1] >= e->prm[0] && e->prm[2] > e->prm[1];
+    }
+    return 0;
+}
+
+/* Wrap *forcing in the envelope, if any (the handle copies the load). */
+static fd_status apply_envelope(const cli_envelope *e, fd_forcing **forcing)
+{
+    if (e->kind == 0)
+        return FD_OK;
+    fd_forcing *modulated = NULL;
+    const fd_status st =
+        e->kind == 1
+            ? fd_forcing_create_shinozuka_sato(&modulated, *forcing, e->prm[0], e->prm[1], NULL)
+            : fd_forcing_create_trapezoid(&modulated, *forcing, e->prm[0], e->prm[1], e->prm[2],
+                                          NULL);
+    fd_forcing_free(forcing);
+    *forcing = modulated;
+    return st;
 }
 
 static fd_status cli_build_load(const cli_run *run, fd_forcing **forcing)
 {
-    cli_psd psd = {0, run->S0, 0, 0, 0, 0};
-    if (strcmp(run->forcing, "spectral") == 0 && parse_psd(run->psd, &psd) && psd.kind != 0)
+    cli_psd psd = {PSD_WHITE, run->S0, 0, 0, 0, 0, 0, 0};
+    if (strcmp(run->forcing, "spectral") == 0 && parse_psd(run->psd, &psd) &&
+        psd.kind != PSD_WHITE)
         return fd_forcing_create_spectral_psd(forcing, psd_value, &psd, run->dw, run->M,
                                               run->seed, 0, NULL);
     if (strcmp(run->forcing, "spectral") == 0)
@@ -329,11 +408,23 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     cli_psd psd_check;
     if (!parse_psd(run->psd, &psd_check))
         return cli_usage_error(cmd, "psd",
-                               "'%s': expected white, kanai-tajimi:WG,ZG or "
-                               "clough-penzien:WG,ZG,WF,ZF (WG, WF > 0; ZG, ZF >= 0)",
+                               "'%s': expected white, kanai-tajimi:WG,ZG, "
+                               "clough-penzien:WG,ZG,WF,ZF (WG, WF > 0; ZG, ZF >= 0) or "
+                               "iso8608:CLASS,V (CLASS A..H or G_d(n0) > 0; V > 0)",
                                run->psd);
-    if (psd_check.kind != 0 && strcmp(run->forcing, "spectral") != 0)
+    if (psd_check.kind != PSD_WHITE && strcmp(run->forcing, "spectral") != 0)
         return cli_usage_error(cmd, "psd", "applies to --forcing spectral only");
+    cli_run defaults;
+    cli_run_defaults(&defaults);
+    if (psd_check.kind == PSD_ISO8608 && run->S0 != defaults.S0)
+        return cli_usage_error(cmd, "S0", "does not apply to --psd iso8608 (the road class "
+                                          "sets the level)");
+    cli_envelope envelope;
+    if (!parse_envelope(run->envelope, &envelope))
+        return cli_usage_error(cmd, "envelope",
+                               "'%s': expected none, shinozuka-sato:B1,B2 (0 < B1 < B2) or "
+                               "trapezoid:T1,T2,T3 (0 <= T1 <= T2 < T3)",
+                               run->envelope);
     if ((run->base || run->scale != 1.0) && !from_file)
         return cli_usage_error(cmd, run->base ? "base" : "scale", "applies to --forcing file:PATH only");
     if (strcmp(run->forcing, "spectral") == 0 && run->M > CLI_MAX_HARMONICS)
@@ -376,6 +467,8 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     } else if (st == FD_OK) {
         st = cli_build_load(run, forcing);
     }
+    if (st == FD_OK)
+        st = apply_envelope(&envelope, forcing);
     if (st != FD_OK) {
         fd_forcing_free(&record);
         fd_duffing_free(model);

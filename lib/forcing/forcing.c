@@ -172,29 +172,6 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
     return FD_OK;
 }
 
-static int psd_args_ok(double omega, double S0, double w, double z)
-{
-    return isfinite(omega) && isfinite(S0) && isfinite(w) && isfinite(z) && omega >= 0.0 &&
-           S0 >= 0.0 && w > 0.0 && z >= 0.0;
-}
-
-double fd_psd_kanai_tajimi(double omega, double S0, double wg, double zg)
-{
-    if (!psd_args_ok(omega, S0, wg, zg))
-        return NAN;
-    const double r2 = (omega / wg) * (omega / wg), q = 4.0 * zg * zg * r2;
-    return S0 * (1.0 + q) / ((1.0 - r2) * (1.0 - r2) + q);
-}
-
-double fd_psd_clough_penzien(double omega, double S0, double wg, double zg, double wf, double zf)
-{
-    if (!psd_args_ok(omega, S0, wg, zg) || !psd_args_ok(omega, S0, wf, zf))
-        return NAN;
-    const double rf2 = (omega / wf) * (omega / wf);
-    return fd_psd_kanai_tajimi(omega, S0, wg, zg) * rf2 * rf2 /
-           ((1.0 - rf2) * (1.0 - rf2) + 4.0 * zf * zf * rf2);
-}
-
 /* Direct sum, used off the grid. t is reduced modulo the period first: the
  * sum is exactly periodic and smaller arguments keep cos accurate. */
 static double spectral_direct(const fd_spectral *sp, double t)
@@ -416,6 +393,87 @@ static double table_value(fd_table *tb, double t)
     return value;
 }
 
+/* ---- Uniformly modulated loads ---- */
+
+static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns,
+                               fd_forcing **out);
+
+static fd_status modulated_new(fd_forcing **out, const fd_forcing *inner,
+                               fd_envelope_kind envelope, const double prm[3], fd_envelope_fn fn,
+                               void *user, const fd_allocator *alloc)
+{
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_forcing *copy;
+    fd_status st = forcing_clone(inner, &fns, &copy);
+    if (st != FD_OK)
+        return st;
+    fd_forcing *f;
+    st = forcing_new(&f, FD_FORCING_MODULATED, &fns);
+    if (st != FD_OK) {
+        fd_forcing_free(&copy);
+        return st;
+    }
+    fd_modulated *md = &f->p.modulated;
+    md->inner = copy;
+    md->envelope = envelope;
+    memcpy(md->prm, prm, sizeof md->prm);
+    md->fn = fn;
+    md->user = user;
+    f->seed = inner->seed;
+    f->sample = inner->sample;
+    *out = f;
+    return FD_OK;
+}
+
+fd_status fd_forcing_create_modulated(fd_forcing **out, const fd_forcing *inner,
+                                      fd_envelope_fn fn, void *user, const fd_allocator *alloc)
+{
+    if (!out || !inner || !fn)
+        return FD_ENULL;
+    const double none[3] = {0.0, 0.0, 0.0};
+    return modulated_new(out, inner, FD_ENVELOPE_CALLBACK, none, fn, user, alloc);
+}
+
+fd_status fd_forcing_create_shinozuka_sato(fd_forcing **out, const fd_forcing *inner, double b1,
+                                           double b2, const fd_allocator *alloc)
+{
+    if (!out || !inner)
+        return FD_ENULL;
+    if (!isfinite(b1) || !isfinite(b2))
+        return FD_ENOTFINITE;
+    if (!(b1 > 0.0) || !(b2 > b1))
+        return FD_EDOMAIN;
+    const double prm[3] = {b1, b2, 0.0};
+    return modulated_new(out, inner, FD_ENVELOPE_SHINOZUKA_SATO, prm, NULL, NULL, alloc);
+}
+
+fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner, double t1,
+                                      double t2, double t3, const fd_allocator *alloc)
+{
+    if (!out || !inner)
+        return FD_ENULL;
+    if (!isfinite(t1) || !isfinite(t2) || !isfinite(t3))
+        return FD_ENOTFINITE;
+    if (!(t1 >= 0.0) || !(t2 >= t1) || !(t3 > t2))
+        return FD_EDOMAIN;
+    const double prm[3] = {t1, t2, t3};
+    return modulated_new(out, inner, FD_ENVELOPE_TRAPEZOID, prm, NULL, NULL, alloc);
+}
+
+static double envelope_value(const fd_modulated *md, double t)
+{
+    switch (md->envelope) {
+    case FD_ENVELOPE_SHINOZUKA_SATO:
+        return fd_envelope_shinozuka_sato(t, md->prm[0], md->prm[1]);
+    case FD_ENVELOPE_TRAPEZOID:
+        return fd_envelope_trapezoid(t, md->prm[0], md->prm[1], md->prm[2]);
+    case FD_ENVELOPE_CALLBACK:
+        break;
+    }
+    return md->fn(t, md->user);
+}
+
 /* ---- Common ---- */
 
 void fd_forcing_free(fd_forcing **forcing)
@@ -428,30 +486,42 @@ void fd_forcing_free(fd_forcing **forcing)
         fd__free(&fns, f->p.spectral.phase);
     if (f->kind == FD_FORCING_TABLE)
         fd__free(&fns, f->p.table.t);
+    if (f->kind == FD_FORCING_MODULATED)
+        fd_forcing_free(&f->p.modulated.inner);
     fns.free_fn(f, fns.user);
     *forcing = NULL;
 }
 
-fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
+/* A copy of src whose memory comes from `fns`. */
+static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, fd_forcing **out)
 {
-    if (!src || !out)
-        return FD_ENULL;
+    if (src->kind == FD_FORCING_MODULATED) {
+        const fd_modulated *md = &src->p.modulated;
+        fd_forcing *f;
+        const fd_allocator hook = {*fns};
+        fd_status st = modulated_new(&f, md->inner, md->envelope, md->prm, md->fn, md->user,
+                                     &hook);
+        if (st == FD_OK)
+            *out = f;
+        return st;
+    }
     double *block = NULL;
     if (src->kind == FD_FORCING_SPECTRAL || src->kind == FD_FORCING_TABLE) {
         block = src->kind == FD_FORCING_SPECTRAL
-                    ? fd__alloc_array(&src->alloc, spectral_block_len(src->p.spectral.M),
+                    ? fd__alloc_array(fns, spectral_block_len(src->p.spectral.M),
                                       sizeof(double))
-                    : fd__alloc_array(&src->alloc, src->p.table.n, 4 * sizeof(double));
+                    : fd__alloc_array(fns, src->p.table.n, 4 * sizeof(double));
         if (!block)
             return FD_ENOMEM;
     }
     fd_forcing *f;
-    fd_status st = forcing_new(&f, src->kind, &src->alloc);
+    fd_status st = forcing_new(&f, src->kind, fns);
     if (st != FD_OK) {
-        fd__free(&src->alloc, block);
+        fd__free(fns, block);
         return st;
     }
     *f = *src;
+    f->alloc = *fns;
     if (block && src->kind == FD_FORCING_TABLE) {
         const size_t n = src->p.table.n;
         memcpy(block, src->p.table.t, 3 * n * sizeof(double)); /* t, f, m are contiguous */
@@ -472,6 +542,13 @@ fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
     return FD_OK;
 }
 
+fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
+{
+    if (!src || !out)
+        return FD_ENULL;
+    return forcing_clone(src, &src->alloc, out);
+}
+
 fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
 {
     if (!forcing)
@@ -482,6 +559,8 @@ fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
         spectral_draw(&forcing->p.spectral, seed, sample);
     else if (forcing->kind == FD_FORCING_WHITE)
         forcing->p.white.key = fd__rng_key(seed, sample);
+    else if (forcing->kind == FD_FORCING_MODULATED)
+        return fd_forcing_reseed(forcing->p.modulated.inner, seed, sample);
     return FD_OK;
 }
 
@@ -498,6 +577,9 @@ double fd__forcing_value(fd_forcing *forcing, double t)
         return white_step(&forcing->p.white, white_index(&forcing->p.white, t));
     case FD_FORCING_TABLE:
         return table_value(&forcing->p.table, t);
+    case FD_FORCING_MODULATED:
+        return envelope_value(&forcing->p.modulated, t) *
+               fd__forcing_value(forcing->p.modulated.inner, t);
     }
     return NAN; /* unreachable: kinds are set only by the constructors */
 }
@@ -506,6 +588,15 @@ void fd__forcing_step_loads(fd_forcing *forcing, double t, double h, double out[
 {
     if (forcing->kind == FD_FORCING_WHITE) {
         out[0] = out[1] = out[2] = fd__forcing_value(forcing, t);
+        return;
+    }
+    if (forcing->kind == FD_FORCING_MODULATED) {
+        /* The inner load on its own fast path, then g at the same times. */
+        const fd_modulated *md = &forcing->p.modulated;
+        fd__forcing_step_loads(md->inner, t, h, out);
+        out[0] *= envelope_value(md, t);
+        out[1] *= envelope_value(md, t + 0.5 * h);
+        out[2] *= envelope_value(md, t + h);
         return;
     }
     if (forcing->kind == FD_FORCING_SPECTRAL && t >= 0.0) {
@@ -533,6 +624,9 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
         if (h == forcing->p.white.dt)
             return white_step(&forcing->p.white, i);
         break;
+    case FD_FORCING_MODULATED:
+        return envelope_value(&forcing->p.modulated, (double)i * h) *
+               fd__forcing_node_load(forcing->p.modulated.inner, i, h);
     case FD_FORCING_CALLBACK:
     case FD_FORCING_HARMONIC:
     case FD_FORCING_TABLE:
@@ -551,6 +645,18 @@ fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value)
     return FD_OK;
 }
 
+/* f(n delta) through the steppers' path: spectral sums from the grid cache,
+ * modulated loads from their inner load's path. */
+static double grid_value(fd_forcing *forcing, double delta, uint64_t n)
+{
+    if (forcing->kind == FD_FORCING_SPECTRAL)
+        return spectral_grid(&forcing->p.spectral, delta, n);
+    if (forcing->kind == FD_FORCING_MODULATED)
+        return envelope_value(&forcing->p.modulated, (double)n * delta) *
+               grid_value(forcing->p.modulated.inner, delta, n);
+    return fd__forcing_value(forcing, (double)n * delta);
+}
+
 fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, size_t n,
                             double *values)
 {
@@ -562,11 +668,7 @@ fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, s
         return FD_EDOMAIN;
     if (n == 0 || first > UINT64_MAX - n)
         return FD_ESIZE;
-    for (size_t m = 0; m < n; ++m) {
-        const uint64_t idx = first + m;
-        values[m] = forcing->kind == FD_FORCING_SPECTRAL
-                        ? spectral_grid(&forcing->p.spectral, delta, idx)
-                        : fd__forcing_value(forcing, (double)idx * delta);
-    }
+    for (size_t m = 0; m < n; ++m)
+        values[m] = grid_value(forcing, delta, first + m);
     return FD_OK;
 }

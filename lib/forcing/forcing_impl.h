@@ -17,6 +17,7 @@ typedef enum fd_forcing_kind {
     FD_FORCING_SPECTRAL,
     FD_FORCING_WHITE,
     FD_FORCING_TABLE,
+    FD_FORCING_MODULATED,
 } fd_forcing_kind;
 
 /* Values of the spectral sum on a uniform grid t_n = n delta are made in
@@ -54,6 +55,20 @@ typedef struct fd_table {
     size_t last; /* interval of the previous lookup: steppers read in order */
 } fd_table;
 
+typedef enum fd_envelope_kind {
+    FD_ENVELOPE_CALLBACK,
+    FD_ENVELOPE_SHINOZUKA_SATO,
+    FD_ENVELOPE_TRAPEZOID,
+} fd_envelope_kind;
+
+typedef struct fd_modulated {
+    fd_forcing *inner; /* owned copy of the modulated load */
+    fd_envelope_kind envelope;
+    double prm[3]; /* preset parameters */
+    fd_envelope_fn fn;
+    void *user;
+} fd_modulated;
+
 struct fd_forcing {
     fd_forcing_kind kind;
     fd_alloc_fns alloc;
@@ -69,6 +84,7 @@ struct fd_forcing {
         fd_spectral spectral;
         fd_white white;
         fd_table table;
+        fd_modulated modulated;
     } p;
 };
 

@@ -72,6 +72,20 @@ expect_usage "alpha out of range" "--alpha" $small --alpha 2
 expect_usage "pdf directory missing" "--pdf" $small --pdf "$tmp/none/p.csv"
 expect_usage "dt beyond RK4 stability" "--dt" $small --dt 0.01
 
+# A modulated load through the ensemble: reproducible for any thread count,
+# and once the trapezoid has ended (t = 30) the variance decays: at t = 60
+# it is below 1e-3 of its peak (measured 1e-5: the free oscillator's decay).
+env="--samples 8 --t-end 60 --every 500 --M 200 --grid compact --envelope trapezoid:5,20,30"
+# shellcheck disable=SC2086
+"$bin" ensemble $env --threads 1 --out "$tmp/e1.csv" --pdf "$tmp/ep1.csv" &&
+    "$bin" ensemble $env --threads 2 --out "$tmp/e2.csv" --pdf "$tmp/ep2.csv" &&
+    cmp -s "$tmp/e1.csv" "$tmp/e2.csv" && cmp -s "$tmp/ep1.csv" "$tmp/ep2.csv" &&
+    awk -F, 'NR > 1 && $3 > peak { peak = $3 } $1 == 60 { last = $3 }
+             END { exit !(peak > 0 && last < 1e-3 * peak) }' "$tmp/e1.csv" &&
+    pass "--envelope through the ensemble: thread-independent, decays after the load" ||
+    fail "--envelope through the ensemble: thread-independent, decays after the load"
+expect_usage "bad envelope" "--envelope" $small --envelope trapezoid:1,2
+
 echo keep >"$tmp/keep.csv"
 "$bin" ensemble --samples 4 --t-end 60 --eps -1 --c 0.2 --S0 0.5 --dw 0.2 --M 40 --dt 0.005 \
     --out "$tmp/keep.csv" --pdf "$tmp/dpdf.csv" 2>"$tmp/stderr"

@@ -80,6 +80,16 @@ expect_usage "malformed Kanai-Tajimi" "--psd" --t-end 1 --psd kanai-tajimi:15
 expect_usage "Kanai-Tajimi with junk" "--psd" --t-end 1 --psd kanai-tajimi:15,0.6x
 expect_usage "Clough-Penzien with a negative damping" "--psd" --t-end 1 --psd clough-penzien:15,0.6,1.5,-1
 expect_usage "a PSD with a harmonic load" "--psd" $h --psd kanai-tajimi:15,0.6
+expect_usage "ISO 8608 class beyond H" "--psd" --t-end 1 --psd iso8608:J,20
+expect_usage "ISO 8608 without a speed" "--psd" --t-end 1 --psd iso8608:C
+expect_usage "ISO 8608 at a negative speed" "--psd" --t-end 1 --psd iso8608:C,-5
+expect_usage "ISO 8608 with a zero G_d(n0)" "--psd" --t-end 1 --psd iso8608:0,20
+expect_usage "ISO 8608 with an S0" "--S0" --t-end 1 --psd iso8608:C,20 --S0 2
+expect_usage "unknown envelope" "--envelope" --t-end 1 --envelope boxcar:1,2
+expect_usage "Shinozuka-Sato with b1 >= b2" "--envelope" --t-end 1 --envelope shinozuka-sato:0.5,0.2
+expect_usage "Shinozuka-Sato with junk" "--envelope" --t-end 1 --envelope shinozuka-sato:0.1,0.5,
+expect_usage "trapezoid out of order" "--envelope" --t-end 1 --envelope trapezoid:3,2,5
+expect_usage "trapezoid with NaN" "--envelope" --t-end 1 --envelope trapezoid:1,2,nan
 expect_usage "unknown preset" "--preset" $h --preset paper3
 expect_usage "seed not a number" "--seed" $h --seed x
 expect_usage "seed beyond 64 bits" "--seed" $h --seed 18446744073709551616
@@ -142,6 +152,21 @@ done
     "$bin" sample --t-end 2 --psd clough-penzien:15.6,0.6,1.5,0.6 --out "$tmp/cp.csv" &&
     ! cmp -s "$tmp/kt.csv" "$tmp/cp.csv" && ! cmp -s "$tmp/kt.csv" "$tmp/r1.csv" &&
     pass "--psd kanai-tajimi and clough-penzien loads" || fail "--psd kanai-tajimi and clough-penzien loads"
+"$bin" sample --t-end 2 --psd iso8608:C,20 --out "$tmp/road.csv" &&
+    "$bin" sample --t-end 2 --psd iso8608:256e-6,20 --out "$tmp/road2.csv" &&
+    "$bin" sample --t-end 2 --psd iso8608:D,20 --out "$tmp/road3.csv" &&
+    cmp -s "$tmp/road.csv" "$tmp/road2.csv" && ! cmp -s "$tmp/road.csv" "$tmp/road3.csv" &&
+    pass "--psd iso8608: class C is G_d(n0) = 256e-6" || fail "--psd iso8608: class C is G_d(n0) = 256e-6"
+# An envelope that is 1 over the whole run changes no bit (g w = w), for
+# spectral and white noise alike; a real one changes the response.
+"$bin" sample --t-end 2 --envelope trapezoid:0,5,6 --out "$tmp/env1.csv" &&
+    "$bin" sample --t-end 2 --envelope shinozuka-sato:0.1,0.5 --out "$tmp/env2.csv" &&
+    "$bin" sample --t-end 2 --seed 5 --forcing white --envelope trapezoid:0,2,3 --out "$tmp/env3.csv" &&
+    "$bin" sample --t-end 2 --out "$tmp/plain.csv" &&
+    cmp -s "$tmp/env1.csv" "$tmp/plain.csv" && cmp -s "$tmp/env3.csv" "$tmp/r1.csv" &&
+    ! cmp -s "$tmp/env2.csv" "$tmp/plain.csv" &&
+    pass "--envelope: g = 1 is bit-identical, Shinozuka-Sato differs" ||
+    fail "--envelope: g = 1 is bit-identical, Shinozuka-Sato differs"
 "$bin" sample --method gl --t-end 2 --out "$tmp/gl.csv" && [ "$(wc -l <"$tmp/gl.csv")" -eq 1002 ] &&
     pass "GL-Newmark under the default spectral load" || fail "GL-Newmark under the default spectral load"
 

@@ -207,6 +207,25 @@ static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
     return st;
 }
 
+static fd_status run_modulated(const fd_allocator *alloc)
+{
+    /* The inner load is made with the C library; the modulated handle, its
+     * copy of the inner load and its clone all come from the hook. */
+    fd_forcing *spec = NULL, *mod = NULL, *copy = NULL;
+    fd_status st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, NULL);
+    if (st == FD_OK)
+        st = fd_forcing_create_shinozuka_sato(&mod, spec, 0.1, 0.3, alloc);
+    if (st == FD_OK)
+        st = fd_forcing_clone(mod, &copy);
+    double v[4];
+    if (st == FD_OK)
+        st = fd_forcing_values(copy, 0.1, 0, 4, v);
+    fd_forcing_free(&copy);
+    fd_forcing_free(&mod);
+    fd_forcing_free(&spec);
+    return st;
+}
+
 static fd_status run_allocator_itself(const fd_allocator *alloc)
 {
     (void)alloc;
@@ -291,6 +310,13 @@ static void noise_and_ensemble_survive_every_failure(void **state)
     inject(run_noise_and_ensemble, 24);
 }
 
+static void modulated_loads_survive_every_failure(void **state)
+{
+    (void)state;
+    /* hook; inner copy (block, handle), wrapper; clone: the same three */
+    inject(run_modulated, 7);
+}
+
 static void allocator_creation_survives_failure(void **state)
 {
     (void)state;
@@ -335,6 +361,7 @@ static void failed_growth_keeps_the_stream(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(modulated_loads_survive_every_failure),
         cmocka_unit_test(allocator_creation_survives_failure),
         cmocka_unit_test(gl_stream_survives_every_failure),
         cmocka_unit_test(maxwell_grid_and_clone_survive_every_failure),

@@ -197,44 +197,64 @@ static void compact_bank_variance_is_within_1e_4(void **state)
     }
 }
 
-static double kanai_tajimi(double w, void *user)
+/* The four --psd presets, one-sided. */
+static double preset_psd(double w, void *user)
 {
-    (void)user;
-    return fd_psd_kanai_tajimi(w, 0.1, 3.0, 0.4);
+    switch (*(const int *)user) {
+    case 0:
+        return 2.0 * 0.05; /* white, two-sided S0 = 0.05 */
+    case 1:
+        return fd_psd_kanai_tajimi(w, 0.1, 3.0, 0.4);
+    case 2:
+        return fd_psd_clough_penzien(w, 0.1, 3.0, 0.4, 0.3, 0.7);
+    default:
+        return fd_psd_iso8608(w, fd_iso8608_class_gd('C'), 20.0, 2); /* road acceleration */
+    }
 }
 
-static void kanai_tajimi_variance_matches_the_exact_value(void **state)
+static void psd_presets_give_their_exact_variances(void **state)
 {
     (void)state;
-    /* One-sided S: exact var x = sum_k S(w_k) dw |H(w_k)|^2. Compact bank
-     * (1e-6), dt = 0.002, window of one load period (phases cancel, as for
-     * white noise). Measured -7.9e-5 (S0 = 0.1, wg = 3, zg = 0.4); bound 1e-4,
-     * as for the white case. */
+    /* One-sided S: exact var x = sum_k S(w_k) dw |H(w_k)|^2 and var x' the
+     * same with w_k^2, for the spectral load w_k = k dw, k = 1..500. Compact
+     * bank (1e-6), dt = 0.002, window of one load period (phases cancel, as
+     * for white noise), through the ensemble on 2 threads. The bank's
+     * |H(w)| is within 5.4e-5 of the exact one on [0.3, 3] (tests of the
+     * compact bank), so |H|^2 within 1.1e-4, and RK4's error at w dt <= 0.05
+     * is far smaller: bound 2e-4 on every preset. Measured: docs/excitations.md. */
+    const char *names[] = {"white", "Kanai-Tajimi", "Clough-Penzien", "ISO 8608 C, 20 m/s"};
     const double dw = 0.05, T = 2.0 * 3.141592653589793 / dw, a = 0.6;
-    double exact = 0.0;
-    for (int k = 1; k <= 500; ++k) {
-        const double w = k * dw, m = pow(w, a), phi = a * 1.5707963267948966;
-        const double re = 1.0 - w * w + m * cos(phi), im = m * sin(phi);
-        exact += kanai_tajimi(w, NULL) * dw / (re * re + im * im);
-    }
     fd_frac *op = NULL;
     assert_ok(fd_frac_create_maxwell_compact(&op, a, 0.002, 200.0, 1e-6, NULL));
     fd_duffing *m = NULL;
     assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
-    fd_forcing *load = NULL;
-    assert_ok(fd_forcing_create_spectral_psd(&load, kanai_tajimi, NULL, dw, 500, 0, 0, NULL));
-    fd_ensemble *e = NULL;
-    assert_ok(fd_ensemble_create(&e, m, load, 0.002, 200.0, NULL));
-    assert_ok(fd_ensemble_set_samples(e, 4));
-    assert_ok(fd_ensemble_set_every(e, 5));
-    assert_ok(fd_ensemble_set_window(e, 200.0 - T));
-    assert_ok(fd_ensemble_run(e));
-    double vx;
-    assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, NULL));
-    print_message("# Kanai-Tajimi, a = 0.6: var x %+.2e (relative error)\n", vx / exact - 1.0);
-    assert_close(vx, exact, 0.0, 1e-4);
-    fd_ensemble_free(&e);
-    fd_forcing_free(&load);
+    for (int preset = 0; preset < 4; ++preset) {
+        double ex = 0.0, ev = 0.0;
+        for (int k = 1; k <= 500; ++k) {
+            const double w = k * dw, mag = pow(w, a), phi = a * 1.5707963267948966;
+            const double re = 1.0 - w * w + mag * cos(phi), im = mag * sin(phi);
+            const double term = preset_psd(w, &preset) * dw / (re * re + im * im);
+            ex += term;
+            ev += term * w * w;
+        }
+        fd_forcing *load = NULL;
+        assert_ok(fd_forcing_create_spectral_psd(&load, preset_psd, &preset, dw, 500, 0, 0, NULL));
+        fd_ensemble *e = NULL;
+        assert_ok(fd_ensemble_create(&e, m, load, 0.002, 200.0, NULL));
+        assert_ok(fd_ensemble_set_samples(e, 4));
+        assert_ok(fd_ensemble_set_threads(e, 2));
+        assert_ok(fd_ensemble_set_every(e, 5));
+        assert_ok(fd_ensemble_set_window(e, 200.0 - T));
+        assert_ok(fd_ensemble_run(e));
+        double vx, vv;
+        assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, &vv));
+        print_message("# %-18s a = 0.6: var x %+.2e, var x' %+.2e (relative error)\n",
+                      names[preset], vx / ex - 1.0, vv / ev - 1.0);
+        assert_close(vx, ex, 0.0, 2e-4);
+        assert_close(vv, ev, 0.0, 2e-4);
+        fd_ensemble_free(&e);
+        fd_forcing_free(&load);
+    }
     fd_duffing_free(&m);
     fd_frac_free(&op);
 }
@@ -287,7 +307,7 @@ int main(void)
         cmocka_unit_test(linear_stationary_variance_matches_the_exact_value),
         cmocka_unit_test(fixed_time_variance_is_within_monte_carlo_error),
         cmocka_unit_test(compact_bank_variance_is_within_1e_4),
-        cmocka_unit_test(kanai_tajimi_variance_matches_the_exact_value),
+        cmocka_unit_test(psd_presets_give_their_exact_variances),
     };
     return cmocka_run_group_tests_name("methods", tests, NULL, NULL);
 }

@@ -240,7 +240,7 @@ static void clone_is_independent(void **state)
 }
 
 typedef struct psd_params {
-    int kind; /* 0 Kanai-Tajimi, 1 Clough-Penzien, 2 constant */
+    int kind; /* 0 Kanai-Tajimi, 1 Clough-Penzien, 2 constant, 3 ISO 8608 */
     double S0;
 } psd_params;
 
@@ -251,6 +251,8 @@ static double psd_of(double w, void *user)
         return fd_psd_kanai_tajimi(w, p->S0, 3.0, 0.4);
     if (p->kind == 1)
         return fd_psd_clough_penzien(w, p->S0, 3.0, 0.4, 0.5, 0.7);
+    if (p->kind == 3)
+        return fd_psd_iso8608(w, p->S0 * 1e-3, 15.0, 2); /* road acceleration */
     return p->S0;
 }
 
@@ -263,7 +265,7 @@ static void coloured_spectrum_has_its_psd(void **state)
     const double dw = 0.2, T = 2.0 * PI / dw;
     const size_t M = 60, N = 512;
     double w[512];
-    for (int kind = 0; kind < 2; ++kind) {
+    for (int kind = 0; kind < 4; ++kind) {
         psd_params p = {kind, 0.3};
         fd_forcing *f = NULL;
         assert_ok(fd_forcing_create_spectral_psd(&f, psd_of, &p, dw, M, 4, 2, NULL));
