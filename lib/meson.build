@@ -2,6 +2,7 @@ fd_map = files('fracdamp.map')
 
 fd_sources = files(
   'core/alloc.c',
+  'core/simd.c',
   'core/status.c',
   'core/version.c',
   'driver/driver.c',
@@ -15,6 +16,7 @@ fd_sources = files(
   'frac/maxwell.c',
   'model/duffing.c',
   'rng/rng.c',
+  'step/bank_kernel.c',
   'step/etd4.c',
   'step/newmark.c',
   'step/rk4.c',
@@ -35,7 +37,7 @@ libfracdamp = library('fracdamp', fd_sources,
 # The fracdamp program. It sees only the public headers and links the shared
 # library, so it can use nothing but the public API.
 fracdamp_exe = executable('fracdamp',
-  files('cli/ensemble.c', 'cli/main.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
+  files('cli/bench.c', 'cli/ensemble.c', 'cli/main.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
         'cli/sample.c', 'cli/table.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),

@@ -17,6 +17,7 @@ unit_tests = {
   'ensemble': 'unit/test_ensemble.c',
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
+  'kernels': 'unit/test_kernels.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,

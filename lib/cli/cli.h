@@ -74,6 +74,8 @@ int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run 
 /* Check every value and build the model and load. On failure prints one
  * line naming the option and returns CLI_EXIT_USAGE; nothing is left
  * allocated. */
+int cli_bench(int argc, char **argv);
+
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing);
 
 /* Read --forcing file:PATH (CSV "t,f"); exit code, with one line naming

@@ -10,6 +10,7 @@ static void usage(FILE *to)
                 "Commands:\n"
                 "  sample    integrate one response and write it as CSV\n"
                 "  ensemble  Monte Carlo statistics over many random-load samples\n"
+                "  bench     time the methods, the noise and ensembles on this machine\n"
                 "Run 'fracdamp COMMAND --help' for its options; 'fracdamp --version'.\n");
 }
 
@@ -32,6 +33,8 @@ int main(int argc, char **argv)
         return cli_sample(argc, argv);
     if (strcmp(cmd, "ensemble") == 0)
         return cli_ensemble(argc, argv);
+    if (strcmp(cmd, "bench") == 0)
+        return cli_bench(argc, argv);
     fprintf(stderr, "fracdamp: unknown command '%s' (see fracdamp --help)\n", cmd);
     return CLI_EXIT_USAGE;
 }

@@ -9,6 +9,7 @@
 #include "../forcing/forcing_impl.h"
 #include "../frac/frac_impl.h"
 #include "../model/duffing_impl.h"
+#include "bank_kernel.h"
 #include "fracdamp/rk4.h"
 
 struct fd_rk4 {
@@ -19,6 +20,7 @@ struct fd_rk4 {
     /* One block: k1..k4, the stage point, and for Duffing the bank arrays. */
     double *k1, *k2, *k3, *k4, *stage;
     fd_bank_system duffing;
+    fd_bank_rk4 kernel;  /* the fused step (bank_kernel.h) */
     fd_forcing *forcing; /* borrowed; NULL = no load */
 };
 
@@ -88,11 +90,14 @@ fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcin
         return FD_EBACKEND;
     const size_t n = op->b.mw.n;
     fd_rk4 *s;
-    fd_status st = rk4_new(&s, 2 + n, 2 * n, alloc);
+    if (n > SIZE_MAX / sizeof(double) / 16)
+        return FD_ESIZE;
+    fd_status st = rk4_new(&s, 2 + n, 2 * n + FD_BANK_RK4_COEFS(n), alloc);
     if (st != FD_OK)
         return st;
     double *rate = s->k1 + 5 * s->dim;
     fd__bank_system_init(&s->duffing, model, rate, rate + n);
+    fd__bank_rk4_init(&s->kernel, n, rate + 2 * n);
     s->forcing = forcing;
     s->rhs = NULL; /* marks the built-in Duffing system */
     s->user = &s->duffing;
@@ -141,6 +146,12 @@ static void rk4_duffing_step(fd_rk4 *s, double t, double h, double *z)
         for (int k = 0; k < 3; ++k)
             load[k] *= d->load_scale;
     }
+    if (s->kernel.simd != FD_SIMD_REFERENCE) {
+        fd__bank_rk4_step(&s->kernel, d, load, h, z);
+        return;
+    }
+    /* The textbook form, kept as the reference the fused step is tested
+     * against (FRACDAMP_KERNEL=reference). */
     duffing_deriv(d, load[0], z, s->k1);
     for (size_t j = 0; j < dim; ++j)
         s->stage[j] = z[j] + half * s->k1[j];

@@ -195,5 +195,21 @@ for a in 0.3 0.6; do
     done
 done
 
+# fracdamp bench prints its figures (their values are the machine's) and
+# refuses bad settings like every subcommand.
+"$bin" bench --reps 1 --t-end 2 --samples 2 >"$tmp/bench.txt" 2>&1 &&
+    grep -q '^(a) Maxwell paper grid' "$tmp/bench.txt" && grep -q '^(b)/(a) ' "$tmp/bench.txt" &&
+    grep -q '^(c) noise alone' "$tmp/bench.txt" && grep -q '^ensemble, 2 paper-grid samples' "$tmp/bench.txt" &&
+    pass "bench prints (a), (b), (c), (b)/(a) and the ensemble rate" ||
+    fail "bench prints (a), (b), (c), (b)/(a) and the ensemble rate" "$(cat "$tmp/bench.txt")"
+for bad in "--reps 0" "--dt 0.01" "--t-end -1" "--M 0" "--samples 0" "--frobnicate 1"; do
+    # shellcheck disable=SC2086
+    "$bin" bench $bad >/dev/null 2>"$tmp/stderr"
+    rc=$?
+    opt=${bad%% *}
+    [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && grep -q -- "$opt" "$tmp/stderr" &&
+        pass "bench $bad: exit 2 naming $opt" || fail "bench $bad: exit 2 naming $opt" "exit $rc" "$(cat "$tmp/stderr")"
+done
+
 echo "1..$n"
 [ $failed -eq 0 ]

@@ -1,0 +1,355 @@
+/* SPDX-License-Identifier: MIT */
+/* fracdamp bench: the cost of one sample with each method, of the noise
+ * alone, and of ensembles, against this core's FMA peak. Prints figures; it
+ * is not a test (timings on a shared machine are noisy, hence medians). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define BENCH_X86 1
+#endif
+
+#include "cli.h"
+
+#define CMD "bench"
+#define BENCH_MAX_REPS 1000
+
+typedef struct bench_opts {
+    size_t reps, ens_samples;
+    double t_end, dt, dw;
+    size_t M;
+    int skip_gl;
+} bench_opts;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* ---- The core's FMA peak: independent FMA chains, widest vectors ---- */
+
+#define PEAK_ITERS 20000000L
+#define PEAK_CHAINS 12 /* > latency x throughput (4 x 2): the pipes stay full */
+
+#ifdef BENCH_X86
+__attribute__((target("avx512f"))) static double peak_avx512(long iters)
+{
+    __m512d acc[PEAK_CHAINS];
+    for (int c = 0; c < PEAK_CHAINS; ++c)
+        acc[c] = _mm512_set1_pd(1.0 + 1e-3 * c);
+    const __m512d a = _mm512_set1_pd(0.999999), b = _mm512_set1_pd(1e-7);
+    for (long i = 0; i < iters; ++i)
+        for (int c = 0; c < PEAK_CHAINS; ++c)
+            acc[c] = _mm512_fmadd_pd(acc[c], a, b);
+    double sum = 0.0, lanes[8];
+    for (int c = 0; c < PEAK_CHAINS; ++c) {
+        _mm512_storeu_pd(lanes, acc[c]);
+        for (int l = 0; l < 8; ++l)
+            sum += lanes[l];
+    }
+    return sum;
+}
+
+__attribute__((target("avx2,fma"))) static double peak_avx2(long iters)
+{
+    __m256d acc[PEAK_CHAINS];
+    for (int c = 0; c < PEAK_CHAINS; ++c)
+        acc[c] = _mm256_set1_pd(1.0 + 1e-3 * c);
+    const __m256d a = _mm256_set1_pd(0.999999), b = _mm256_set1_pd(1e-7);
+    for (long i = 0; i < iters; ++i)
+        for (int c = 0; c < PEAK_CHAINS; ++c)
+            acc[c] = _mm256_fmadd_pd(acc[c], a, b);
+    double sum = 0.0, lanes[4];
+    for (int c = 0; c < PEAK_CHAINS; ++c) {
+        _mm256_storeu_pd(lanes, acc[c]);
+        for (int l = 0; l < 4; ++l)
+            sum += lanes[l];
+    }
+    return sum;
+}
+#endif
+
+/* GFLOP/s of the best of 3 runs (an FMA is 2 flops); *isa names the path. */
+static double fma_peak(const char **isa)
+{
+    double best = 0.0;
+    *isa = "none (not x86-64: peak not measured)";
+#ifdef BENCH_X86
+    __builtin_cpu_init();
+    const int has512 = __builtin_cpu_supports("avx512f");
+    const int has256 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    if (!has512 && !has256)
+        return 0.0;
+    *isa = has512 ? "AVX-512 FMA" : "AVX2 FMA";
+    const double lanes = has512 ? 8.0 : 4.0;
+    volatile double sink = 0.0;
+    for (int r = 0; r < 3; ++r) {
+        const double t0 = now_s();
+        sink += has512 ? peak_avx512(PEAK_ITERS / 2) : peak_avx2(PEAK_ITERS / 2);
+        const double dt = now_s() - t0;
+        const double flops = 2.0 * lanes * PEAK_CHAINS * (double)(PEAK_ITERS / 2);
+        if (flops / dt > best)
+            best = flops / dt;
+    }
+    (void)sink;
+#endif
+    return best * 1e-9;
+}
+
+/* ---- One sample ---- */
+
+static fd_status make_model(double alpha, int gl, fd_duffing **model)
+{
+    fd_frac *op = NULL;
+    fd_status st = gl ? fd_frac_create_gl(&op, alpha, NULL)
+                      : fd_frac_create_maxwell_grid(&op, alpha, FD_FRAC_GRID_PAPER, NULL);
+    if (st == FD_OK)
+        st = fd_duffing_create(model, 1.0, 1.0, alpha < 0.5 ? 2.0 : 4.0, op, NULL);
+    fd_frac_free(&op);
+    return st;
+}
+
+static fd_status make_noise(const bench_opts *o, fd_forcing **noise)
+{
+    return fd_forcing_create_spectral(noise, 1.0 / (2.0 * 3.14159265358979323846), o->dw, o->M,
+                                      1, 0, NULL);
+}
+
+/* Median wall time of `reps` samples of t_end seconds (sample i: seed 1, i). */
+static fd_status time_sample(const bench_opts *o, int gl, double t_end, size_t reps,
+                             double *seconds)
+{
+    fd_duffing *model = NULL;
+    fd_forcing *noise = NULL;
+    fd_driver *drv = NULL;
+    double times[BENCH_MAX_REPS];
+    fd_status st = make_model(0.3, gl, &model);
+    if (st == FD_OK)
+        st = make_noise(o, &noise);
+    if (st == FD_OK)
+        st = fd_driver_create(&drv, model, o->dt, NULL);
+    for (size_t r = 0; r < reps && st == FD_OK; ++r) {
+        st = fd_forcing_reseed(noise, 1, r);
+        const double t0 = now_s();
+        if (st == FD_OK)
+            st = fd_driver_run(drv, noise, t_end);
+        times[r] = now_s() - t0;
+    }
+    if (st == FD_OK)
+        *seconds = median(times, reps);
+    fd_driver_free(&drv);
+    fd_forcing_free(&noise);
+    fd_duffing_free(&model);
+    return st;
+}
+
+/* The noise alone: the values RK4 reads, on the half-step grid. */
+static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
+{
+    const size_t n = 2 * (size_t)llround(o->t_end / o->dt) + 1, chunk = 4096;
+    double *buf = malloc(chunk * sizeof *buf);
+    fd_forcing *noise = NULL;
+    double times[BENCH_MAX_REPS];
+    fd_status st = buf ? make_noise(o, &noise) : FD_ENOMEM;
+    for (size_t r = 0; r < reps && st == FD_OK; ++r) {
+        st = fd_forcing_reseed(noise, 1, r);
+        const double t0 = now_s();
+        for (size_t first = 0; first < n && st == FD_OK; first += chunk) {
+            const size_t len = n - first < chunk ? n - first : chunk;
+            st = fd_forcing_values(noise, 0.5 * o->dt, first, len, buf);
+        }
+        times[r] = now_s() - t0;
+    }
+    if (st == FD_OK)
+        *seconds = median(times, reps);
+    fd_forcing_free(&noise);
+    free(buf);
+    return st;
+}
+
+/* Samples per second of an ensemble of paper-grid samples on `threads`. */
+static fd_status time_ensemble(const bench_opts *o, size_t threads, double *rate)
+{
+    fd_duffing *model = NULL;
+    fd_forcing *noise = NULL;
+    fd_ensemble *ens = NULL;
+    fd_status st = make_model(0.3, 0, &model);
+    if (st == FD_OK)
+        st = make_noise(o, &noise);
+    if (st == FD_OK)
+        st = fd_ensemble_create(&ens, model, noise, o->dt, o->t_end, NULL);
+    if (st == FD_OK)
+        st = fd_ensemble_set_samples(ens, o->ens_samples);
+    if (st == FD_OK)
+        st = fd_ensemble_set_threads(ens, threads);
+    if (st == FD_OK)
+        st = fd_ensemble_set_every(ens, 10);
+    const double t0 = now_s();
+    if (st == FD_OK)
+        st = fd_ensemble_run(ens);
+    if (st == FD_OK)
+        *rate = (double)o->ens_samples / (now_s() - t0);
+    fd_ensemble_free(&ens);
+    fd_forcing_free(&noise);
+    fd_duffing_free(&model);
+    return st;
+}
+
+static void bench_help(FILE *to)
+{
+    fprintf(to,
+            "usage: fracdamp bench [options]\n"
+            "Time one sample of the paper's oscillator (a = 0.3, e0 = 2) under its spectral\n"
+            "noise with the Maxwell bank on the paper grid (RK4) and with GL-Newmark, the\n"
+            "noise alone, and ensembles on 1 and 2 threads; print ns per step and GFLOP/s\n"
+            "against this core's FMA peak (a synthetic FMA loop). Medians of --reps runs.\n"
+            "Options:\n"
+            "  --reps N      repetitions per figure, 1 .. %d (default 5)\n"
+            "  --t-end T     sample length (default 200)\n"
+            "  --dt H        time step (default 0.002)\n"
+            "  --M N         harmonics (default 500; --dw 0.05)\n"
+            "  --dw W        frequency step (default 0.05)\n"
+            "  --samples N   ensemble samples (default 16)\n"
+            "  --no-gl       skip GL-Newmark (seconds per sample)\n",
+            BENCH_MAX_REPS);
+}
+
+int cli_bench(int argc, char **argv)
+{
+    if (cli_wants_help(argc, argv, 2)) {
+        bench_help(stdout);
+        return CLI_EXIT_OK;
+    }
+    bench_opts o = {5, 16, 200.0, 0.002, 0.05, 500, 0};
+    const cli_option opts[] = {
+        {"reps", CLI_COUNT, &o.reps, ""},       {"t-end", CLI_DOUBLE, &o.t_end, ""},
+        {"dt", CLI_DOUBLE, &o.dt, ""},          {"M", CLI_COUNT, &o.M, ""},
+        {"dw", CLI_DOUBLE, &o.dw, ""},          {"samples", CLI_COUNT, &o.ens_samples, ""},
+        {"no-gl", CLI_FLAG, &o.skip_gl, ""},
+    };
+    int rc = cli_parse(CMD, argc, argv, 2, opts, sizeof opts / sizeof opts[0]);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (o.reps < 1 || o.reps > BENCH_MAX_REPS)
+        return cli_usage_error(CMD, "reps", "must be in 1 .. %d", BENCH_MAX_REPS);
+    if (!(o.t_end > 0.0) || o.t_end > 1e4)
+        return cli_usage_error(CMD, "t-end", "must be in (0, 1e4], got %g", o.t_end);
+    if (!(o.dt >= 1e-4) || o.dt > 0.0025)
+        return cli_usage_error(CMD, "dt", "must be in [1e-4, 0.0025] (RK4 on the paper grid), "
+                                          "got %g", o.dt);
+    if (o.t_end / o.dt > 1e7)
+        return cli_usage_error(CMD, "t-end", "more than 1e7 steps");
+    if (o.M < 1 || o.M > 100000)
+        return cli_usage_error(CMD, "M", "must be in 1 .. 100000");
+    if (!(o.dw > 0.0) || o.dw * (double)o.M * o.dt > 1.0)
+        return cli_usage_error(CMD, "dw", "must be > 0 with M dw dt <= 1");
+    if (o.ens_samples < 1 || o.ens_samples > 100000)
+        return cli_usage_error(CMD, "samples", "must be in 1 .. 100000");
+
+    const double steps = o.t_end / o.dt;
+    size_t states = 0;
+    {
+        fd_frac *op = NULL;
+        if (fd_frac_create_maxwell_grid(&op, 0.3, FD_FRAC_GRID_PAPER, NULL) == FD_OK)
+            fd_frac_states(op, &states);
+        fd_frac_free(&op);
+    }
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    printf("fracdamp bench: %s, %ld core(s) online, kernel '%s'\n", fd_version_string(), cores,
+           fd_kernel_name());
+    printf("settings: a = 0.3, e0 = 2, t_end = %g, dt = %g (%.0f steps), M = %zu, dw = %g, "
+           "%zu reps (medians)\n",
+           o.t_end, o.dt, steps, o.M, o.dw, o.reps);
+    fflush(stdout);
+
+    const char *isa;
+    const double peak = fma_peak(&isa);
+    if (peak > 0.0)
+        printf("FMA peak, one core (%s loop)   %8.1f GFLOP/s\n", isa, peak);
+    else
+        printf("FMA peak, one core               not measured: %s\n", isa);
+
+    double t_mw = 0.0, t_noise = 0.0, t_gl = 0.0;
+    fd_status st = time_sample(&o, 0, o.t_end, o.reps, &t_mw);
+    if (st == FD_OK)
+        st = time_noise(&o, o.reps, &t_noise);
+    if (st != FD_OK) {
+        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+    /* Flops of the bank kernel (docs/performance.md): 8 FMAs per state and
+     * step (4 stage dot products, the 4-term update), i.e. 16 flops. */
+    const double bank_flops = 16.0 * (double)states * steps;
+    const double gf_mw = bank_flops / (t_mw - t_noise) * 1e-9;
+    printf("(a) Maxwell paper grid (%zu states), RK4   %8.1f ms/sample  %7.0f ns/step\n",
+           states, 1e3 * t_mw, 1e9 * t_mw / steps);
+    printf("    bank kernel (16 flop/state/step)  %8.1f GFLOP/s", gf_mw);
+    if (peak > 0.0)
+        printf(" = %.0f %% of peak", 100.0 * gf_mw / peak);
+    printf(" (time less the noise)\n");
+    printf("(c) noise alone (%zu half-step values)  %8.1f ms/sample  = %.0f %% of (a)\n",
+           2 * (size_t)llround(steps) + 1, 1e3 * t_noise, 100.0 * t_noise / t_mw);
+    fflush(stdout);
+    if (!o.skip_gl) {
+        const size_t gl_reps = o.reps < 3 ? o.reps : 3;
+        st = time_sample(&o, 1, o.t_end, gl_reps, &t_gl);
+        if (st != FD_OK) {
+            fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+            return CLI_EXIT_RUNTIME;
+        }
+        /* The history sum: sum_{i=1..N} i multiply-adds. */
+        const double gl_flops = steps * (steps + 1.0);
+        const double gf_gl = gl_flops / (t_gl - t_noise) * 1e-9;
+        printf("(b) GL-Newmark                          %8.1f ms/sample  %7.0f ns/step\n",
+               1e3 * t_gl, 1e9 * t_gl / steps);
+        printf("    history sum (N(N+1) flop)         %8.1f GFLOP/s", gf_gl);
+        if (peak > 0.0)
+            printf(" = %.0f %% of peak", 100.0 * gf_gl / peak);
+        printf("\n(b)/(a)                                 %8.1f\n", t_gl / t_mw);
+        printf("(b)/(a) against t_end:");
+        for (double te = o.t_end / 8.0; te <= o.t_end * 1.001; te *= 2.0) {
+            double a = 0.0, b = 0.0;
+            st = time_sample(&o, 0, te, o.reps, &a);
+            if (st == FD_OK)
+                st = time_sample(&o, 1, te, gl_reps, &b);
+            if (st != FD_OK)
+                break;
+            printf("  %g s: %.1f", te, b / a);
+            fflush(stdout);
+        }
+        printf("\n");
+    }
+    double r1 = 0.0, r2 = 0.0;
+    st = time_ensemble(&o, 1, &r1);
+    if (st == FD_OK)
+        st = time_ensemble(&o, 2, &r2);
+    if (st != FD_OK) {
+        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+    printf("ensemble, %zu paper-grid samples: 1 thread %.1f samples/s, 2 threads %.1f samples/s "
+           "(%.2fx)\n",
+           o.ens_samples, r1, r2, r2 / r1);
+    printf("paper Monte Carlo (2 sets x 1000 samples) at that rate: %.0f s on 2 threads\n",
+           2000.0 / r2);
+    return CLI_EXIT_OK;
+}
