@@ -2,6 +2,7 @@ fd_map = files('fracdamp.map')
 
 fd_sources = files(
   'core/alloc.c',
+  'core/fft.c',
   'core/simd.c',
   'core/status.c',
   'core/version.c',
@@ -10,6 +11,7 @@ fd_sources = files(
   'forcing/envelope.c',
   'forcing/forcing.c',
   'forcing/psd.c',
+  'forcing/spectral.c',
   'frac/compact.c',
   'frac/frac.c',
   'frac/gl.c',

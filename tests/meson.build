@@ -17,7 +17,6 @@ unit_tests = {
   'ensemble': 'unit/test_ensemble.c',
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
-  'kernels': 'unit/test_kernels.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -31,6 +30,7 @@ numerics_tests = {
   'methods': 'unit/test_methods.c',
   'etd4': 'unit/test_etd4.c',
   'compact': 'unit/test_compact.c',
+  'kernels': 'unit/test_kernels.c',
 }
 foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep])

@@ -18,7 +18,12 @@ fd_simd fd__simd_select(void);
 #if defined(__x86_64__) && defined(__GNUC__)
 #define FD_SIMD_X86 1
 #define FD_TARGET_AVX2 __attribute__((target("avx2,fma")))
-#define FD_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx2,fma,prefer-vector-width=512")))
+#if defined(__clang__)
+#define FD_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx2,fma")))
+#else /* GCC would otherwise keep to 256-bit vectors */
+#define FD_TARGET_AVX512 \
+    __attribute__((target("avx512f,avx512vl,avx2,fma,prefer-vector-width=512")))
+#endif
 #endif
 
 #endif /* FD_SIMD_H */

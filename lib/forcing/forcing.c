@@ -58,33 +58,7 @@ fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, double 
     return FD_OK;
 }
 
-/* ---- Spectral representation, eq. (29) ---- */
-
-static void spectral_set_block(fd_spectral *sp, double *block)
-{
-    const size_t M = sp->M;
-    sp->phase = block;
-    sp->z_re = block + M;
-    sp->z_im = block + 2 * M;
-    sp->rot_re = block + 3 * M;
-    sp->rot_im = block + 4 * M;
-    sp->values = block + 5 * M;
-    sp->amp_k = sp->amp_k ? block + 5 * M + FD_SPECTRAL_BLOCK : NULL;
-}
-
-/* phase, z (2), rot (2), values, and room for per-harmonic amplitudes. */
-static size_t spectral_block_len(size_t M) { return 6 * M + FD_SPECTRAL_BLOCK; }
-
-/* Phases from the sample's own stream, k = 1..M in order. */
-static void spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample)
-{
-    fd_rng rng;
-    fd__rng_seed(&rng, seed, sample);
-    for (size_t k = 0; k < sp->M; ++k)
-        sp->phase[k] = 2.0 * FD_PI * fd__rng_uniform(&rng);
-    sp->delta = 0.0;
-    sp->filled = 0;
-}
+/* ---- Spectral representation, eq. (29): arrays and grid in spectral.c ---- */
 
 fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, size_t M,
                                      uint64_t seed, uint64_t sample, const fd_allocator *alloc)
@@ -101,25 +75,21 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
         return FD_EDOMAIN;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    double *block = fd__alloc_array(&fns, spectral_block_len(M), sizeof(double));
-    if (!block)
-        return FD_ENOMEM;
+    fd_spectral sp;
+    fd_status st = fd__spectral_init(&sp, &fns, dw, M, 0);
+    if (st != FD_OK)
+        return st;
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
     if (st != FD_OK) {
-        fd__free(&fns, block);
+        fd__spectral_release(&sp, &fns);
         return st;
     }
-    fd_spectral *sp = &f->p.spectral;
-    sp->amp = sqrt(4.0 * S0 * dw);
-    sp->dw = dw;
-    sp->period = 2.0 * FD_PI / dw;
-    sp->M = M;
-    sp->amp_k = NULL;
-    spectral_set_block(sp, block);
+    sp.amp = sqrt(4.0 * S0 * dw);
+    fd__spectral_draw(&sp, seed, sample);
+    f->p.spectral = sp;
     f->seed = seed;
     f->sample = sample;
-    spectral_draw(sp, seed, sample);
     *out = f;
     return FD_OK;
 }
@@ -140,117 +110,31 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
         return FD_EDOMAIN;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    double *block = fd__alloc_array(&fns, spectral_block_len(M), sizeof(double));
-    if (!block)
-        return FD_ENOMEM;
-    double *amps = block + 5 * M + FD_SPECTRAL_BLOCK;
+    fd_spectral sp;
+    fd_status st = fd__spectral_init(&sp, &fns, dw, M, 1);
+    if (st != FD_OK)
+        return st;
     for (size_t k = 0; k < M; ++k) {
         const double S = psd((double)(k + 1) * dw, user);
-        amps[k] = sqrt(2.0 * S * dw);
-        if (!(S >= 0.0) || !isfinite(amps[k])) {
-            fd__free(&fns, block);
+        sp.amp_k[k] = sqrt(2.0 * S * dw);
+        if (!(S >= 0.0) || !isfinite(sp.amp_k[k])) {
+            fd__spectral_release(&sp, &fns);
             return FD_EDOMAIN;
         }
     }
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
     if (st != FD_OK) {
-        fd__free(&fns, block);
+        fd__spectral_release(&sp, &fns);
         return st;
     }
-    fd_spectral *sp = &f->p.spectral;
-    sp->amp = 0.0;
-    sp->dw = dw;
-    sp->period = 2.0 * FD_PI / dw;
-    sp->M = M;
-    sp->amp_k = amps; /* marks the coloured case; set_block keeps it in place */
-    spectral_set_block(sp, block);
+    sp.amp = 0.0;
+    fd__spectral_draw(&sp, seed, sample);
+    f->p.spectral = sp;
     f->seed = seed;
     f->sample = sample;
-    spectral_draw(sp, seed, sample);
     *out = f;
     return FD_OK;
-}
-
-/* Direct sum, used off the grid. t is reduced modulo the period first: the
- * sum is exactly periodic and smaller arguments keep cos accurate. */
-static double spectral_direct(const fd_spectral *sp, double t)
-{
-    const double tr = fmod(t, sp->period);
-    double acc = 0.0;
-    if (sp->amp_k) {
-        for (size_t k = 0; k < sp->M; ++k)
-            acc += sp->amp_k[k] * cos((double)(k + 1) * sp->dw * tr + sp->phase[k]);
-        return acc;
-    }
-    for (size_t k = 0; k < sp->M; ++k)
-        acc += cos((double)(k + 1) * sp->dw * tr + sp->phase[k]);
-    return sp->amp * acc;
-}
-
-/* Fill values[] with the grid points n0 .. n0 + BLOCK - 1. */
-static void spectral_fill(fd_spectral *sp, uint64_t n0)
-{
-    const size_t M = sp->M;
-    const double t0 = fmod((double)n0 * sp->delta, sp->period);
-    for (size_t k = 0; k < M; ++k) {
-        const double arg = (double)(k + 1) * sp->dw * t0 + sp->phase[k];
-        sp->z_re[k] = cos(arg);
-        sp->z_im[k] = sin(arg);
-    }
-    double *zr = sp->z_re, *zi = sp->z_im;
-    const double *rr = sp->rot_re, *ri = sp->rot_im;
-    for (size_t m = 0; m < FD_SPECTRAL_BLOCK; ++m) {
-        /* Four partial sums in a fixed order: the same bits on every
-         * machine, and room for the compiler to use vector adds. */
-        double acc[4] = {0.0, 0.0, 0.0, 0.0};
-        size_t k = 0;
-        if (sp->amp_k) {
-            /* Coloured spectrum: each harmonic has its own amplitude. */
-            const double *ak = sp->amp_k;
-            for (; k + 4 <= M; k += 4)
-                for (size_t j = 0; j < 4; ++j)
-                    acc[j] += ak[k + j] * zr[k + j];
-            for (; k < M; ++k)
-                acc[0] += ak[k] * zr[k];
-            sp->values[m] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-        } else {
-            for (; k + 4 <= M; k += 4)
-                for (size_t j = 0; j < 4; ++j)
-                    acc[j] += zr[k + j];
-            for (; k < M; ++k)
-                acc[0] += zr[k];
-            sp->values[m] = sp->amp * ((acc[0] + acc[1]) + (acc[2] + acc[3]));
-        }
-        for (k = 0; k < M; ++k) {
-            const double re = zr[k] * rr[k] - zi[k] * ri[k];
-            const double im = zr[k] * ri[k] + zi[k] * rr[k];
-            zr[k] = re;
-            zi[k] = im;
-        }
-    }
-    sp->n0 = n0;
-    sp->filled = 1;
-}
-
-static double spectral_grid(fd_spectral *sp, double delta, uint64_t n)
-{
-    if (delta != sp->delta) {
-        sp->delta = delta;
-        sp->filled = 0;
-        for (size_t k = 0; k < sp->M; ++k) {
-            const double arg = (double)(k + 1) * sp->dw * delta;
-            sp->rot_re[k] = cos(arg);
-            sp->rot_im[k] = sin(arg);
-        }
-    }
-    if (!sp->filled || n < sp->n0 || n - sp->n0 >= FD_SPECTRAL_BLOCK) {
-        /* Blocks start at multiples of the block length, so a given grid
-         * point always comes out of the same recurrence: the value at n is
-         * a function of n, not of the order of the calls. */
-        spectral_fill(sp, n - n % FD_SPECTRAL_BLOCK);
-    }
-    return sp->values[n - sp->n0];
 }
 
 /* ---- Band-limited white noise ---- */
@@ -483,7 +367,7 @@ void fd_forcing_free(fd_forcing **forcing)
     fd_forcing *f = *forcing;
     const fd_alloc_fns fns = f->alloc;
     if (f->kind == FD_FORCING_SPECTRAL)
-        fd__free(&fns, f->p.spectral.phase);
+        fd__spectral_release(&f->p.spectral, &fns);
     if (f->kind == FD_FORCING_TABLE)
         fd__free(&fns, f->p.table.t);
     if (f->kind == FD_FORCING_MODULATED)
@@ -505,12 +389,26 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
             *out = f;
         return st;
     }
+    if (src->kind == FD_FORCING_SPECTRAL) {
+        fd_spectral sp;
+        fd_status st = fd__spectral_copy(&sp, &src->p.spectral, fns);
+        if (st != FD_OK)
+            return st;
+        fd_forcing *f;
+        st = forcing_new(&f, src->kind, fns);
+        if (st != FD_OK) {
+            fd__spectral_release(&sp, fns);
+            return st;
+        }
+        *f = *src;
+        f->alloc = *fns;
+        f->p.spectral = sp;
+        *out = f;
+        return FD_OK;
+    }
     double *block = NULL;
-    if (src->kind == FD_FORCING_SPECTRAL || src->kind == FD_FORCING_TABLE) {
-        block = src->kind == FD_FORCING_SPECTRAL
-                    ? fd__alloc_array(fns, spectral_block_len(src->p.spectral.M),
-                                      sizeof(double))
-                    : fd__alloc_array(fns, src->p.table.n, 4 * sizeof(double));
+    if (src->kind == FD_FORCING_TABLE) {
+        block = fd__alloc_array(fns, src->p.table.n, 4 * sizeof(double));
         if (!block)
             return FD_ENOMEM;
     }
@@ -522,21 +420,13 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
     }
     *f = *src;
     f->alloc = *fns;
-    if (block && src->kind == FD_FORCING_TABLE) {
+    if (block) {
         const size_t n = src->p.table.n;
         memcpy(block, src->p.table.t, 3 * n * sizeof(double)); /* t, f, m are contiguous */
         f->p.table.t = block;
         f->p.table.f = block + n;
         f->p.table.m = block + 2 * n;
         f->p.table.last = 0;
-    } else if (block) {
-        spectral_set_block(&f->p.spectral, block);
-        memcpy(f->p.spectral.phase, src->p.spectral.phase, src->p.spectral.M * sizeof(double));
-        if (src->p.spectral.amp_k)
-            memcpy(f->p.spectral.amp_k, src->p.spectral.amp_k,
-                   src->p.spectral.M * sizeof(double));
-        f->p.spectral.delta = 0.0;
-        f->p.spectral.filled = 0;
     }
     *out = f;
     return FD_OK;
@@ -556,7 +446,7 @@ fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
     forcing->seed = seed;
     forcing->sample = sample;
     if (forcing->kind == FD_FORCING_SPECTRAL)
-        spectral_draw(&forcing->p.spectral, seed, sample);
+        fd__spectral_draw(&forcing->p.spectral, seed, sample);
     else if (forcing->kind == FD_FORCING_WHITE)
         forcing->p.white.key = fd__rng_key(seed, sample);
     else if (forcing->kind == FD_FORCING_MODULATED)
@@ -572,7 +462,7 @@ double fd__forcing_value(fd_forcing *forcing, double t)
     case FD_FORCING_HARMONIC:
         return forcing->p.harmonic.amplitude * cos(forcing->p.harmonic.omega * t);
     case FD_FORCING_SPECTRAL:
-        return spectral_direct(&forcing->p.spectral, t);
+        return fd__spectral_direct(&forcing->p.spectral, t);
     case FD_FORCING_WHITE:
         return white_step(&forcing->p.white, white_index(&forcing->p.white, t));
     case FD_FORCING_TABLE:
@@ -604,9 +494,9 @@ void fd__forcing_step_loads(fd_forcing *forcing, double t, double h, double out[
         if (i * h == t && i < 4e15) {
             const uint64_t n = 2 * (uint64_t)i;
             fd_spectral *sp = &forcing->p.spectral;
-            out[0] = spectral_grid(sp, 0.5 * h, n);
-            out[1] = spectral_grid(sp, 0.5 * h, n + 1);
-            out[2] = spectral_grid(sp, 0.5 * h, n + 2);
+            out[0] = fd__spectral_grid(sp, 0.5 * h, n);
+            out[1] = fd__spectral_grid(sp, 0.5 * h, n + 1);
+            out[2] = fd__spectral_grid(sp, 0.5 * h, n + 2);
             return;
         }
     }
@@ -619,7 +509,7 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
 {
     switch (forcing->kind) {
     case FD_FORCING_SPECTRAL:
-        return spectral_grid(&forcing->p.spectral, h, i);
+        return fd__spectral_grid(&forcing->p.spectral, h, i);
     case FD_FORCING_WHITE:
         if (h == forcing->p.white.dt)
             return white_step(&forcing->p.white, i);
@@ -650,7 +540,7 @@ fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value)
 static double grid_value(fd_forcing *forcing, double delta, uint64_t n)
 {
     if (forcing->kind == FD_FORCING_SPECTRAL)
-        return spectral_grid(&forcing->p.spectral, delta, n);
+        return fd__spectral_grid(&forcing->p.spectral, delta, n);
     if (forcing->kind == FD_FORCING_MODULATED)
         return envelope_value(&forcing->p.modulated, (double)n * delta) *
                grid_value(forcing->p.modulated.inner, delta, n);

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "../core/alloc_internal.h"
+#include "../core/fft.h"
 #include "../rng/rng.h"
 #include "fracdamp/forcing.h"
 
@@ -21,10 +22,19 @@ typedef enum fd_forcing_kind {
 } fd_forcing_kind;
 
 /* Values of the spectral sum on a uniform grid t_n = n delta are made in
- * blocks of this many points by an exact rotation recurrence, re-anchored
- * with direct cos/sin at every block start so rounding cannot build up
- * beyond one block. */
+ * blocks that start at multiples of the block length, so the value at n is a
+ * function of n, not of the order of the calls. Two ways to fill a block:
+ * - the rotation recurrence z_k <- z_k e^(i w_k delta) (7 flops per harmonic
+ *   and point), re-anchored with direct cos/sin at every block start, for
+ *   few harmonics and as the reference (FRACDAMP_KERNEL=reference);
+ * - Bluestein's chirp-z transform: with w_k = k dw the block is
+ *   y_m = sum_k a_k zeta^(k m), zeta = e^(i dw delta), a polynomial in zeta^m,
+ *   and k m = (k^2 + m^2 - (m - k)^2) / 2 turns it into one convolution
+ *   done by two FFTs of length P: ~140 flops per point instead of 7 M. */
 #define FD_SPECTRAL_BLOCK 1024
+#define FD_SPECTRAL_FFT_MIN 64     /* fewer harmonics: the recurrence is cheaper */
+#define FD_SPECTRAL_FFT_MAX 65536  /* more: the FFT's memory (~7 P doubles) grows too big */
+#define FD_SPECTRAL_SMALL 32       /* e^(i k theta0) = big_(k / 32) small_(k % 32) */
 
 typedef struct fd_spectral {
     double amp;    /* sqrt(4 S0 dw) */
@@ -33,14 +43,40 @@ typedef struct fd_spectral {
     size_t M;
     double *phase; /* M phases in [0, 2 pi); one block with the arrays below */
     double *amp_k; /* per-harmonic amplitudes, or NULL: all equal to amp */
+    int use_fft;
+    fd_simd simd;
+    size_t block;  /* grid points per block: FD_SPECTRAL_BLOCK or P - M */
     /* Grid cache. */
     double delta;  /* grid step; 0 = no grid yet */
     uint64_t n0;   /* first grid index held in values[] */
     int filled;    /* values[] holds the block starting at n0 */
-    double *values;             /* FD_SPECTRAL_BLOCK entries */
-    double *z_re, *z_im;        /* e^(i(w_k t + phi_k)) while generating */
-    double *rot_re, *rot_im;    /* e^(i w_k delta) */
+    double *values; /* `block` entries */
+    /* Recurrence. */
+    double *z_re, *z_im;     /* e^(i(w_k t + phi_k)) while generating */
+    double *rot_re, *rot_im; /* e^(i w_k delta) */
+    /* Chirp-z. */
+    size_t P;
+    fd_fft fft;
+    int pre_ready;           /* pre[] matches the phases and delta */
+    double *pre_re, *pre_im; /* A_k e^(i phi_k) zeta^(k^2/2), k = 1..M */
+    double *bh_re, *bh_im;   /* FFT of the chirp zeta^(-j^2/2), divided by P */
+    double *ch_re, *ch_im;   /* zeta^(m^2/2), m < block */
+    double *x_re, *x_im, *y_re, *y_im; /* FFT data and work, P each */
+    double *small_re, *small_im, *big_re, *big_im;
 } fd_spectral;
+
+/* Allocate the arrays for M harmonics (amp_k too if `coloured`); the caller
+ * then sets amp or fills amp_k, and draws the phases. */
+fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw, size_t M,
+                            int coloured);
+void fd__spectral_release(fd_spectral *sp, const fd_alloc_fns *fns);
+/* A copy of src with its own arrays (caches empty). */
+fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_alloc_fns *fns);
+void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample);
+/* The direct sum at any t (reduced modulo the period first). */
+double fd__spectral_direct(const fd_spectral *sp, double t);
+/* The value at the grid point n delta, from the block cache. */
+double fd__spectral_grid(fd_spectral *sp, double delta, uint64_t n);
 
 typedef struct fd_white {
     double sigma; /* sqrt(2 pi S0 / dt) */

@@ -109,6 +109,79 @@ static void maxwell_rk4_kernels_match_the_reference(void **state)
     compare_kernels(0);
 }
 
+/* 2e5 half-step values of the paper's noise (or a coloured one) with a kernel. */
+#define NOISE_N 200001
+static double noise_ref[NOISE_N], noise_fast[NOISE_N], noise_other[NOISE_N];
+
+static double ramp_psd(double w, void *user)
+{
+    (void)user;
+    return 0.1 * w / (1.0 + w * w);
+}
+
+static int noise_with(const char *kernel, int coloured, size_t M, double *values)
+{
+    setenv("FRACDAMP_KERNEL", kernel, 1);
+    const int available = strcmp(fd_kernel_name(), kernel) == 0;
+    if (available) {
+        fd_forcing *f = NULL;
+        if (coloured)
+            assert_ok(fd_forcing_create_spectral_psd(&f, ramp_psd, NULL, 0.05, M, 7, 1, NULL));
+        else
+            assert_ok(fd_forcing_create_spectral(&f, 1.0 / (2.0 * 3.141592653589793), 0.05, M,
+                                                 7, 1, NULL));
+        /* Read in chunks that straddle the blocks, as a stepper does. */
+        for (size_t first = 0; first < NOISE_N; first += 1000) {
+            const size_t len = NOISE_N - first < 1000 ? NOISE_N - first : 1000;
+            assert_ok(fd_forcing_values(f, 0.001, first, len, values + first));
+        }
+        fd_forcing_free(&f);
+    }
+    unsetenv("FRACDAMP_KERNEL");
+    return available;
+}
+
+static void noise_kernels_match_the_reference(void **state)
+{
+    (void)state;
+    const size_t Ms[] = {64, 500, 3000};
+    for (int coloured = 0; coloured < 2; ++coloured)
+        for (size_t im = 0; im < 3; ++im) {
+            const size_t M = Ms[im];
+            assert_true(noise_with("reference", coloured, M, noise_ref));
+            double rms = 0.0;
+            for (size_t n = 0; n < NOISE_N; ++n)
+                rms += noise_ref[n] * noise_ref[n] / NOISE_N;
+            rms = sqrt(rms);
+            const char *kernels[] = {"generic", "avx2", "avx512"};
+            int have_avx2 = 0;
+            for (int k = 0; k < 3; ++k) {
+                if (!noise_with(kernels[k], coloured, M, noise_fast))
+                    continue;
+                double diff = 0.0;
+                for (size_t n = 0; n < NOISE_N; ++n)
+                    diff = fmax(diff, fabs(noise_fast[n] - noise_ref[n]));
+                print_message("# %s noise, M = %4zu, %-7s: max |chirp-z - recurrence| = %.2e "
+                              "(RMS %.3f)\n",
+                              coloured ? "coloured" : "white", M, kernels[k], diff, rms);
+                /* Both are within rounding of the exact sum, not of each
+                 * other: the phases w_k t reach w_max T = 2 pi M ~ 2e4 rad,
+                 * so every cosine carries ~2e4 eps of phase error, and the
+                 * direct sum, the recurrence and the chirp-z all sit the
+                 * same ~1e-11 (M = 3000) from one another (measured: 3.5e-11
+                 * each from the direct sum, 5.7e-11 apart). Bound 1e-13 M
+                 * of the RMS: 3e-10 relative at M = 3000. */
+                assert_close(diff, 0.0, 1e-13 * (double)M * rms, 0.0);
+                if (k == 1) {
+                    have_avx2 = 1;
+                    memcpy(noise_other, noise_fast, sizeof noise_other);
+                }
+                if (k == 2 && have_avx2)
+                    assert_int_equal(memcmp(noise_other, noise_fast, sizeof noise_fast), 0);
+            }
+        }
+}
+
 static void kernel_names(void **state)
 {
     (void)state;
@@ -129,6 +202,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(kernel_names),
         cmocka_unit_test(maxwell_rk4_kernels_match_the_reference),
+        cmocka_unit_test(noise_kernels_match_the_reference),
     };
     return cmocka_run_group_tests_name("kernels", tests, NULL, NULL);
 }
