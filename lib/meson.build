@@ -15,6 +15,7 @@ fd_sources = files(
   'frac/compact.c',
   'frac/frac.c',
   'frac/gl.c',
+  'frac/gl_kernel.c',
   'frac/maxwell.c',
   'model/duffing.c',
   'rng/rng.c',

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "../core/alloc_internal.h"
+#include "../core/simd.h"
 #include "fracdamp/frac.h"
 
 typedef struct fd_maxwell {
@@ -23,11 +24,28 @@ typedef struct fd_maxwell {
     double x0; /* first sample of the current stream */
 } fd_maxwell;
 
+/* The GL memory sum_{k=1..i} g_k h_(i-k) is evaluated by blocks of
+ * FD_GL_BLOCK consecutive i: once per block, the part from the history
+ * before the block start b0 for all its i at once ("far" sums: a Toeplitz
+ * matrix-vector product, one pass over the history for FD_GL_BLOCK steps,
+ * vectorised over a reversed coefficient array); per i, the at most
+ * FD_GL_BLOCK - 1 terms since b0. */
+#define FD_GL_BLOCK 8
+
+typedef struct fd_gl_engine {
+    fd_simd simd;
+    size_t b0;                /* block start the far sums are for; SIZE_MAX: none */
+    double far[FD_GL_BLOCK];  /* far[q]: history before b0 in the sum at i = b0 + q */
+} fd_gl_engine;
+
 typedef struct fd_gl {
     /* hist[i] = x_i - x_0 and coef[k] = g_k grow together (same capacity):
-     * the sum at sample i needs exactly i + 1 of each. */
-    double *hist, *coef;
+     * the sum at sample i needs exactly i + 1 of each. rcoef holds the
+     * coefficients reversed, rcoef[cap - 1 - k] = g_k, so that the far sums
+     * read both arrays forwards. */
+    double *hist, *coef, *rcoef;
     size_t cap;
+    fd_gl_engine engine;
     double dt_pow; /* dt^(-alpha) of the current stream */
     double x0;
 } fd_gl;
@@ -61,6 +79,11 @@ struct fd_frac {
 extern const fd_frac_ops fd__maxwell_ops;
 extern const fd_frac_ops fd__gl_ops;
 
+/* far[q] = sum_{m < len} hist[m] win[m - q], q < FD_GL_BLOCK (gl_kernel.c);
+ * win[-FD_GL_BLOCK + 1 .. len - 1] must be readable. */
+void fd__gl_far_sums(fd_simd simd, size_t len, const double *hist, const double *win,
+                     double far[FD_GL_BLOCK]);
+
 /* Allocate a bank of n states in `op` (alpha set) and fill it from y and dy,
  * both validated; FD_EDOMAIN if a rate or weight is not finite. */
 fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy);
@@ -72,7 +95,7 @@ fd_status fd__gl_init(fd_frac *op);
  * R = sum_{k=1..len} g_k (x_{len-k} - x_0) of the next sample before that
  * sample is known. Call order per sample: reserve, memory, append. */
 fd_status fd__gl_reserve(fd_frac *op); /* room for one more sample */
-double fd__gl_memory(const fd_frac *op);
+double fd__gl_memory(fd_frac *op);
 void fd__gl_append(fd_frac *op, double x);
 
 #endif /* FD_FRAC_IMPL_H */

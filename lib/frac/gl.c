@@ -15,8 +15,8 @@ static void gl_extend_coefficients(double alpha, double *g, size_t from, size_t 
 }
 
 /* The memory term sum_{k=1..i} g_k h_{i-k}: the part of the sum at sample i
- * that is known before sample i arrives. Streaming, bulk and the Newmark
- * stepper all use this one loop, so they agree bit for bit. */
+ * that is known before sample i arrives, term by term (the reference,
+ * FRACDAMP_KERNEL=reference). */
 static double gl_memory_sum(const double *g, const double *hist, size_t i)
 {
     double acc = 0.0;
@@ -25,19 +25,54 @@ static double gl_memory_sum(const double *g, const double *hist, size_t i)
     return acc;
 }
 
+/* The same sum by blocks (frac_impl.h): rc[cap - 1 - k] = g_k with
+ * cap >= i - i % FD_GL_BLOCK + FD_GL_BLOCK. Streaming, bulk and the Newmark
+ * stepper all use this one function, so they agree bit for bit. */
+static double gl_memory_blocked(fd_gl_engine *e, const double *g, const double *rc, size_t cap,
+                                const double *hist, size_t i)
+{
+    if (e->simd == FD_SIMD_REFERENCE)
+        return gl_memory_sum(g, hist, i);
+    const size_t b0 = i - i % FD_GL_BLOCK;
+    if (e->b0 != b0) {
+        fd__gl_far_sums(e->simd, b0, hist, rc + (cap - 1 - b0), e->far);
+        e->b0 = b0;
+    }
+    double acc = e->far[i - b0];
+    for (size_t m = b0; m < i; ++m)
+        acc += g[i - m] * hist[m];
+    return acc;
+}
+
+static void gl_engine_reset(fd_gl_engine *e)
+{
+    e->simd = fd__simd_select();
+    e->b0 = SIZE_MAX;
+}
+
+static void gl_reverse(const double *g, size_t cap, double *rc)
+{
+    for (size_t k = 0; k < cap; ++k)
+        rc[cap - 1 - k] = g[k];
+}
+
 fd_status fd__gl_init(fd_frac *op)
 {
     fd_gl *gl = &op->b.gl;
     gl->hist = fd__alloc_array(&op->alloc, GL_INITIAL_CAPACITY, sizeof(double));
     gl->coef = fd__alloc_array(&op->alloc, GL_INITIAL_CAPACITY, sizeof(double));
-    if (!gl->hist || !gl->coef) {
+    gl->rcoef = fd__alloc_array(&op->alloc, GL_INITIAL_CAPACITY, sizeof(double));
+    if (!gl->hist || !gl->coef || !gl->rcoef) {
         fd__free(&op->alloc, gl->hist);
         fd__free(&op->alloc, gl->coef);
+        fd__free(&op->alloc, gl->rcoef);
         return FD_ENOMEM;
     }
     gl->cap = GL_INITIAL_CAPACITY;
     gl->coef[0] = 1.0;
     gl_extend_coefficients(op->alpha, gl->coef, 1, gl->cap);
+    gl_reverse(gl->coef, gl->cap, gl->rcoef);
+    gl_engine_reset(&gl->engine);
     gl->dt_pow = 1.0;
     gl->x0 = 0.0;
     return FD_OK;
@@ -47,6 +82,7 @@ static void gl_release(fd_frac *op)
 {
     fd__free(&op->alloc, op->b.gl.hist);
     fd__free(&op->alloc, op->b.gl.coef);
+    fd__free(&op->alloc, op->b.gl.rcoef);
 }
 
 static fd_status gl_copy(const fd_frac *src, fd_frac *dst)
@@ -60,6 +96,7 @@ static void gl_begin(fd_frac *op, double dt, double x0)
     op->b.gl.dt_pow = pow(dt, -op->alpha);
     op->b.gl.x0 = x0;
     op->b.gl.hist[0] = 0.0;
+    op->b.gl.engine.b0 = SIZE_MAX; /* a new history */
 }
 
 /* Double the capacity of both arrays (the coefficients continue the
@@ -79,7 +116,12 @@ static fd_status gl_grow(fd_frac *op)
     if (!coef)
         return FD_ENOMEM;
     gl->coef = coef;
+    double *rcoef = fd__realloc_array(&op->alloc, gl->rcoef, cap, sizeof(double));
+    if (!rcoef)
+        return FD_ENOMEM; /* coef's new tail is unused until cap grows */
+    gl->rcoef = rcoef;
     gl_extend_coefficients(op->alpha, gl->coef, gl->cap, cap);
+    gl_reverse(gl->coef, cap, gl->rcoef);
     gl->cap = cap;
     return FD_OK;
 }
@@ -89,9 +131,11 @@ fd_status fd__gl_reserve(fd_frac *op)
     return op->stream_len < op->b.gl.cap ? FD_OK : gl_grow(op);
 }
 
-double fd__gl_memory(const fd_frac *op)
+double fd__gl_memory(fd_frac *op)
 {
-    return gl_memory_sum(op->b.gl.coef, op->b.gl.hist, op->stream_len);
+    fd_gl *gl = &op->b.gl;
+    return gl_memory_blocked(&gl->engine, gl->coef, gl->rcoef, gl->cap, gl->hist,
+                             op->stream_len);
 }
 
 void fd__gl_append(fd_frac *op, double x)
@@ -115,18 +159,25 @@ static fd_status gl_push(fd_frac *op, double x, double *dax)
 static fd_status gl_apply(const fd_frac *op, double dt, size_t n, const double *x,
                           double *dax)
 {
-    double *scratch = fd__alloc_array(&op->alloc, n, 2 * sizeof(double));
+    /* Coefficients for one block beyond n: the far sums of the last block. */
+    if (n > SIZE_MAX / 3 / sizeof(double) - FD_GL_BLOCK)
+        return FD_ESIZE;
+    const size_t cap = n + FD_GL_BLOCK;
+    double *scratch = fd__alloc_array(&op->alloc, 3 * cap, sizeof(double));
     if (!scratch)
         return FD_ENOMEM;
-    double *g = scratch, *hist = scratch + n;
+    double *g = scratch, *rc = scratch + cap, *hist = scratch + 2 * cap;
     g[0] = 1.0;
-    gl_extend_coefficients(op->alpha, g, 1, n);
+    gl_extend_coefficients(op->alpha, g, 1, cap);
+    gl_reverse(g, cap, rc);
     const double dt_pow = pow(dt, -op->alpha);
     for (size_t i = 0; i < n; ++i)
         hist[i] = x[i] - x[0];
+    fd_gl_engine engine;
+    gl_engine_reset(&engine);
     dax[0] = 0.0;
     for (size_t i = 1; i < n; ++i)
-        dax[i] = dt_pow * (g[0] * hist[i] + gl_memory_sum(g, hist, i));
+        dax[i] = dt_pow * (g[0] * hist[i] + gl_memory_blocked(&engine, g, rc, cap, hist, i));
     fd__free(&op->alloc, scratch);
     return FD_OK;
 }

@@ -182,6 +182,12 @@ static void noise_kernels_match_the_reference(void **state)
         }
 }
 
+static void gl_newmark_kernels_match_the_reference(void **state)
+{
+    (void)state;
+    compare_kernels(1);
+}
+
 static void kernel_names(void **state)
 {
     (void)state;
@@ -203,6 +209,7 @@ int main(void)
         cmocka_unit_test(kernel_names),
         cmocka_unit_test(maxwell_rk4_kernels_match_the_reference),
         cmocka_unit_test(noise_kernels_match_the_reference),
+        cmocka_unit_test(gl_newmark_kernels_match_the_reference),
     };
     return cmocka_run_group_tests_name("kernels", tests, NULL, NULL);
 }
