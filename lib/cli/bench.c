@@ -88,7 +88,8 @@ __attribute__((target("avx2,fma"))) static double peak_avx2(long iters)
 }
 #endif
 
-/* GFLOP/s of the best of 3 runs (an FMA is 2 flops); *isa names the path. */
+/* GFLOP/s of the best of 5 runs (an FMA is 2 flops; a shared machine only
+ * ever makes a run slower); *isa names the path. */
 static double fma_peak(const char **isa)
 {
     double best = 0.0;
@@ -102,7 +103,7 @@ static double fma_peak(const char **isa)
     *isa = has512 ? "AVX-512 FMA" : "AVX2 FMA";
     const double lanes = has512 ? 8.0 : 4.0;
     volatile double sink = 0.0;
-    for (int r = 0; r < 3; ++r) {
+    for (int r = 0; r < 5; ++r) {
         const double t0 = now_s();
         sink += has512 ? peak_avx512(PEAK_ITERS / 2) : peak_avx2(PEAK_ITERS / 2);
         const double dt = now_s() - t0;
@@ -117,11 +118,16 @@ static double fma_peak(const char **isa)
 
 /* ---- One sample ---- */
 
-static fd_status make_model(double alpha, int gl, fd_duffing **model)
+enum { BENCH_PAPER, BENCH_GL, BENCH_COMPACT };
+
+static fd_status make_model(const bench_opts *o, double alpha, int kind, double t_end,
+                            fd_duffing **model)
 {
     fd_frac *op = NULL;
-    fd_status st = gl ? fd_frac_create_gl(&op, alpha, NULL)
-                      : fd_frac_create_maxwell_grid(&op, alpha, FD_FRAC_GRID_PAPER, NULL);
+    fd_status st = kind == BENCH_GL ? fd_frac_create_gl(&op, alpha, NULL)
+                   : kind == BENCH_COMPACT
+                       ? fd_frac_create_maxwell_compact(&op, alpha, o->dt, t_end, 1e-6, NULL)
+                       : fd_frac_create_maxwell_grid(&op, alpha, FD_FRAC_GRID_PAPER, NULL);
     if (st == FD_OK)
         st = fd_duffing_create(model, 1.0, 1.0, alpha < 0.5 ? 2.0 : 4.0, op, NULL);
     fd_frac_free(&op);
@@ -135,14 +141,14 @@ static fd_status make_noise(const bench_opts *o, fd_forcing **noise)
 }
 
 /* Median wall time of `reps` samples of t_end seconds (sample i: seed 1, i). */
-static fd_status time_sample(const bench_opts *o, int gl, double t_end, size_t reps,
+static fd_status time_sample(const bench_opts *o, int kind, double t_end, size_t reps,
                              double *seconds)
 {
     fd_duffing *model = NULL;
     fd_forcing *noise = NULL;
     fd_driver *drv = NULL;
     double times[BENCH_MAX_REPS];
-    fd_status st = make_model(0.3, gl, &model);
+    fd_status st = make_model(o, 0.3, kind, t_end, &model);
     if (st == FD_OK)
         st = make_noise(o, &noise);
     if (st == FD_OK)
@@ -192,7 +198,7 @@ static fd_status time_ensemble(const bench_opts *o, size_t threads, double *rate
     fd_duffing *model = NULL;
     fd_forcing *noise = NULL;
     fd_ensemble *ens = NULL;
-    fd_status st = make_model(0.3, 0, &model);
+    fd_status st = make_model(o, 0.3, BENCH_PAPER, o->t_end, &model);
     if (st == FD_OK)
         st = make_noise(o, &noise);
     if (st == FD_OK)
@@ -228,7 +234,7 @@ static void bench_help(FILE *to)
             "  --dt H        time step (default 0.002)\n"
             "  --M N         harmonics (default 500; --dw 0.05)\n"
             "  --dw W        frequency step (default 0.05)\n"
-            "  --samples N   ensemble samples (default 16)\n"
+            "  --samples N   ensemble samples (default 64)\n"
             "  --no-gl       skip GL-Newmark (seconds per sample)\n",
             BENCH_MAX_REPS);
 }
@@ -239,7 +245,7 @@ int cli_bench(int argc, char **argv)
         bench_help(stdout);
         return CLI_EXIT_OK;
     }
-    bench_opts o = {5, 16, 200.0, 0.002, 0.05, 500, 0};
+    bench_opts o = {5, 64, 200.0, 0.002, 0.05, 500, 0};
     const cli_option opts[] = {
         {"reps", CLI_COUNT, &o.reps, ""},       {"t-end", CLI_DOUBLE, &o.t_end, ""},
         {"dt", CLI_DOUBLE, &o.dt, ""},          {"M", CLI_COUNT, &o.M, ""},
@@ -289,9 +295,20 @@ int cli_bench(int argc, char **argv)
         printf("FMA peak, one core               not measured: %s\n", isa);
 
     double t_mw = 0.0, t_noise = 0.0, t_gl = 0.0;
-    fd_status st = time_sample(&o, 0, o.t_end, o.reps, &t_mw);
+    double t_compact = 0.0;
+    size_t compact_states = 0;
+    fd_status st = time_sample(&o, BENCH_PAPER, o.t_end, o.reps, &t_mw);
     if (st == FD_OK)
         st = time_noise(&o, o.reps, &t_noise);
+    if (st == FD_OK)
+        st = time_sample(&o, BENCH_COMPACT, o.t_end, o.reps, &t_compact);
+    if (st == FD_OK) {
+        fd_frac *op = NULL;
+        st = fd_frac_create_maxwell_compact(&op, 0.3, o.dt, o.t_end, 1e-6, NULL);
+        if (st == FD_OK)
+            st = fd_frac_states(op, &compact_states);
+        fd_frac_free(&op);
+    }
     if (st != FD_OK) {
         fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
         return CLI_EXIT_RUNTIME;
@@ -308,10 +325,12 @@ int cli_bench(int argc, char **argv)
     printf(" (time less the noise)\n");
     printf("(c) noise alone (%zu half-step values)  %8.1f ms/sample  = %.0f %% of (a)\n",
            2 * (size_t)llround(steps) + 1, 1e3 * t_noise, 100.0 * t_noise / t_mw);
+    printf("compact bank (%zu states, 1e-6), ETD-RK4 %8.1f ms/sample  %7.0f ns/step\n",
+           compact_states, 1e3 * t_compact, 1e9 * t_compact / steps);
     fflush(stdout);
     if (!o.skip_gl) {
         const size_t gl_reps = o.reps < 3 ? o.reps : 3;
-        st = time_sample(&o, 1, o.t_end, gl_reps, &t_gl);
+        st = time_sample(&o, BENCH_GL, o.t_end, gl_reps, &t_gl);
         if (st != FD_OK) {
             fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
             return CLI_EXIT_RUNTIME;
@@ -328,9 +347,9 @@ int cli_bench(int argc, char **argv)
         printf("(b)/(a) against t_end:");
         for (double te = o.t_end / 8.0; te <= o.t_end * 1.001; te *= 2.0) {
             double a = 0.0, b = 0.0;
-            st = time_sample(&o, 0, te, o.reps, &a);
+            st = time_sample(&o, BENCH_PAPER, te, o.reps, &a);
             if (st == FD_OK)
-                st = time_sample(&o, 1, te, gl_reps, &b);
+                st = time_sample(&o, BENCH_GL, te, gl_reps, &b);
             if (st != FD_OK)
                 break;
             printf("  %g s: %.1f", te, b / a);

@@ -97,40 +97,43 @@ static void bank_prepare(fd_bank_rk4 *k, const fd_bank_system *sys, double h)
     k->h = h;
 }
 
-static void bank_dots(const fd_bank_rk4 *k, const double *u, double dots[4])
+void fd__bank_dots(fd_simd simd, size_t n, const double *u, const double *coef, double dots[4])
 {
 #ifdef FD_SIMD_X86
-    if (k->simd == FD_SIMD_AVX512) {
-        bank_dots_avx512(k->n, u, k->coef, dots);
+    if (simd == FD_SIMD_AVX512) {
+        bank_dots_avx512(n, u, coef, dots);
         return;
     }
-    if (k->simd == FD_SIMD_AVX2) {
-        bank_dots_avx2(k->n, u, k->coef, dots);
+    if (simd == FD_SIMD_AVX2) {
+        bank_dots_avx2(n, u, coef, dots);
         return;
     }
 #endif
-    bank_dots_generic(k->n, u, k->coef, dots);
+    (void)simd;
+    bank_dots_generic(n, u, coef, dots);
 }
 
-static void bank_update(const fd_bank_rk4 *k, double *u, double v, double v2, double v3,
-                        double last)
+void fd__bank_update(fd_simd simd, size_t n, double *u, const double *coef, double s1,
+                     double s2, double s3, double c)
 {
 #ifdef FD_SIMD_X86
-    if (k->simd == FD_SIMD_AVX512) {
-        bank_update_avx512(k->n, u, k->coef, v, v2, v3, last);
+    if (simd == FD_SIMD_AVX512) {
+        bank_update_avx512(n, u, coef, s1, s2, s3, c);
         return;
     }
-    if (k->simd == FD_SIMD_AVX2) {
-        bank_update_avx2(k->n, u, k->coef, v, v2, v3, last);
+    if (simd == FD_SIMD_AVX2) {
+        bank_update_avx2(n, u, coef, s1, s2, s3, c);
         return;
     }
 #endif
-    bank_update_generic(k->n, u, k->coef, v, v2, v3, last);
+    (void)simd;
+    bank_update_generic(n, u, coef, s1, s2, s3, c);
 }
 
 /* x'' for the bank force S (= sum_j w_j U_j at this stage); the same
  * expression as fd__bank_accel. */
-static double stage_accel(const fd_bank_system *sys, double load, double x, double v, double S)
+double fd__bank_stage_accel(const fd_bank_system *sys, double load, double x, double v,
+                            double S)
 {
     const double dax = S + sys->k_elastic * (x - sys->x0) + sys->k_viscous * v;
     return load - sys->c * dax - (sys->omega0_sq + sys->eps * x * x) * x;
@@ -143,20 +146,20 @@ void fd__bank_rk4_step(fd_bank_rk4 *k, const fd_bank_system *sys, const double l
         bank_prepare(k, sys, h);
     double *u = z + 2;
     double d[4];
-    bank_dots(k, u, d);
+    fd__bank_dots(k->simd, k->n, u, k->coef, d);
     const double x = z[0], v = z[1], half = 0.5 * h;
-    const double a1 = stage_accel(sys, load[0], x, v, d[0]);
+    const double a1 = fd__bank_stage_accel(sys, load[0], x, v, d[0]);
     const double x2 = x + half * v, v2 = v + half * a1;
-    const double a2 = stage_accel(sys, load[1], x2, v2, d[1] + half * v * k->sw);
+    const double a2 = fd__bank_stage_accel(sys, load[1], x2, v2, d[1] + half * v * k->sw);
     const double x3 = x + half * v2, v3 = v + half * a2;
     const double s3 = d[2] + half * v2 * k->sw - 0.25 * h * h * v * k->swr;
-    const double a3 = stage_accel(sys, load[1], x3, v3, s3);
+    const double a3 = fd__bank_stage_accel(sys, load[1], x3, v3, s3);
     const double x4 = x + h * v3, v4 = v + h * a3;
     const double s4 = d[3] + h * v3 * k->sw - half * h * v2 * k->swr +
                       0.25 * h * h * h * v * k->swr2;
-    const double a4 = stage_accel(sys, load[2], x4, v4, s4);
+    const double a4 = fd__bank_stage_accel(sys, load[2], x4, v4, s4);
     const double sixth = h / 6.0;
-    bank_update(k, u, v, v2, v3, sixth * v4);
+    fd__bank_update(k->simd, k->n, u, k->coef, v, v2, v3, sixth * v4);
     z[0] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
     z[1] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
 }

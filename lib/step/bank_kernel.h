@@ -30,6 +30,20 @@ typedef struct fd_bank_rk4 {
     double sw, swr, swr2; /* sum w, sum w r, sum w r^2 */
 } fd_bank_rk4;
 
+/* The two vector passes, for any one-step map of this shape (RK4 here,
+ * ETD-RK4 in etd4.c). coef = [W1 W2 W3 W4 R B1 B2 B3], n each:
+ *   dots[s] = sum_j W_s,j u_j;
+ *   u_j <- R_j u_j + B1_j s1 + B2_j s2 + B3_j s3 + c. */
+void fd__bank_dots(fd_simd simd, size_t n, const double *u, const double *coef,
+                   double dots[4]);
+void fd__bank_update(fd_simd simd, size_t n, double *u, const double *coef, double s1,
+                     double s2, double s3, double c);
+
+/* x'' at a stage whose bank force sum_j w_j U_j is S (fd__bank_accel's
+ * expression, with the sum given). */
+double fd__bank_stage_accel(const fd_bank_system *sys, double load, double x, double v,
+                            double S);
+
 /* `coef` holds FD_BANK_RK4_COEFS(n) doubles owned by the caller. */
 void fd__bank_rk4_init(fd_bank_rk4 *k, size_t n, double *coef);
 

@@ -10,6 +10,13 @@
  * f2 = h (phi_2 - 2 phi_3), f3 = h (-phi_2 + 4 phi_3), all at z.
  * At lambda = 0: Q = h/2 and f1 = f2 = f3 = h/6, which is classic RK4; so
  * x and x' follow classic RK4, and for the states N is simply x'.
+ *
+ * Fused form (as for RK4, bank_kernel.h): N does not depend on u, and
+ * E2^2 = E, so the stage states are
+ *     a = E2 u + Q v,  b = E2 u + Q v_a,  c = E u + (E2 Q - Q) v + 2 Q v_b,
+ * and the bank forces are dot products of u with w, w E2, w E plus the
+ * scalars sum w Q and sum w (E2 Q - Q) times stage velocities; the update is
+ * u <- E u + f1 v + 2 f2 (v_a + v_b) + f3 v_c.
  */
 #include <math.h>
 #include <stdint.h>
@@ -18,6 +25,7 @@
 #include "../forcing/forcing_impl.h"
 #include "../frac/frac_impl.h"
 #include "../model/duffing_impl.h"
+#include "bank_kernel.h"
 #include "fracdamp/etd4.h"
 
 struct fd_etd4 {
@@ -29,6 +37,10 @@ struct fd_etd4 {
      * f1, f2, f3; the stage states ua, ub, uc. */
     double *rate, *weight, *E, *E2, *Q, *f1, *f2, *f3, *ua, *ub, *uc;
     double h_cached; /* step the coefficients belong to; 0 = none */
+    /* The fused step: [w, w E2, w E, 0, E, f1, 2 f2, f3] (8 n) and sums. */
+    fd_simd simd;
+    double *fused;
+    double sum_wq, sum_weq;
 };
 
 /* phi_1, phi_2, phi_3 at z <= 0 (real). */
@@ -72,6 +84,23 @@ static void etd4_prepare(fd_etd4 *s, double h)
         s->f2[j] = h * (p2 - 2.0 * p3);
         s->f3[j] = h * (-p2 + 4.0 * p3);
     }
+    const size_t n = s->n;
+    double *c = s->fused, sum_wq = 0.0, sum_weq = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        const double w = s->weight[j];
+        c[j] = w;
+        c[n + j] = w * s->E2[j];
+        c[2 * n + j] = w * s->E[j];
+        c[3 * n + j] = 0.0;
+        c[4 * n + j] = s->E[j];
+        c[5 * n + j] = s->f1[j];
+        c[6 * n + j] = 2.0 * s->f2[j];
+        c[7 * n + j] = s->f3[j];
+        sum_wq += w * s->Q[j];
+        sum_weq += w * (s->E2[j] * s->Q[j] - s->Q[j]);
+    }
+    s->sum_wq = sum_wq;
+    s->sum_weq = sum_weq;
     s->h_cached = h;
 }
 
@@ -89,7 +118,7 @@ fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *for
     fd_etd4 *s = fns.malloc_fn(sizeof *s, fns.user);
     if (!s)
         return FD_ENOMEM;
-    double *block = fd__alloc_array(&fns, n, 11 * sizeof(double));
+    double *block = fd__alloc_array(&fns, n, 19 * sizeof(double));
     if (!block) {
         fns.free_fn(s, fns.user);
         return FD_ENOMEM;
@@ -109,6 +138,8 @@ fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *for
         .ua = block + 8 * n,
         .ub = block + 9 * n,
         .uc = block + 10 * n,
+        .simd = fd__simd_select(),
+        .fused = block + 11 * n,
     };
     fd__bank_system_init(&s->sys, model, s->rate, s->weight);
     *out = s;
@@ -151,6 +182,25 @@ fd_status fd_etd4_step(fd_etd4 *s, double t, double h, double *z)
     const double half = 0.5 * h;
     double *u = z + 2, *ua = s->ua, *ub = s->ub, *uc = s->uc;
     const double x = z[0], v = z[1];
+    if (s->simd != FD_SIMD_REFERENCE) {
+        double d[4];
+        fd__bank_dots(s->simd, n, u, s->fused, d);
+        const fd_bank_system *sys = &s->sys;
+        const double acc_u = fd__bank_stage_accel(sys, load[0], x, v, d[0]);
+        const double xa = x + half * v, va = v + half * acc_u;
+        const double acc_a = fd__bank_stage_accel(sys, load[1], xa, va, d[1] + v * s->sum_wq);
+        const double xb = x + half * va, vb = v + half * acc_a;
+        const double acc_b = fd__bank_stage_accel(sys, load[1], xb, vb, d[1] + va * s->sum_wq);
+        const double xc = x + h * vb, vc = v + h * acc_b;
+        const double sc = d[2] + v * s->sum_weq + 2.0 * vb * s->sum_wq;
+        const double acc_c = fd__bank_stage_accel(sys, load[2], xc, vc, sc);
+        const double sixth = h / 6.0;
+        z[0] = x + sixth * (v + 2.0 * (va + vb) + vc);
+        z[1] = v + sixth * (acc_u + 2.0 * (acc_a + acc_b) + acc_c);
+        fd__bank_update(s->simd, n, u, s->fused, v, va + vb, vc, 0.0);
+        return FD_OK;
+    }
+    /* The stage-by-stage form: the reference (FRACDAMP_KERNEL=reference). */
 
     const double acc_u = accel(s, load[0], x, v, u);
     const double xa = x + half * v, va = v + half * acc_u;

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* The fast kernels against the textbook algorithms they replace
- * (FRACDAMP_KERNEL=reference): the fused Maxwell-bank RK4 step, the blocked
- * GL history sum and the FFT noise. They must agree within rounding, and the
- * two FMA builds (AVX2, AVX-512) bit for bit. Kernels are chosen when a
+ * (FRACDAMP_KERNEL=reference): the fused Maxwell-bank RK4 and ETD-RK4
+ * steps, the blocked GL history sum and the FFT noise. They must agree
+ * within rounding, and the two FMA builds (AVX2, AVX-512) bit for bit. Kernels are chosen when a
  * handle is created, so each run sets FRACDAMP_KERNEL first. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
@@ -28,16 +28,21 @@ static int record(double t, double x, double v, void *user)
     return 0;
 }
 
+enum { PAPER_GRID, GL, COMPACT };
+static const char *const method_names[] = {"Maxwell RK4", "GL-Newmark", "compact ETD-RK4"};
+
 /* One 20 s sample of the paper's oscillator under its spectral load with the
  * given kernel; 0 if that kernel is not available on this CPU. */
-static int run_with(const char *kernel, int gl, trace *tr)
+static int run_with(const char *kernel, int method, trace *tr)
 {
     setenv("FRACDAMP_KERNEL", kernel, 1);
     const int available = strcmp(fd_kernel_name(), kernel) == 0;
     if (available) {
         fd_frac *op = NULL;
-        if (gl)
+        if (method == GL)
             assert_ok(fd_frac_create_gl(&op, 0.3, NULL));
+        else if (method == COMPACT)
+            assert_ok(fd_frac_create_maxwell_compact(&op, 0.3, DT, STEPS * DT, 1e-6, NULL));
         else
             assert_ok(fd_frac_create_maxwell_grid(&op, 0.3, FD_FRAC_GRID_PAPER, NULL));
         fd_duffing *m = NULL;
@@ -47,6 +52,10 @@ static int run_with(const char *kernel, int gl, trace *tr)
                                              1, 3, NULL));
         fd_driver *d = NULL;
         assert_ok(fd_driver_create(&d, m, DT, NULL));
+        fd_method used;
+        assert_ok(fd_driver_method(d, &used));
+        assert_int_equal(used, method == GL ? FD_METHOD_NEWMARK
+                               : method == COMPACT ? FD_METHOD_ETDRK4 : FD_METHOD_RK4);
         tr->n = 0;
         assert_ok(fd_driver_set_output(d, 1, record, tr));
         assert_ok(fd_driver_run(d, load, STEPS * DT));
@@ -73,19 +82,19 @@ static double max_diff(const trace *a, const trace *b, double *scale)
 
 static trace ref, fast, other;
 
-static void compare_kernels(int gl)
+static void compare_kernels(int method)
 {
-    assert_true(run_with("reference", gl, &ref));
+    assert_true(run_with("reference", method, &ref));
     const char *kernels[] = {"generic", "avx2", "avx512"};
     int have_avx2 = 0;
     for (int k = 0; k < 3; ++k) {
-        if (!run_with(kernels[k], gl, &fast))
+        if (!run_with(kernels[k], method, &fast))
             continue;
         double scale;
         const double diff = max_diff(&fast, &ref, &scale);
         print_message("# %s, %s kernel: max |difference| from the reference %.2e (max |x|, "
                       "|v| = %.2f)\n",
-                      gl ? "GL-Newmark" : "Maxwell RK4", kernels[k], diff, scale);
+                      method_names[method], kernels[k], diff, scale);
         /* Rounding: each step reorders sums of ~300 (bank) or up to 1e4 (GL)
          * terms, ~1e-16 relative each, and the damped oscillator does not
          * amplify them much over 20 s. Measured <= 1e-13; bound 1e-11 of
@@ -106,7 +115,13 @@ static void compare_kernels(int gl)
 static void maxwell_rk4_kernels_match_the_reference(void **state)
 {
     (void)state;
-    compare_kernels(0);
+    compare_kernels(PAPER_GRID);
+}
+
+static void compact_etd4_kernels_match_the_reference(void **state)
+{
+    (void)state;
+    compare_kernels(COMPACT);
 }
 
 /* 2e5 half-step values of the paper's noise (or a coloured one) with a kernel. */
@@ -185,7 +200,7 @@ static void noise_kernels_match_the_reference(void **state)
 static void gl_newmark_kernels_match_the_reference(void **state)
 {
     (void)state;
-    compare_kernels(1);
+    compare_kernels(GL);
 }
 
 static void kernel_names(void **state)
@@ -210,6 +225,7 @@ int main(void)
         cmocka_unit_test(maxwell_rk4_kernels_match_the_reference),
         cmocka_unit_test(noise_kernels_match_the_reference),
         cmocka_unit_test(gl_newmark_kernels_match_the_reference),
+        cmocka_unit_test(compact_etd4_kernels_match_the_reference),
     };
     return cmocka_run_group_tests_name("kernels", tests, NULL, NULL);
 }
