@@ -9,11 +9,11 @@
 #            [--threads N] [--out DIR]
 #   --samples N     Maxwell-bank samples per parameter set (default 1000), with
 #                   the paper's grid and with the compact bank of ours
-#   --gl-samples N  GL-Newmark samples per set (default 100: a GL sample costs
-#                   ~3 s against ~0.2 s, so all 1000 would take ~55 minutes
-#                   on 2 cores; the first N samples have the same phases as
-#                   the Maxwell ones, and the report compares the two methods
-#                   on exactly those)
+#   --gl-samples N  GL-Newmark samples per set (default: as many as --samples;
+#                   a GL sample costs ~0.26 s against ~0.02 s for the paper
+#                   grid, docs/performance.md; the first N samples have the
+#                   same phases as the Maxwell ones, and the report compares
+#                   the two methods on exactly those)
 #   --threads N     worker threads (default: all cores; results do not depend on it)
 #   --out DIR       output folder (default paper-output)
 # Testing knobs: --t-end T (default 200), --fracdamp PROGRAM (use a built
@@ -23,7 +23,7 @@
 # tools, gnuplot-nox) and builds the library in release mode first.
 set -euo pipefail
 
-samples=1000 gl_samples=100 threads="" out=paper-output t_end=200 fracdamp=""
+samples=1000 gl_samples="" threads="" out=paper-output t_end=200 fracdamp=""
 die() { echo "reproduce.sh: $*" >&2; exit 2; }
 need_count() { [[ $2 =~ ^[1-9][0-9]*$ ]] || die "$1: expected a whole number >= 1, got '$2'"; }
 while [ $# -gt 0 ]; do
@@ -39,7 +39,7 @@ while [ $# -gt 0 ]; do
     esac
     shift 2
 done
-[ "$gl_samples" -le "$samples" ] || gl_samples=$samples
+[ -n "$gl_samples" ] && [ "$gl_samples" -le "$samples" ] || gl_samples=$samples
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
 if [ -z "$fracdamp" ]; then
@@ -93,15 +93,24 @@ for s in "${sets[@]}"; do
     run_timed "set${s}_maxwell" "$fracdamp" ensemble "${p[@]}" --samples "$samples" "${thread_opt[@]}" \
         --every "$every" --out "$data/set${s}_moments_maxwell.csv" --pdf "$data/set${s}_pdf_maxwell.csv" \
         --stats "$data/set${s}_stats_maxwell.csv"
-    log "set $s: Maxwell bank on the GL samples ($gl_samples)"
-    "$fracdamp" ensemble "${p[@]}" --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
-        --out "$data/set${s}_moments_maxwell_sub.csv" --stats "$data/set${s}_stats_maxwell_sub.csv"
+    if [ "$gl_samples" -eq "$samples" ]; then # the GL samples are all of them
+        cp "$data/set${s}_moments_maxwell.csv" "$data/set${s}_moments_maxwell_sub.csv"
+        cp "$data/set${s}_stats_maxwell.csv" "$data/set${s}_stats_maxwell_sub.csv"
+    else
+        log "set $s: Maxwell bank on the GL samples ($gl_samples)"
+        "$fracdamp" ensemble "${p[@]}" --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
+            --out "$data/set${s}_moments_maxwell_sub.csv" --stats "$data/set${s}_stats_maxwell_sub.csv"
+    fi
     log "set $s: compact Maxwell bank (tol 1e-6), $samples samples"
     run_timed "set${s}_compact" "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$samples" "${thread_opt[@]}" \
         --every "$every" --out "$data/set${s}_moments_compact.csv" --pdf "$data/set${s}_pdf_compact.csv" \
         --stats "$data/set${s}_stats_compact.csv"
-    "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
-        --out /dev/null --stats "$data/set${s}_stats_compact_sub.csv"
+    if [ "$gl_samples" -eq "$samples" ]; then
+        cp "$data/set${s}_stats_compact.csv" "$data/set${s}_stats_compact_sub.csv"
+    else
+        "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
+            --out /dev/null --stats "$data/set${s}_stats_compact_sub.csv"
+    fi
     log "set $s: GL-Newmark, $gl_samples samples"
     run_timed "set${s}_gl" "$fracdamp" ensemble "${p[@]}" --method gl --samples "$gl_samples" "${thread_opt[@]}" \
         --every "$every" --out "$data/set${s}_moments_gl.csv" --pdf "$data/set${s}_pdf_gl.csv" \

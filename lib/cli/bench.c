@@ -235,7 +235,9 @@ static void bench_help(FILE *to)
             "  --M N         harmonics (default 500; --dw 0.05)\n"
             "  --dw W        frequency step (default 0.05)\n"
             "  --samples N   ensemble samples (default 64)\n"
-            "  --no-gl       skip GL-Newmark (seconds per sample)\n",
+            "  --no-gl       skip GL-Newmark (seconds per sample)\n"
+            "FRACDAMP_KERNEL=reference|generic|avx2 in the environment selects another\n"
+            "kernel than this CPU's best (reference: the textbook algorithms).\n",
             BENCH_MAX_REPS);
 }
 

@@ -61,12 +61,7 @@ void fd__fft_init(fd_fft *f, size_t n, double *twiddles, fd_simd simd)
         }                                                                                      \
     }
 
-#define MULADD_PLAIN(a, b, c) ((a) * (b) + (c))
-FD_FFT_STAGE(generic, , MULADD_PLAIN)
-#ifdef FD_SIMD_X86
-FD_FFT_STAGE(avx2, FD_TARGET_AVX2, fma)
-FD_FFT_STAGE(avx512, FD_TARGET_AVX512, fma)
-#endif
+FD_SIMD_KERNELS(FD_FFT_STAGE)
 
 void fd__fft(const fd_fft *f, int inverse, double *re, double *im, double *work_re,
              double *work_im)
@@ -74,14 +69,7 @@ void fd__fft(const fd_fft *f, int inverse, double *re, double *im, double *work_
     const double sign = inverse ? -1.0 : 1.0;
     double *xr = re, *xi = im, *yr = work_re, *yi = work_im;
     for (size_t l = f->n / 2, s = 1; l >= 1; l /= 2, s *= 2) {
-#ifdef FD_SIMD_X86
-        if (f->simd == FD_SIMD_AVX512)
-            fft_stage_avx512(l, s, sign, f->tw_re, f->tw_im, xr, xi, yr, yi);
-        else if (f->simd == FD_SIMD_AVX2)
-            fft_stage_avx2(l, s, sign, f->tw_re, f->tw_im, xr, xi, yr, yi);
-        else
-#endif
-            fft_stage_generic(l, s, sign, f->tw_re, f->tw_im, xr, xi, yr, yi);
+        FD_SIMD_CALL(f->simd, fft_stage, l, s, sign, f->tw_re, f->tw_im, xr, xi, yr, yi);
         double *t = xr;
         xr = yr;
         yr = t;

@@ -26,4 +26,22 @@ fd_simd fd__simd_select(void);
 #endif
 #endif
 
+/* A kernel is a macro KERNEL(SUFFIX, ATTR, MULADD) that defines
+ * static name_SUFFIX(...); this defines the portable one (a * b + c, no FMA)
+ * and, on x86-64, the AVX2 and AVX-512 ones (fma(): the same bits in both). */
+#define FD_MULADD_PLAIN(a, b, c) ((a) * (b) + (c))
+#ifdef FD_SIMD_X86
+#define FD_SIMD_KERNELS(KERNEL)                 \
+    KERNEL(generic, , FD_MULADD_PLAIN)          \
+    KERNEL(avx2, FD_TARGET_AVX2, fma)           \
+    KERNEL(avx512, FD_TARGET_AVX512, fma)
+/* Call name_SUFFIX for the level `simd` (a void expression). */
+#define FD_SIMD_CALL(simd, name, ...)                                              \
+    ((simd) == FD_SIMD_AVX512 ? name##_avx512(__VA_ARGS__)                         \
+     : (simd) == FD_SIMD_AVX2 ? name##_avx2(__VA_ARGS__) : name##_generic(__VA_ARGS__))
+#else
+#define FD_SIMD_KERNELS(KERNEL) KERNEL(generic, , FD_MULADD_PLAIN)
+#define FD_SIMD_CALL(simd, name, ...) ((void)(simd), name##_generic(__VA_ARGS__))
+#endif
+
 #endif /* FD_SIMD_H */

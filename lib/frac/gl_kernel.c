@@ -43,26 +43,10 @@
         }                                                                                      \
     }
 
-#define MULADD_PLAIN(a, b, c) ((a) * (b) + (c))
-FD_GL_FAR(generic, , MULADD_PLAIN)
-#ifdef FD_SIMD_X86
-FD_GL_FAR(avx2, FD_TARGET_AVX2, fma)
-FD_GL_FAR(avx512, FD_TARGET_AVX512, fma)
-#endif
+FD_SIMD_KERNELS(FD_GL_FAR)
 
 void fd__gl_far_sums(fd_simd simd, size_t len, const double *hist, const double *win,
                      double far[FD_GL_BLOCK])
 {
-#ifdef FD_SIMD_X86
-    if (simd == FD_SIMD_AVX512) {
-        gl_far_avx512(len, hist, win, far);
-        return;
-    }
-    if (simd == FD_SIMD_AVX2) {
-        gl_far_avx2(len, hist, win, far);
-        return;
-    }
-#endif
-    (void)simd;
-    gl_far_generic(len, hist, win, far);
+    FD_SIMD_CALL(simd, gl_far, len, hist, win, far);
 }

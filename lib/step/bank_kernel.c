@@ -50,12 +50,7 @@
         }                                                                                      \
     }
 
-#define MULADD_PLAIN(a, b, c) ((a) * (b) + (c))
-FD_BANK_PASSES(generic, , MULADD_PLAIN)
-#ifdef FD_SIMD_X86
-FD_BANK_PASSES(avx2, FD_TARGET_AVX2, fma)
-FD_BANK_PASSES(avx512, FD_TARGET_AVX512, fma)
-#endif
+FD_SIMD_KERNELS(FD_BANK_PASSES)
 
 void fd__bank_rk4_init(fd_bank_rk4 *k, size_t n, double *coef)
 {
@@ -99,35 +94,13 @@ static void bank_prepare(fd_bank_rk4 *k, const fd_bank_system *sys, double h)
 
 void fd__bank_dots(fd_simd simd, size_t n, const double *u, const double *coef, double dots[4])
 {
-#ifdef FD_SIMD_X86
-    if (simd == FD_SIMD_AVX512) {
-        bank_dots_avx512(n, u, coef, dots);
-        return;
-    }
-    if (simd == FD_SIMD_AVX2) {
-        bank_dots_avx2(n, u, coef, dots);
-        return;
-    }
-#endif
-    (void)simd;
-    bank_dots_generic(n, u, coef, dots);
+    FD_SIMD_CALL(simd, bank_dots, n, u, coef, dots);
 }
 
 void fd__bank_update(fd_simd simd, size_t n, double *u, const double *coef, double s1,
                      double s2, double s3, double c)
 {
-#ifdef FD_SIMD_X86
-    if (simd == FD_SIMD_AVX512) {
-        bank_update_avx512(n, u, coef, s1, s2, s3, c);
-        return;
-    }
-    if (simd == FD_SIMD_AVX2) {
-        bank_update_avx2(n, u, coef, s1, s2, s3, c);
-        return;
-    }
-#endif
-    (void)simd;
-    bank_update_generic(n, u, coef, s1, s2, s3, c);
+    FD_SIMD_CALL(simd, bank_update, n, u, coef, s1, s2, s3, c);
 }
 
 /* x'' for the bank force S (= sum_j w_j U_j at this stage); the same

@@ -41,6 +41,27 @@ static inline void fd_test_assert_close(double a, double b, double abs_tol, doub
 
 #define assert_ok(call) assert_status(call, FD_OK)
 
+/* ---- Recording a run ---- */
+
+/* Where fd_test_keep (an fd_output_fn) appends the states it is sent. */
+typedef struct fd_test_trace {
+    double *x, *v;
+    size_t n, cap;
+} fd_test_trace;
+
+/* Append (x, v); a full trace stops the run (FD_ECANCELLED), not overflows. */
+static inline int fd_test_keep(double t, double x, double v, void *user)
+{
+    (void)t;
+    fd_test_trace *tr = user;
+    if (tr->n >= tr->cap)
+        return 1;
+    tr->x[tr->n] = x;
+    tr->v[tr->n] = v;
+    ++tr->n;
+    return 0;
+}
+
 /* ---- Counting allocator with failure injection ---- */
 
 typedef struct fd_test_heap {

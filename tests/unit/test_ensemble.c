@@ -65,20 +65,6 @@ static fd_status run(const rig *r, size_t samples, size_t threads, results *out)
     return st;
 }
 
-typedef struct trace {
-    double x[201], v[201];
-    size_t n;
-} trace;
-
-static int keep(double t, double x, double v, void *user)
-{
-    (void)t;
-    trace *tr = user;
-    tr->x[tr->n] = x;
-    tr->v[tr->n] = v;
-    ++tr->n;
-    return 0;
-}
 
 static void statistics_match_a_direct_computation(void **state)
 {
@@ -90,13 +76,14 @@ static void statistics_match_a_direct_computation(void **state)
     rig_make(&r, 0, 1.0);
     results res;
     assert_ok(run(&r, 5, 2, &res));
-    static trace tr[5];
+    static double xs[5][201], vs[5][201];
+    fd_test_trace tr[5];
     fd_driver *d = NULL;
     assert_ok(fd_driver_create(&d, r.model, 0.01, NULL));
     for (int i = 0; i < 5; ++i) {
-        tr[i].n = 0;
+        tr[i] = (fd_test_trace){xs[i], vs[i], 0, 201};
         assert_ok(fd_forcing_reseed(r.load, 77, (uint64_t)i));
-        assert_ok(fd_driver_set_output(d, 5, keep, &tr[i]));
+        assert_ok(fd_driver_set_output(d, 5, fd_test_keep, &tr[i]));
         assert_ok(fd_driver_run(d, r.load, 10.0));
     }
     double wsum = 0.0, wsq = 0.0, wn = 0.0;

@@ -14,19 +14,8 @@
 #define DT 0.002
 
 typedef struct trace {
-    size_t n;
     double x[STEPS + 1], v[STEPS + 1];
 } trace;
-
-static int record(double t, double x, double v, void *user)
-{
-    (void)t;
-    trace *tr = user;
-    tr->x[tr->n] = x;
-    tr->v[tr->n] = v;
-    ++tr->n;
-    return 0;
-}
 
 enum { PAPER_GRID, GL, COMPACT };
 static const char *const method_names[] = {"Maxwell RK4", "GL-Newmark", "compact ETD-RK4"};
@@ -56,10 +45,10 @@ static int run_with(const char *kernel, int method, trace *tr)
         assert_ok(fd_driver_method(d, &used));
         assert_int_equal(used, method == GL ? FD_METHOD_NEWMARK
                                : method == COMPACT ? FD_METHOD_ETDRK4 : FD_METHOD_RK4);
-        tr->n = 0;
-        assert_ok(fd_driver_set_output(d, 1, record, tr));
+        fd_test_trace view = {tr->x, tr->v, 0, STEPS + 1};
+        assert_ok(fd_driver_set_output(d, 1, fd_test_keep, &view));
         assert_ok(fd_driver_run(d, load, STEPS * DT));
-        assert_int_equal(tr->n, STEPS + 1);
+        assert_int_equal(view.n, STEPS + 1);
         fd_driver_free(&d);
         fd_forcing_free(&load);
         fd_duffing_free(&m);

@@ -160,6 +160,28 @@ static void linear_stationary_variance_matches_the_exact_value(void **state)
         }
 }
 
+/* Stationary variances of x and x' from 4 samples over the last load period
+ * T (the random-phase cross terms cancel), against the exact ones. */
+static void check_period_variances(const fd_duffing *m, const fd_forcing *load, double T,
+                                   size_t threads, double ex, double ev, double tol,
+                                   const char *label)
+{
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, m, load, 0.002, 200.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 4));
+    assert_ok(fd_ensemble_set_threads(e, threads));
+    assert_ok(fd_ensemble_set_every(e, 5));
+    assert_ok(fd_ensemble_set_window(e, 200.0 - T));
+    assert_ok(fd_ensemble_run(e));
+    double vx, vv;
+    assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, &vv));
+    print_message("# %s: var x %+.2e, var x' %+.2e (relative error)\n", label, vx / ex - 1.0,
+                  vv / ev - 1.0);
+    assert_close(vx, ex, 0.0, tol);
+    assert_close(vv, ev, 0.0, tol);
+    fd_ensemble_free(&e);
+}
+
 static void compact_bank_variance_is_within_1e_4(void **state)
 {
     (void)state;
@@ -177,20 +199,10 @@ static void compact_bank_variance_is_within_1e_4(void **state)
         assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
         fd_forcing *load = NULL;
         assert_ok(fd_forcing_create_spectral(&load, S0, dw, 500, 0, 0, NULL));
-        fd_ensemble *e = NULL;
-        assert_ok(fd_ensemble_create(&e, m, load, 0.002, 200.0, NULL));
-        assert_ok(fd_ensemble_set_samples(e, 4));
-        assert_ok(fd_ensemble_set_every(e, 5));
-        assert_ok(fd_ensemble_set_window(e, 200.0 - T));
-        assert_ok(fd_ensemble_run(e));
-        double vx, vv, ex, ev;
-        assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, &vv));
+        double ex, ev;
         exact_variances(as[ia], S0, dw, 500, &ex, &ev);
-        print_message("# compact bank, a = %.1f: var x %+.2e, var v %+.2e (relative error)\n",
-                      as[ia], vx / ex - 1.0, vv / ev - 1.0);
-        assert_close(vx, ex, 0.0, 1e-4);
-        assert_close(vv, ev, 0.0, 1e-4);
-        fd_ensemble_free(&e);
+        check_period_variances(m, load, T, 1, ex, ev, 1e-4,
+                               ia == 0 ? "compact bank, a = 0.3" : "compact bank, a = 0.6");
         fd_forcing_free(&load);
         fd_duffing_free(&m);
         fd_frac_free(&op);
@@ -222,7 +234,8 @@ static void psd_presets_give_their_exact_variances(void **state)
      * |H(w)| is within 5.4e-5 of the exact one on [0.3, 3] (tests of the
      * compact bank), so |H|^2 within 1.1e-4, and RK4's error at w dt <= 0.05
      * is far smaller: bound 2e-4 on every preset. Measured: docs/excitations.md. */
-    const char *names[] = {"white", "Kanai-Tajimi", "Clough-Penzien", "ISO 8608 C, 20 m/s"};
+    const char *names[] = {"white, a = 0.6", "Kanai-Tajimi, a = 0.6", "Clough-Penzien, a = 0.6",
+                           "ISO 8608 C, 20 m/s, a = 0.6"};
     const double dw = 0.05, T = 2.0 * 3.141592653589793 / dw, a = 0.6;
     fd_frac *op = NULL;
     assert_ok(fd_frac_create_maxwell_compact(&op, a, 0.002, 200.0, 1e-6, NULL));
@@ -239,20 +252,7 @@ static void psd_presets_give_their_exact_variances(void **state)
         }
         fd_forcing *load = NULL;
         assert_ok(fd_forcing_create_spectral_psd(&load, preset_psd, &preset, dw, 500, 0, 0, NULL));
-        fd_ensemble *e = NULL;
-        assert_ok(fd_ensemble_create(&e, m, load, 0.002, 200.0, NULL));
-        assert_ok(fd_ensemble_set_samples(e, 4));
-        assert_ok(fd_ensemble_set_threads(e, 2));
-        assert_ok(fd_ensemble_set_every(e, 5));
-        assert_ok(fd_ensemble_set_window(e, 200.0 - T));
-        assert_ok(fd_ensemble_run(e));
-        double vx, vv;
-        assert_ok(fd_ensemble_stationary(e, NULL, &vx, NULL, &vv));
-        print_message("# %-18s a = 0.6: var x %+.2e, var x' %+.2e (relative error)\n",
-                      names[preset], vx / ex - 1.0, vv / ev - 1.0);
-        assert_close(vx, ex, 0.0, 2e-4);
-        assert_close(vv, ev, 0.0, 2e-4);
-        fd_ensemble_free(&e);
+        check_period_variances(m, load, T, 2, ex, ev, 2e-4, names[preset]);
         fd_forcing_free(&load);
     }
     fd_duffing_free(&m);
