@@ -34,6 +34,14 @@ if grep -E '\|\s*\||nan|inf' "$out/report.md" | grep -v '^|---'; then
     echo "report.md has empty or non-finite cells"
     status=1
 fi
+# The default: GL on every sample (the Maxwell subset files are copies).
+if ! bash "$src/examples/paper/reproduce.sh" --samples 2 --threads 2 --t-end 10 \
+    --fracdamp "$bin" --out "$out/all" 2>"$out/log-all" ||
+    ! grep -qF "| 2 | GL-Newmark | 2 |" "$out/all/report.md"; then
+    cat "$out/log-all"
+    echo "reproduce.sh with GL on every sample failed"
+    status=1
+fi
 # Bad input: exit 2, one line naming the option.
 bash "$src/examples/paper/reproduce.sh" --samples 0 --fracdamp "$bin" --out "$out/x" 2>"$out/err"
 rc=$?
