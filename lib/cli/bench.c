@@ -47,7 +47,7 @@ static double median(double *v, size_t n)
 
 /* ---- The core's FMA peak: independent FMA chains, widest vectors ---- */
 
-#define PEAK_ITERS 20000000L
+#define PEAK_ITERS 10000000L /* per run: 12 x 1e7 vector FMAs, ~20 ms */
 #define PEAK_CHAINS 12 /* > latency x throughput (4 x 2): the pipes stay full */
 
 #ifdef BENCH_X86
@@ -105,9 +105,9 @@ static double fma_peak(const char **isa)
     volatile double sink = 0.0;
     for (int r = 0; r < 5; ++r) {
         const double t0 = now_s();
-        sink += has512 ? peak_avx512(PEAK_ITERS / 2) : peak_avx2(PEAK_ITERS / 2);
+        sink += has512 ? peak_avx512(PEAK_ITERS) : peak_avx2(PEAK_ITERS);
         const double dt = now_s() - t0;
-        const double flops = 2.0 * lanes * PEAK_CHAINS * (double)(PEAK_ITERS / 2);
+        const double flops = 2.0 * lanes * PEAK_CHAINS * (double)PEAK_ITERS;
         if (flops / dt > best)
             best = flops / dt;
     }
@@ -347,7 +347,8 @@ int cli_bench(int argc, char **argv)
             printf(" = %.0f %% of peak", 100.0 * gf_gl / peak);
         printf("\n(b)/(a)                                 %8.1f\n", t_gl / t_mw);
         printf("(b)/(a) against t_end:");
-        for (double te = o.t_end / 8.0; te <= o.t_end * 1.001; te *= 2.0) {
+        for (int octave = 3; octave >= 0; --octave) { /* t_end / 8, / 4, / 2, / 1 */
+            const double te = ldexp(o.t_end, -octave);
             double a = 0.0, b = 0.0;
             st = time_sample(&o, BENCH_PAPER, te, o.reps, &a);
             if (st == FD_OK)
@@ -370,7 +371,8 @@ int cli_bench(int argc, char **argv)
     printf("ensemble, %zu paper-grid samples: 1 thread %.1f samples/s, 2 threads %.1f samples/s "
            "(%.2fx)\n",
            o.ens_samples, r1, r2, r2 / r1);
-    printf("paper Monte Carlo (2 sets x 1000 samples) at that rate: %.0f s on 2 threads\n",
+    printf("2 sets x 1000 such samples (the paper's Monte Carlo at the default settings) at "
+           "that rate: %.0f s on 2 threads\n",
            2000.0 / r2);
     return CLI_EXIT_OK;
 }

@@ -83,6 +83,12 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
 int cli_load_table(const char *cmd, const char *path, double scale, int base, double t_end,
                    fd_forcing **forcing);
 
+/* Read --psd file:PATH (CSV "w,S": a one-sided PSD, w strictly increasing,
+ * S >= 0) into a table that interpolates it linearly; it must cover
+ * [w_min, w_max]. Exit code, one line naming --psd and the line on error. */
+int cli_load_psd(const char *cmd, const char *path, double w_min, double w_max,
+                 fd_forcing **spectrum);
+
 /* Print the help of the run options to `to`. */
 void cli_run_help(FILE *to);
 

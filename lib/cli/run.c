@@ -78,7 +78,9 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
          "spectral load's shape: white | kanai-tajimi:WG,ZG |\n"
          "             clough-penzien:WG,ZG,WF,ZF (one-sided PSD 2 S0 x filter) |\n"
          "             iso8608:CLASS,V (road acceleration under a wheel at V m/s;\n"
-         "             CLASS A..H or G_d(n0) in m^3; --S0 unused)"},
+         "             CLASS A..H or G_d(n0) in m^3; --S0 unused) |\n"
+         "             file:PATH (CSV 'w,S': one-sided PSD, linear interpolation,\n"
+         "             must cover [dw, M dw]; --S0 unused)"},
         {"envelope", CLI_TEXT, &run->envelope,
          "modulation g(t) of the load: none | shinozuka-sato:B1,B2 (0 < B1 < B2,\n"
          "             peak 1) | trapezoid:T1,T2,T3 (0 <= T1 <= T2 < T3: rise, hold, end)"},
@@ -233,11 +235,12 @@ static double rk4_dt_limit(const fd_frac *op)
 }
 
 /* --psd presets: parameters parsed once; the PSD callback reads them. */
-enum { PSD_WHITE, PSD_KANAI_TAJIMI, PSD_CLOUGH_PENZIEN, PSD_ISO8608 };
+enum { PSD_WHITE, PSD_KANAI_TAJIMI, PSD_CLOUGH_PENZIEN, PSD_ISO8608, PSD_FILE };
 typedef struct cli_psd {
     int kind;
     double S0, wg, zg, wf, zf;
-    double gd, speed; /* ISO 8608: G_d(n0) in m^3, vehicle speed in m/s */
+    double gd, speed;     /* ISO 8608: G_d(n0) in m^3, vehicle speed in m/s */
+    fd_forcing *spectrum; /* file: S(w) as a table, interpolated linearly */
 } cli_psd;
 
 /* "CLASS,V": a class letter A..H or a number G_d(n0) > 0, then V > 0. */
@@ -266,6 +269,10 @@ static int parse_psd(const char *spec, cli_psd *p)
         p->kind = PSD_ISO8608;
         return parse_iso8608(spec + 8, p);
     }
+    if (strncmp(spec, "file:", 5) == 0) {
+        p->kind = PSD_FILE;
+        return spec[5] != '\0';
+    }
     if (strncmp(spec, "kanai-tajimi:", 13) == 0) {
         p->kind = PSD_KANAI_TAJIMI;
         return sscanf(spec + 13, "%lf,%lf%c", &p->wg, &p->zg, &tail) == 2 && isfinite(p->wg) &&
@@ -290,6 +297,11 @@ static double psd_value(double w, void *user)
         return fd_psd_kanai_tajimi(w, level, p->wg, p->zg);
     case PSD_CLOUGH_PENZIEN:
         return fd_psd_clough_penzien(w, level, p->wg, p->zg, p->wf, p->zf);
+    case PSD_FILE: {
+        double S = NAN;
+        fd_forcing_eval(p->spectrum, w, &S);
+        return S;
+    }
     default:
         return fd_psd_iso8608(w, p->gd, p->speed, 2); /* acceleration under the wheel */
     }
@@ -340,9 +352,9 @@ static fd_status apply_envelope(const cli_envelope *e, fd_forcing **forcing)
     return st;
 }
 
-static fd_status cli_build_load(const cli_run *run, fd_forcing **forcing)
+static fd_status cli_build_load(const cli_run *run, fd_forcing *spectrum, fd_forcing **forcing)
 {
-    cli_psd psd = {PSD_WHITE, run->S0, 0, 0, 0, 0, 0, 0};
+    cli_psd psd = {PSD_WHITE, run->S0, 0, 0, 0, 0, 0, 0, spectrum};
     if (strcmp(run->forcing, "spectral") == 0 && parse_psd(run->psd, &psd) &&
         psd.kind != PSD_WHITE)
         return fd_forcing_create_spectral_psd(forcing, psd_value, &psd, run->dw, run->M,
@@ -409,8 +421,9 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     if (!parse_psd(run->psd, &psd_check))
         return cli_usage_error(cmd, "psd",
                                "'%s': expected white, kanai-tajimi:WG,ZG, "
-                               "clough-penzien:WG,ZG,WF,ZF (WG, WF > 0; ZG, ZF >= 0) or "
-                               "iso8608:CLASS,V (CLASS A..H or G_d(n0) > 0; V > 0)",
+                               "clough-penzien:WG,ZG,WF,ZF (WG, WF > 0; ZG, ZF >= 0), "
+                               "iso8608:CLASS,V (CLASS A..H or G_d(n0) > 0; V > 0) or "
+                               "file:PATH",
                                run->psd);
     if (psd_check.kind != PSD_WHITE && strcmp(run->forcing, "spectral") != 0)
         return cli_usage_error(cmd, "psd", "applies to --forcing spectral only");
@@ -419,6 +432,9 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     if (psd_check.kind == PSD_ISO8608 && run->S0 != defaults.S0)
         return cli_usage_error(cmd, "S0", "does not apply to --psd iso8608 (the road class "
                                           "sets the level)");
+    if (psd_check.kind == PSD_FILE && run->S0 != defaults.S0)
+        return cli_usage_error(cmd, "S0", "does not apply to --psd file: (the file sets the "
+                                          "level)");
     cli_envelope envelope;
     if (!parse_envelope(run->envelope, &envelope))
         return cli_usage_error(cmd, "envelope",
@@ -433,10 +449,16 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
 
     /* A file is read before anything else is built: its errors are the
      * user's to fix and name --forcing with a line number. */
-    fd_forcing *record = NULL;
+    fd_forcing *record = NULL, *spectrum = NULL;
     if (from_file) {
         int rc_file = cli_load_table(cmd, run->forcing + 5, run->scale, run->base, run->t_end,
                                      &record);
+        if (rc_file != CLI_EXIT_OK)
+            return rc_file;
+    }
+    if (psd_check.kind == PSD_FILE) {
+        int rc_file = cli_load_psd(cmd, run->psd + 5, run->dw, (double)run->M * run->dw,
+                                   &spectrum);
         if (rc_file != CLI_EXIT_OK)
             return rc_file;
     }
@@ -444,6 +466,7 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
     int rc = build_operator(cmd, run, &op);
     if (rc != CLI_EXIT_OK) {
         fd_forcing_free(&record);
+        fd_forcing_free(&spectrum);
         return rc;
     }
     /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
@@ -455,6 +478,7 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
                              run->dt, rk4_dt_limit(op));
         fd_frac_free(&op);
         fd_forcing_free(&record);
+        fd_forcing_free(&spectrum);
         return rc;
     }
     fd_status st = fd_duffing_create(model, run->c, run->omega0, run->eps, op, NULL);
@@ -465,8 +489,9 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
         *forcing = record;
         record = NULL;
     } else if (st == FD_OK) {
-        st = cli_build_load(run, forcing);
+        st = cli_build_load(run, spectrum, forcing);
     }
+    fd_forcing_free(&spectrum); /* the load has sampled it */
     if (st == FD_OK)
         st = apply_envelope(&envelope, forcing);
     if (st != FD_OK) {

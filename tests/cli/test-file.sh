@@ -1,7 +1,8 @@
 #!/bin/sh
-# --forcing file:PATH through the built program: a record end to end with
-# --base and --scale, and every malformed file its own case (exit 2, one
-# line naming --forcing and the line number, no output file).
+# --forcing file:PATH and --psd file:PATH through the built program: a
+# record end to end with --base and --scale, a tabulated spectrum, and every
+# malformed file its own case (exit 2, one line naming the option and the
+# line number, no output file).
 # usage: test-file.sh FRACDAMP_PROGRAM
 set -u
 bin=$1
@@ -70,6 +71,71 @@ bad_file "binary garbage" "bad.csv:1:" head -c 200000 /dev/urandom
 [ $? -eq 2 ] && grep -q -- '--scale' "$tmp/err" && pass "--scale 0" || fail "--scale 0"
 "$bin" sample --forcing "file:$tmp/rec.csv" --base=1 --t-end 1 >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q -- '--base' "$tmp/err" && pass "--base takes no value" || fail "--base takes no value"
+
+# --psd file:PATH. S = 2 S0 tabulated exactly at the harmonics w_k = k dw
+# (the table returns its nodes' values exactly) is the paper's white noise:
+# the same bits as the default load.
+awk 'BEGIN { print "# one-sided PSD"; print "w,S";
+             for (k = 1; k <= 500; ++k) printf "%.17g,%.17g\n", k * 0.05, 1 / 3.14159265358979323846 }' >"$tmp/flat.csv"
+"$bin" sample --t-end 2 --out "$tmp/white.csv" && "$bin" sample --t-end 2 --psd "file:$tmp/flat.csv" --out "$tmp/flat-out.csv" &&
+    cmp -s "$tmp/white.csv" "$tmp/flat-out.csv" && pass "--psd file: with S = 2 S0 is the paper's load, bit for bit" ||
+    fail "--psd file: with S = 2 S0 is the paper's load, bit for bit"
+# A coarse table is interpolated linearly between its rows.
+printf 'w,S
+0,0.2
+30,0.5
+' >"$tmp/ramp.csv"
+"$bin" sample --t-end 2 --psd "file:$tmp/ramp.csv" --out "$tmp/ramp-out.csv" && ! cmp -s "$tmp/ramp-out.csv" "$tmp/white.csv" &&
+    pass "--psd file: a two-row ramp" || fail "--psd file: a two-row ramp"
+
+bad_psd() { # DESC PATTERN CONTENT-COMMAND
+    desc=$1 pattern=$2
+    shift 2
+    "$@" >"$tmp/badpsd.csv"
+    rm -f "$tmp/out.csv"
+    "$bin" sample --psd "file:$tmp/badpsd.csv" --t-end 1 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+    rc=$?
+    if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- '--psd' "$tmp/err" &&
+        grep -qE -- "$pattern" "$tmp/err" && [ ! -e "$tmp/out.csv" ]; then
+        pass "$desc"
+    else
+        fail "$desc" "exit $rc" "$(cat "$tmp/err")"
+    fi
+}
+bad_psd "PSD: negative S, line named" "badpsd.csv:3:.*negative" printf 'w,S
+0,1
+5,-1
+30,1
+'
+bad_psd "PSD: w not increasing" "badpsd.csv:4:.*increasing" printf 'w,S
+0,1
+5,1
+5,1
+30,1
+'
+bad_psd "PSD: wrong header" "badpsd.csv:1:.*w,S" printf 't,f
+0,1
+30,1
+'
+bad_psd "PSD: NaN" "badpsd.csv:2:" printf 'w,S
+0,nan
+30,1
+'
+bad_psd "PSD: does not reach M dw" "covers" printf 'w,S
+0,1
+10,1
+'
+bad_psd "PSD: starts above dw" "covers" printf 'w,S
+1,1
+30,1
+'
+bad_psd "PSD: binary garbage" "badpsd.csv:1:" head -c 100000 /dev/urandom
+"$bin" sample --psd "file:$tmp/flat.csv" --S0 1 --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--S0' "$tmp/err" && pass "PSD file with --S0" || fail "PSD file with --S0" "$(cat "$tmp/err")"
+"$bin" sample --psd "file:$tmp/none.csv" --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--psd' "$tmp/err" && pass "PSD file missing" || fail "PSD file missing" "$(cat "$tmp/err")"
+"$bin" sample --psd "file:$tmp/flat.csv" --forcing harmonic --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--psd' "$tmp/err" && pass "PSD file with a harmonic load" || fail "PSD file with a harmonic load"
 
 echo "1..$n"
 [ $failed -eq 0 ]
