@@ -192,12 +192,15 @@ static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
     return st;
 }
 
-/* Samples per second of an ensemble of paper-grid samples on `threads`. */
-static fd_status time_ensemble(const bench_opts *o, size_t threads, double *rate)
+/* Samples per second of an ensemble of paper-grid samples on 1 and on 2
+ * threads: the median of 3 runs each, alternating, so that a busy spell of
+ * the host does not fall on one thread count only. */
+static fd_status time_ensembles(const bench_opts *o, double *rate1, double *rate2)
 {
     fd_duffing *model = NULL;
     fd_forcing *noise = NULL;
     fd_ensemble *ens = NULL;
+    double r[2][3];
     fd_status st = make_model(o, 0.3, BENCH_PAPER, o->t_end, &model);
     if (st == FD_OK)
         st = make_noise(o, &noise);
@@ -206,14 +209,19 @@ static fd_status time_ensemble(const bench_opts *o, size_t threads, double *rate
     if (st == FD_OK)
         st = fd_ensemble_set_samples(ens, o->ens_samples);
     if (st == FD_OK)
-        st = fd_ensemble_set_threads(ens, threads);
-    if (st == FD_OK)
         st = fd_ensemble_set_every(ens, 10);
-    const double t0 = now_s();
-    if (st == FD_OK)
-        st = fd_ensemble_run(ens);
-    if (st == FD_OK)
-        *rate = (double)o->ens_samples / (now_s() - t0);
+    for (int rep = 0; rep < 3 && st == FD_OK; ++rep)
+        for (size_t threads = 1; threads <= 2 && st == FD_OK; ++threads) {
+            st = fd_ensemble_set_threads(ens, threads);
+            const double t0 = now_s();
+            if (st == FD_OK)
+                st = fd_ensemble_run(ens);
+            r[threads - 1][rep] = (double)o->ens_samples / (now_s() - t0);
+        }
+    if (st == FD_OK) {
+        *rate1 = median(r[0], 3);
+        *rate2 = median(r[1], 3);
+    }
     fd_ensemble_free(&ens);
     fd_forcing_free(&noise);
     fd_duffing_free(&model);
@@ -361,15 +369,13 @@ int cli_bench(int argc, char **argv)
         printf("\n");
     }
     double r1 = 0.0, r2 = 0.0;
-    st = time_ensemble(&o, 1, &r1);
-    if (st == FD_OK)
-        st = time_ensemble(&o, 2, &r2);
+    st = time_ensembles(&o, &r1, &r2);
     if (st != FD_OK) {
         fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
         return CLI_EXIT_RUNTIME;
     }
-    printf("ensemble, %zu paper-grid samples: 1 thread %.1f samples/s, 2 threads %.1f samples/s "
-           "(%.2fx)\n",
+    printf("ensemble, %zu paper-grid samples (median of 3): 1 thread %.1f samples/s, "
+           "2 threads %.1f samples/s (%.2fx)\n",
            o.ens_samples, r1, r2, r2 / r1);
     printf("2 sets x 1000 such samples (the paper's Monte Carlo at the default settings) at "
            "that rate: %.0f s on 2 threads\n",
