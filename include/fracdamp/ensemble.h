@@ -22,6 +22,12 @@
  * min(N, 8) samples (their window's range widened by 25 % on each side);
  * values outside it are counted (fd_ensemble_outside) and still enter the
  * moments.
+ *
+ * Results belong to the configuration they were computed with: a setter that
+ * changes what a run computes (samples, seed, every, window, bins, range,
+ * bound, Newton) discards them, and the result getters return FD_ESTATE
+ * until the next run. fd_ensemble_set_threads() and
+ * fd_ensemble_set_progress() keep them (the results do not depend on them).
  */
 #ifndef FRACDAMP_ENSEMBLE_H
 #define FRACDAMP_ENSEMBLE_H
@@ -97,7 +103,11 @@ FD_API fd_status fd_ensemble_set_range(fd_ensemble *ensemble, double x_lo, doubl
 /** Divergence bound, as fd_driver_set_bound. */
 FD_API fd_status fd_ensemble_set_bound(fd_ensemble *ensemble, double bound);
 
-/** Newton correction for GL-Newmark, as fd_driver_set_newton. */
+/**
+ * Newton correction for GL-Newmark, as fd_driver_set_newton.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN; FD_EBACKEND (the
+ *         model's operator is a Maxwell bank, which has no Newmark step).
+ */
 FD_API fd_status fd_ensemble_set_newton(fd_ensemble *ensemble, unsigned max_iter, double tol);
 
 /** Progress callback (NULL: none). @return FD_OK; FD_ENULL (ensemble). */
@@ -111,13 +121,18 @@ FD_API fd_status fd_ensemble_set_progress(fd_ensemble *ensemble, fd_progress_fn 
  */
 FD_API fd_status fd_ensemble_run(fd_ensemble *ensemble);
 
-/** Output rows per sample (t = 0 included). @return FD_OK; FD_ENULL. */
+/**
+ * Output rows per sample (t = 0 included) that a run with the current
+ * settings writes: the `rows` fd_ensemble_moments() expects after that run.
+ * @return FD_OK; FD_ENULL.
+ */
 FD_API fd_status fd_ensemble_rows(const fd_ensemble *ensemble, size_t *rows);
 
 /**
  * Copy the per-row statistics; `rows` must equal fd_ensemble_rows(). Any
  * output array may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE (no successful run).
+ * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE (no successful run since the
+ *         ensemble was created or last reconfigured).
  */
 FD_API fd_status fd_ensemble_moments(const fd_ensemble *ensemble, size_t rows, double *t,
                                      double *mean_x, double *var_x, double *mean_v,

@@ -136,6 +136,11 @@ static void release_results(fd_ensemble *e)
     e->have_results = 0;
 }
 
+/* A setter that changes what a run computes makes the last run's results
+ * describe another configuration: they are dropped (the getters then return
+ * FD_ESTATE) rather than handed out reshaped. */
+static void invalidate(fd_ensemble *e) { release_results(e); }
+
 void fd_ensemble_free(fd_ensemble **ensemble)
 {
     if (!ensemble || !*ensemble)
@@ -153,6 +158,7 @@ fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
         return FD_ENULL;
     if (samples == 0)
         return FD_ESIZE;
+    invalidate(e);
     e->samples = samples;
     return FD_OK;
 }
@@ -161,6 +167,7 @@ fd_status fd_ensemble_set_seed(fd_ensemble *e, uint64_t seed)
 {
     if (!e)
         return FD_ENULL;
+    invalidate(e);
     e->seed = seed;
     return FD_OK;
 }
@@ -181,6 +188,7 @@ fd_status fd_ensemble_set_every(fd_ensemble *e, size_t every)
         return FD_ENULL;
     if (every == 0)
         return FD_ESIZE;
+    invalidate(e);
     e->every = every;
     return FD_OK;
 }
@@ -193,6 +201,7 @@ fd_status fd_ensemble_set_window(fd_ensemble *e, double t_stat)
         return FD_ENOTFINITE;
     if (t_stat < 0.0 || t_stat > e->t_end)
         return FD_EDOMAIN;
+    invalidate(e);
     e->t_stat = t_stat;
     return FD_OK;
 }
@@ -203,6 +212,7 @@ fd_status fd_ensemble_set_bins(fd_ensemble *e, size_t bins)
         return FD_ENULL;
     if (bins == 0 || bins > ENSEMBLE_MAX_BINS)
         return FD_ESIZE;
+    invalidate(e);
     e->bins = bins;
     return FD_OK;
 }
@@ -216,6 +226,7 @@ fd_status fd_ensemble_set_range(fd_ensemble *e, double x_lo, double x_hi, double
         return FD_ENOTFINITE;
     if (!(x_hi > x_lo) || !(v_hi > v_lo) || !isfinite(x_hi - x_lo) || !isfinite(v_hi - v_lo))
         return FD_EDOMAIN;
+    invalidate(e);
     e->fixed_range = 1;
     e->x_lo = x_lo;
     e->x_hi = x_hi;
@@ -231,6 +242,7 @@ fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
     fd_status st = fd__bound_status(bound);
     if (st != FD_OK)
         return st;
+    invalidate(e);
     e->bound = bound;
     return FD_OK;
 }
@@ -242,6 +254,14 @@ fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
     fd_status st = fd__newton_status(max_iter, tol);
     if (st != FD_OK)
         return st;
+    /* As fd_driver_set_newton: only GL-Newmark has a Newton correction. */
+    const fd_frac *op = NULL;
+    fd_frac_backend backend = FD_FRAC_MAXWELL;
+    fd_duffing_operator(e->model, &op);
+    fd_frac_get_backend(op, &backend);
+    if (backend != FD_FRAC_GL)
+        return FD_EBACKEND;
+    invalidate(e);
     e->newton_iter = max_iter;
     e->newton_tol = tol;
     return FD_OK;

@@ -344,6 +344,74 @@ static void ensemble_rejects_bad_input(void **state)
     rig_free(&r);
 }
 
+/* A finished run's results belong to its settings (issue: set_bins(5) then
+ * fd_ensemble_pdf(e, 5) returned the first 5 bins of the old 100-bin
+ * histogram; after set_every(10), fd_ensemble_rows gave a count that
+ * fd_ensemble_moments refused). Every setter that changes the computation
+ * drops them; threads and progress do not; Newton on a bank is refused as
+ * by the driver. */
+static void setters_after_a_run_invalidate_its_results(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r, 0, 1.0);
+    fd_ensemble *e = NULL;
+    double v[1000];
+    size_t rows = 0;
+    assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 1.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 2));
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL));
+    assert_ok(fd_ensemble_set_threads(e, 1)); /* results do not depend on it */
+    assert_ok(fd_ensemble_set_progress(e, NULL, NULL));
+    assert_ok(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL));
+    assert_status(fd_ensemble_set_newton(e, 3, 1e-12), FD_EBACKEND);
+    assert_ok(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL)); /* refused: no change */
+
+    assert_ok(fd_ensemble_set_bins(e, 5));
+    assert_status(fd_ensemble_pdf(e, 5, v, NULL, NULL, NULL, NULL, NULL), FD_ESTATE);
+    assert_status(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL), FD_ESTATE);
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_pdf(e, 5, v, NULL, NULL, NULL, NULL, NULL));
+
+    assert_ok(fd_ensemble_set_every(e, 10));
+    assert_ok(fd_ensemble_rows(e, &rows));
+    assert_int_equal(rows, 11); /* what the next run writes */
+    assert_status(fd_ensemble_moments(e, rows, v, NULL, NULL, NULL, NULL), FD_ESTATE);
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_moments(e, rows, v, NULL, NULL, NULL, NULL));
+
+    /* Each other setter that changes the computation. */
+    for (int k = 0; k < 5; ++k) {
+        assert_ok(fd_ensemble_run(e));
+        assert_ok(fd_ensemble_stationary(e, NULL, NULL, NULL, NULL));
+        switch (k) {
+        case 0: assert_ok(fd_ensemble_set_samples(e, 3)); break;
+        case 1: assert_ok(fd_ensemble_set_seed(e, 9)); break;
+        case 2: assert_ok(fd_ensemble_set_window(e, 0.2)); break;
+        case 3: assert_ok(fd_ensemble_set_range(e, -1, 1, -1, 1)); break;
+        default: assert_ok(fd_ensemble_set_bound(e, 1e9)); break;
+        }
+        assert_status(fd_ensemble_stationary(e, NULL, NULL, NULL, NULL), FD_ESTATE);
+        uint64_t o1, o2;
+        assert_status(fd_ensemble_outside(e, &o1, &o2), FD_ESTATE);
+    }
+    fd_ensemble_free(&e);
+    rig_free(&r);
+
+    /* On GL the Newton setter works, and it too drops the results. */
+    rig_make(&r, 1, 1.0);
+    assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 0.5, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 2));
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_set_newton(e, 3, 1e-12));
+    assert_status(fd_ensemble_stationary(e, NULL, NULL, NULL, NULL), FD_ESTATE);
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_stationary(e, NULL, NULL, NULL, NULL));
+    fd_ensemble_free(&e);
+    rig_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -353,6 +421,7 @@ int main(void)
         cmocka_unit_test(progress_is_reported_in_order_and_can_cancel),
         cmocka_unit_test(divergence_names_the_first_sample),
         cmocka_unit_test(ensemble_rejects_bad_input),
+        cmocka_unit_test(setters_after_a_run_invalidate_its_results),
     };
     return cmocka_run_group_tests_name("ensemble", tests, NULL, NULL);
 }
