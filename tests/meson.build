@@ -125,3 +125,16 @@ test('paper_pipeline', sh,
 test('cli_file', sh,
   args: [files('cli/test-file.sh'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 300)
+
+test('cli_output', sh,
+  args: [files('cli/test-output.sh'), fracdamp_exe],
+  suite: 'cli', protocol: 'tap', timeout: 300, is_parallel: false)
+
+python3 = find_program('python3')
+test('cli_signals', python3,
+  args: [files('cli/test-signals.py'), fracdamp_exe],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
+test('cli_mutate', python3,
+  args: [files('cli/test-mutate.py'), fracdamp_exe],
+  suite: 'cli', protocol: 'tap', timeout: 600)

@@ -58,6 +58,8 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 data="$out/data"
 mkdir -p "$data"
+# Moments that a run must write but nobody reads go here, never to a device.
+unused="$data/unused-moments.csv"
 thread_opt=()
 [ -n "$threads" ] && thread_opt=(--threads "$threads")
 nthreads=${threads:-$(nproc)}
@@ -109,7 +111,7 @@ for s in "${sets[@]}"; do
         cp "$data/set${s}_stats_compact.csv" "$data/set${s}_stats_compact_sub.csv"
     else
         "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
-            --out /dev/null --stats "$data/set${s}_stats_compact_sub.csv"
+            --out "$unused" --stats "$data/set${s}_stats_compact_sub.csv"
     fi
     log "set $s: GL-Newmark, $gl_samples samples"
     run_timed "set${s}_gl" "$fracdamp" ensemble "${p[@]}" --method gl --samples "$gl_samples" "${thread_opt[@]}" \
@@ -125,7 +127,7 @@ for s in "${sets[@]}"; do
         how=(--method "$m")
         [ $m = compact ] && how=(--method maxwell --grid compact)
         "$fracdamp" ensemble --alpha "$a" --eps 0 "${common[@]}" "${how[@]}" --samples 4 "${thread_opt[@]}" \
-            --every 5 --t-stat "$t_stat" --out /dev/null --stats "$data/set${s}_control_$m.csv"
+            --every 5 --t-stat "$t_stat" --out "$unused" --stats "$data/set${s}_control_$m.csv"
     done
     awk -v a="$a" 'BEGIN {
         pi = atan2(0, -1); S0 = 1 / (2 * pi); dw = 0.05
@@ -136,6 +138,7 @@ for s in "${sets[@]}"; do
         printf "var_x,var_v\n%.17g,%.17g\n", vx, vv
     }' >"$data/set${s}_control_exact.csv"
 done
+rm -f "$unused"
 total1=$(date +%s.%N)
 awk -v a="$total0" -v b="$total1" 'BEGIN { printf "%.1f\n", b - a }' >"$data/total.time"
 

@@ -15,6 +15,7 @@
 #endif
 
 #include "cli.h"
+#include "output.h"
 
 #define CMD "bench"
 #define BENCH_MAX_REPS 1000
@@ -251,17 +252,20 @@ static void bench_help(FILE *to)
 
 int cli_bench(int argc, char **argv)
 {
-    if (cli_wants_help(argc, argv, 2)) {
+    bench_opts o = {5, 64, 200.0, 0.002, 0.05, 500, 0};
+    const cli_option opts[] = {
+        CLI_OPTION("reps", CLI_COUNT, &o.reps, ""),
+        CLI_OPTION("t-end", CLI_DOUBLE, &o.t_end, ""),
+        CLI_OPTION("dt", CLI_DOUBLE, &o.dt, ""),
+        CLI_OPTION("M", CLI_COUNT, &o.M, ""),
+        CLI_OPTION("dw", CLI_DOUBLE, &o.dw, ""),
+        CLI_OPTION("samples", CLI_COUNT, &o.ens_samples, ""),
+        CLI_OPTION("no-gl", CLI_FLAG, &o.skip_gl, ""),
+    };
+    if (cli_wants_help(argc, argv, 2, opts, sizeof opts / sizeof opts[0])) {
         bench_help(stdout);
         return CLI_EXIT_OK;
     }
-    bench_opts o = {5, 64, 200.0, 0.002, 0.05, 500, 0};
-    const cli_option opts[] = {
-        {"reps", CLI_COUNT, &o.reps, ""},       {"t-end", CLI_DOUBLE, &o.t_end, ""},
-        {"dt", CLI_DOUBLE, &o.dt, ""},          {"M", CLI_COUNT, &o.M, ""},
-        {"dw", CLI_DOUBLE, &o.dw, ""},          {"samples", CLI_COUNT, &o.ens_samples, ""},
-        {"no-gl", CLI_FLAG, &o.skip_gl, ""},
-    };
     int rc = cli_parse(CMD, argc, argv, 2, opts, sizeof opts / sizeof opts[0]);
     if (rc != CLI_EXIT_OK)
         return rc;
@@ -295,7 +299,9 @@ int cli_bench(int argc, char **argv)
     printf("settings: a = 0.3, e0 = 2, t_end = %g, dt = %g (%.0f steps), M = %zu, dw = %g, "
            "%zu reps (medians)\n",
            o.t_end, o.dt, steps, o.M, o.dw, o.reps);
-    fflush(stdout);
+    /* Nobody would see the figures: stop before spending a minute on them. */
+    if (cli_stdout_check(CMD) != CLI_EXIT_OK)
+        return CLI_EXIT_RUNTIME;
 
     const char *isa;
     const double peak = fma_peak(&isa);

@@ -11,6 +11,8 @@
 
 #include <fracdamp/fracdamp.h>
 
+#include "spec.h"
+
 enum {
     CLI_EXIT_OK = 0,
     CLI_EXIT_RUNTIME = 1,  /* I/O or internal failure while running */
@@ -33,23 +35,38 @@ typedef struct cli_option {
     cli_kind kind;
     void *target;
     const char *help;
+    int *given; /* if not NULL: set to 1 when the option appears */
 } cli_option;
 
+/* An option whose appearance nobody asks about (most of them). */
+#define CLI_OPTION(name, kind, target, help) {(name), (kind), (target), (help), NULL}
+
 /* Parse argv[first..argc-1] as --name VALUE or --name=VALUE against `opts`.
+ * Numbers follow number.h. A separate VALUE may not start with "--" (a
+ * forgotten value: `--out --help`); --name=--x gives it explicitly.
  * Returns CLI_EXIT_OK, or CLI_EXIT_USAGE after printing one line naming the
  * offending option. */
 int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_option *opts,
               size_t nopts);
 
-/* Print "fracdamp CMD: --NAME: MESSAGE" and return CLI_EXIT_USAGE. */
+/* Print "fracdamp CMD: --NAME: MESSAGE" as one line (control characters in
+ * the values shown as '?', long messages cut) and return CLI_EXIT_USAGE. */
 int cli_usage_error(const char *cmd, const char *name, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
 
-/* True if argv[first..] contains --help or -h. */
-int cli_wants_help(int argc, char **argv, int first);
+/* Print "fracdamp CMD: MESSAGE" as one line, as cli_usage_error. */
+void cli_error(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* True if --help or -h stands where an option may (not as the value of one
+ * of `opts`: `--out --help` is a missing value, not a request for help). */
+int cli_wants_help(int argc, char **argv, int first, const cli_option *opts, size_t nopts);
 
 /* ---- Oscillator runs (sample; ensembles later) ---- */
 
@@ -71,45 +88,22 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap);
 /* Apply --preset (scanned first, so that explicit options override it). */
 int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run *run);
 
+/* Check every value of `run` and parse its specs into *specs, without
+ * reading a file or building anything. CLI_EXIT_OK, or CLI_EXIT_USAGE after
+ * one line naming the option. */
+int cli_check(const char *cmd, const cli_run *run, cli_specs *specs);
+
 /* Check every value and build the model and load. On failure prints one
  * line naming the option and returns CLI_EXIT_USAGE; nothing is left
  * allocated. */
-int cli_bench(int argc, char **argv);
-
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing);
-
-/* Read --forcing file:PATH (CSV "t,f"); exit code, with one line naming
- * --forcing and the line number on error. */
-int cli_load_table(const char *cmd, const char *path, double scale, int base, double t_end,
-                   fd_forcing **forcing);
-
-/* Read --psd file:PATH (CSV "w,S": a one-sided PSD, w strictly increasing,
- * S >= 0) into a table that interpolates it linearly; it must cover
- * [w_min, w_max]. Exit code, one line naming --psd and the line on error. */
-int cli_load_psd(const char *cmd, const char *path, double w_min, double w_max,
-                 fd_forcing **spectrum);
 
 /* Print the help of the run options to `to`. */
 void cli_run_help(FILE *to);
 
-/* ---- Output that never leaves a partial file ---- */
-
-typedef struct cli_output {
-    FILE *fp;
-    char *final_path; /* NULL: standard output */
-    char *temp_path;
-} cli_output;
-
-/* Open `path` (NULL or "-": stdout) by creating a temporary file beside it.
- * Prints one line naming `option` and returns CLI_EXIT_USAGE on failure. */
-int cli_output_open(cli_output *out, const char *cmd, const char *option, const char *path);
-/* Flush and, for a file, rename it into place. CLI_EXIT_OK or CLI_EXIT_RUNTIME. */
-int cli_output_commit(cli_output *out, const char *cmd);
-/* Remove the temporary file, if any (the run failed). */
-void cli_output_discard(cli_output *out);
-
 /* Subcommands. */
 int cli_sample(int argc, char **argv);
 int cli_ensemble(int argc, char **argv);
+int cli_bench(int argc, char **argv);
 
 #endif /* FRACDAMP_CLI_H */

@@ -2,19 +2,23 @@
 /* fracdamp ensemble: Monte Carlo moments over time and stationary pdfs. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "cli.h"
+#include "output.h"
 
 #define CMD "ensemble"
-#define NOT_GIVEN SIZE_MAX
+#define MAX_THREADS 4096
+#define MAX_BINS 1000000
 
 typedef struct ensemble_opts {
     size_t samples, threads, bins;
-    double t_stat; /* NAN: t_end / 2 */
+    int threads_given; /* else: all cores */
+    double t_stat;     /* NAN: t_end / 2 */
     const char *pdf, *stats;
 } ensemble_opts;
 
@@ -58,10 +62,12 @@ static void ensemble_help(FILE *to)
                 "  --pdf      pdf CSV file (default: none)\n"
                 "  --stats    CSV of the window's pooled statistics, one row: mean_x,var_x,\n"
                 "             mean_v,var_v,samples,t_stat,t_end,outside_x,outside_v\n"
-                "  --out      moments CSV file (default: standard output)\n");
+                "  (--out names the moments CSV file.)\n");
     cli_run_help(to);
     fprintf(to, "Exit status: 0 success, 1 run-time failure, 2 invalid option or value,\n"
-                "3 a sample diverged. A failed run leaves no output file.\n");
+                "3 a sample diverged; 128 + N after signal N (130 SIGINT, 143 SIGTERM).\n"
+                "The outputs are written together: a failed run leaves none of them, and\n"
+                "no two options may name the same file.\n");
 }
 
 static int write_moments(const fd_ensemble *ens, FILE *fp)
@@ -116,7 +122,7 @@ static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *e
 {
     fd_status st = fd_ensemble_set_samples(ens, eo->samples);
     if (st == FD_OK)
-        st = fd_ensemble_set_threads(ens, eo->threads == NOT_GIVEN ? 0 : eo->threads);
+        st = fd_ensemble_set_threads(ens, eo->threads_given ? eo->threads : 0);
     if (st == FD_OK)
         st = fd_ensemble_set_every(ens, run->every);
     if (st == FD_OK)
@@ -132,42 +138,51 @@ static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *e
     return st;
 }
 
-int cli_ensemble(int argc, char **argv)
+/* Parse and check the options; exit code. */
+static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo)
 {
-    if (cli_wants_help(argc, argv, 2)) {
-        ensemble_help(stdout);
-        return CLI_EXIT_OK;
-    }
-    cli_run run;
-    ensemble_opts eo = {1000, NOT_GIVEN, 100, NAN, NULL, NULL};
     cli_option opts[40];
-    cli_run_defaults(&run);
-    int rc = cli_apply_preset(CMD, argc, argv, 2, &run);
-    if (rc != CLI_EXIT_OK)
-        return rc;
-    size_t nopts = cli_run_options(&run, opts, 40);
+    cli_run_defaults(run);
+    *eo = (ensemble_opts){1000, 0, 100, 0, NAN, NULL, NULL};
+    size_t nopts = cli_run_options(run, opts, 40);
     const cli_option extra[] = {
-        {"samples", CLI_COUNT, &eo.samples, NULL},
-        {"threads", CLI_COUNT, &eo.threads, NULL},
-        {"t-stat", CLI_DOUBLE, &eo.t_stat, NULL},
-        {"bins", CLI_COUNT, &eo.bins, NULL},
-        {"pdf", CLI_TEXT, &eo.pdf, NULL},
-        {"stats", CLI_TEXT, &eo.stats, NULL},
+        CLI_OPTION("samples", CLI_COUNT, &eo->samples, NULL),
+        {"threads", CLI_COUNT, &eo->threads, NULL, &eo->threads_given},
+        CLI_OPTION("t-stat", CLI_DOUBLE, &eo->t_stat, NULL),
+        CLI_OPTION("bins", CLI_COUNT, &eo->bins, NULL),
+        CLI_OPTION("pdf", CLI_TEXT, &eo->pdf, NULL),
+        CLI_OPTION("stats", CLI_TEXT, &eo->stats, NULL),
     };
     for (size_t k = 0; k < sizeof extra / sizeof extra[0]; ++k)
         opts[nopts++] = extra[k];
-    rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
+    if (cli_wants_help(argc, argv, 2, opts, nopts)) {
+        ensemble_help(stdout);
+        return -1;
+    }
+    int rc = cli_apply_preset(CMD, argc, argv, 2, run);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
     if (rc != CLI_EXIT_OK)
         return rc;
-    if (eo.samples < 1)
+    if (eo->samples < 1)
         return cli_usage_error(CMD, "samples", "must be >= 1");
-    if (eo.threads != NOT_GIVEN && (eo.threads < 1 || eo.threads > 4096))
-        return cli_usage_error(CMD, "threads", "must be in 1 .. 4096");
-    if (eo.bins < 1 || eo.bins > 1000000)
-        return cli_usage_error(CMD, "bins", "must be in 1 .. 1000000");
-    if (!isnan(eo.t_stat) && (eo.t_stat < 0.0 || eo.t_stat > run.t_end))
-        return cli_usage_error(CMD, "t-stat", "must be in [0, t-end = %g], got %g", run.t_end,
-                               eo.t_stat);
+    if (eo->threads_given && (eo->threads < 1 || eo->threads > MAX_THREADS))
+        return cli_usage_error(CMD, "threads", "must be in 1 .. %d", MAX_THREADS);
+    if (eo->bins < 1 || eo->bins > MAX_BINS)
+        return cli_usage_error(CMD, "bins", "must be in 1 .. %d", MAX_BINS);
+    if (!isnan(eo->t_stat) && (eo->t_stat < 0.0 || eo->t_stat > run->t_end))
+        return cli_usage_error(CMD, "t-stat", "must be in [0, t-end = %g], got %g", run->t_end,
+                               eo->t_stat);
+    return CLI_EXIT_OK;
+}
+
+int cli_ensemble(int argc, char **argv)
+{
+    cli_run run;
+    ensemble_opts eo;
+    int rc = ensemble_options(argc, argv, &run, &eo);
+    if (rc != CLI_EXIT_OK)
+        return rc < 0 ? CLI_EXIT_OK : rc;
 
     fd_duffing *model = NULL;
     fd_forcing *load = NULL;
@@ -175,6 +190,8 @@ int cli_ensemble(int argc, char **argv)
     if (rc != CLI_EXIT_OK)
         return rc;
     fd_ensemble *ens = NULL;
+    cli_outputs outputs;
+    cli_outputs_init(&outputs, CMD);
     fd_status st = fd_ensemble_create(&ens, model, load, run.dt, run.t_end, NULL);
     if (st == FD_OK)
         st = configure(&run, &eo, ens);
@@ -182,60 +199,48 @@ int cli_ensemble(int argc, char **argv)
     if (st == FD_OK && isatty(STDERR_FILENO))
         st = fd_ensemble_set_progress(ens, show_progress, &bar);
     if (st != FD_OK) {
-        fprintf(stderr, "fracdamp " CMD ": %s\n", fd_status_string(st));
-        rc = CLI_EXIT_USAGE;
+        cli_error(CMD, "%s", fd_status_string(st));
+        rc = st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
         goto done;
     }
 
-    /* Open every output before the run: a bad path fails at once, and a
-     * failed run leaves none of them. */
-    cli_output out, pdf, stats;
-    memset(&pdf, 0, sizeof pdf);
-    memset(&stats, 0, sizeof stats);
-    rc = cli_output_open(&out, CMD, "out", run.out);
+    /* Every output is opened before the run: a bad name fails at once. */
+    FILE *out = NULL, *pdf = NULL, *stats = NULL;
+    rc = cli_outputs_add(&outputs, "out", run.out, &out);
     if (rc == CLI_EXIT_OK && eo.pdf)
-        rc = cli_output_open(&pdf, CMD, "pdf", eo.pdf);
+        rc = cli_outputs_add(&outputs, "pdf", eo.pdf, &pdf);
     if (rc == CLI_EXIT_OK && eo.stats)
-        rc = cli_output_open(&stats, CMD, "stats", eo.stats);
+        rc = cli_outputs_add(&outputs, "stats", eo.stats, &stats);
     if (rc != CLI_EXIT_OK)
-        goto discard;
+        goto done;
     st = fd_ensemble_run(ens);
     if (st == FD_OK) {
         const double t_stat = isnan(eo.t_stat) ? 0.5 * run.t_end : eo.t_stat;
-        if (write_moments(ens, out.fp) != 0 || (eo.pdf && write_pdf(ens, eo.bins, pdf.fp) != 0) ||
-            (eo.stats && write_stats(ens, eo.samples, t_stat, run.t_end, stats.fp) != 0)) {
-            fprintf(stderr, "fracdamp " CMD ": writing the output failed\n");
+        const char *failed = write_moments(ens, out) != 0                      ? "out"
+                             : pdf && write_pdf(ens, eo.bins, pdf) != 0           ? "pdf"
+                             : stats && write_stats(ens, eo.samples, t_stat, run.t_end, stats)
+                                 ? "stats"
+                                 : NULL;
+        if (failed) {
+            cli_error(CMD, "--%s: writing the output failed: %s", failed, strerror(errno));
             rc = CLI_EXIT_RUNTIME;
-            goto discard;
+        } else {
+            rc = cli_outputs_commit(&outputs);
         }
-        rc = cli_output_commit(&out, CMD);
-        if (rc == CLI_EXIT_OK && eo.pdf)
-            rc = cli_output_commit(&pdf, CMD);
-        if (rc == CLI_EXIT_OK && eo.stats)
-            rc = cli_output_commit(&stats, CMD);
-        if (rc != CLI_EXIT_OK)
-            goto discard;
-        goto done;
-    }
-    if (st == FD_EDIVERGED) {
+    } else if (st == FD_EDIVERGED) {
         size_t failed = 0;
         fd_ensemble_failed_sample(ens, &failed);
-        fprintf(stderr,
-                "fracdamp " CMD ": sample %zu diverged (|x| or |v| above --bound %g, or not "
-                "finite)\n",
-                failed, run.bound);
+        cli_error(CMD, "sample %zu diverged (|x| or |v| above --bound %g, or not finite)", failed,
+                  run.bound);
         rc = CLI_EXIT_DIVERGED;
     } else if (st == FD_EDOMAIN) {
         rc = cli_usage_error(CMD, "dt", "%s", fd_status_string(st));
     } else {
-        fprintf(stderr, "fracdamp " CMD ": %s\n", fd_status_string(st));
+        cli_error(CMD, "%s", fd_status_string(st));
         rc = CLI_EXIT_RUNTIME;
     }
-discard:
-    cli_output_discard(&out);
-    cli_output_discard(&pdf);
-    cli_output_discard(&stats);
 done:
+    cli_outputs_discard(&outputs);
     fd_ensemble_free(&ens);
     fd_forcing_free(&load);
     fd_duffing_free(&model);

@@ -1,8 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /* fracdamp: command-line front end of libfracdamp. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "output.h"
+#include "signals.h"
 
 static void usage(FILE *to)
 {
@@ -14,7 +17,26 @@ static void usage(FILE *to)
                 "Run 'fracdamp COMMAND --help' for its options; 'fracdamp --version'.\n");
 }
 
-int main(int argc, char **argv)
+/* The library reads FRACDAMP_KERNEL and ignores a value it does not know;
+ * say so, since the user meant something by it. */
+static void check_kernel_choice(void)
+{
+    static const char *const known[] = {"reference", "generic", "avx2", "avx512"};
+    const char *want = getenv("FRACDAMP_KERNEL");
+    if (!want)
+        return;
+    for (size_t k = 0; k < sizeof known / sizeof known[0]; ++k)
+        if (strcmp(want, known[k]) == 0) {
+            if (strcmp(want, fd_kernel_name()) != 0 && strcmp(want, "reference") != 0)
+                cli_error("", "warning: FRACDAMP_KERNEL=%s is not available on this CPU; "
+                              "using '%s'", want, fd_kernel_name());
+            return;
+        }
+    cli_error("", "warning: FRACDAMP_KERNEL='%s' is not one of reference, generic, avx2, "
+                  "avx512; using '%s'", want, fd_kernel_name());
+}
+
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);
@@ -29,12 +51,25 @@ int main(int argc, char **argv)
         printf("fracdamp %s (libfracdamp %s)\n", FD_VERSION_STRING, fd_version_string());
         return CLI_EXIT_OK;
     }
-    if (strcmp(cmd, "sample") == 0)
-        return cli_sample(argc, argv);
-    if (strcmp(cmd, "ensemble") == 0)
-        return cli_ensemble(argc, argv);
-    if (strcmp(cmd, "bench") == 0)
-        return cli_bench(argc, argv);
-    fprintf(stderr, "fracdamp: unknown command '%s' (see fracdamp --help)\n", cmd);
+    static const struct {
+        const char *name;
+        int (*run)(int, char **);
+    } commands[] = {{"sample", cli_sample}, {"ensemble", cli_ensemble}, {"bench", cli_bench}};
+    for (size_t k = 0; k < sizeof commands / sizeof commands[0]; ++k)
+        if (strcmp(cmd, commands[k].name) == 0) {
+            cli_signals_install(commands[k].name);
+            check_kernel_choice();
+            return commands[k].run(argc, argv);
+        }
+    cli_error("", "unknown command '%s' (see fracdamp --help)", cmd);
     return CLI_EXIT_USAGE;
+}
+
+int main(int argc, char **argv)
+{
+    const int rc = dispatch(argc, argv);
+    /* Whatever went to standard output must have arrived: a full disk or
+     * a closed pipe is a failure even for --help. (A failed command has
+     * said why already.) */
+    return rc == CLI_EXIT_OK ? cli_stdout_check("") : rc;
 }

@@ -1,79 +1,90 @@
 /* SPDX-License-Identifier: MIT */
-/* Strict option parsing: a value is a number only if all of it is. */
-#include <ctype.h>
-#include <errno.h>
-#include <math.h>
+/* Strict option parsing: a value is a number only if all of it is (number.h). */
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "number.h"
+
+/* Longest message printed: a hostile value is cut, not echoed whole. */
+#define MESSAGE_MAX 1000
+
+/* One line on stderr, whatever the values in it: control characters (a
+ * newline inside an argument or a file name) are shown as '?'. */
+static void print_line(const char *cmd, const char *option, const char *fmt, va_list ap)
+{
+    char text[MESSAGE_MAX + 4];
+    const int n = vsnprintf(text, MESSAGE_MAX + 1, fmt, ap);
+    if (n > MESSAGE_MAX)
+        memcpy(text + MESSAGE_MAX, "...", 4);
+    for (char *p = text; *p; ++p)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f)
+            *p = '?';
+    fprintf(stderr, "fracdamp%s%s: ", *cmd ? " " : "", cmd);
+    if (option)
+        fprintf(stderr, "--%s: ", option);
+    fprintf(stderr, "%s\n", text);
+}
 
 int cli_usage_error(const char *cmd, const char *name, const char *fmt, ...)
 {
-    fprintf(stderr, "fracdamp %s: --%s: ", cmd, name);
     va_list ap;
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    print_line(cmd, name, fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
     return CLI_EXIT_USAGE;
 }
 
-static int parse_double(const char *text, double *out)
+void cli_error(const char *cmd, const char *fmt, ...)
 {
-    if (!*text || isspace((unsigned char)*text))
-        return 0;
-    char *end;
-    errno = 0;
-    const double v = strtod(text, &end);
-    if (*end != '\0' || !isfinite(v) || (errno == ERANGE && fabs(v) > 1.0))
-        return 0;
-    *out = v;
-    return 1;
-}
-
-static int parse_u64(const char *text, uint64_t *out)
-{
-    /* strtoull accepts "-1" and leading blanks; we do not. */
-    if (!isdigit((unsigned char)*text))
-        return 0;
-    char *end;
-    errno = 0;
-    const unsigned long long v = strtoull(text, &end, 10);
-    if (*end != '\0' || errno == ERANGE)
-        return 0;
-    *out = (uint64_t)v;
-    return 1;
+    va_list ap;
+    va_start(ap, fmt);
+    print_line(cmd, NULL, fmt, ap);
+    va_end(ap);
 }
 
 static int assign(const char *cmd, const cli_option *opt, const char *value)
 {
-    uint64_t u;
+    uint64_t u = 0;
+    cli_num why;
     switch (opt->kind) {
     case CLI_DOUBLE:
-        if (!parse_double(value, opt->target))
-            return cli_usage_error(cmd, opt->name, "'%s' is not a finite number", value);
-        return CLI_EXIT_OK;
+        why = cli_real(value, strlen(value), opt->target);
+        break;
     case CLI_COUNT:
-        if (!parse_u64(value, &u) || u > SIZE_MAX)
-            return cli_usage_error(cmd, opt->name, "'%s' is not a whole number in 0 .. %zu", value,
-                                   (size_t)SIZE_MAX);
-        *(size_t *)opt->target = (size_t)u;
-        return CLI_EXIT_OK;
+        why = cli_count(value, strlen(value), &u);
+        if (why == CLI_NUM_OK && u > SIZE_MAX)
+            why = CLI_NUM_OVERFLOW;
+        if (why == CLI_NUM_OK)
+            *(size_t *)opt->target = (size_t)u;
+        break;
     case CLI_U64:
-        if (!parse_u64(value, &u))
-            return cli_usage_error(cmd, opt->name, "'%s' is not a whole number in [0, 2^64)",
-                                   value);
-        *(uint64_t *)opt->target = u;
-        return CLI_EXIT_OK;
+        why = cli_count(value, strlen(value), opt->target);
+        break;
     case CLI_TEXT:
         *(const char **)opt->target = value;
         return CLI_EXIT_OK;
-    case CLI_FLAG:
-        break;
+    default:
+        return CLI_EXIT_USAGE;
     }
-    return CLI_EXIT_USAGE;
+    if (why == CLI_NUM_OK)
+        return CLI_EXIT_OK;
+    if (opt->kind == CLI_DOUBLE)
+        return cli_usage_error(cmd, opt->name, "'%s' %s", value, cli_num_reason(why));
+    return cli_usage_error(cmd, opt->name, "'%s' %s", value,
+                           why == CLI_NUM_OVERFLOW ? "is too large"
+                                                   : "is not a whole number (digits only)");
+}
+
+/* The option named by argv word `arg` (after "--", up to any '='), or NULL. */
+static const cli_option *find_option(const char *name, size_t len, const cli_option *opts,
+                                     size_t nopts)
+{
+    for (size_t k = 0; k < nopts; ++k)
+        if (strlen(opts[k].name) == len && strncmp(opts[k].name, name, len) == 0)
+            return &opts[k];
+    return NULL;
 }
 
 int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_option *opts,
@@ -82,22 +93,19 @@ int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_optio
     for (int i = first; i < argc; ++i) {
         const char *arg = argv[i];
         if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
-            fprintf(stderr, "fracdamp %s: unexpected argument '%s' (options start with --)\n",
-                    cmd, arg);
+            cli_error(cmd, "unexpected argument '%s' (options start with --)", arg);
             return CLI_EXIT_USAGE;
         }
         const char *name = arg + 2;
         const char *eq = strchr(name, '=');
         const size_t len = eq ? (size_t)(eq - name) : strlen(name);
-        const cli_option *opt = NULL;
-        for (size_t k = 0; k < nopts && !opt; ++k)
-            if (strlen(opts[k].name) == len && strncmp(opts[k].name, name, len) == 0)
-                opt = &opts[k];
+        const cli_option *opt = find_option(name, len, opts, nopts);
         if (!opt) {
-            fprintf(stderr, "fracdamp %s: unknown option '--%.*s' (see fracdamp %s --help)\n",
-                    cmd, (int)len, name, cmd);
+            cli_error(cmd, "unknown option '--%.*s' (see fracdamp %s --help)", (int)len, name, cmd);
             return CLI_EXIT_USAGE;
         }
+        if (opt->given)
+            *opt->given = 1;
         if (opt->kind == CLI_FLAG) {
             if (eq)
                 return cli_usage_error(cmd, opt->name, "takes no value");
@@ -107,8 +115,13 @@ int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_optio
         const char *value;
         if (eq) {
             value = eq + 1;
-        } else if (i + 1 < argc) {
+        } else if (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
             value = argv[++i];
+        } else if (i + 1 < argc) {
+            return cli_usage_error(cmd, opt->name,
+                                   "needs a value, not the option '%s' (write --%s=%s if "
+                                   "that is the value)",
+                                   argv[i + 1], opt->name, argv[i + 1]);
         } else {
             return cli_usage_error(cmd, opt->name, "needs a value");
         }
@@ -119,10 +132,20 @@ int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_optio
     return CLI_EXIT_OK;
 }
 
-int cli_wants_help(int argc, char **argv, int first)
+int cli_wants_help(int argc, char **argv, int first, const cli_option *opts, size_t nopts)
 {
-    for (int i = first; i < argc; ++i)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+    for (int i = first; i < argc; ++i) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0)
             return 1;
+        if (strncmp(arg, "--", 2) != 0 || strchr(arg, '='))
+            continue;
+        /* Skip the separate value of an option that takes one: a value, or
+         * the next option where the value was forgotten (an error for
+         * cli_parse to report, not a request for help). */
+        const cli_option *opt = find_option(arg + 2, strlen(arg + 2), opts, nopts);
+        if (opt && opt->kind != CLI_FLAG)
+            ++i;
+    }
     return 0;
 }

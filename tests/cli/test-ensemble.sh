@@ -20,7 +20,7 @@ expect_usage() { # DESC OPTION ARGS...
         fail "$desc" "exit $rc, expected 2" "$(cat "$tmp/stderr")"
     elif [ "$(wc -l <"$tmp/stderr")" -ne 1 ] || ! grep -q -- "$opt" "$tmp/stderr"; then
         fail "$desc" "stderr should be one line naming $opt:" "$(cat "$tmp/stderr")"
-    elif [ -e "$tmp/m.csv" ] || [ -e "$tmp/p.csv" ] || ls "$tmp" | grep -q '\.tmp\.'; then
+    elif [ -e "$tmp/m.csv" ] || [ -e "$tmp/p.csv" ] || ls -A "$tmp" | grep -q '^\.fracdamp-'; then
         fail "$desc" "an output file was left behind"
     else
         pass "$desc"
@@ -64,6 +64,8 @@ expect_usage "stats directory missing" "--stats" $small --stats "$tmp/none/s.csv
 expect_usage "samples = 0" "--samples" $small --samples 0
 expect_usage "threads = 0" "--threads" $small --threads 0
 expect_usage "threads not a number" "--threads" $small --threads two
+expect_usage "threads = 2^64 - 1 (once taken as not given)" "--threads" $small --threads 18446744073709551615
+expect_usage "threads beyond 2^64" "--threads" $small --threads 99999999999999999999
 expect_usage "bins = 0" "--bins" $small --bins 0
 expect_usage "t-stat beyond t-end" "--t-stat" $small --t-stat 11
 expect_usage "t-stat negative" "--t-stat" $small --t-stat -1

@@ -61,6 +61,24 @@ bad_file "record starts after 0" "covers" printf 't,f\n0.5,1\n2,1\n'
 bad_file "record ends before t-end" "covers" printf 't,f\n0,1\n0.5,1\n'
 bad_file "a long line of garbage" "bad.csv:2:.*too long" sh -c 'printf "t,f\n"; head -c 100000 /dev/zero | tr "\0" "x"'
 bad_file "binary garbage" "bad.csv:1:" head -c 200000 /dev/urandom
+bad_file "a NUL byte on the last line (once accepted)" "bad.csv:3:.*NUL" printf 't,f\n0,1\n1,1\000garbage'
+bad_file "a NUL byte on a middle line" "bad.csv:2:.*NUL" printf 't,f\n0,1\000\n1,1\n'
+bad_file "hex float in a file" "bad.csv:2:.*decimal" printf 't,f\n0,0x1p0\n2,1\n'
+bad_file "blank inside a number" "bad.csv:2:.*decimal" printf 't,f\n0,1 000\n2,1\n'
+bad_file "subnormal in a file" "bad.csv:3:.*normal" printf 't,f\n0,1\n1,1e-310\n2,1\n'
+mkdir "$tmp/adir"
+"$bin" sample --forcing "file:$tmp/adir" --t-end 1 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--forcing.*is a directory' "$tmp/err" && [ ! -e "$tmp/out.csv" ] &&
+    pass "a directory as --forcing file: says so (once 'read error')" ||
+    fail "a directory as --forcing file: says so" "$(cat "$tmp/err")"
+# Fields may be padded with blanks or tabs and lines may end in CRLF: the
+# numbers themselves follow the one strict syntax.
+printf 't,f\r\n0 ,\t1\r\n 2, 1 \r\n' >"$tmp/padded.csv"
+printf 't,f\n0,1\n2,1\n' >"$tmp/tight.csv"
+"$bin" sample --forcing "file:$tmp/padded.csv" --t-end 1 --every 50 --out "$tmp/padded-out.csv" &&
+    "$bin" sample --forcing "file:$tmp/tight.csv" --t-end 1 --every 50 --out "$tmp/tight-out.csv" &&
+    cmp -s "$tmp/padded-out.csv" "$tmp/tight-out.csv" && pass "padded fields and CRLF line ends are read" ||
+    fail "padded fields and CRLF line ends are read"
 
 "$bin" sample --forcing "file:$tmp/none.csv" --t-end 1 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q -- '--forcing' "$tmp/err" && [ ! -e "$tmp/out.csv" ] &&
@@ -130,6 +148,14 @@ bad_psd "PSD: starts above dw" "covers" printf 'w,S
 30,1
 '
 bad_psd "PSD: binary garbage" "badpsd.csv:1:" head -c 100000 /dev/urandom
+bad_psd "PSD: rows 0.9,1e308 interpolate to an infinite amplitude (lines named)" "badpsd.csv:2-3:" printf 'w,S
+0,1
+0.9,1e308
+30,1
+'
+"$bin" sample --psd "file:$tmp/adir" --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--psd.*is a directory' "$tmp/err" && pass "PSD file: a directory" ||
+    fail "PSD file: a directory" "$(cat "$tmp/err")"
 "$bin" sample --psd "file:$tmp/flat.csv" --S0 1 --t-end 1 >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q -- '--S0' "$tmp/err" && pass "PSD file with --S0" || fail "PSD file with --S0" "$(cat "$tmp/err")"
 "$bin" sample --psd "file:$tmp/none.csv" --t-end 1 >/dev/null 2>"$tmp/err"

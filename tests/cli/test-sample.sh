@@ -23,7 +23,7 @@ expect_usage() {
         fail "$desc" "exit $rc, expected 2" "$(cat "$tmp/stderr")"
     elif [ "$lines" -ne 1 ] || ! grep -q -- "$opt" "$tmp/stderr"; then
         fail "$desc" "stderr should be one line naming $opt:" "$(cat "$tmp/stderr")"
-    elif [ -e "$tmp/out.csv" ] || [ -n "$(ls "$tmp" | grep '\.tmp\.')" ]; then
+    elif [ -e "$tmp/out.csv" ] || [ -n "$(ls -A "$tmp" | grep '^\.fracdamp-')" ]; then
         fail "$desc" "an output file was left behind"
     else
         pass "$desc"
@@ -101,6 +101,21 @@ expect_usage "output directory missing" "--out" $h --out "$tmp/no/such/dir/x.csv
 expect_usage "empty output name" "--out" $h --out ""
 expect_usage "absurd harmonic count" "--M" --t-end 1 --M 10000000
 expect_usage "count beyond 64 bits" "--every" $h --every 99999999999999999999
+# The hostile pass (issue 12): one number syntax everywhere, and every
+# domain error of a constructor named by the option that fed it.
+expect_usage "hex float" "--alpha" $h --alpha 0x0.8p0
+expect_usage "subnormal where a positive number is required" "--alpha" $h --alpha 1e-320
+expect_usage "blanks inside a spec" "--psd" --t-end 1 --psd "kanai-tajimi: 1, 0.5"
+expect_usage "hex inside a spec" "--envelope" --t-end 1 --envelope trapezoid:0x1,2,3
+expect_usage "blank inside a grid spec" "--grid" $h --grid "log:48:1e-4: 30"
+expect_usage "hex compact tolerance" "--grid" $h --grid compact:0x1p-20
+expect_usage "grid checked with GL too" "--grid" $h --method gl --grid fine
+expect_usage "Kanai-Tajimi undamped at a harmonic" "--psd" --t-end 1 --psd kanai-tajimi:1,0
+expect_usage "Clough-Penzien undamped at a harmonic" "--psd" --t-end 1 --psd clough-penzien:2,0.5,1,0
+expect_usage "M dw overflows" "--dw" --t-end 1 --dw 1e303 --M 1000000
+expect_usage "ISO 8608 density overflows" "--psd" --t-end 1 --psd iso8608:1e300,1e300
+expect_usage "white amplitude sqrt(4 S0 dw) overflows" "--S0" --t-end 1 --S0 1e308 --dw 1e10 --M 1
+expect_usage "a value that is an option" "--out" $h --out --help
 
 # Divergence: exit 3, no file, and an existing file is left untouched.
 echo keep >"$tmp/keep.csv"
@@ -108,7 +123,7 @@ echo keep >"$tmp/keep.csv"
     2>"$tmp/stderr"
 rc=$?
 if [ $rc -eq 3 ] && [ "$(cat "$tmp/keep.csv")" = keep ] && grep -q diverged "$tmp/stderr" &&
-    [ -z "$(ls "$tmp" | grep '\.tmp\.')" ]; then
+    [ -z "$(ls -A "$tmp" | grep '^\.fracdamp-')" ]; then
     pass "divergence exits 3 and leaves the old file"
 else
     fail "divergence exits 3 and leaves the old file" "exit $rc" "$(cat "$tmp/stderr")"

@@ -49,5 +49,11 @@ if [ $rc -ne 2 ] || ! grep -q -- '--samples' "$out/err"; then
     echo "--samples 0 gave exit $rc: $(cat "$out/err")"
     status=1
 fi
-[ $status -eq 0 ] && echo "pipeline ok: $n figures, report with all tables"
+# The main job as root once replaced /dev/null with a regular file (a rename
+# onto --out /dev/null): after the runs above it must still be the device.
+if [ ! -c /dev/null ]; then
+    echo "/dev/null is no longer a character device after the pipeline"
+    status=1
+fi
+[ $status -eq 0 ] && echo "pipeline ok: $n figures, report with all tables, /dev/null intact"
 exit $status

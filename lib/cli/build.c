@@ -1,0 +1,225 @@
+/* SPDX-License-Identifier: MIT */
+/* The model and the load that checked run options describe. Whatever a
+ * constructor could refuse is checked here first, so that the user reads
+ * which option (and which file line) is at fault, with exit 2, instead of a
+ * bare status; a constructor that still fails is reported by the option
+ * that fed it. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "csv.h"
+
+/* RK4 is stable while r dt <= 2.785; the default log grid stays below. */
+#define RK4_LIMIT 2.785
+#define LOG_GRID_RDT 2.5
+
+/* A constructor's failure, attributed to `option`: exit 2, or 1 for memory. */
+static int failed(const char *cmd, const char *option, const char *what, fd_status st)
+{
+    if (st == FD_ENOMEM) {
+        cli_error(cmd, "%s: %s", what, fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+    return cli_usage_error(cmd, option, "%s: %s", what, fd_status_string(st));
+}
+
+static int build_operator(const char *cmd, const cli_run *run, const cli_grid *grid,
+                          fd_frac **op)
+{
+    fd_status st;
+    if (strcmp(run->method, "gl") == 0) {
+        st = fd_frac_create_gl(op, run->alpha, NULL);
+    } else if (grid->kind == CLI_GRID_PAPER) {
+        st = fd_frac_create_maxwell_grid(op, run->alpha, FD_FRAC_GRID_PAPER, NULL);
+    } else if (grid->kind == CLI_GRID_COMPACT) {
+        st = fd_frac_create_maxwell_compact(op, run->alpha, run->dt, run->t_end, grid->tol, NULL);
+        if (st == FD_ESIZE)
+            return cli_usage_error(cmd, "grid", "'%s' needs more than %d states for this "
+                                                "--t-end / --dt", run->grid,
+                                   FD_FRAC_COMPACT_MAX_STATES);
+    } else {
+        const double ymax = grid->ymax > 0.0 ? grid->ymax : sqrt(LOG_GRID_RDT / run->dt);
+        if (!(ymax > grid->ymin) || !isfinite(ymax))
+            return cli_usage_error(cmd, "grid", "'%s': YMAX = sqrt(2.5 / dt) = %g is not above "
+                                                "YMIN = %g; give YMIN:YMAX", run->grid, ymax,
+                                   grid->ymin);
+        st = fd_frac_create_maxwell_log(op, run->alpha, grid->n, grid->ymin, ymax, NULL);
+    }
+    return st == FD_OK ? CLI_EXIT_OK : failed(cmd, "grid", "the fractional operator", st);
+}
+
+/* RK4's step limit for the bank, to name --dt when it is exceeded. */
+static double rk4_dt_limit(const fd_frac *op)
+{
+    size_t n = 0;
+    fd_frac_states(op, &n);
+    double *rate = malloc(n * sizeof *rate);
+    double r_max = 0.0;
+    if (rate && fd_frac_maxwell_coefficients(op, n, rate, NULL) == FD_OK)
+        for (size_t j = 0; j < n; ++j)
+            r_max = fmax(r_max, rate[j]);
+    free(rate);
+    return r_max > 0.0 ? RK4_LIMIT / r_max : INFINITY;
+}
+
+/* A harmonic w whose density the spectral load cannot take: name the spec,
+ * or the file lines whose rows were interpolated at w. */
+static int bad_density(const char *cmd, const cli_run *run, const cli_psd *psd, size_t k,
+                       double w, double S)
+{
+    if (psd->kind != CLI_PSD_FILE)
+        return cli_usage_error(cmd, "psd",
+                               "'%s': S(w_%zu = %g) = %g, with --dw %g: the density must be "
+                               "finite and >= 0 at every harmonic (an undamped filter at a "
+                               "harmonic is infinite)",
+                               run->psd, k, w, S, run->dw);
+    const cli_columns *c = &psd->rows;
+    size_t i = 0; /* the row at or below w */
+    while (i + 1 < c->n && c->x[i + 1] <= w)
+        ++i;
+    if (c->x[i] == w || i + 1 == c->n)
+        return cli_usage_error(cmd, "psd", "%s:%zu: S = %g at w = %g makes the harmonic's "
+                                           "amplitude sqrt(2 S dw) overflow",
+                               psd->path, c->line[i], c->y[i], w);
+    return cli_usage_error(cmd, "psd",
+                           "%s:%zu-%zu: S interpolated at the harmonic w = %g between %g and %g "
+                           "is %g: its amplitude sqrt(2 S dw) is not finite",
+                           psd->path, c->line[i], c->line[i + 1], w, c->y[i], c->y[i + 1], S);
+}
+
+/* The spectral load's harmonics: each amplitude sqrt(2 S(w_k) dw) finite,
+ * and their sum (the largest value the load can take) too. */
+static int check_spectrum(const char *cmd, const cli_run *run, cli_psd *psd)
+{
+    if (psd->kind == CLI_PSD_WHITE) {
+        if (!isfinite(sqrt(4.0 * run->S0 * run->dw)) ||
+            !isfinite((double)run->M * sqrt(4.0 * run->S0 * run->dw)))
+            return cli_usage_error(cmd, "S0", "the harmonics' amplitude sqrt(4 S0 dw) with "
+                                              "--S0 %g, --dw %g overflows",
+                                   run->S0, run->dw);
+        return CLI_EXIT_OK;
+    }
+    double sum = 0.0;
+    for (size_t k = 1; k <= run->M; ++k) {
+        const double w = (double)k * run->dw, S = cli_psd_value(w, psd);
+        const double amp = sqrt(2.0 * S * run->dw);
+        if (!(S >= 0.0) || !isfinite(amp))
+            return bad_density(cmd, run, psd, k, w, S);
+        sum += amp;
+    }
+    if (!isfinite(sum))
+        return cli_usage_error(cmd, "psd", "'%s': the sum of the harmonics' amplitudes "
+                                           "overflows", run->psd);
+    return CLI_EXIT_OK;
+}
+
+/* --psd file:PATH: its rows, and a table over them that covers [dw, M dw]. */
+static int load_spectrum(const char *cmd, const cli_run *run, cli_psd *psd)
+{
+    int rc = cli_csv_load(cmd, &CLI_CSV_SPECTRUM, psd->path, 1.0, &psd->rows);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    const cli_columns *c = &psd->rows;
+    const double w_min = run->dw, w_max = (double)run->M * run->dw;
+    if (c->x[0] > w_min || c->x[c->n - 1] < w_max)
+        return cli_usage_error(cmd, "psd",
+                               "%s: the spectrum covers [%g, %g] rad/s, not the harmonics' "
+                               "[dw, M dw] = [%g, %g]",
+                               psd->path, c->x[0], c->x[c->n - 1], w_min, w_max);
+    const fd_status st = fd_forcing_create_table(&psd->table, c->n, c->x, c->y,
+                                                 FD_INTERP_LINEAR, NULL);
+    return st == FD_OK ? CLI_EXIT_OK : failed(cmd, "psd", psd->path, st);
+}
+
+/* Wrap *forcing in the envelope, if any (the new handle copies the load). */
+static fd_status apply_envelope(const cli_envelope *e, fd_forcing **forcing)
+{
+    if (e->kind == CLI_ENVELOPE_NONE)
+        return FD_OK;
+    fd_forcing *modulated = NULL;
+    const fd_status st =
+        e->kind == CLI_ENVELOPE_SHINOZUKA_SATO
+            ? fd_forcing_create_shinozuka_sato(&modulated, *forcing, e->prm[0], e->prm[1], NULL)
+            : fd_forcing_create_trapezoid(&modulated, *forcing, e->prm[0], e->prm[1], e->prm[2],
+                                          NULL);
+    fd_forcing_free(forcing);
+    *forcing = modulated;
+    return st;
+}
+
+/* The load of a run that is not a file; the option to blame if it fails. */
+static fd_status build_load(const cli_run *run, cli_psd *psd, fd_forcing **forcing,
+                            const char **option)
+{
+    if (strcmp(run->forcing, "spectral") == 0) {
+        *option = psd->kind == CLI_PSD_WHITE ? "S0" : "psd";
+        return psd->kind == CLI_PSD_WHITE
+                   ? fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed, 0,
+                                                NULL)
+                   : fd_forcing_create_spectral_psd(forcing, cli_psd_value, psd, run->dw, run->M,
+                                                    run->seed, 0, NULL);
+    }
+    if (strcmp(run->forcing, "white") == 0) {
+        *option = "S0";
+        return fd_forcing_create_white(forcing, run->S0, run->dt, run->seed, 0, NULL);
+    }
+    *option = "amp";
+    return fd_forcing_create_harmonic(forcing, run->amp, run->omega, NULL);
+}
+
+int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing)
+{
+    cli_specs specs;
+    int rc = cli_check(cmd, run, &specs);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    /* Files first: their errors are the user's to fix and name a line. */
+    fd_forcing *load = NULL;
+    fd_frac *op = NULL;
+    const int spectral = strcmp(run->forcing, "spectral") == 0;
+    if (strncmp(run->forcing, "file:", 5) == 0)
+        rc = cli_load_record(cmd, run->forcing + 5, run->scale, run->base, run->t_end, &load);
+    if (rc == CLI_EXIT_OK && specs.psd.kind == CLI_PSD_FILE)
+        rc = load_spectrum(cmd, run, &specs.psd);
+    if (rc == CLI_EXIT_OK && spectral)
+        rc = check_spectrum(cmd, run, &specs.psd);
+    if (rc == CLI_EXIT_OK)
+        rc = build_operator(cmd, run, &specs.grid, &op);
+    /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
+     * Other banks are stepped by ETD-RK4 where RK4 would be unstable. */
+    if (rc == CLI_EXIT_OK && strcmp(run->method, "gl") != 0 &&
+        specs.grid.kind == CLI_GRID_PAPER && run->dt > rk4_dt_limit(op))
+        rc = cli_usage_error(cmd, "dt",
+                             "%g is beyond RK4's stability limit %.3g for this grid "
+                             "(fastest Maxwell state); use a smaller --dt or another --grid",
+                             run->dt, rk4_dt_limit(op));
+    if (rc == CLI_EXIT_OK) {
+        fd_status st = fd_duffing_create(model, run->c, run->omega0, run->eps, op, NULL);
+        if (st == FD_OK)
+            st = fd_duffing_set_initial(*model, run->x0, run->v0);
+        if (st != FD_OK)
+            rc = failed(cmd, "eps", "the model", st);
+    }
+    const char *option = "forcing";
+    if (rc == CLI_EXIT_OK && !load) {
+        const fd_status st = build_load(run, &specs.psd, &load, &option);
+        if (st != FD_OK)
+            rc = failed(cmd, option, "the load", st);
+    }
+    if (rc == CLI_EXIT_OK) {
+        const fd_status st = apply_envelope(&specs.envelope, &load);
+        if (st != FD_OK)
+            rc = failed(cmd, "envelope", "the envelope", st);
+    }
+    fd_frac_free(&op);
+    cli_specs_free(&specs); /* the load has sampled the spectrum */
+    if (rc != CLI_EXIT_OK) {
+        fd_forcing_free(&load);
+        fd_duffing_free(model);
+        return rc;
+    }
+    *forcing = load;
+    return CLI_EXIT_OK;
+}

@@ -1,0 +1,54 @@
+/* SPDX-License-Identifier: MIT */
+/* Two-column CSV files: --forcing file:PATH (a record "t,f") and --psd
+ * file:PATH (a spectrum "w,S"). Format: optional '#' comment lines and blank
+ * lines, the header line, then one row "x,y" per line; fields may be padded
+ * with blanks or tabs, lines may end in CRLF; every number follows number.h;
+ * x strictly increasing. Read line by line with a bounded line length, so
+ * that a huge or hostile file fails at its first bad line without being read
+ * whole; a NUL byte anywhere is an error. */
+#ifndef FRACDAMP_CLI_CSV_H
+#define FRACDAMP_CLI_CSV_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include <fracdamp/fracdamp.h>
+
+#define CLI_CSV_LINE_MAX 4096
+#define CLI_CSV_MAX_ROWS 50000000 /* 1.2 GB of rows: beyond, refuse */
+
+typedef struct cli_csv_kind {
+    const char *option; /* "forcing", "psd": for messages */
+    const char *header; /* "t,f" */
+    const char *x, *y;  /* the columns' names */
+    int nonnegative;    /* y * scale must be >= 0 */
+} cli_csv_kind;
+
+extern const cli_csv_kind CLI_CSV_RECORD;   /* t,f */
+extern const cli_csv_kind CLI_CSV_SPECTRUM; /* w,S (S >= 0) */
+
+/* The rows read, y already scaled, with the line each came from. */
+typedef struct cli_columns {
+    size_t n;
+    double *x, *y;
+    size_t *line;
+} cli_columns;
+
+void cli_columns_free(cli_columns *c);
+
+/* Read `fp` (named `path` in messages) of `kind`; at least two rows.
+ * CLI_EXIT_OK, or CLI_EXIT_USAGE after one line naming --option, the file
+ * and the line; *out is filled only on success. */
+int cli_csv_read(const char *cmd, const cli_csv_kind *kind, FILE *fp, const char *path,
+                 double scale, cli_columns *out);
+
+/* cli_csv_read of the file `path` (not a directory). */
+int cli_csv_load(const char *cmd, const cli_csv_kind *kind, const char *path, double scale,
+                 cli_columns *out);
+
+/* --forcing file:PATH as a load (--base: the record is a ground
+ * acceleration, load = -scale a_g); it must cover [0, t_end]. */
+int cli_load_record(const char *cmd, const char *path, double scale, int base, double t_end,
+                    fd_forcing **forcing);
+
+#endif /* FRACDAMP_CLI_CSV_H */
