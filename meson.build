@@ -26,6 +26,15 @@ add_project_arguments(
                               '-Wconversion', '-Wno-sign-conversion', '-Wvla']),
   language: 'c')
 
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang: the targets use libFuzzer')
+  endif
+  # Coverage for libFuzzer everywhere; a sanitizer finding is a crash.
+  add_project_arguments('-fsanitize=fuzzer-no-link', '-fno-sanitize-recover=all',
+                        language: 'c')
+endif
+
 subdir('include')
 subdir('lib')
 
@@ -51,6 +60,9 @@ endif
 if get_option('tests')
   subdir('tests')
 endif
+if get_option('fuzz')
+  subdir('tests/fuzz')
+endif
 
 summary({
   'version': fd_version,
@@ -58,4 +70,5 @@ summary({
   'C++ header test': have_cpp,
   'tests': get_option('tests'),
   'examples': get_option('examples'),
+  'fuzz targets': get_option('fuzz'),
 }, section: 'libfracdamp')

@@ -5,12 +5,14 @@
 #   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer
 #   build/clang  clang: build and all suites but the gcc-only ABI baseline
 #   valgrind     the unit suite of build/gcc under memcheck
+#   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 20 s from
+#                its seed corpus (tests/fuzz), after replaying its regressions
 # Ends with one line "N passed, N failed" over all of them; exit status 0
 # only if nothing failed.
 set -u
 cd "$(dirname "$0")/.."
 sh .ci/ensure-packages.sh meson ninja-build pkg-config gcc g++ clang libc6-dev \
-    libcmocka-dev abigail-tools valgrind python3 gnuplot-nox || exit 1
+    libcmocka-dev abigail-tools valgrind python3 gnuplot-nox libclang-rt-14-dev || exit 1
 
 status=0
 setup() { # DIR [meson options...]
@@ -43,8 +45,13 @@ run build/clang
 # meson logs a test setup's run apart, in testlog-valgrind.json.
 run build/gcc --setup valgrind --suite unit
 
+CC=clang CXX=clang++ setup build/fuzz -Dwerror=true -Dfuzz=true -Dtests=false -Dexamples=false \
+    -Dfuzz_seconds=20 -Db_sanitize=address,undefined -Db_lundef=false && ninja -C build/fuzz >/dev/null || exit 1
+run build/fuzz --suite fuzz
+
 logs="build/gcc/meson-logs/testlog.json build/asan/meson-logs/testlog.json"
 logs="$logs build/clang/meson-logs/testlog.json build/gcc/meson-logs/testlog-valgrind.json"
+logs="$logs build/fuzz/meson-logs/testlog.json"
 # shellcheck disable=SC2086
 python3 tests/summarize.py $logs || status=1
 exit $status
