@@ -69,7 +69,10 @@ FD_API fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model,
 /** Free the ensemble and set `*ensemble` to NULL. NULL and `*ensemble == NULL` are no-ops. */
 FD_API void fd_ensemble_free(fd_ensemble **ensemble);
 
-/** Number of samples, >= 1. @return FD_OK; FD_ENULL; FD_ESIZE. */
+/**
+ * Number of samples, 1 .. 2^53 (the statistics count in doubles, exact up
+ * to 2^53). @return FD_OK; FD_ENULL; FD_ESIZE.
+ */
 FD_API fd_status fd_ensemble_set_samples(fd_ensemble *ensemble, size_t samples);
 
 /** Seed of the samples' loads. @return FD_OK; FD_ENULL. */

@@ -14,6 +14,7 @@
 /* RK4 is stable while r dt <= 2.785; the default log grid stays below. */
 #define RK4_LIMIT 2.785
 #define LOG_GRID_RDT 2.5
+#define PI 3.14159265358979323846
 
 /* A constructor's failure, attributed to `option`: exit 2, or 1 for memory. */
 static int failed(const char *cmd, const char *option, const char *what, fd_status st)
@@ -185,6 +186,11 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
         rc = load_spectrum(cmd, run, &specs.psd);
     if (rc == CLI_EXIT_OK && spectral)
         rc = check_spectrum(cmd, run, &specs.psd);
+    /* White noise holds N(0, 2 pi S0 / dt) over each step. */
+    if (rc == CLI_EXIT_OK && strcmp(run->forcing, "white") == 0 &&
+        !isfinite(sqrt(2.0 * PI * run->S0 / run->dt)))
+        rc = cli_usage_error(cmd, "S0", "the white noise's standard deviation sqrt(2 pi S0 / dt) "
+                                        "with --S0 %g, --dt %g overflows", run->S0, run->dt);
     if (rc == CLI_EXIT_OK)
         rc = build_operator(cmd, run, &specs.grid, &op);
     /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.

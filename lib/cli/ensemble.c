@@ -164,8 +164,8 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
     if (rc != CLI_EXIT_OK)
         return rc;
-    if (eo->samples < 1)
-        return cli_usage_error(CMD, "samples", "must be >= 1");
+    if (eo->samples < 1 || (double)eo->samples > 9007199254740992.0)
+        return cli_usage_error(CMD, "samples", "must be in 1 .. 2^53 = 9007199254740992");
     if (eo->threads_given && (eo->threads < 1 || eo->threads > MAX_THREADS))
         return cli_usage_error(CMD, "threads", "must be in 1 .. %d", MAX_THREADS);
     if (eo->bins < 1 || eo->bins > MAX_BINS)

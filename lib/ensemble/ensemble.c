@@ -26,6 +26,8 @@
 
 #define ENSEMBLE_MAX_THREADS 4096
 #define ENSEMBLE_MAX_BINS 1000000
+/* The statistics count samples in doubles, exact up to 2^53. */
+#define ENSEMBLE_MAX_SAMPLES 9007199254740992.0
 #define PILOT_SAMPLES 8
 #define PILOT_MARGIN 0.25
 
@@ -156,7 +158,7 @@ fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
 {
     if (!e)
         return FD_ENULL;
-    if (samples == 0)
+    if (samples == 0 || (double)samples > ENSEMBLE_MAX_SAMPLES)
         return FD_ESIZE;
     invalidate(e);
     e->samples = samples;

@@ -11,8 +11,10 @@ double fd_envelope_shinozuka_sato(double t, double b1, double b2)
         return NAN;
     if (!(t > 0.0))
         return 0.0;
-    /* Normalised by the value at the peak t*, where b1 e^(-b1 t) = b2 e^(-b2 t). */
-    const double t_peak = log(b2 / b1) / (b2 - b1);
+    /* Normalised by the value at the peak t*, where b1 e^(-b1 t) = b2 e^(-b2 t).
+     * b2 / b1 can overflow (1e300 / 1e-300): then the difference of logs. */
+    const double ratio = b2 / b1;
+    const double t_peak = (isfinite(ratio) ? log(ratio) : log(b2) - log(b1)) / (b2 - b1);
     const double peak = exp(-b1 * t_peak) - exp(-b2 * t_peak);
     return (exp(-b1 * t) - exp(-b2 * t)) / peak;
 }

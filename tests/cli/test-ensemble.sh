@@ -66,6 +66,7 @@ expect_usage "threads = 0" "--threads" $small --threads 0
 expect_usage "threads not a number" "--threads" $small --threads two
 expect_usage "threads = 2^64 - 1 (once taken as not given)" "--threads" $small --threads 18446744073709551615
 expect_usage "threads beyond 2^64" "--threads" $small --threads 99999999999999999999
+expect_usage "samples beyond 2^53 (would run for ever)" "--samples" $small --samples 18446744073709551615
 expect_usage "bins = 0" "--bins" $small --bins 0
 expect_usage "t-stat beyond t-end" "--t-stat" $small --t-stat 11
 expect_usage "t-stat negative" "--t-stat" $small --t-stat -1

@@ -116,6 +116,7 @@ expect_usage "M dw overflows" "--dw" --t-end 1 --dw 1e303 --M 1000000
 expect_usage "ISO 8608 density overflows" "--psd" --t-end 1 --psd iso8608:1e300,1e300
 expect_usage "white amplitude sqrt(4 S0 dw) overflows" "--S0" --t-end 1 --S0 1e308 --dw 1e10 --M 1
 expect_usage "a value that is an option" "--out" $h --out --help
+expect_usage "white noise deviation overflows" "--S0" --t-end 1 --forcing white --S0 1e300 --dt 1e-10
 
 # Divergence: exit 3, no file, and an existing file is left untouched.
 echo keep >"$tmp/keep.csv"

@@ -298,6 +298,7 @@ static void ensemble_rejects_bad_input(void **state)
     assert_ptr_equal(e, (fd_ensemble *)(uintptr_t)0x1234);
     assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 1.0, NULL));
     assert_status(fd_ensemble_set_samples(e, 0), FD_ESIZE);
+    assert_status(fd_ensemble_set_samples(e, SIZE_MAX), FD_ESIZE); /* past 2^53 */
     assert_status(fd_ensemble_set_threads(e, 5000), FD_ESIZE);
     assert_status(fd_ensemble_set_every(e, 0), FD_ESIZE);
     assert_status(fd_ensemble_set_bins(e, 0), FD_ESIZE);

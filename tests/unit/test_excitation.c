@@ -73,6 +73,12 @@ static void shinozuka_sato_envelope(void **state)
     assert_true(isnan(fd_envelope_shinozuka_sato(1.0, 0.0, 0.2)));
     assert_true(isnan(fd_envelope_shinozuka_sato(NAN, 0.2, 0.6)));
     assert_true(isnan(fd_envelope_shinozuka_sato(1.0, 0.2, INFINITY)));
+    /* b2 / b1 overflows (found by the hostile pass: the envelope was NaN
+     * everywhere and every run "diverged"): t* = (ln b2 - ln b1) / (b2 - b1)
+     * = 1381.55 / 1e300, and g(t*) = 1 - e^-1381.55 = 1 exactly. */
+    const double t_tiny = (log(1e300) - log(1e-300)) / 1e300;
+    assert_close(fd_envelope_shinozuka_sato(t_tiny, 1e-300, 1e300), 1.0, 0.0, 1e-15);
+    assert_close(fd_envelope_shinozuka_sato(1.0, 1e-300, 1e300), 1.0, 0.0, 1e-15);
 }
 
 static void trapezoid_envelope(void **state)
