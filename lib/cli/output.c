@@ -140,11 +140,11 @@ static int open_temp(cli_outputs *set, cli_output *o, const struct stat *old)
         return refuse(set, o, "no free temporary name in its directory", 0);
     o->slot = cli_signals_track(o->dirfd, o->temp);
     if (old) {
-        /* Owner first: a change of owner may clear the mode's set-id bits. */
         if (fchown(fd, old->st_uid, old->st_gid) != 0) {
             /* Not permitted for a plain user: the new file is theirs. */
         }
-        if (fchmod(fd, old->st_mode & 07777) != 0) {
+        /* The permission bits, not set-id or sticky: this is data. */
+        if (fchmod(fd, old->st_mode & 0777) != 0) {
             /* Keeps 0666 less the umask. */
         }
     }

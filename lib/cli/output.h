@@ -7,7 +7,8 @@
  *   to a hidden temporary file in the same directory (a short name, so that
  *   any legal name can be the target), fsynced and renamed over the target
  *   only when the whole run succeeded. A new file gets mode 0666 less the
- *   umask; a replaced file keeps its mode (and, where allowed, its owner);
+ *   umask; a replaced file keeps its permission bits (not set-id bits) and,
+ *   where allowed, its owner;
  *   a file with no write permission at all (e.g. 0444) is not replaced;
  * - a symbolic link: the same rules for the file it leads to (the link stays);
  * - anything else that exists - a character device such as /dev/null, a FIFO,

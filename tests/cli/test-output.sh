@@ -11,7 +11,7 @@ set -u
 bin=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 tmp=$(mktemp -d)
 cleanup() {
-    mountpoint -q "$tmp/full" 2>/dev/null && umount "$tmp/full"
+    for m in "$tmp/full" "$tmp/rofs"; do mountpoint -q "$m" 2>/dev/null && umount "$m"; done
     rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -105,6 +105,17 @@ check "a replaced 0640 file stays 0640" sh -c "[ \"\$(stat -c %a '$tmp/mode.csv'
 chmod 644 "$tmp/mode.csv"
 "$bin" sample $short --out "$tmp/mode.csv"
 check "a replaced 0644 file stays 0644" sh -c "[ \"\$(stat -c %a '$tmp/mode.csv')\" = 644 ]"
+chmod 4755 "$tmp/mode.csv"
+"$bin" sample $short --out "$tmp/mode.csv"
+check "a replaced set-uid 4755 file becomes 0755 (data is not a program)" \
+    sh -c "[ \"\$(stat -c %a '$tmp/mode.csv')\" = 755 ]"
+if [ $root -eq 1 ] && chown nobody "$tmp/mode.csv" 2>/dev/null; then
+    "$bin" sample $short --out "$tmp/mode.csv"
+    check "root replacing another user's file keeps its owner" \
+        sh -c "[ \"\$(stat -c %U '$tmp/mode.csv')\" = nobody ]"
+else
+    skip "root replacing another user's file keeps its owner" "needs root and user nobody"
+fi
 echo keep >"$tmp/ro.csv"
 chmod 444 "$tmp/ro.csv"
 "$bin" sample $short --out "$tmp/ro.csv" 2>"$tmp/err"
@@ -143,6 +154,16 @@ check "a directory as --pdf: exit 2 at once naming --pdf, --out's old file uncha
 rc=$?
 check "a missing directory for --pdf: exit 2 naming --pdf" \
     sh -c "[ $rc -eq 2 ] && [ \"\$(cat '$tmp/m.csv')\" = keep ] && grep -q -- '--pdf' '$tmp/err'"
+mkdir "$tmp/rofs"
+if [ $root -eq 1 ] && mount -t tmpfs -o size=64k,ro tmpfs "$tmp/rofs" 2>/dev/null; then
+    "$bin" ensemble $small --out "$tmp/m.csv" --pdf "$tmp/rofs/p.csv" 2>"$tmp/err"
+    rc=$?
+    umount "$tmp/rofs"
+    check "a read-only file system for --pdf: exit 2 at once naming --pdf" \
+        sh -c "[ $rc -eq 2 ] && [ \"\$(cat '$tmp/m.csv')\" = keep ] && grep -q -- '--pdf.*Read-only' '$tmp/err'"
+else
+    skip "a read-only file system for --pdf" "needs root to mount a tmpfs"
+fi
 if [ $root -eq 0 ]; then
     chmod 555 "$tmp/dir"
     "$bin" ensemble $small --out "$tmp/m.csv" --pdf "$tmp/dir/p.csv" 2>"$tmp/err"
@@ -152,6 +173,23 @@ if [ $root -eq 0 ]; then
         sh -c "[ $rc -eq 2 ] && [ \"\$(cat '$tmp/m.csv')\" = keep ] && grep -q -- '--pdf' '$tmp/err'"
 else
     skip "a read-only directory for --pdf" "root writes into any directory"
+fi
+# A user who may write the directory but not the file: rename() would let
+# them replace it; the writer refuses, as a shell's > would.
+if [ $root -eq 1 ] && command -v setpriv >/dev/null && chmod 755 "$tmp" &&
+    setpriv --reuid=nobody --regid=nogroup --clear-groups "$bin" --version >/dev/null 2>&1; then
+    mkdir "$tmp/open"
+    chmod 777 "$tmp/open"
+    echo keep >"$tmp/open/k.csv"
+    chmod 644 "$tmp/open/k.csv"
+    setpriv --reuid=nobody --regid=nogroup --clear-groups "$bin" sample $short --out "$tmp/open/k.csv" \
+        2>"$tmp/err"
+    rc=$?
+    check "a plain user cannot replace a file they may not write: exit 2, file unchanged" \
+        sh -c "[ $rc -eq 2 ] && [ \"\$(cat '$tmp/open/k.csv')\" = keep ] && grep -q 'not writable' '$tmp/err'"
+    chmod 700 "$tmp"
+else
+    skip "a plain user cannot replace a file they may not write" "needs root, setpriv and user nobody"
 fi
 check "no temporary file left by the refused runs" no_temp "$tmp" "$tmp/dir"
 
