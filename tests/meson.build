@@ -138,3 +138,12 @@ test('cli_signals', python3,
 test('cli_mutate', python3,
   args: [files('cli/test-mutate.py'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 600)
+
+# The program itself under memcheck (the valgrind setup wraps executables,
+# not the program a script starts). Not with sanitizers: they and valgrind
+# exclude each other.
+if valgrind.found() and get_option('b_sanitize') == 'none'
+  test('cli_valgrind', sh,
+    args: [files('cli/test-valgrind.sh'), fracdamp_exe, valgrind.full_path()],
+    suite: 'cli', protocol: 'tap', timeout: 600)
+endif
