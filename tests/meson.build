@@ -140,9 +140,10 @@ test('cli_mutate', python3,
   suite: 'cli', protocol: 'tap', timeout: 600)
 
 # The program itself under memcheck (the valgrind setup wraps executables,
-# not the program a script starts). Not with sanitizers: they and valgrind
-# exclude each other.
-if valgrind.found() and get_option('b_sanitize') == 'none'
+# not the program a script starts). Not with sanitizers (they and valgrind
+# exclude each other), and with gcc only: valgrind 3.19 cannot read the
+# DWARF 5 of clang 14.
+if valgrind.found() and get_option('b_sanitize') == 'none' and cc.get_id() == 'gcc'
   test('cli_valgrind', sh,
     args: [files('cli/test-valgrind.sh'), fracdamp_exe, valgrind.full_path()],
     suite: 'cli', protocol: 'tap', timeout: 600)
