@@ -133,11 +133,15 @@ static int open_temp(cli_outputs *set, cli_output *o, const struct stat *old)
         /* 0666: the kernel takes the umask off, as for any new file. */
         fd = openat(o->dirfd, o->temp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
                     0666);
-        if (fd < 0 && errno != EEXIST)
+        if (fd < 0 && errno != EEXIST) {
+            o->temp[0] = '\0'; /* not ours: nothing to remove */
             return refuse(set, o, "cannot create a file in its directory", errno);
+        }
     }
-    if (fd < 0)
+    if (fd < 0) {
+        o->temp[0] = '\0';
         return refuse(set, o, "no free temporary name in its directory", 0);
+    }
     o->slot = cli_signals_track(o->dirfd, o->temp);
     if (old) {
         if (fchown(fd, old->st_uid, old->st_gid) != 0) {
