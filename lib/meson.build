@@ -18,11 +18,13 @@ fd_sources = files(
   'frac/gl_kernel.c',
   'frac/maxwell.c',
   'model/duffing.c',
+  'model/system.c',
   'rng/rng.c',
   'step/bank_kernel.c',
   'step/etd4.c',
   'step/newmark.c',
   'step/rk4.c',
+  'step/system_kernel.c',
 )
 
 libfracdamp = library('fracdamp', fd_sources,

@@ -17,6 +17,7 @@ unit_tests = {
   'ensemble': 'unit/test_ensemble.c',
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
+  'system': 'unit/test_system.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -31,10 +32,15 @@ numerics_tests = {
   'etd4': 'unit/test_etd4.c',
   'compact': 'unit/test_compact.c',
   'kernels': 'unit/test_kernels.c',
+  'structures': 'unit/test_structures.c',
 }
+# Under a sanitizer (10x slower) the costliest ones run a reduced set: the
+# same code paths, fewer cases; the plain builds check every number.
+numerics_quick = get_option('b_sanitize') != 'none' ? ['--quick'] : []
 foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep])
-  test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300)
+  test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300,
+    args: name == 'structures' ? numerics_quick : [])
 endforeach
 
 # The public headers, compiled by strict consumers in the build tree.
@@ -71,7 +77,8 @@ abidiff = find_program('abidiff', required: get_option('abi_check'))
 if abidw.found() and abidiff.found() and cc.get_id() == 'gcc'
   test('abi_baseline', sh,
     args: [files('abi/check-abi.sh'), libfracdamp.get_shared_lib(),
-           files('abi/libfracdamp.abi'), meson.project_source_root() / 'include' / 'fracdamp'],
+           files('abi/libfracdamp.abi'), meson.project_source_root() / 'include' / 'fracdamp',
+           files('abi/libfracdamp-1.0.abi'), 'FRACDAMP_1.0'],
     suite: 'abi', timeout: 120)
 endif
 

@@ -32,6 +32,7 @@
 #include "export.h"
 #include "forcing.h"
 #include "status.h"
+#include "system.h"
 
 FD_BEGIN_DECLS
 
@@ -48,12 +49,24 @@ typedef struct fd_etd4 fd_etd4;
 FD_API fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *forcing,
                                 const fd_allocator *alloc);
 
+/**
+ * Stepper for a structure (since 1.1) whose springpots are all on Maxwell
+ * banks: state z = [x, v, bank states] as for fd_rk4_create_system. The
+ * system is copied; `forcing` is borrowed (NULL: no load).
+ * @return FD_OK; FD_ENULL (out or system); FD_EBACKEND (a GL springpot);
+ *         FD_ESIZE; FD_ENOMEM.
+ */
+FD_API fd_status fd_etd4_create_system(fd_etd4 **out, const fd_system *system,
+                                       fd_forcing *forcing, const fd_allocator *alloc);
+
 /** Free the stepper and set `*stepper` to NULL. NULL and `*stepper == NULL` are no-ops. */
 FD_API void fd_etd4_free(fd_etd4 **stepper);
 
 /**
  * Advance z in place from t to t + h.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0);
+ *         FD_ECANCELLED (a system's user element returned non-zero; z
+ *         unchanged).
  */
 FD_API fd_status fd_etd4_step(fd_etd4 *stepper, double t, double h, double *z);
 

@@ -17,6 +17,7 @@
 #include "frac.h"
 #include "forcing.h"
 #include "duffing.h"
+#include "system.h"
 #include "rk4.h"
 #include "etd4.h"
 #include "newmark.h"

@@ -25,5 +25,6 @@ fd_public_headers = files(
   'newmark.h',
   'rk4.h',
   'status.h',
+  'system.h',
 )
 install_headers(fd_public_headers, subdir: 'fracdamp')

@@ -26,6 +26,7 @@
 #include "export.h"
 #include "forcing.h"
 #include "status.h"
+#include "system.h"
 
 FD_BEGIN_DECLS
 
@@ -42,6 +43,22 @@ typedef struct fd_newmark fd_newmark;
 FD_API fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model,
                                    fd_forcing *forcing, double dt, const fd_allocator *alloc);
 
+/**
+ * Stepper with step dt for a structure (since 1.1) whose springpots are all
+ * GL (or that has none). The increment solves K_eff dx = dp with the n x n
+ * effective stiffness of the linear-acceleration scheme (factored once for a
+ * linear system, at every step with cubic springs or user elements); one GL
+ * history sum per springpot and step. The system is copied; `forcing` is
+ * borrowed (NULL: no load). It starts at t = 0 in the initial state.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt); FD_EDOMAIN (dt <= 0);
+ *         FD_EBACKEND (a Maxwell-bank springpot: use fd_rk4 or fd_etd4);
+ *         FD_ECANCELLED (a user element stopped the initial evaluation);
+ *         FD_ENOMEM.
+ */
+FD_API fd_status fd_newmark_create_system(fd_newmark **out, const fd_system *system,
+                                          fd_forcing *forcing, double dt,
+                                          const fd_allocator *alloc);
+
 /** Free the stepper and set `*stepper` to NULL. NULL and `*stepper == NULL` are no-ops. */
 FD_API void fd_newmark_free(fd_newmark **stepper);
 
@@ -53,23 +70,39 @@ FD_API void fd_newmark_free(fd_newmark **stepper);
  */
 FD_API fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double tol);
 
-/** Go back to t = 0 and the model's initial state, keeping the history's memory. */
+/**
+ * Go back to t = 0 and the model's initial state, keeping the history's memory.
+ * @return FD_OK; FD_ENULL; FD_ECANCELLED (a system's user element stopped
+ *         the initial evaluation).
+ */
 FD_API fd_status fd_newmark_reset(fd_newmark *stepper);
 
 /**
  * Advance by one step dt.
  * @return FD_OK; FD_ENULL; FD_ENOMEM (history growth failed: nothing changed,
- *         the call may be retried); FD_ESIZE (history cannot grow further).
+ *         the call may be retried); FD_ESIZE (history cannot grow further);
+ *         FD_ECANCELLED (a system's user element returned non-zero: the
+ *         stepper must be reset); FD_EDIVERGED (the effective stiffness is
+ *         singular: the motion cannot be continued).
  */
 FD_API fd_status fd_newmark_step(fd_newmark *stepper);
 
 /**
- * The current time, displacement, velocity and acceleration. Any output but
- * the stepper may be NULL.
+ * The current time, displacement, velocity and acceleration (of the first
+ * DOF of a system). Any output but the stepper may be NULL.
  * @return FD_OK; FD_ENULL (stepper).
  */
 FD_API fd_status fd_newmark_state(const fd_newmark *stepper, double *t, double *x, double *v,
                                   double *a);
+
+/**
+ * The current time and every DOF's displacement, velocity and acceleration
+ * (since 1.1); `dofs` must be the system's DOF count (1 for a Duffing
+ * model). Any output array may be NULL.
+ * @return FD_OK; FD_ENULL (stepper); FD_ESIZE.
+ */
+FD_API fd_status fd_newmark_system_state(const fd_newmark *stepper, double *t, size_t dofs,
+                                         double *x, double *v, double *a);
 
 FD_END_DECLS
 

@@ -27,6 +27,7 @@
 #include "export.h"
 #include "forcing.h"
 #include "status.h"
+#include "system.h"
 
 FD_BEGIN_DECLS
 
@@ -59,6 +60,18 @@ FD_API fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *us
 FD_API fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model,
                                        fd_forcing *forcing, const fd_allocator *alloc);
 
+/**
+ * Stepper for a structure (since 1.1) whose springpots are all on Maxwell
+ * banks (or that has none): the state is z = [x, v, bank states]
+ * (fd_system_state_size, fd_system_initial_state). The system is copied;
+ * `forcing` is borrowed (NULL: no load). Explicit RK4 is stable while
+ * r_max h <= ~2.78 for the fastest bank state (fd_driver checks it).
+ * @return FD_OK; FD_ENULL (out or system); FD_EBACKEND (a GL springpot:
+ *         use fd_newmark); FD_ESIZE; FD_ENOMEM.
+ */
+FD_API fd_status fd_rk4_create_system(fd_rk4 **out, const fd_system *system, fd_forcing *forcing,
+                                      const fd_allocator *alloc);
+
 /** Free the stepper and set `*stepper` to NULL. NULL and `*stepper == NULL` are no-ops. */
 FD_API void fd_rk4_free(fd_rk4 **stepper);
 
@@ -68,7 +81,8 @@ FD_API fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim);
 /**
  * Advance z (dim entries) in place from t to t + h by one RK4 step.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0);
- *         FD_ECANCELLED (the user rhs returned non-zero; z unchanged).
+ *         FD_ECANCELLED (the user rhs, or a system's user element, returned
+ *         non-zero; z unchanged).
  */
 FD_API fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z);
 

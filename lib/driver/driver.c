@@ -1,74 +1,137 @@
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "../core/alloc_internal.h"
-#include "../frac/frac_impl.h"
+#include "../model/duffing_impl.h"
+#include "../model/system_impl.h"
 #include "../step/step_internal.h"
+#include "../step/system_kernel.h"
 #include "fracdamp/driver.h"
-#include "fracdamp/etd4.h"
 #include "fracdamp/newmark.h"
-#include "fracdamp/rk4.h"
 
 /* Classic RK4 is stable for a decay rate r only while r dt <= 2.785 (the
  * real-axis end of its stability region); with a faster Maxwell state the
  * driver uses ETD-RK4, which integrates the decay exactly. */
 #define RK4_STABILITY_LIMIT 2.785
 
-
-static double fastest_rate(const fd_frac *op)
-{
-    double r = 0.0;
-    for (size_t j = 0; j < op->b.mw.n; ++j)
-        r = fmax(r, op->b.mw.rate[j]);
-    return r;
-}
-
 struct fd_driver {
     fd_alloc_fns alloc;
+    /* The model, borrowed: a Duffing oscillator or a system. A Duffing
+     * model runs as its one-DOF system, made afresh at each run (it may
+     * change between runs). */
     const fd_duffing *model;
+    const fd_system *system;
+    size_t n, observed;
+    fd_frac_backend backend;
+    double fastest; /* largest bank decay rate */
     fd_method method;
     double dt, bound;
     size_t every;
     fd_output_fn output;
     void *user;
+    fd_system_output_fn system_output;
+    void *system_user;
     unsigned newton_iter;
     double newton_tol;
-    double t, x, v; /* where the last run ended */
+    double t, x, v;  /* where the last run ended (the first DOF) */
+    double *obs;     /* the observed quantities of an output */
 };
+
+/* The largest decay rate of the springpots' banks (0 for none or GL). */
+static fd_status fastest_rate(const fd_system *sys, double *rate)
+{
+    *rate = 0.0;
+    for (size_t e = 0; e < sys->elements; ++e) {
+        const fd_element *el = &sys->element[e];
+        size_t n = 0;
+        fd_frac_backend backend = FD_FRAC_GL;
+        if (el->kind == FD_ELEMENT_SPRINGPOT)
+            fd_frac_get_backend(el->op, &backend);
+        if (backend != FD_FRAC_MAXWELL || fd_frac_states(el->op, &n) != FD_OK || n == 0)
+            continue;
+        double *r = fd__alloc_array(&sys->alloc, n, sizeof *r);
+        if (!r)
+            return FD_ENOMEM;
+        fd_frac_maxwell_coefficients(el->op, n, r, NULL);
+        for (size_t j = 0; j < n; ++j)
+            *rate = fmax(*rate, r[j]);
+        fd__free(&sys->alloc, r);
+    }
+    return FD_OK;
+}
+
+static fd_status driver_new(fd_driver **out, const fd_duffing *model, const fd_system *system,
+                            double dt, const fd_allocator *alloc)
+{
+    if (!isfinite(dt))
+        return FD_ENOTFINITE;
+    if (!(dt > 0.0))
+        return FD_EDOMAIN;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    /* What the model is made of: the backend and the fastest bank state. */
+    fd_system *own = NULL;
+    fd_status st = model ? fd__system_from_duffing(model, &fns, &own) : FD_OK;
+    const fd_system *sys = model ? own : system;
+    fd_frac_backend backend = FD_FRAC_MAXWELL;
+    double fastest = 0.0;
+    if (st == FD_OK)
+        st = fd_system_backend(sys, &backend);
+    if (st == FD_OK)
+        st = fastest_rate(sys, &fastest);
+    const size_t n = st == FD_OK ? sys->n : 0, observed = st == FD_OK ? sys->observed_count : 0;
+    fd_system_free(&own);
+    if (st != FD_OK)
+        return st;
+    fd_driver *d = fns.malloc_fn(sizeof *d, fns.user);
+    if (!d)
+        return FD_ENOMEM;
+    double *obs = observed ? fd__alloc_array(&fns, observed, sizeof *obs) : NULL;
+    if (observed && !obs) {
+        fns.free_fn(d, fns.user);
+        return FD_ENOMEM;
+    }
+    *d = (fd_driver){
+        .alloc = fns,
+        .model = model,
+        .system = system,
+        .n = n,
+        .observed = observed,
+        .backend = backend,
+        .fastest = fastest,
+        .method = backend == FD_FRAC_GL                     ? FD_METHOD_NEWMARK
+                  : fastest * dt <= RK4_STABILITY_LIMIT ? FD_METHOD_RK4
+                                                        : FD_METHOD_ETDRK4,
+        .dt = dt,
+        .bound = 1e10,
+        .every = 1,
+        .newton_tol = 1e-12,
+        .obs = obs,
+    };
+    if (model)
+        fd_duffing_initial(model, &d->x, &d->v);
+    else
+        d->x = system->x0[0], d->v = system->v0[0];
+    *out = d;
+    return FD_OK;
+}
 
 fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
                            const fd_allocator *alloc)
 {
     if (!out || !model)
         return FD_ENULL;
-    if (!isfinite(dt))
-        return FD_ENOTFINITE;
-    if (!(dt > 0.0))
-        return FD_EDOMAIN;
-    const fd_frac *op;
-    fd_frac_backend backend;
-    fd_duffing_operator(model, &op);
-    fd_frac_get_backend(op, &backend);
-    fd_alloc_fns fns;
-    fd__alloc_init(&fns, alloc);
-    fd_driver *d = fns.malloc_fn(sizeof *d, fns.user);
-    if (!d)
-        return FD_ENOMEM;
-    *d = (fd_driver){
-        .alloc = fns,
-        .model = model,
-        .method = backend == FD_FRAC_GL                                   ? FD_METHOD_NEWMARK
-                  : fastest_rate(op) * dt <= RK4_STABILITY_LIMIT ? FD_METHOD_RK4
-                                                                 : FD_METHOD_ETDRK4,
-        .dt = dt,
-        .bound = 1e10,
-        .every = 1,
-        .newton_tol = 1e-12,
-    };
-    fd_duffing_initial(model, &d->x, &d->v);
-    *out = d;
-    return FD_OK;
+    return driver_new(out, model, NULL, dt, alloc);
+}
+
+fd_status fd_driver_create_system(fd_driver **out, const fd_system *system, double dt,
+                                  const fd_allocator *alloc)
+{
+    if (!out || !system)
+        return FD_ENULL;
+    return driver_new(out, NULL, system, dt, alloc);
 }
 
 void fd_driver_free(fd_driver **driver)
@@ -76,6 +139,7 @@ void fd_driver_free(fd_driver **driver)
     if (!driver || !*driver)
         return;
     const fd_alloc_fns fns = (*driver)->alloc;
+    fd__free(&fns, (*driver)->obs);
     fns.free_fn(*driver, fns.user);
     *driver = NULL;
 }
@@ -92,10 +156,7 @@ fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
 {
     if (!driver)
         return FD_ENULL;
-    const fd_frac *op;
-    fd_frac_backend backend;
-    fd_duffing_operator(driver->model, &op);
-    fd_frac_get_backend(op, &backend);
+    const fd_frac_backend backend = driver->backend;
     switch (method) {
     case FD_METHOD_NEWMARK:
         if (backend != FD_FRAC_GL)
@@ -104,7 +165,7 @@ fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
     case FD_METHOD_RK4:
         if (backend != FD_FRAC_MAXWELL)
             return FD_EBACKEND;
-        if (fastest_rate(op) * driver->dt > RK4_STABILITY_LIMIT)
+        if (driver->fastest * driver->dt > RK4_STABILITY_LIMIT)
             return FD_EDOMAIN;
         break;
     case FD_METHOD_ETDRK4:
@@ -155,68 +216,90 @@ fd_status fd_driver_set_newton(fd_driver *driver, unsigned max_iter, double tol)
     return FD_OK;
 }
 
-/* One state after a step: record it, check it, maybe output it. */
-static fd_status driver_visit(fd_driver *d, size_t step, double x, double v)
+fd_status fd_driver_set_system_output(fd_driver *driver, size_t every, fd_system_output_fn fn,
+                                      void *user)
 {
-    d->t = (double)step * d->dt;
-    d->x = x;
-    d->v = v;
-    if (!isfinite(x) || !isfinite(v) || fabs(x) > d->bound || fabs(v) > d->bound)
-        return FD_EDIVERGED;
-    if (d->output && step % d->every == 0 && d->output(d->t, x, v, d->user) != 0)
-        return FD_ECANCELLED;
+    if (!driver)
+        return FD_ENULL;
+    if (every == 0)
+        return FD_ESIZE;
+    driver->every = every;
+    driver->system_output = fn;
+    driver->system_user = user;
     return FD_OK;
 }
 
-/* RK4 or ETD-RK4 on the Maxwell-bank state z = [x, v, u_1 .. u_n]. */
-static fd_status run_bank(fd_driver *d, fd_forcing *forcing, size_t steps)
+/* One state after a step: record it, check it, maybe output it. */
+static fd_status driver_visit(fd_driver *d, const fd_system *sys, size_t step, const double *x,
+                              const double *v)
 {
-    const fd_allocator hook = {d->alloc};
-    fd_rk4 *rk = NULL;
-    fd_etd4 *etd = NULL;
-    size_t dim = 0;
-    fd_duffing_state_size(d->model, &dim);
-    fd_status st = FD_ENOMEM;
-    double *z = fd__alloc_array(&d->alloc, dim, sizeof(double));
-    if (z)
-        st = d->method == FD_METHOD_RK4 ? fd_rk4_create_duffing(&rk, d->model, forcing, &hook)
-                                         : fd_etd4_create(&etd, d->model, forcing, &hook);
+    d->t = (double)step * d->dt;
+    d->x = x[0];
+    d->v = v[0];
+    for (size_t i = 0; i < d->n; ++i)
+        if (!isfinite(x[i]) || !isfinite(v[i]) || fabs(x[i]) > d->bound ||
+            fabs(v[i]) > d->bound)
+            return FD_EDIVERGED;
+    if (step % d->every != 0)
+        return FD_OK;
+    if (d->output && d->output(d->t, x[0], v[0], d->user) != 0)
+        return FD_ECANCELLED;
+    if (d->system_output) {
+        for (size_t k = 0; k < d->observed; ++k)
+            d->obs[k] =
+                fd__system_deformation(x, sys->observed[2 * k], sys->observed[2 * k + 1]);
+        if (d->system_output(d->t, x, v, d->obs, d->system_user) != 0)
+            return FD_ECANCELLED;
+    }
+    return FD_OK;
+}
+
+/* RK4 or ETD-RK4 on the state z = [x, v, the banks' states]. */
+static fd_status run_bank(fd_driver *d, const fd_system *sys, fd_forcing *forcing, size_t steps)
+{
+    fd_syskernel *k = NULL;
+    fd_status st = fd__syskernel_create(&k, sys, d->method == FD_METHOD_RK4 ? FD_SK_RK4
+                                                                           : FD_SK_ETD4,
+                                        forcing, &d->alloc);
+    double *z = st == FD_OK ? fd__alloc_array(&d->alloc, k->dim, sizeof(double)) : NULL;
+    if (st == FD_OK && !z)
+        st = FD_ENOMEM;
     if (st == FD_OK) {
-        fd_duffing_initial_state(d->model, dim, z);
-        st = driver_visit(d, 0, z[0], z[1]);
+        fd_system_initial_state(sys, k->dim, z);
+        st = driver_visit(d, sys, 0, z, z + d->n);
         for (size_t i = 1; i <= steps && st == FD_OK; ++i) {
-            const double t = (double)(i - 1) * d->dt;
-            st = rk ? fd_rk4_step(rk, t, d->dt, z) : fd_etd4_step(etd, t, d->dt, z);
+            st = fd__syskernel_step(k, (double)(i - 1) * d->dt, d->dt, z);
             if (st == FD_OK)
-                st = driver_visit(d, i, z[0], z[1]);
+                st = driver_visit(d, sys, i, z, z + d->n);
         }
     }
-    fd_rk4_free(&rk);
-    fd_etd4_free(&etd);
+    fd__syskernel_free(&k);
     fd__free(&d->alloc, z);
     return st;
 }
 
-static fd_status run_newmark(fd_driver *d, fd_forcing *forcing, size_t steps)
+static fd_status run_newmark(fd_driver *d, const fd_system *sys, fd_forcing *forcing,
+                             size_t steps)
 {
     const fd_allocator hook = {d->alloc};
     fd_newmark *nm = NULL;
-    fd_status st = fd_newmark_create(&nm, d->model, forcing, d->dt, &hook);
+    double *xv = fd__alloc_array(&d->alloc, d->n, 2 * sizeof(double));
+    fd_status st = xv ? fd_newmark_create_system(&nm, sys, forcing, d->dt, &hook) : FD_ENOMEM;
     if (st == FD_OK && d->newton_iter > 0)
         st = fd_newmark_set_newton(nm, d->newton_iter, d->newton_tol);
-    double x, v;
     if (st == FD_OK) {
-        fd_newmark_state(nm, NULL, &x, &v, NULL);
-        st = driver_visit(d, 0, x, v);
+        fd_newmark_system_state(nm, NULL, d->n, xv, xv + d->n, NULL);
+        st = driver_visit(d, sys, 0, xv, xv + d->n);
     }
     for (size_t i = 1; i <= steps && st == FD_OK; ++i) {
         st = fd_newmark_step(nm);
         if (st == FD_OK) {
-            fd_newmark_state(nm, NULL, &x, &v, NULL);
-            st = driver_visit(d, i, x, v);
+            fd_newmark_system_state(nm, NULL, d->n, xv, xv + d->n, NULL);
+            st = driver_visit(d, sys, i, xv, xv + d->n);
         }
     }
     fd_newmark_free(&nm);
+    fd__free(&d->alloc, xv);
     return st;
 }
 
@@ -231,8 +314,17 @@ fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end)
     const double steps = round(t_end / driver->dt);
     if (!(steps <= FD_MAX_STEPS) || steps > (double)SIZE_MAX)
         return FD_ESIZE;
-    return driver->method == FD_METHOD_NEWMARK ? run_newmark(driver, forcing, (size_t)steps)
-                                               : run_bank(driver, forcing, (size_t)steps);
+    /* A Duffing model is read at each run: it may have changed since. */
+    fd_system *own = NULL;
+    fd_status st = driver->model ? fd__system_from_duffing(driver->model, &driver->alloc, &own)
+                                 : FD_OK;
+    const fd_system *sys = driver->model ? own : driver->system;
+    if (st == FD_OK)
+        st = driver->method == FD_METHOD_NEWMARK
+                 ? run_newmark(driver, sys, forcing, (size_t)steps)
+                 : run_bank(driver, sys, forcing, (size_t)steps);
+    fd_system_free(&own);
+    return st;
 }
 
 fd_status fd_driver_state(const fd_driver *driver, double *t, double *x, double *v)

@@ -3,7 +3,6 @@
 
 #include <string.h>
 
-#include "../frac/frac_impl.h"
 #include "duffing_impl.h"
 
 static fd_status duffing_new(fd_duffing **out, double c, double omega0, double eps,
@@ -137,24 +136,4 @@ fd_status fd_duffing_initial_state(const fd_duffing *model, size_t dim, double *
     for (size_t j = 2; j < dim; ++j)
         z[j] = 0.0;
     return FD_OK;
-}
-
-void fd__bank_system_init(fd_bank_system *sys, const fd_duffing *model, double *rate,
-                          double *weight)
-{
-    const fd_maxwell *mw = &model->op->b.mw;
-    memcpy(rate, mw->rate, mw->n * sizeof(double));
-    memcpy(weight, mw->weight, mw->n * sizeof(double));
-    *sys = (fd_bank_system){
-        .c = model->c,
-        .omega0_sq = model->omega0 * model->omega0,
-        .eps = model->eps,
-        .load_scale = model->load_scale,
-        .x0 = model->x0,
-        .k_elastic = mw->k_elastic,
-        .k_viscous = mw->k_viscous,
-        .n = mw->n,
-        .rate = rate,
-        .weight = weight,
-    };
 }

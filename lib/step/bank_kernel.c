@@ -52,27 +52,29 @@
 
 FD_SIMD_KERNELS(FD_BANK_PASSES)
 
-void fd__bank_rk4_init(fd_bank_rk4 *k, size_t n, double *coef)
+void fd__bank_dots(fd_simd simd, size_t n, const double *u, const double *coef, double dots[4])
 {
-    k->n = n;
-    k->simd = fd__simd_select();
-    k->h = 0.0;
-    k->coef = coef;
-    k->sw = k->swr = k->swr2 = 0.0;
+    FD_SIMD_CALL(simd, bank_dots, n, u, coef, dots);
 }
 
-/* Stage polynomials for step h (see the header): with z = r h,
- *   U2 = (1 - z/2) u + (h/2) v
- *   U3 = p3 u + (h/2) V2 - (r h^2/4) v,                    p3 = 1 - z/2 + z^2/4
- *   U4 = p4 u + h V3 - (r h^2/2) V2 + (r^2 h^3/4) v,       p4 = 1 - z p3
- *   u+ = R u + (h/6) [p4 v + (2 - z + z^2/2) V2 + (2 - z) V3 + V4],
- *   R = 1 - z + z^2/2 - z^3/6 + z^4/24. */
-static void bank_prepare(fd_bank_rk4 *k, const fd_bank_system *sys, double h)
+void fd__bank_update(fd_simd simd, size_t n, double *u, const double *coef, double s1,
+                     double s2, double s3, double c)
 {
-    const size_t n = k->n;
-    double *c = k->coef, sw = 0.0, swr = 0.0, swr2 = 0.0;
+    FD_SIMD_CALL(simd, bank_update, n, u, coef, s1, s2, s3, c);
+}
+
+/* RK4's stage polynomials for step h (see the header): with z = r h,
+ *   U2 = (1 - z/2) u + (h/2) d'_1
+ *   U3 = p3 u + (h/2) d'_2 - (r h^2/4) d'_1,                     p3 = 1 - z/2 + z^2/4
+ *   U4 = p4 u + h d'_3 - (r h^2/2) d'_2 + (r^2 h^3/4) d'_1,      p4 = 1 - z p3
+ *   u+ = R u + (h/6) [p4 d'_1 + (2 - z + z^2/2) d'_2 + (2 - z) d'_3 + d'_4],
+ *   R = 1 - z + z^2/2 - z^3/6 + z^4/24. */
+void fd__bank_rk4_coefficients(size_t n, const double *rate, const double *weight, double h,
+                               double *c, double sum[3])
+{
+    double sw = 0.0, swr = 0.0, swr2 = 0.0;
     for (size_t j = 0; j < n; ++j) {
-        const double w = sys->weight[j], r = sys->rate[j], z = r * h;
+        const double w = weight[j], r = rate[j], z = r * h;
         const double p3 = 1.0 - 0.5 * z + 0.25 * z * z, p4 = 1.0 - z * p3;
         c[j] = w;
         c[n + j] = w * (1.0 - 0.5 * z);
@@ -86,53 +88,69 @@ static void bank_prepare(fd_bank_rk4 *k, const fd_bank_system *sys, double h)
         swr += w * r;
         swr2 += w * r * r;
     }
-    k->sw = sw;
-    k->swr = swr;
-    k->swr2 = swr2;
-    k->h = h;
+    sum[0] = sw;
+    sum[1] = swr;
+    sum[2] = swr2;
 }
 
-void fd__bank_dots(fd_simd simd, size_t n, const double *u, const double *coef, double dots[4])
+/* phi_1, phi_2, phi_3 at z <= 0 (real). */
+static void phi123(double z, double *p1, double *p2, double *p3)
 {
-    FD_SIMD_CALL(simd, bank_dots, n, u, coef, dots);
+    if (fabs(z) < 1.0) {
+        /* phi_k(z) = sum_n z^n / (n + k)!; 20 terms give < 1e-19 at |z| < 1. */
+        double s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        double term1 = 1.0, term2 = 0.5, term3 = 1.0 / 6.0; /* z^0 / k! */
+        for (int n = 0; n < 20; ++n) {
+            s1 += term1;
+            s2 += term2;
+            s3 += term3;
+            term1 *= z / (double)(n + 2);
+            term2 *= z / (double)(n + 3);
+            term3 *= z / (double)(n + 4);
+        }
+        *p1 = s1;
+        *p2 = s2;
+        *p3 = s3;
+        return;
+    }
+    /* phi_{k+1} = (phi_k - 1/k!) / z from phi_0 = e^z: for |z| >= 1 the
+     * subtractions lose at most a few bits. */
+    *p1 = expm1(z) / z;
+    *p2 = (*p1 - 1.0) / z;
+    *p3 = (*p2 - 0.5) / z;
 }
 
-void fd__bank_update(fd_simd simd, size_t n, double *u, const double *coef, double s1,
-                     double s2, double s3, double c)
+void fd__bank_etd4_coefficients(size_t n, const double *rate, const double *weight, double h,
+                                double *etd, double *c, double sum[2])
 {
-    FD_SIMD_CALL(simd, bank_update, n, u, coef, s1, s2, s3, c);
-}
-
-/* x'' for the bank force S (= sum_j w_j U_j at this stage); the same
- * expression as fd__bank_accel. */
-double fd__bank_stage_accel(const fd_bank_system *sys, double load, double x, double v,
-                            double S)
-{
-    const double dax = S + sys->k_elastic * (x - sys->x0) + sys->k_viscous * v;
-    return load - sys->c * dax - (sys->omega0_sq + sys->eps * x * x) * x;
-}
-
-void fd__bank_rk4_step(fd_bank_rk4 *k, const fd_bank_system *sys, const double load[3],
-                       double h, double *z)
-{
-    if (h != k->h)
-        bank_prepare(k, sys, h);
-    double *u = z + 2;
-    double d[4];
-    fd__bank_dots(k->simd, k->n, u, k->coef, d);
-    const double x = z[0], v = z[1], half = 0.5 * h;
-    const double a1 = fd__bank_stage_accel(sys, load[0], x, v, d[0]);
-    const double x2 = x + half * v, v2 = v + half * a1;
-    const double a2 = fd__bank_stage_accel(sys, load[1], x2, v2, d[1] + half * v * k->sw);
-    const double x3 = x + half * v2, v3 = v + half * a2;
-    const double s3 = d[2] + half * v2 * k->sw - 0.25 * h * h * v * k->swr;
-    const double a3 = fd__bank_stage_accel(sys, load[1], x3, v3, s3);
-    const double x4 = x + h * v3, v4 = v + h * a3;
-    const double s4 = d[3] + h * v3 * k->sw - half * h * v2 * k->swr +
-                      0.25 * h * h * h * v * k->swr2;
-    const double a4 = fd__bank_stage_accel(sys, load[2], x4, v4, s4);
-    const double sixth = h / 6.0;
-    fd__bank_update(k->simd, k->n, u, k->coef, v, v2, v3, sixth * v4);
-    z[0] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
-    z[1] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
+    double *E = etd, *E2 = etd + n, *Q = etd + 2 * n, *f1 = etd + 3 * n, *f2 = etd + 4 * n,
+           *f3 = etd + 5 * n;
+    for (size_t j = 0; j < n; ++j) {
+        const double z = -rate[j] * h;
+        double p1, p2, p3, q1, q2, q3;
+        phi123(z, &p1, &p2, &p3);
+        phi123(0.5 * z, &q1, &q2, &q3);
+        E[j] = exp(z);
+        E2[j] = exp(0.5 * z);
+        Q[j] = 0.5 * h * q1;
+        f1[j] = h * (p1 - 3.0 * p2 + 4.0 * p3);
+        f2[j] = h * (p2 - 2.0 * p3);
+        f3[j] = h * (-p2 + 4.0 * p3);
+    }
+    double sum_wq = 0.0, sum_weq = 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        const double w = weight[j];
+        c[j] = w;
+        c[n + j] = w * E2[j];
+        c[2 * n + j] = w * E[j];
+        c[3 * n + j] = 0.0;
+        c[4 * n + j] = E[j];
+        c[5 * n + j] = f1[j];
+        c[6 * n + j] = 2.0 * f2[j];
+        c[7 * n + j] = f3[j];
+        sum_wq += w * Q[j];
+        sum_weq += w * (E2[j] * Q[j] - Q[j]);
+    }
+    sum[0] = sum_wq;
+    sum[1] = sum_weq;
 }

@@ -1,57 +1,335 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Linear-acceleration Newmark on the GL equation of motion (eq. 8):
- *     x''_i + c h^(-a) S_i + q(x_i) = s f_i,   S_i = sum_{k=0..i} g_k d_{i-k},
- * with d_i = x_i - x_0 (Caputo) and h = dt.
+ * Linear-acceleration Newmark on the GL equations of motion of a system,
+ *     M x'' + sum_e B_e^T f_e = p w(t),
+ * with each springpot's force c h^(-a) S_i on its deformation d (eq. 8),
+ *     S_i = sum_{k=0..i} g_k (d_{i-k} - d_0),
+ * and h = dt. The Duffing model is the one-DOF case (eqs. 9-14), and the
+ * steps below perform exactly its operations, in its order, for it.
  *
- * One history sum per step. Split S_i = g_0 d_i + R_i, where the memory
- *     R_i = sum_{k=1..i} g_k d_{i-k}
- * uses only samples before t_i. The paper's pseudo-force (eq. 10) is
- *     P_i = sum_{k=1..i} g_k (d_{i+1-k} - d_{i-k})
- *         = [R_{i+1} - g_{i+1} d_0] - [S_i - g_0 d_i] = R_{i+1} - R_i
- * (d_0 = 0), and the acceleration x''_i needs S_i = g_0 d_i + R_i. So at
- * step i -> i+1 we compute the single sum R_{i+1} (known before x_{i+1}),
- * get P_i = R_{i+1} - R_i from the R_i kept from the previous step, and
- * after the solve reuse R_{i+1} for x''_{i+1}. The paper's two sums per
- * step (P_i and S_i) become one.
+ * One history sum per springpot and step. Split S_i = g_0 (d_i - d_0) + R_i,
+ * where the memory R_i = sum_{k=1..i} g_k (d_{i-k} - d_0) uses only samples
+ * before t_i. The paper's pseudo-force (eq. 10) is P_i = R_{i+1} - R_i, and
+ * x''_i needs S_i = g_0 (d_i - d_0) + R_i. So at step i -> i+1 each
+ * springpot computes the single sum R_{i+1} (known before x_{i+1}), gets
+ * P_i from the R_i kept from the previous step, and reuses R_{i+1} for
+ * x''_{i+1} after the solve: the paper's two sums per step become one.
+ *
+ * The increment solves K_eff dx = dp (eqs. 12-13 with matrices): with the
+ * linear-acceleration increments dv = 3 dx / h - 3 v - h a / 2,
+ *     K_eff = 6/h^2 M + sum c h^-a g_0 B (springpots) + sum 3 c / h B
+ *             (dashpots) + sum k_t B (springs, tangent k + 3 e3 d^2) +
+ *             sum (df/dd + 3/h df/dd') B (user elements, their slopes),
+ *     dp = p dw - sum c h^-a P B^T + M (6 v / h + 3 a)
+ *          + sum c (3 d' + h d''/2) B^T (dashpots; user elements' df/dd').
+ * A linear system (no e3, no user element) has a constant K_eff, factored
+ * once; otherwise it is assembled and factored at every step (dense LU with
+ * partial pivoting: the systems are small). fd_newmark_set_newton() adds a
+ * Newton correction that solves the equations at t_{i+1} exactly within
+ * the linear-acceleration assumption, with the exact force increments of
+ * the springs and user elements.
+ *
+ * The LU is written here (partial pivoting, row-major, ~40 lines) rather
+ * than taken from LAPACK: the systems are small, and for one DOF it is the
+ * division dp / K_eff of eq. (12) exactly.
  */
 #include <math.h>
+#include <string.h>
 
 #include "../forcing/forcing_impl.h"
 #include "../frac/frac_impl.h"
 #include "../model/duffing_impl.h"
+#include "../model/system_impl.h"
 #include "fracdamp/newmark.h"
 #include "step_internal.h"
 
+typedef struct nm_element {
+    fd_element_kind kind;
+    size_t a, b;
+    double k, e3, c;
+    fd_element_fn fn;
+    void *user;
+    fd_frac *gl;   /* springpot: owned GL operator, coefficients and history */
+    double ch, d0; /* c h^(-a) and the initial deformation */
+    double memory, memory_next; /* R_i, R_{i+1} */
+} nm_element;
+
 struct fd_newmark {
     fd_alloc_fns alloc;
-    fd_duffing model; /* copy of the parameters; model.op is not used */
-    fd_frac *gl;      /* owned GL operator: coefficients and history */
     fd_forcing *forcing;
-    double h, ch; /* dt and c dt^(-a) */
+    double h;
     unsigned newton_iter;
     double newton_tol;
-    /* State at t_i = i h. */
+    size_t n, elements;
+    nm_element *el;
+    int nonlinear; /* a cubic spring or a user element: K_eff changes */
+    int tangents;  /* springs or user elements: what Newton corrects */
+    int factored;  /* linear: K_eff is factored */
+    /* One block: the model (mass, p, x0, v0), the state (x, v, a, load =
+     * p w(t_i)), and the work of a step. */
+    double *mass, *p, *x0, *v0;
+    double *x, *v, *a, *load;
+    double *load_next, *dp, *dx, *r, *delta, *xn, *vn, *K, *J;
+    size_t *piv;
     size_t i;
-    double x, v, a, load, memory; /* load = s f(t_i), memory = R_i */
+    int cancelled;
 };
 
-/* s f at the node t_i = i h. */
-static double load_at(const fd_newmark *s, size_t i)
+/* ---- Dense LU with partial pivoting (n x n, row-major) ---- */
+
+static int lu_factor(double *A, size_t *piv, size_t n)
 {
-    return s->forcing ? s->model.load_scale * fd__forcing_node_load(s->forcing, i, s->h) : 0.0;
+    for (size_t k = 0; k < n; ++k) {
+        size_t p = k;
+        for (size_t i = k + 1; i < n; ++i)
+            if (fabs(A[i * n + k]) > fabs(A[p * n + k]))
+                p = i;
+        piv[k] = p;
+        if (!(A[p * n + k] != 0.0) || !isfinite(A[p * n + k]))
+            return 0;
+        if (p != k)
+            for (size_t j = 0; j < n; ++j) {
+                const double t = A[k * n + j];
+                A[k * n + j] = A[p * n + j];
+                A[p * n + j] = t;
+            }
+        for (size_t i = k + 1; i < n; ++i) {
+            const double f = A[i * n + k] / A[k * n + k];
+            A[i * n + k] = f;
+            for (size_t j = k + 1; j < n; ++j)
+                A[i * n + j] -= f * A[k * n + j];
+        }
+    }
+    return 1;
 }
 
-static void newmark_start(fd_newmark *s)
+/* x = A^-1 b in place, with A factored by lu_factor. For n = 1: x = b / A. */
+static void lu_solve(const double *A, const size_t *piv, size_t n, double *x)
 {
-    fd_frac_stream_begin(s->gl, s->h, s->model.x0); /* validated at creation */
+    for (size_t k = 0; k < n; ++k) {
+        if (piv[k] != k) {
+            const double t = x[k];
+            x[k] = x[piv[k]];
+            x[piv[k]] = t;
+        }
+        for (size_t i = k + 1; i < n; ++i)
+            x[i] -= A[i * n + k] * x[k];
+    }
+    for (size_t k = n; k-- > 0;) {
+        double acc = x[k];
+        for (size_t j = k + 1; j < n; ++j)
+            acc -= A[k * n + j] * x[j];
+        x[k] = acc / A[k * n + k];
+    }
+}
+
+/* K[a,a] += k, and the couplings to b unless it is the ground. */
+static void stamp(double *K, size_t n, size_t a, size_t b, double k)
+{
+    K[a * n + a] += k;
+    if (b == FD_GROUND)
+        return;
+    K[b * n + b] += k;
+    K[a * n + b] -= k;
+    K[b * n + a] -= k;
+}
+
+/* Add f to DOF a's right-hand side and take it from b's. */
+static void push(double *r, size_t a, size_t b, double f)
+{
+    r[a] += f;
+    if (b != FD_GROUND)
+        r[b] -= f;
+}
+
+/* ---- Element forces ---- */
+
+/* The force of a non-springpot element at (d, d', t), and its slopes. */
+static int element_force(const nm_element *el, double d, double dd, double t, double *f,
+                         double *kf, double *cf)
+{
+    switch (el->kind) {
+    case FD_ELEMENT_SPRING:
+        *f = (el->k + el->e3 * d * d) * d;
+        *kf = el->k + 3.0 * el->e3 * d * d;
+        *cf = 0.0;
+        return 0;
+    case FD_ELEMENT_DASHPOT:
+        *f = el->c * dd;
+        *kf = 0.0;
+        *cf = el->c;
+        return 0;
+    default:
+        *kf = *cf = 0.0;
+        return el->fn(d, dd, t, f, kf, cf, el->user);
+    }
+}
+
+/* a = M^-1 (load - sum_e B_e^T f_e) at (x, v, t), each springpot's memory
+ * R given by `next`: the Duffing model's order of operations. */
+static int accelerations(fd_newmark *s, const double *load, const double *x, const double *v,
+                         double t, int next, double *a)
+{
+    const size_t n = s->n;
+    for (size_t i = 0; i < n; ++i)
+        a[i] = load[i];
+    for (size_t e = 0; e < s->elements; ++e) {
+        const nm_element *el = &s->el[e];
+        const double d = fd__system_deformation(x, el->a, el->b);
+        double f, kf, cf;
+        if (el->kind == FD_ELEMENT_SPRINGPOT) {
+            f = el->ch * (1.0 * (d - el->d0) + (next ? el->memory_next : el->memory));
+        } else if (element_force(el, d, fd__system_deformation(v, el->a, el->b), t, &f, &kf,
+                                 &cf) != 0) {
+            return 1;
+        }
+        a[el->a] -= f;
+        if (el->b != FD_GROUND)
+            a[el->b] += f;
+    }
+    for (size_t i = 0; i < n; ++i)
+        a[i] /= s->mass[i];
+    return 0;
+}
+
+/* K_lin = 6/h^2 M + the springpots and dashpots (constant). */
+static void linear_stiffness(const fd_newmark *s, double *K)
+{
+    const size_t n = s->n;
+    const double h = s->h;
+    memset(K, 0, n * n * sizeof *K);
+    for (size_t i = 0; i < n; ++i)
+        K[i * n + i] = 6.0 / (h * h) * s->mass[i];
+    for (size_t e = 0; e < s->elements; ++e) {
+        const nm_element *el = &s->el[e];
+        if (el->kind == FD_ELEMENT_SPRINGPOT)
+            stamp(K, n, el->a, el->b, el->ch * 1.0);
+        else if (el->kind == FD_ELEMENT_DASHPOT)
+            stamp(K, n, el->a, el->b, 3.0 * el->c / h);
+    }
+}
+
+/* Add the springs' and user elements' tangents at (x, v, t) to K. */
+static int add_tangents(fd_newmark *s, const double *x, const double *v, double t, double *K)
+{
+    for (size_t e = 0; e < s->elements; ++e) {
+        const nm_element *el = &s->el[e];
+        if (el->kind != FD_ELEMENT_SPRING && el->kind != FD_ELEMENT_USER)
+            continue;
+        double f, kf, cf;
+        if (element_force(el, fd__system_deformation(x, el->a, el->b),
+                          fd__system_deformation(v, el->a, el->b), t, &f, &kf, &cf) != 0)
+            return 1;
+        stamp(K, s->n, el->a, el->b, kf + 3.0 * cf / s->h);
+    }
+    return 0;
+}
+
+/* ---- Life cycle ---- */
+
+static fd_status newmark_start(fd_newmark *s)
+{
     s->i = 0;
-    s->x = s->model.x0;
-    s->v = s->model.v0;
-    s->load = load_at(s, 0);
-    s->memory = 0.0; /* R_0: no history */
-    /* Equation of motion at t = 0, where S_0 = g_0 d_0 = 0. */
-    s->a = s->load - fd__duffing_spring(&s->model, s->x);
+    s->factored = 0;
+    s->cancelled = 0;
+    const double w = s->forcing ? fd__forcing_node_load(s->forcing, 0, s->h) : 0.0;
+    for (size_t i = 0; i < s->n; ++i) {
+        s->x[i] = s->x0[i];
+        s->v[i] = s->v0[i];
+        s->load[i] = s->forcing ? s->p[i] * w : 0.0;
+    }
+    for (size_t e = 0; e < s->elements; ++e) {
+        nm_element *el = &s->el[e];
+        el->memory = el->memory_next = 0.0; /* R_0: no history */
+        if (el->gl)
+            fd_frac_stream_begin(el->gl, s->h, el->d0); /* validated at creation */
+    }
+    /* The equations at t = 0, where every S_0 = g_0 (d_0 - d_0) = 0. */
+    if (accelerations(s, s->load, s->x, s->v, 0.0, 0, s->a) != 0) {
+        s->cancelled = 1;
+        return FD_ECANCELLED;
+    }
+    return FD_OK;
+}
+
+static void newmark_release(fd_newmark *s)
+{
+    for (size_t e = 0; e < s->elements; ++e)
+        fd_frac_free(&s->el[e].gl);
+    fd__free(&s->alloc, s->el);
+    fd__free(&s->alloc, s->mass);
+    fd__free(&s->alloc, s->piv);
+}
+
+static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_forcing *forcing,
+                                    double dt, const fd_alloc_fns *fns)
+{
+    const size_t n = sys->n;
+    fd_newmark *s = fns->malloc_fn(sizeof *s, fns->user);
+    if (!s)
+        return FD_ENOMEM;
+    memset(s, 0, sizeof *s);
+    s->alloc = *fns;
+    s->forcing = forcing;
+    s->h = dt;
+    s->newton_tol = 1e-12;
+    s->n = n;
+    /* 4 model + 4 state + 8 work arrays of n, and two n x n matrices. */
+    double *block = n <= SIZE_MAX / 8 / n ? fd__alloc_array(fns, 16 * n + 2 * n * n,
+                                                             sizeof(double))
+                                           : NULL;
+    s->piv = fd__alloc_array(fns, n, sizeof(size_t));
+    s->el = fd__alloc_array(fns, sys->elements ? sys->elements : 1, sizeof *s->el);
+    s->mass = block;
+    if (!block || !s->piv || !s->el) {
+        fd__free(fns, block);
+        s->mass = NULL;
+        newmark_release(s);
+        fns->free_fn(s, fns->user);
+        return FD_ENOMEM;
+    }
+    double *q = block;
+    double **arrays[] = {&s->mass, &s->p,         &s->x0, &s->v0, &s->x, &s->v,
+                         &s->a,    &s->load,      &s->load_next, &s->dp, &s->dx, &s->r,
+                         &s->delta, &s->xn,       &s->vn};
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; ++k)
+        *arrays[k] = q, q += n;
+    q += n; /* spare */
+    s->K = q, q += n * n;
+    s->J = q;
+    memcpy(s->mass, sys->mass, n * sizeof(double));
+    memcpy(s->p, sys->load, n * sizeof(double));
+    memcpy(s->x0, sys->x0, n * sizeof(double));
+    memcpy(s->v0, sys->v0, n * sizeof(double));
+    const fd_allocator hook = {*fns};
+    fd_status st = FD_OK;
+    for (size_t e = 0; e < sys->elements && st == FD_OK; ++e) {
+        const fd_element *src = &sys->element[e];
+        nm_element *el = &s->el[e];
+        *el = (nm_element){src->kind, src->a, src->b, src->k, src->e3, src->c, src->fn,
+                           src->user, NULL, 0.0, 0.0, 0.0, 0.0};
+        ++s->elements;
+        s->nonlinear |= src->kind == FD_ELEMENT_USER ||
+                        (src->kind == FD_ELEMENT_SPRING && src->e3 != 0.0);
+        s->tangents |= src->kind == FD_ELEMENT_USER || src->kind == FD_ELEMENT_SPRING;
+        if (src->kind != FD_ELEMENT_SPRINGPOT)
+            continue;
+        double alpha = 0.0;
+        fd_frac_alpha(src->op, &alpha);
+        /* The history lives in our own GL operator, made with our allocator. */
+        st = fd_frac_create_gl(&el->gl, alpha, &hook);
+        el->ch = src->c * pow(dt, -alpha);
+        el->d0 = fd__system_deformation(sys->x0, src->a, src->b);
+    }
+    if (st == FD_OK)
+        st = newmark_start(s);
+    if (st != FD_OK) {
+        newmark_release(s);
+        fns->free_fn(s, fns->user);
+        return st;
+    }
+    *out = s;
+    return FD_OK;
 }
 
 fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model, fd_forcing *forcing,
@@ -63,30 +341,39 @@ fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model, fd_forcin
         return FD_ENOTFINITE;
     if (!(dt > 0.0))
         return FD_EDOMAIN;
-    if (model->op->ops->backend != FD_FRAC_GL)
+    fd_frac_backend backend = FD_FRAC_MAXWELL;
+    fd_frac_get_backend(model->op, &backend);
+    if (backend != FD_FRAC_GL)
         return FD_EBACKEND;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    fd_newmark *s = fns.malloc_fn(sizeof *s, fns.user);
-    if (!s)
-        return FD_ENOMEM;
-    /* The history lives in our own GL operator, made with our allocator. */
-    fd_status st = fd_frac_create_gl(&s->gl, model->op->alpha, alloc);
-    if (st != FD_OK) {
-        fns.free_fn(s, fns.user);
+    fd_system *sys = NULL;
+    fd_status st = fd__system_from_duffing(model, &fns, &sys);
+    if (st == FD_OK)
+        st = newmark_for_system(out, sys, forcing, dt, &fns);
+    fd_system_free(&sys);
+    return st;
+}
+
+fd_status fd_newmark_create_system(fd_newmark **out, const fd_system *system, fd_forcing *forcing,
+                                   double dt, const fd_allocator *alloc)
+{
+    if (!out || !system)
+        return FD_ENULL;
+    if (!isfinite(dt))
+        return FD_ENOTFINITE;
+    if (!(dt > 0.0))
+        return FD_EDOMAIN;
+    fd_frac_backend backend = FD_FRAC_MAXWELL;
+    fd_status st = fd_system_backend(system, &backend);
+    if (st != FD_OK)
         return st;
-    }
-    s->alloc = fns;
-    s->model = *model;
-    s->model.op = NULL;
-    s->forcing = forcing;
-    s->h = dt;
-    s->ch = model->c * pow(dt, -model->op->alpha);
-    s->newton_iter = 0;
-    s->newton_tol = 1e-12;
-    newmark_start(s);
-    *out = s;
-    return FD_OK;
+    for (size_t e = 0; e < system->elements; ++e)
+        if (system->element[e].kind == FD_ELEMENT_SPRINGPOT && backend != FD_FRAC_GL)
+            return FD_EBACKEND;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    return newmark_for_system(out, system, forcing, dt, &fns);
 }
 
 void fd_newmark_free(fd_newmark **stepper)
@@ -95,7 +382,7 @@ void fd_newmark_free(fd_newmark **stepper)
         return;
     fd_newmark *s = *stepper;
     const fd_alloc_fns fns = s->alloc;
-    fd_frac_free(&s->gl);
+    newmark_release(s);
     fns.free_fn(s, fns.user);
     *stepper = NULL;
 }
@@ -134,57 +421,160 @@ fd_status fd_newmark_reset(fd_newmark *stepper)
 {
     if (!stepper)
         return FD_ENULL;
-    newmark_start(stepper);
-    return FD_OK;
+    return newmark_start(stepper);
+}
+
+/* ---- One step ---- */
+
+/* r = K_lin dx + sum_nonlinear (f(new) - f(old)) - dp: the residual of the
+ * incremental equations for the increment dx (springs, user elements exact). */
+static int residual(fd_newmark *s, double t_next)
+{
+    const size_t n = s->n;
+    const double h = s->h;
+    for (size_t i = 0; i < n; ++i) {
+        double acc = 0.0;
+        for (size_t j = 0; j < n; ++j)
+            acc += s->K[i * n + j] * s->dx[j];
+        s->r[i] = acc;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        s->xn[i] = s->x[i] + s->dx[i];
+        s->vn[i] = s->v[i] + (3.0 * s->dx[i] / h - 3.0 * s->v[i] - 0.5 * h * s->a[i]);
+    }
+    for (size_t e = 0; e < s->elements; ++e) {
+        const nm_element *el = &s->el[e];
+        if (el->kind != FD_ELEMENT_SPRING && el->kind != FD_ELEMENT_USER)
+            continue;
+        double f_new, f_old, kf, cf;
+        if (element_force(el, fd__system_deformation(s->xn, el->a, el->b),
+                          fd__system_deformation(s->vn, el->a, el->b), t_next, &f_new, &kf,
+                          &cf) != 0 ||
+            element_force(el, fd__system_deformation(s->x, el->a, el->b),
+                          fd__system_deformation(s->v, el->a, el->b), t_next - h, &f_old, &kf,
+                          &cf) != 0)
+            return 1;
+        push(s->r, el->a, el->b, f_new);
+        push(s->r, el->a, el->b, -f_old);
+    }
+    for (size_t i = 0; i < n; ++i)
+        s->r[i] -= s->dp[i];
+    return 0;
+}
+
+/* Newton's correction of dx: at most newton_iter iterations. */
+static int newton(fd_newmark *s, double t_next)
+{
+    const size_t n = s->n;
+    for (unsigned it = 0; it < s->newton_iter; ++it) {
+        if (residual(s, t_next))
+            return 1;
+        linear_stiffness(s, s->J);
+        if (add_tangents(s, s->xn, s->vn, t_next, s->J))
+            return 1;
+        if (!lu_factor(s->J, s->piv, n))
+            return 0; /* a singular Jacobian: keep the tangent increment */
+        memcpy(s->delta, s->r, n * sizeof(double));
+        lu_solve(s->J, s->piv, n, s->delta);
+        double dmax = 0.0, xmax = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            s->dx[i] -= s->delta[i];
+            dmax = fmax(dmax, fabs(s->delta[i]));
+            xmax = fmax(xmax, fabs(s->dx[i]));
+        }
+        if (dmax <= s->newton_tol * xmax)
+            break;
+    }
+    return 0;
 }
 
 fd_status fd_newmark_step(fd_newmark *s)
 {
     if (!s)
         return FD_ENULL;
-    fd_status st = fd__gl_reserve(s->gl);
-    if (st != FD_OK)
-        return st;
-    const double h = s->h, ch = s->ch, g0 = 1.0;
-    const fd_duffing *m = &s->model;
-    const double memory_next = fd__gl_memory(s->gl); /* R_{i+1}: the one sum */
-    const double pseudo_force = memory_next - s->memory; /* P_i, eq. (10) */
-    const double load_next = load_at(s, s->i + 1);
-    const double dload = load_next - s->load;
-
-    /* Eqs. (11)-(13): one solve with the tangent stiffness at x_i. */
-    const double inertia = 6.0 / (h * h) + ch * g0;
-    const double dp = dload - ch * pseudo_force + 6.0 * s->v / h + 3.0 * s->a;
-    double dx = dp / (fd__duffing_stiffness(m, s->x) + inertia);
-
-    /* Optional Newton correction: the residual of eq. (9) with the exact
-     * spring increment q(x_i + dx) - q(x_i) instead of k_i dx. */
-    if (s->newton_iter > 0) {
-        const double q_i = fd__duffing_spring(m, s->x);
-        for (unsigned it = 0; it < s->newton_iter; ++it) {
-            const double r = inertia * dx + fd__duffing_spring(m, s->x + dx) - q_i - dp;
-            const double delta = r / (inertia + fd__duffing_stiffness(m, s->x + dx));
-            dx -= delta;
-            if (fabs(delta) <= s->newton_tol * fabs(dx))
-                break;
+    if (s->cancelled)
+        return FD_ECANCELLED;
+    for (size_t e = 0; e < s->elements; ++e)
+        if (s->el[e].gl) {
+            const fd_status st = fd__gl_reserve(s->el[e].gl);
+            if (st != FD_OK)
+                return st;
+        }
+    const size_t n = s->n;
+    const double h = s->h, t = (double)s->i * h, t_next = (double)(s->i + 1) * h;
+    for (size_t e = 0; e < s->elements; ++e)
+        if (s->el[e].gl)
+            s->el[e].memory_next = fd__gl_memory(s->el[e].gl); /* R_{i+1}: the one sum */
+    const double w_next = s->forcing ? fd__forcing_node_load(s->forcing, s->i + 1, h) : 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        s->load_next[i] = s->forcing ? s->p[i] * w_next : 0.0;
+        s->dp[i] = s->load_next[i] - s->load[i];
+    }
+    /* Eqs. (12)-(13): dp = p dw - c h^-a P + M (6 v / h + 3 a) + dashpots. */
+    for (size_t e = 0; e < s->elements; ++e) {
+        const nm_element *el = &s->el[e];
+        if (el->kind == FD_ELEMENT_SPRINGPOT)
+            push(s->dp, el->a, el->b, -(el->ch * (el->memory_next - el->memory)));
+    }
+    for (size_t i = 0; i < n; ++i) {
+        s->dp[i] += s->mass[i] * (6.0 * s->v[i] / h);
+        s->dp[i] += s->mass[i] * (3.0 * s->a[i]);
+    }
+    for (size_t e = 0; e < s->elements; ++e) {
+        const nm_element *el = &s->el[e];
+        double f, kf, cf;
+        if (el->kind == FD_ELEMENT_DASHPOT)
+            cf = el->c;
+        else if (el->kind == FD_ELEMENT_USER &&
+                 element_force(el, fd__system_deformation(s->x, el->a, el->b),
+                               fd__system_deformation(s->v, el->a, el->b), t, &f, &kf,
+                               &cf) != 0)
+            return FD_ECANCELLED;
+        else if (el->kind != FD_ELEMENT_USER)
+            continue;
+        push(s->dp, el->a, el->b,
+             cf * (3.0 * fd__system_deformation(s->v, el->a, el->b) +
+                   0.5 * h * fd__system_deformation(s->a, el->a, el->b)));
+    }
+    /* One solve with the tangent at t_i. */
+    if (!s->factored || s->nonlinear) {
+        linear_stiffness(s, s->J);
+        if (add_tangents(s, s->x, s->v, t, s->J)) /* constant without e3 and users */
+            return FD_ECANCELLED;
+        if (!lu_factor(s->J, s->piv, n))
+            return FD_EDIVERGED; /* a singular tangent: the motion cannot go on */
+        s->factored = !s->nonlinear;
+    }
+    memcpy(s->dx, s->dp, n * sizeof(double));
+    lu_solve(s->J, s->piv, n, s->dx);
+    /* Newton as the Duffing model always had it: on whenever asked for,
+     * even on a linear spring (then it changes dx only by rounding). */
+    if (s->newton_iter > 0 && s->tangents) {
+        linear_stiffness(s, s->K);
+        if (newton(s, t_next))
+            return FD_ECANCELLED;
+        s->factored = 0; /* J now holds the last Jacobian */
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const double dv = 3.0 * s->dx[i] / h - 3.0 * s->v[i] - 0.5 * h * s->a[i]; /* eq. (14) */
+        s->xn[i] = s->x[i] + s->dx[i];
+        s->vn[i] = s->v[i] + dv;
+    }
+    /* Accelerations from the equations at t_{i+1}, with S_{i+1} =
+     * g_0 (d_{i+1} - d_0) + R_{i+1}. */
+    if (accelerations(s, s->load_next, s->xn, s->vn, t_next, 1, s->a) != 0)
+        return FD_ECANCELLED; /* a is garbage now: the stepper is spent */
+    for (size_t e = 0; e < s->elements; ++e) {
+        nm_element *el = &s->el[e];
+        if (el->gl) {
+            fd__gl_append(el->gl, fd__system_deformation(s->xn, el->a, el->b));
+            el->memory = el->memory_next;
         }
     }
-
-    const double dv = 3.0 * dx / h - 3.0 * s->v - 0.5 * h * s->a; /* eq. (14) */
-    const double x_next = s->x + dx;
-    /* Acceleration from the equation of motion at t_{i+1}, with
-     * S_{i+1} = g_0 d_{i+1} + R_{i+1}. */
-    const double d_next = x_next - m->x0;
-    const double a_next =
-        load_next - ch * (g0 * d_next + memory_next) - fd__duffing_spring(m, x_next);
-
-    fd__gl_append(s->gl, x_next);
+    memcpy(s->x, s->xn, n * sizeof(double));
+    memcpy(s->v, s->vn, n * sizeof(double));
+    memcpy(s->load, s->load_next, n * sizeof(double));
     s->i += 1;
-    s->x = x_next;
-    s->v += dv;
-    s->a = a_next;
-    s->load = load_next;
-    s->memory = memory_next;
     return FD_OK;
 }
 
@@ -196,10 +586,28 @@ fd_status fd_newmark_state(const fd_newmark *stepper, double *t, double *x, doub
     if (t)
         *t = (double)stepper->i * stepper->h;
     if (x)
-        *x = stepper->x;
+        *x = stepper->x[0];
     if (v)
-        *v = stepper->v;
+        *v = stepper->v[0];
     if (a)
-        *a = stepper->a;
+        *a = stepper->a[0];
+    return FD_OK;
+}
+
+fd_status fd_newmark_system_state(const fd_newmark *s, double *t, size_t dofs, double *x,
+                                  double *v, double *a)
+{
+    if (!s)
+        return FD_ENULL;
+    if (dofs != s->n)
+        return FD_ESIZE;
+    if (t)
+        *t = (double)s->i * s->h;
+    if (x)
+        memcpy(x, s->x, dofs * sizeof(double));
+    if (v)
+        memcpy(v, s->v, dofs * sizeof(double));
+    if (a)
+        memcpy(a, s->a, dofs * sizeof(double));
     return FD_OK;
 }

@@ -6,47 +6,32 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "../forcing/forcing_impl.h"
-#include "../frac/frac_impl.h"
 #include "../model/duffing_impl.h"
-#include "bank_kernel.h"
 #include "fracdamp/rk4.h"
+#include "system_kernel.h"
 
 struct fd_rk4 {
     fd_alloc_fns alloc;
     size_t dim;
     fd_ode_fn rhs;
     void *user;
-    /* One block: k1..k4, the stage point, and for Duffing the bank arrays. */
+    /* A user system: one block of k1..k4 and the stage point. */
     double *k1, *k2, *k3, *k4, *stage;
-    fd_bank_system duffing;
-    fd_bank_rk4 kernel;  /* the fused step (bank_kernel.h) */
-    fd_forcing *forcing; /* borrowed; NULL = no load */
+    /* A model (a Duffing oscillator or an fd_system): compiled for RK4. */
+    fd_syskernel *sys;
 };
 
-/* z' for the Duffing + Maxwell system under the given load s f. */
-static void duffing_deriv(const fd_bank_system *d, double load, const double *z, double *dz)
+/* Allocate the stepper with its five work arrays. */
+static fd_status rk4_new(fd_rk4 **out, size_t dim, const fd_allocator *alloc)
 {
-    const double v = z[1];
-    dz[0] = v;
-    dz[1] = fd__bank_accel(d, load, z[0], v, z + 2);
-    const double *u = z + 2;
-    double *du = dz + 2;
-    for (size_t j = 0; j < d->n; ++j)
-        du[j] = v - d->rate[j] * u[j];
-}
-
-/* Allocate the stepper with `extra` more doubles after the five work arrays. */
-static fd_status rk4_new(fd_rk4 **out, size_t dim, size_t extra, const fd_allocator *alloc)
-{
-    if (dim > (SIZE_MAX / sizeof(double) - extra) / 5)
+    if (dim > SIZE_MAX / sizeof(double) / 5)
         return FD_ESIZE;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_rk4 *s = fns.malloc_fn(sizeof *s, fns.user);
     if (!s)
         return FD_ENOMEM;
-    double *block = fd__alloc_array(&fns, 5 * dim + extra, sizeof(double));
+    double *block = fd__alloc_array(&fns, 5 * dim, sizeof(double));
     if (!block) {
         fns.free_fn(s, fns.user);
         return FD_ENOMEM;
@@ -71,11 +56,30 @@ fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
     if (dim == 0)
         return FD_ESIZE;
     fd_rk4 *s;
-    fd_status st = rk4_new(&s, dim, 0, alloc);
+    fd_status st = rk4_new(&s, dim, alloc);
     if (st != FD_OK)
         return st;
     s->rhs = rhs;
     s->user = user;
+    *out = s;
+    return FD_OK;
+}
+
+/* A stepper around a compiled system. */
+static fd_status rk4_for_system(fd_rk4 **out, const fd_system *system, fd_forcing *forcing,
+                                const fd_alloc_fns *fns)
+{
+    fd_rk4 *s = fns->malloc_fn(sizeof *s, fns->user);
+    if (!s)
+        return FD_ENOMEM;
+    memset(s, 0, sizeof *s);
+    s->alloc = *fns;
+    fd_status st = fd__syskernel_create(&s->sys, system, FD_SK_RK4, forcing, fns);
+    if (st != FD_OK) {
+        fns->free_fn(s, fns->user);
+        return st;
+    }
+    s->dim = s->sys->dim;
     *out = s;
     return FD_OK;
 }
@@ -85,24 +89,28 @@ fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcin
 {
     if (!out || !model)
         return FD_ENULL;
-    const fd_frac *op = model->op;
-    if (op->ops->backend != FD_FRAC_MAXWELL)
+    fd_frac_backend backend = FD_FRAC_GL;
+    fd_frac_get_backend(model->op, &backend);
+    if (backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
-    const size_t n = op->b.mw.n;
-    fd_rk4 *s;
-    if (n > SIZE_MAX / sizeof(double) / 16)
-        return FD_ESIZE;
-    fd_status st = rk4_new(&s, 2 + n, 2 * n + FD_BANK_RK4_COEFS(n), alloc);
-    if (st != FD_OK)
-        return st;
-    double *rate = s->k1 + 5 * s->dim;
-    fd__bank_system_init(&s->duffing, model, rate, rate + n);
-    fd__bank_rk4_init(&s->kernel, n, rate + 2 * n);
-    s->forcing = forcing;
-    s->rhs = NULL; /* marks the built-in Duffing system */
-    s->user = &s->duffing;
-    *out = s;
-    return FD_OK;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_system *system = NULL;
+    fd_status st = fd__system_from_duffing(model, &fns, &system);
+    if (st == FD_OK)
+        st = rk4_for_system(out, system, forcing, &fns);
+    fd_system_free(&system);
+    return st;
+}
+
+fd_status fd_rk4_create_system(fd_rk4 **out, const fd_system *system, fd_forcing *forcing,
+                               const fd_allocator *alloc)
+{
+    if (!out || !system)
+        return FD_ENULL;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    return rk4_for_system(out, system, forcing, &fns);
 }
 
 void fd_rk4_free(fd_rk4 **stepper)
@@ -111,6 +119,7 @@ void fd_rk4_free(fd_rk4 **stepper)
         return;
     fd_rk4 *s = *stepper;
     const fd_alloc_fns fns = s->alloc;
+    fd__syskernel_free(&s->sys);
     fd__free(&fns, s->k1);
     fns.free_fn(s, fns.user);
     *stepper = NULL;
@@ -132,39 +141,6 @@ static void rk4_combine(size_t dim, double h, const double *k1, const double *k2
         z[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
 }
 
-/* The Duffing system: its three loads (t, t + h/2, t + h) are fetched once
- * per step through the forcing's per-step path (grid cache for spectral
- * noise, the held value for white noise). */
-static void rk4_duffing_step(fd_rk4 *s, double t, double h, double *z)
-{
-    const fd_bank_system *d = &s->duffing;
-    const size_t dim = s->dim;
-    const double half = 0.5 * h;
-    double load[3] = {0.0, 0.0, 0.0};
-    if (s->forcing) {
-        fd__forcing_step_loads(s->forcing, t, h, load);
-        for (int k = 0; k < 3; ++k)
-            load[k] *= d->load_scale;
-    }
-    if (s->kernel.simd != FD_SIMD_REFERENCE) {
-        fd__bank_rk4_step(&s->kernel, d, load, h, z);
-        return;
-    }
-    /* The textbook form, kept as the reference the fused step is tested
-     * against (FRACDAMP_KERNEL=reference). */
-    duffing_deriv(d, load[0], z, s->k1);
-    for (size_t j = 0; j < dim; ++j)
-        s->stage[j] = z[j] + half * s->k1[j];
-    duffing_deriv(d, load[1], s->stage, s->k2);
-    for (size_t j = 0; j < dim; ++j)
-        s->stage[j] = z[j] + half * s->k2[j];
-    duffing_deriv(d, load[1], s->stage, s->k3);
-    for (size_t j = 0; j < dim; ++j)
-        s->stage[j] = z[j] + h * s->k3[j];
-    duffing_deriv(d, load[2], s->stage, s->k4);
-    rk4_combine(dim, h, s->k1, s->k2, s->k3, s->k4, z);
-}
-
 fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
 {
     if (!s || !z)
@@ -173,12 +149,10 @@ fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
         return FD_ENOTFINITE;
     if (!(h > 0.0))
         return FD_EDOMAIN;
+    if (s->sys)
+        return fd__syskernel_step(s->sys, t, h, z);
     const size_t dim = s->dim;
     const double half = 0.5 * h;
-    if (!s->rhs) {
-        rk4_duffing_step(s, t, h, z);
-        return FD_OK;
-    }
     if (s->rhs(t, z, s->k1, s->user))
         return FD_ECANCELLED;
     for (size_t j = 0; j < dim; ++j)

@@ -25,8 +25,10 @@ static_libs=$(pkg-config --static --libs fracdamp)
 libdir=$(pkg-config --variable=libdir fracdamp)
 # pkgconf already applies the sysroot to variables.
 
-# Installed layout: real file, soname link, development link.
-[ -f "$libdir/libfracdamp.so.1.0.0" ] && [ -L "$libdir/libfracdamp.so.1" ] &&
+# Installed layout: real file (named by the version pkg-config reports),
+# soname link, development link.
+version=$(pkg-config --modversion fracdamp)
+[ -f "$libdir/libfracdamp.so.$version" ] && [ -L "$libdir/libfracdamp.so.1" ] &&
     [ -L "$libdir/libfracdamp.so" ] && [ -f "$libdir/libfracdamp.a" ] ||
     { echo "unexpected library layout in $libdir:"; ls -l "$libdir"; exit 1; }
 incdir=$(dirname "$(find "$root" -path '*/fracdamp/fracdamp.h' | head -n 1)")

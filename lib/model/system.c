@@ -1,0 +1,441 @@
+/* SPDX-License-Identifier: MIT */
+/* The structural model of system.h: DOFs, elements, load vector, observed
+ * quantities, and its exact linear frequency response. */
+#include <complex.h>
+#include <math.h>
+#include <string.h>
+
+#include "../core/constants.h"
+#include "duffing_impl.h"
+#include "system_impl.h"
+
+fd_status fd_system_create(fd_system **out, size_t dofs, const fd_allocator *alloc)
+{
+    if (!out)
+        return FD_ENULL;
+    if (dofs == 0 || dofs > FD_SYSTEM_MAX_DOFS)
+        return FD_ESIZE;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_system *s = fns.malloc_fn(sizeof *s, fns.user);
+    if (!s)
+        return FD_ENOMEM;
+    double *block = fd__alloc_array(&fns, dofs, 4 * sizeof(double));
+    if (!block) {
+        fns.free_fn(s, fns.user);
+        return FD_ENOMEM;
+    }
+    *s = (fd_system){
+        .alloc = fns,
+        .n = dofs,
+        .mass = block,
+        .x0 = block + dofs,
+        .v0 = block + 2 * dofs,
+        .load = block + 3 * dofs,
+    };
+    for (size_t i = 0; i < dofs; ++i) {
+        s->mass[i] = 1.0;
+        s->x0[i] = s->v0[i] = s->load[i] = 0.0;
+    }
+    *out = s;
+    return FD_OK;
+}
+
+void fd_system_free(fd_system **system)
+{
+    if (!system || !*system)
+        return;
+    fd_system *s = *system;
+    const fd_alloc_fns fns = s->alloc;
+    for (size_t e = 0; e < s->elements; ++e)
+        fd_frac_free(&s->element[e].op);
+    fd__free(&fns, s->element);
+    fd__free(&fns, s->observed);
+    fd__free(&fns, s->mass);
+    fns.free_fn(s, fns.user);
+    *system = NULL;
+}
+
+fd_status fd_system_set_mass(fd_system *s, size_t dof, double mass)
+{
+    if (!s)
+        return FD_ENULL;
+    if (dof >= s->n)
+        return FD_ESIZE;
+    if (!isfinite(mass))
+        return FD_ENOTFINITE;
+    if (!(mass > 0.0))
+        return FD_EDOMAIN;
+    s->mass[dof] = mass;
+    return FD_OK;
+}
+
+fd_status fd_system_set_initial(fd_system *s, size_t dof, double x0, double v0)
+{
+    if (!s)
+        return FD_ENULL;
+    if (dof >= s->n)
+        return FD_ESIZE;
+    if (!isfinite(x0) || !isfinite(v0))
+        return FD_ENOTFINITE;
+    s->x0[dof] = x0;
+    s->v0[dof] = v0;
+    return FD_OK;
+}
+
+/* The two ends of an element or observed quantity: distinct, b may be ground. */
+static fd_status check_ends(const fd_system *s, size_t a, size_t b)
+{
+    if (a >= s->n || (b != FD_GROUND && b >= s->n) || a == b)
+        return FD_ESIZE;
+    return FD_OK;
+}
+
+/* Append `el` (its operator already owned by the caller's copy). */
+static fd_status add_element(fd_system *s, const fd_element *el)
+{
+    if (s->elements == s->element_cap) {
+        const size_t cap = s->element_cap ? 2 * s->element_cap : 8;
+        fd_element *grown = fd__realloc_array(&s->alloc, s->element, cap, sizeof *grown);
+        if (!grown)
+            return FD_ENOMEM;
+        s->element = grown;
+        s->element_cap = cap;
+    }
+    s->element[s->elements++] = *el;
+    return FD_OK;
+}
+
+fd_status fd_system_add_spring(fd_system *s, size_t a, size_t b, double k, double e3)
+{
+    if (!s)
+        return FD_ENULL;
+    fd_status st = check_ends(s, a, b);
+    if (st != FD_OK)
+        return st;
+    if (!isfinite(k) || !isfinite(e3))
+        return FD_ENOTFINITE;
+    if (k < 0.0)
+        return FD_EDOMAIN;
+    const fd_element el = {.kind = FD_ELEMENT_SPRING, .a = a, .b = b, .k = k, .e3 = e3};
+    return add_element(s, &el);
+}
+
+fd_status fd_system_add_dashpot(fd_system *s, size_t a, size_t b, double c)
+{
+    if (!s)
+        return FD_ENULL;
+    fd_status st = check_ends(s, a, b);
+    if (st != FD_OK)
+        return st;
+    if (!isfinite(c))
+        return FD_ENOTFINITE;
+    if (c < 0.0)
+        return FD_EDOMAIN;
+    const fd_element el = {.kind = FD_ELEMENT_DASHPOT, .a = a, .b = b, .c = c};
+    return add_element(s, &el);
+}
+
+fd_status fd_system_add_springpot(fd_system *s, size_t a, size_t b, double c, const fd_frac *op)
+{
+    if (!s || !op)
+        return FD_ENULL;
+    fd_status st = check_ends(s, a, b);
+    if (st != FD_OK)
+        return st;
+    if (!isfinite(c))
+        return FD_ENOTFINITE;
+    if (c < 0.0)
+        return FD_EDOMAIN;
+    fd_element el = {.kind = FD_ELEMENT_SPRINGPOT, .a = a, .b = b, .c = c};
+    st = fd_frac_clone(op, &el.op);
+    if (st == FD_OK)
+        st = add_element(s, &el);
+    if (st != FD_OK)
+        fd_frac_free(&el.op);
+    return st;
+}
+
+fd_status fd_system_add_element(fd_system *s, size_t a, size_t b, fd_element_fn fn, void *user)
+{
+    if (!s || !fn)
+        return FD_ENULL;
+    fd_status st = check_ends(s, a, b);
+    if (st != FD_OK)
+        return st;
+    const fd_element el = {.kind = FD_ELEMENT_USER, .a = a, .b = b, .fn = fn, .user = user};
+    return add_element(s, &el);
+}
+
+fd_status fd_system_add_load(fd_system *s, size_t dof, double p)
+{
+    if (!s)
+        return FD_ENULL;
+    if (dof >= s->n)
+        return FD_ESIZE;
+    if (!isfinite(p) || !isfinite(s->load[dof] + p))
+        return FD_ENOTFINITE;
+    s->load[dof] += p;
+    return FD_OK;
+}
+
+fd_status fd_system_add_base(fd_system *s)
+{
+    if (!s)
+        return FD_ENULL;
+    for (size_t i = 0; i < s->n; ++i)
+        if (!isfinite(s->load[i] - s->mass[i]))
+            return FD_ENOTFINITE;
+    for (size_t i = 0; i < s->n; ++i)
+        s->load[i] -= s->mass[i];
+    return FD_OK;
+}
+
+fd_status fd_system_add_observed(fd_system *s, size_t a, size_t b)
+{
+    if (!s)
+        return FD_ENULL;
+    fd_status st = check_ends(s, a, b);
+    if (st != FD_OK)
+        return st;
+    if (s->observed_count == s->observed_cap) {
+        const size_t cap = s->observed_cap ? 2 * s->observed_cap : 8;
+        size_t *grown = fd__realloc_array(&s->alloc, s->observed, cap, 2 * sizeof *grown);
+        if (!grown)
+            return FD_ENOMEM;
+        s->observed = grown;
+        s->observed_cap = cap;
+    }
+    s->observed[2 * s->observed_count] = a;
+    s->observed[2 * s->observed_count + 1] = b;
+    ++s->observed_count;
+    return FD_OK;
+}
+
+fd_status fd_system_dofs(const fd_system *s, size_t *dofs)
+{
+    if (!s || !dofs)
+        return FD_ENULL;
+    *dofs = s->n;
+    return FD_OK;
+}
+
+fd_status fd_system_observed(const fd_system *s, size_t *count)
+{
+    if (!s || !count)
+        return FD_ENULL;
+    *count = s->observed_count;
+    return FD_OK;
+}
+
+fd_status fd_system_elements(const fd_system *s, size_t *count)
+{
+    if (!s || !count)
+        return FD_ENULL;
+    *count = s->elements;
+    return FD_OK;
+}
+
+fd_status fd_system_state_size(const fd_system *s, size_t *dim)
+{
+    if (!s || !dim)
+        return FD_ENULL;
+    size_t total = 2 * s->n;
+    for (size_t e = 0; e < s->elements; ++e) {
+        size_t states = 0;
+        if (s->element[e].kind == FD_ELEMENT_SPRINGPOT)
+            fd_frac_states(s->element[e].op, &states);
+        total += states; /* GL reports 0 */
+    }
+    *dim = total;
+    return FD_OK;
+}
+
+fd_status fd_system_initial_state(const fd_system *s, size_t dim, double *z)
+{
+    if (!s || !z)
+        return FD_ENULL;
+    size_t expect = 0;
+    fd_system_state_size(s, &expect);
+    if (dim != expect)
+        return FD_ESIZE;
+    for (size_t i = 0; i < s->n; ++i) {
+        z[i] = s->x0[i];
+        z[s->n + i] = s->v0[i];
+    }
+    for (size_t j = 2 * s->n; j < dim; ++j)
+        z[j] = 0.0;
+    return FD_OK;
+}
+
+fd_status fd_system_backend(const fd_system *s, fd_frac_backend *backend)
+{
+    if (!s || !backend)
+        return FD_ENULL;
+    int maxwell = 0, gl = 0;
+    for (size_t e = 0; e < s->elements; ++e) {
+        if (s->element[e].kind != FD_ELEMENT_SPRINGPOT)
+            continue;
+        fd_frac_backend b = FD_FRAC_MAXWELL;
+        fd_frac_get_backend(s->element[e].op, &b);
+        maxwell |= b == FD_FRAC_MAXWELL;
+        gl |= b == FD_FRAC_GL;
+    }
+    if (maxwell && gl)
+        return FD_EBACKEND;
+    *backend = gl ? FD_FRAC_GL : FD_FRAC_MAXWELL;
+    return FD_OK;
+}
+
+/* ---- Frequency response ---- */
+
+/* A springpot's (i w)^a: the true one, or its bank's approximation. */
+static double complex springpot_response(const fd_element *el, double omega, int exact)
+{
+    fd_frac_backend backend = FD_FRAC_GL;
+    fd_frac_get_backend(el->op, &backend);
+    if (!exact && backend == FD_FRAC_MAXWELL) {
+        double re = 0.0, im = 0.0;
+        fd_frac_maxwell_response(el->op, omega, &re, &im);
+        return re + I * im;
+    }
+    double a = 0.0;
+    fd_frac_alpha(el->op, &a);
+    if (omega == 0.0)
+        return 0.0;
+    const double mag = pow(omega, a);
+    return mag * cos(0.5 * a * FD_PI) + I * (mag * sin(0.5 * a * FD_PI));
+}
+
+/* Add stiffness `k` between a and b to the n x n matrix Z (row-major). */
+static void stamp(double complex *Z, size_t n, size_t a, size_t b, double complex k)
+{
+    Z[a * n + a] += k;
+    if (b == FD_GROUND)
+        return;
+    Z[b * n + b] += k;
+    Z[a * n + b] -= k;
+    Z[b * n + a] -= k;
+}
+
+/* Solve Z X = rhs in place (Gaussian elimination, partial pivoting); 0 if
+ * Z is singular. */
+static int solve_complex(double complex *Z, double complex *x, size_t n)
+{
+    for (size_t k = 0; k < n; ++k) {
+        size_t piv = k;
+        for (size_t i = k + 1; i < n; ++i)
+            if (cabs(Z[i * n + k]) > cabs(Z[piv * n + k]))
+                piv = i;
+        if (!(cabs(Z[piv * n + k]) > 0.0))
+            return 0;
+        if (piv != k) {
+            for (size_t j = 0; j < n; ++j) {
+                const double complex t = Z[k * n + j];
+                Z[k * n + j] = Z[piv * n + j];
+                Z[piv * n + j] = t;
+            }
+            const double complex t = x[k];
+            x[k] = x[piv];
+            x[piv] = t;
+        }
+        for (size_t i = k + 1; i < n; ++i) {
+            const double complex f = Z[i * n + k] / Z[k * n + k];
+            if (f == 0.0)
+                continue;
+            for (size_t j = k; j < n; ++j)
+                Z[i * n + j] -= f * Z[k * n + j];
+            x[i] -= f * x[k];
+        }
+    }
+    for (size_t k = n; k-- > 0;) {
+        double complex acc = x[k];
+        for (size_t j = k + 1; j < n; ++j)
+            acc -= Z[k * n + j] * x[j];
+        x[k] = acc / Z[k * n + k];
+    }
+    return 1;
+}
+
+fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t dofs,
+                             double *re, double *im)
+{
+    if (!s || !re || !im)
+        return FD_ENULL;
+    if (!isfinite(omega))
+        return FD_ENOTFINITE;
+    if (omega < 0.0)
+        return FD_EDOMAIN;
+    if (dofs != s->n)
+        return FD_ESIZE;
+    for (size_t e = 0; e < s->elements; ++e)
+        if (s->element[e].kind == FD_ELEMENT_USER)
+            return FD_EBACKEND;
+    const size_t n = s->n;
+    double complex *Z = fd__alloc_array(&s->alloc, n * n + n, sizeof *Z);
+    if (!Z || n > SIZE_MAX / n)
+        return FD_ENOMEM;
+    double complex *x = Z + n * n;
+    for (size_t i = 0; i < n * n; ++i)
+        Z[i] = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        Z[i * n + i] = -omega * omega * s->mass[i];
+        x[i] = s->load[i];
+    }
+    for (size_t e = 0; e < s->elements; ++e) {
+        const fd_element *el = &s->element[e];
+        double complex k = 0.0;
+        if (el->kind == FD_ELEMENT_SPRING)
+            k = el->k;
+        else if (el->kind == FD_ELEMENT_DASHPOT)
+            k = I * (omega * el->c);
+        else
+            k = el->c * springpot_response(el, omega, exact);
+        stamp(Z, n, el->a, el->b, k);
+    }
+    const int ok = solve_complex(Z, x, n);
+    if (ok)
+        for (size_t i = 0; i < n; ++i) {
+            re[i] = creal(x[i]);
+            im[i] = cimag(x[i]);
+        }
+    fd__free(&s->alloc, Z);
+    if (!ok)
+        return FD_EDOMAIN;
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(re[i]) || !isfinite(im[i]))
+            return FD_EDOMAIN;
+    return FD_OK;
+}
+
+/* ---- Duffing as a one-DOF system ---- */
+
+fd_status fd__system_from_duffing(const fd_duffing *model, const fd_alloc_fns *fns,
+                                  fd_system **out)
+{
+    const fd_allocator hook = {*fns};
+    fd_system *s = NULL;
+    fd_status st = fd_system_create(&s, 1, &hook);
+    if (st != FD_OK)
+        return st;
+    s->x0[0] = model->x0;
+    s->v0[0] = model->v0;
+    s->load[0] = model->load_scale;
+    /* Springpot first, then the spring: x'' = s f - c D^a x - q(x), the
+     * Duffing model's own order of operations. */
+    st = fd_system_add_springpot(s, 0, FD_GROUND, model->c, model->op);
+    if (st == FD_OK) {
+        const fd_element spring = {.kind = FD_ELEMENT_SPRING,
+                                   .a = 0,
+                                   .b = FD_GROUND,
+                                   .k = model->omega0 * model->omega0,
+                                   .e3 = model->eps};
+        st = add_element(s, &spring);
+    }
+    if (st != FD_OK) {
+        fd_system_free(&s);
+        return st;
+    }
+    *out = s;
+    return FD_OK;
+}

@@ -1,0 +1,50 @@
+/* SPDX-License-Identifier: MIT */
+/* Private: the structural model as the integrators read it. */
+#ifndef FD_SYSTEM_IMPL_H
+#define FD_SYSTEM_IMPL_H
+
+#include "../core/alloc_internal.h"
+#include "fracdamp/duffing.h"
+#include "fracdamp/system.h"
+
+typedef enum fd_element_kind {
+    FD_ELEMENT_SPRING,
+    FD_ELEMENT_DASHPOT,
+    FD_ELEMENT_SPRINGPOT,
+    FD_ELEMENT_USER,
+} fd_element_kind;
+
+typedef struct fd_element {
+    fd_element_kind kind;
+    size_t a, b;      /* DOFs; b may be FD_GROUND */
+    double k, e3, c;  /* spring k, e3; dashpot and springpot c */
+    fd_frac *op;      /* springpot: owned copy */
+    fd_element_fn fn; /* user */
+    void *user;
+} fd_element;
+
+struct fd_system {
+    fd_alloc_fns alloc;
+    size_t n;
+    double *mass, *x0, *v0, *load; /* one block of 4 n */
+    fd_element *element;
+    size_t elements, element_cap;
+    size_t *observed; /* pairs (a, b) */
+    size_t observed_count, observed_cap;
+};
+
+/* The deformation x_a - x_b of an element or observed quantity, in `x`. */
+static inline double fd__system_deformation(const double *x, size_t a, size_t b)
+{
+    return b == FD_GROUND ? x[a] : x[a] - x[b];
+}
+
+/* The one-DOF system of a Duffing model: mass 1, its springpot c D^a x
+ * (the model's operator) and its spring omega0^2 x + eps x^3 to the ground,
+ * in that order, load p = the model's load scale, its initial state. The
+ * integrators run Duffing models through this, so that there is one
+ * integration path. */
+fd_status fd__system_from_duffing(const fd_duffing *model, const fd_alloc_fns *fns,
+                                  fd_system **out);
+
+#endif /* FD_SYSTEM_IMPL_H */

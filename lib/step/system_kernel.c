@@ -1,0 +1,480 @@
+/* SPDX-License-Identifier: MIT */
+/* The explicit steppers' compiled system (system_kernel.h): its element
+ * forces, and one RK4 or ETD-RK4 step, fused or stage by stage (the
+ * reference, FRACDAMP_KERNEL=reference). The ETD-RK4 stages (Cox &
+ * Matthews 2002) on z' = L z + N(t, z), L = -r_j on the bank states and 0
+ * on (x, v), are documented in etd4.h; at L = 0 they are classic RK4, so x
+ * and v follow classic RK4 in both schemes. */
+#include "system_kernel.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "../forcing/forcing_impl.h"
+#include "bank_kernel.h"
+
+/* ---- Building ---- */
+
+/* Work arrays per DOF and per bank, in units of n and of banks. */
+#define DOF_ARRAYS 8  /* xs, v2, v3, v4, acc x 4 */
+#define BANK_ARRAYS 9 /* rate_d x 4, dots x 4, the stage bank force */
+
+static fd_status count(const fd_system *sys, size_t *banks, size_t *states)
+{
+    *banks = *states = 0;
+    for (size_t e = 0; e < sys->elements; ++e) {
+        const fd_element *el = &sys->element[e];
+        if (el->kind != FD_ELEMENT_SPRINGPOT)
+            continue;
+        fd_frac_backend backend = FD_FRAC_GL;
+        fd_frac_get_backend(el->op, &backend);
+        if (backend != FD_FRAC_MAXWELL)
+            return FD_EBACKEND;
+        size_t n = 0;
+        fd_frac_states(el->op, &n);
+        if (n > SIZE_MAX / 32 - *states)
+            return FD_ESIZE;
+        *states += n;
+        ++*banks;
+    }
+    return FD_OK;
+}
+
+/* Per-state doubles: rate, weight, the fused coefficients, and for ETD-RK4
+ * its stage coefficients and the reference form's three stage states. */
+static size_t per_state(fd_sk_scheme scheme)
+{
+    return 2 + FD_BANK_COEFS(1) + (scheme == FD_SK_ETD4 ? FD_BANK_ETD_COEFS(1) + 3 : 0);
+}
+
+fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_scheme scheme,
+                               fd_forcing *forcing, const fd_alloc_fns *fns)
+{
+    size_t banks, states;
+    fd_status st = count(sys, &banks, &states);
+    if (st != FD_OK)
+        return st;
+    const size_t n = sys->n, dim = 2 * n + states;
+    fd_syskernel *k = fns->malloc_fn(sizeof *k, fns->user);
+    if (!k)
+        return FD_ENOMEM;
+    memset(k, 0, sizeof *k);
+    k->alloc = *fns;
+    /* One block of doubles: 4 n model arrays, DOF work, bank work, the
+     * reference form's 5 dim, and the per-state arrays. */
+    const size_t doubles = (4 + DOF_ARRAYS) * n + BANK_ARRAYS * banks + 5 * dim +
+                           per_state(scheme) * states;
+    double *block = fd__alloc_array(fns, doubles, sizeof(double));
+    k->element = fd__alloc_array(fns, sys->elements ? sys->elements : 1, sizeof *k->element);
+    k->bank = fd__alloc_array(fns, banks ? banks : 1, sizeof *k->bank);
+    if (!block || !k->element || !k->bank) {
+        fd__free(fns, block);
+        k->mass = NULL;
+        fd__syskernel_free(&k);
+        return FD_ENOMEM;
+    }
+    k->scheme = scheme;
+    k->simd = fd__simd_select();
+    k->n = n;
+    k->dim = dim;
+    k->forcing = forcing;
+    double *p = block;
+    k->mass = p, p += n;
+    k->load_p = p, p += n;
+    k->x0 = p, p += n;
+    k->v0 = p, p += n;
+    k->xs = p, p += n;
+    for (int s = 0; s < 4; ++s)
+        k->acc[s] = p, p += n;
+    k->vstage[0] = NULL; /* the step's own v */
+    for (int s = 1; s < 4; ++s)
+        k->vstage[s] = p, p += n;
+    for (int s = 0; s < 4; ++s)
+        k->rate_d[s] = p, p += banks;
+    k->dots = p, p += 4 * banks;
+    k->bank_force = p, p += banks;
+    k->k1 = p, p += dim;
+    k->k2 = p, p += dim;
+    k->k3 = p, p += dim;
+    k->k4 = p, p += dim;
+    k->stage = p, p += dim;
+    memcpy(k->mass, sys->mass, n * sizeof(double));
+    memcpy(k->load_p, sys->load, n * sizeof(double));
+    memcpy(k->x0, sys->x0, n * sizeof(double));
+    memcpy(k->v0, sys->v0, n * sizeof(double));
+
+    size_t offset = 0;
+    for (size_t e = 0; e < sys->elements; ++e) {
+        const fd_element *el = &sys->element[e];
+        fd_sk_element *ke = &k->element[e];
+        *ke = (fd_sk_element){el->kind, el->a, el->b, el->k, el->e3, el->c, 0, el->fn, el->user};
+        if (el->kind != FD_ELEMENT_SPRINGPOT)
+            continue;
+        ke->bank = k->banks;
+        fd_sk_bank *bk = &k->bank[k->banks++];
+        size_t m = 0;
+        fd_frac_states(el->op, &m);
+        *bk = (fd_sk_bank){.a = el->a, .b = el->b, .n = m, .offset = offset, .c = el->c};
+        bk->d0 = fd__system_deformation(sys->x0, el->a, el->b);
+        bk->rate = p, p += m;
+        bk->weight = p, p += m;
+        bk->coef = p, p += FD_BANK_COEFS(m);
+        if (scheme == FD_SK_ETD4)
+            bk->etd = p, p += FD_BANK_ETD_COEFS(m);
+        if (m > 0)
+            fd_frac_maxwell_coefficients(el->op, m, bk->rate, bk->weight);
+        fd_frac_maxwell_tails(el->op, &bk->k_elastic, &bk->k_viscous);
+        offset += m;
+    }
+    k->elements = sys->elements;
+    if (scheme == FD_SK_ETD4) {
+        k->ua = p, p += states;
+        k->ub = p, p += states;
+        k->uc = p, p += states;
+    }
+    *out = k;
+    return FD_OK;
+}
+
+void fd__syskernel_free(fd_syskernel **kp)
+{
+    if (!kp || !*kp)
+        return;
+    fd_syskernel *k = *kp;
+    const fd_alloc_fns fns = k->alloc;
+    fd__free(&fns, k->mass);
+    fd__free(&fns, k->element);
+    fd__free(&fns, k->bank);
+    fns.free_fn(k, fns.user);
+    *kp = NULL;
+}
+
+double fd__syskernel_fastest_rate(const fd_syskernel *k)
+{
+    double r = 0.0;
+    for (size_t b = 0; b < k->banks; ++b)
+        for (size_t j = 0; j < k->bank[b].n; ++j)
+            r = fmax(r, k->bank[b].rate[j]);
+    return r;
+}
+
+static void prepare(fd_syskernel *k, double h)
+{
+    for (size_t b = 0; b < k->banks; ++b) {
+        fd_sk_bank *bk = &k->bank[b];
+        if (k->scheme == FD_SK_RK4)
+            fd__bank_rk4_coefficients(bk->n, bk->rate, bk->weight, h, bk->coef, bk->sum);
+        else
+            fd__bank_etd4_coefficients(bk->n, bk->rate, bk->weight, h, bk->etd, bk->coef,
+                                       bk->sum);
+    }
+    k->h = h;
+}
+
+/* ---- Forces ---- */
+
+/* acc = M^-1 (p w - sum_e B_e^T f_e) at time t, displacements x, velocities
+ * v and bank forces S[b] = sum_j w_j u_j of each bank. The order of the
+ * operations - the load, then each element in turn, then the mass - is the
+ * Duffing model's for its one-DOF system. 1 if a user element stopped. */
+static int accelerations(const fd_syskernel *k, double w, double t, const double *x,
+                         const double *v, const double *S, double *acc)
+{
+    const size_t n = k->n;
+    for (size_t i = 0; i < n; ++i)
+        acc[i] = k->load_p[i] * w;
+    for (size_t e = 0; e < k->elements; ++e) {
+        const fd_sk_element *el = &k->element[e];
+        const double d = fd__system_deformation(x, el->a, el->b);
+        double f = 0.0;
+        switch (el->kind) {
+        case FD_ELEMENT_SPRING:
+            f = (el->k + el->e3 * d * d) * d;
+            break;
+        case FD_ELEMENT_DASHPOT:
+            f = el->c * fd__system_deformation(v, el->a, el->b);
+            break;
+        case FD_ELEMENT_SPRINGPOT: {
+            const fd_sk_bank *bk = &k->bank[el->bank];
+            const double dax = S[el->bank] + bk->k_elastic * (d - bk->d0) +
+                               bk->k_viscous * fd__system_deformation(v, el->a, el->b);
+            f = bk->c * dax;
+            break;
+        }
+        case FD_ELEMENT_USER:
+            if (el->fn(d, fd__system_deformation(v, el->a, el->b), t, &f, NULL, NULL,
+                       el->user) != 0)
+                return 1;
+            break;
+        }
+        acc[el->a] -= f;
+        if (el->b != FD_GROUND)
+            acc[el->b] += f;
+    }
+    for (size_t i = 0; i < n; ++i)
+        acc[i] /= k->mass[i];
+    return 0;
+}
+
+/* The deformation rate of every bank at velocities v. */
+static void bank_rates(const fd_syskernel *k, const double *v, double *rate_d)
+{
+    for (size_t b = 0; b < k->banks; ++b)
+        rate_d[b] = fd__system_deformation(v, k->bank[b].a, k->bank[b].b);
+}
+
+/* S[b] = sum_j w_j u_j of every bank, plainly (the reference form). */
+static void bank_sums(const fd_syskernel *k, const double *u, double *S)
+{
+    for (size_t b = 0; b < k->banks; ++b) {
+        const fd_sk_bank *bk = &k->bank[b];
+        double acc = 0.0;
+        for (size_t j = 0; j < bk->n; ++j)
+            acc += bk->weight[j] * u[bk->offset + j];
+        S[b] = acc;
+    }
+}
+
+/* The scaled load values at t, t + h/2, t + h: the forcing's per-step path. */
+static void step_loads(const fd_syskernel *k, double t, double h, double w[3])
+{
+    w[0] = w[1] = w[2] = 0.0;
+    if (k->forcing)
+        fd__forcing_step_loads(k->forcing, t, h, w);
+}
+
+/* x_i <- x_i + h/6 (v + 2 (v2 + v3) + v4), v likewise with the accelerations. */
+static void combine(fd_syskernel *k, double h, double *x, double *v)
+{
+    const double sixth = h / 6.0;
+    const double *v2 = k->vstage[1], *v3 = k->vstage[2], *v4 = k->vstage[3];
+    const double *a1 = k->acc[0], *a2 = k->acc[1], *a3 = k->acc[2], *a4 = k->acc[3];
+    for (size_t i = 0; i < k->n; ++i) {
+        x[i] = x[i] + sixth * (v[i] + 2.0 * (v2[i] + v3[i]) + v4[i]);
+        v[i] = v[i] + sixth * (a1[i] + 2.0 * (a2[i] + a3[i]) + a4[i]);
+    }
+}
+
+/* xs = x + c vin, vout = v + c a. */
+static void advance(size_t n, double c, const double *x, const double *vin, const double *v,
+                    const double *a, double *xs, double *vout)
+{
+    for (size_t i = 0; i < n; ++i) {
+        xs[i] = x[i] + c * vin[i];
+        vout[i] = v[i] + c * a[i];
+    }
+}
+
+/* ---- RK4, fused ---- */
+
+static fd_status rk4_fused(fd_syskernel *k, double t, double h, const double w[3], double *z)
+{
+    const size_t n = k->n, B = k->banks;
+    double *x = z, *v = z + n, *u = z + 2 * n;
+    double *d1 = k->rate_d[0], *d2 = k->rate_d[1], *d3 = k->rate_d[2], *d4 = k->rate_d[3];
+    double *v2 = k->vstage[1], *v3 = k->vstage[2], *v4 = k->vstage[3];
+    const double half = 0.5 * h;
+    double *force = k->bank_force;
+    for (size_t b = 0; b < B; ++b)
+        fd__bank_dots(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
+                      k->dots + 4 * b);
+    bank_rates(k, v, d1);
+    for (size_t b = 0; b < B; ++b)
+        force[b] = k->dots[4 * b];
+    if (accelerations(k, w[0], t, x, v, force, k->acc[0]))
+        return FD_ECANCELLED;
+    advance(n, half, x, v, v, k->acc[0], k->xs, v2);
+    bank_rates(k, v2, d2);
+    for (size_t b = 0; b < B; ++b)
+        force[b] = k->dots[4 * b + 1] + half * d1[b] * k->bank[b].sum[0];
+    if (accelerations(k, w[1], t + half, k->xs, v2, force, k->acc[1]))
+        return FD_ECANCELLED;
+    advance(n, half, x, v2, v, k->acc[1], k->xs, v3);
+    bank_rates(k, v3, d3);
+    for (size_t b = 0; b < B; ++b) {
+        const double *sum = k->bank[b].sum;
+        force[b] = k->dots[4 * b + 2] + half * d2[b] * sum[0] - 0.25 * h * h * d1[b] * sum[1];
+    }
+    if (accelerations(k, w[1], t + half, k->xs, v3, force, k->acc[2]))
+        return FD_ECANCELLED;
+    advance(n, h, x, v3, v, k->acc[2], k->xs, v4);
+    bank_rates(k, v4, d4);
+    for (size_t b = 0; b < B; ++b) {
+        const double *sum = k->bank[b].sum;
+        force[b] = k->dots[4 * b + 3] + h * d3[b] * sum[0] - half * h * d2[b] * sum[1] +
+                   0.25 * h * h * h * d1[b] * sum[2];
+    }
+    if (accelerations(k, w[2], t + h, k->xs, v4, force, k->acc[3]))
+        return FD_ECANCELLED;
+    const double sixth = h / 6.0;
+    for (size_t b = 0; b < B; ++b)
+        fd__bank_update(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef, d1[b],
+                        d2[b], d3[b], sixth * d4[b]);
+    combine(k, h, x, v);
+    return FD_OK;
+}
+
+/* ---- ETD-RK4, fused ---- */
+
+static fd_status etd4_fused(fd_syskernel *k, double t, double h, const double w[3], double *z)
+{
+    const size_t n = k->n, B = k->banks;
+    double *x = z, *v = z + n, *u = z + 2 * n;
+    double *d1 = k->rate_d[0], *da = k->rate_d[1], *db = k->rate_d[2], *dc = k->rate_d[3];
+    double *va = k->vstage[1], *vb = k->vstage[2], *vc = k->vstage[3];
+    double *force = k->bank_force;
+    const double half = 0.5 * h;
+    for (size_t b = 0; b < B; ++b)
+        fd__bank_dots(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
+                      k->dots + 4 * b);
+    bank_rates(k, v, d1);
+    for (size_t b = 0; b < B; ++b)
+        force[b] = k->dots[4 * b];
+    if (accelerations(k, w[0], t, x, v, force, k->acc[0]))
+        return FD_ECANCELLED;
+    advance(n, half, x, v, v, k->acc[0], k->xs, va);
+    bank_rates(k, va, da);
+    for (size_t b = 0; b < B; ++b)
+        force[b] = k->dots[4 * b + 1] + d1[b] * k->bank[b].sum[0];
+    if (accelerations(k, w[1], t + half, k->xs, va, force, k->acc[1]))
+        return FD_ECANCELLED;
+    advance(n, half, x, va, v, k->acc[1], k->xs, vb);
+    bank_rates(k, vb, db);
+    for (size_t b = 0; b < B; ++b)
+        force[b] = k->dots[4 * b + 1] + da[b] * k->bank[b].sum[0];
+    if (accelerations(k, w[1], t + half, k->xs, vb, force, k->acc[2]))
+        return FD_ECANCELLED;
+    advance(n, h, x, vb, v, k->acc[2], k->xs, vc);
+    bank_rates(k, vc, dc);
+    for (size_t b = 0; b < B; ++b)
+        force[b] = k->dots[4 * b + 2] + d1[b] * k->bank[b].sum[1] +
+                   2.0 * db[b] * k->bank[b].sum[0];
+    if (accelerations(k, w[2], t + h, k->xs, vc, force, k->acc[3]))
+        return FD_ECANCELLED;
+    combine(k, h, x, v);
+    for (size_t b = 0; b < B; ++b)
+        fd__bank_update(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef, d1[b],
+                        da[b] + db[b], dc[b], 0.0);
+    return FD_OK;
+}
+
+/* ---- The reference forms: the textbook algorithms, stage by stage ---- */
+
+/* dz = F(t, z) of the whole first-order system. */
+static int derivative(fd_syskernel *k, double w, double t, const double *z, double *dz)
+{
+    const size_t n = k->n;
+    const double *x = z, *v = z + n, *u = z + 2 * n;
+    bank_sums(k, u, k->bank_force);
+    if (accelerations(k, w, t, x, v, k->bank_force, dz + n))
+        return 1;
+    for (size_t i = 0; i < n; ++i)
+        dz[i] = v[i];
+    for (size_t b = 0; b < k->banks; ++b) {
+        const fd_sk_bank *bk = &k->bank[b];
+        const double rate_d = fd__system_deformation(v, bk->a, bk->b);
+        for (size_t j = 0; j < bk->n; ++j)
+            dz[2 * n + bk->offset + j] = rate_d - bk->rate[j] * u[bk->offset + j];
+    }
+    return 0;
+}
+
+static fd_status rk4_reference(fd_syskernel *k, double t, double h, const double w[3], double *z)
+{
+    const size_t dim = k->dim;
+    const double half = 0.5 * h;
+    if (derivative(k, w[0], t, z, k->k1))
+        return FD_ECANCELLED;
+    for (size_t j = 0; j < dim; ++j)
+        k->stage[j] = z[j] + half * k->k1[j];
+    if (derivative(k, w[1], t + half, k->stage, k->k2))
+        return FD_ECANCELLED;
+    for (size_t j = 0; j < dim; ++j)
+        k->stage[j] = z[j] + half * k->k2[j];
+    if (derivative(k, w[1], t + half, k->stage, k->k3))
+        return FD_ECANCELLED;
+    for (size_t j = 0; j < dim; ++j)
+        k->stage[j] = z[j] + h * k->k3[j];
+    if (derivative(k, w[2], t + h, k->stage, k->k4))
+        return FD_ECANCELLED;
+    const double sixth = h / 6.0;
+    for (size_t j = 0; j < dim; ++j)
+        z[j] += sixth * (k->k1[j] + 2.0 * (k->k2[j] + k->k3[j]) + k->k4[j]);
+    return FD_OK;
+}
+
+/* Bank states ustage = E2 ubase + Q rate_d, bank by bank. */
+static void etd_stage(const fd_syskernel *k, const double *ubase, const double *rate_d,
+                      double *ustage)
+{
+    for (size_t b = 0; b < k->banks; ++b) {
+        const fd_sk_bank *bk = &k->bank[b];
+        const double *E2 = bk->etd + bk->n, *Q = bk->etd + 2 * bk->n;
+        for (size_t j = 0; j < bk->n; ++j)
+            ustage[bk->offset + j] = E2[j] * ubase[bk->offset + j] + Q[j] * rate_d[b];
+    }
+}
+
+static fd_status etd4_reference(fd_syskernel *k, double t, double h, const double w[3],
+                                double *z)
+{
+    const size_t n = k->n, B = k->banks;
+    double *x = z, *v = z + n, *u = z + 2 * n;
+    double *d1 = k->rate_d[0], *da = k->rate_d[1], *db = k->rate_d[2], *dc = k->rate_d[3];
+    double *va = k->vstage[1], *vb = k->vstage[2], *vc = k->vstage[3];
+    double *S = k->bank_force;
+    const double half = 0.5 * h;
+
+    bank_sums(k, u, S);
+    if (accelerations(k, w[0], t, x, v, S, k->acc[0]))
+        return FD_ECANCELLED;
+    advance(n, half, x, v, v, k->acc[0], k->xs, va);
+    bank_rates(k, v, d1);
+    etd_stage(k, u, d1, k->ua);
+
+    bank_sums(k, k->ua, S);
+    if (accelerations(k, w[1], t + half, k->xs, va, S, k->acc[1]))
+        return FD_ECANCELLED;
+    advance(n, half, x, va, v, k->acc[1], k->xs, vb);
+    bank_rates(k, va, da);
+    etd_stage(k, u, da, k->ub);
+
+    bank_sums(k, k->ub, S);
+    if (accelerations(k, w[1], t + half, k->xs, vb, S, k->acc[2]))
+        return FD_ECANCELLED;
+    advance(n, h, x, vb, v, k->acc[2], k->xs, vc);
+    bank_rates(k, vb, db);
+    for (size_t b = 0; b < B; ++b)
+        dc[b] = 2.0 * db[b] - d1[b]; /* the drive of stage c, for now */
+    etd_stage(k, k->ua, dc, k->uc);
+
+    bank_sums(k, k->uc, S);
+    if (accelerations(k, w[2], t + h, k->xs, vc, S, k->acc[3]))
+        return FD_ECANCELLED;
+    combine(k, h, x, v); /* x, v updated: the bank update needs the stage rates only */
+    bank_rates(k, vc, dc);
+    for (size_t b = 0; b < B; ++b) {
+        const fd_sk_bank *bk = &k->bank[b];
+        const double *E = bk->etd, *f1 = bk->etd + 3 * bk->n, *f2 = bk->etd + 4 * bk->n,
+                     *f3 = bk->etd + 5 * bk->n;
+        const double dab = da[b] + db[b];
+        double *ub = u + bk->offset;
+        for (size_t j = 0; j < bk->n; ++j)
+            ub[j] = E[j] * ub[j] + f1[j] * d1[b] + 2.0 * f2[j] * dab + f3[j] * dc[b];
+    }
+    return FD_OK;
+}
+
+fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z)
+{
+    if (h != k->h)
+        prepare(k, h);
+    double w[3];
+    step_loads(k, t, h, w);
+    if (k->scheme == FD_SK_RK4)
+        return k->simd == FD_SIMD_REFERENCE ? rk4_reference(k, t, h, w, z)
+                                            : rk4_fused(k, t, h, w, z);
+    return k->simd == FD_SIMD_REFERENCE ? etd4_reference(k, t, h, w, z)
+                                        : etd4_fused(k, t, h, w, z);
+}

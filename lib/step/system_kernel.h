@@ -1,0 +1,85 @@
+/* SPDX-License-Identifier: MIT */
+/* Private: a system (fd_system) compiled for the explicit steppers, RK4 and
+ * ETD-RK4, on the state z = [x (n), v (n), the banks' states].
+ *
+ * Every springpot on a Maxwell bank has states u_j' = d' - r_j u_j driven by
+ * its own deformation rate d' = v_a - v_b: linear, diagonal, so that over
+ * one step (RK4 or ETD-RK4) its four stage bank forces are dot products of
+ * the step's starting u with four fixed weight vectors plus scalar terms in
+ * the stage deformation rates, and its update is u <- R u + B1 d'_1 + ...
+ * (bank_kernel.h). A step is then: the dot products of every bank (vector
+ * passes), four stage accelerations of the n DOFs (element forces, scalar),
+ * the bank updates (vector passes). The one-DOF system of a Duffing model
+ * (fd__system_from_duffing) performs exactly the Duffing model's own
+ * operations, so both give the same bits.
+ *
+ * The copy owns everything it needs: a stepper outlives its system. */
+#ifndef FD_SYSTEM_KERNEL_H
+#define FD_SYSTEM_KERNEL_H
+
+#include <stddef.h>
+
+#include "../core/simd.h"
+#include "../model/system_impl.h"
+#include "fracdamp/forcing.h"
+
+/* One springpot on a Maxwell bank. */
+typedef struct fd_sk_bank {
+    size_t a, b;     /* DOFs, b may be FD_GROUND */
+    size_t n;        /* states */
+    size_t offset;   /* its states are z[2 N + offset ...] */
+    double c, k_elastic, k_viscous, d0;
+    double *rate, *weight;
+    /* Per step size h, written by the scheme's prepare: the fused
+     * coefficients [W1 W2 W3 W4 R B1 B2 B3] (8 n), the scheme's scalars, and
+     * for ETD-RK4's reference form E, E2, Q, f1, f2, f3 (6 n). */
+    double *coef, *etd;
+    double sum[3];
+} fd_sk_bank;
+
+/* Any other element, compact. */
+typedef struct fd_sk_element {
+    fd_element_kind kind;
+    size_t a, b;
+    double k, e3, c;
+    size_t bank; /* springpot: index into banks */
+    fd_element_fn fn;
+    void *user;
+} fd_sk_element;
+
+typedef enum fd_sk_scheme { FD_SK_RK4, FD_SK_ETD4 } fd_sk_scheme;
+
+typedef struct fd_syskernel {
+    fd_alloc_fns alloc;
+    fd_sk_scheme scheme;
+    fd_simd simd;
+    size_t n, dim, elements, banks;
+    double *mass, *load_p, *x0, *v0;
+    fd_sk_element *element;
+    fd_sk_bank *bank;
+    double h; /* the coefficients are for this step; 0: none yet */
+    /* Work: stage states and accelerations (n each), stage bank forces and
+     * deformation rates (per bank), the bank dot products (4 per bank), the
+     * reference form's derivative arrays (dim each) and stage bank states. */
+    double *xs, *acc[4], *vstage[4];
+    double *bank_force, *rate_d[4], *dots;
+    double *k1, *k2, *k3, *k4, *stage;
+    double *ua, *ub, *uc;
+    fd_forcing *forcing; /* borrowed; NULL = no load */
+    int cancelled;       /* a user element asked to stop */
+} fd_syskernel;
+
+/* Compile `system` (every springpot on a Maxwell bank: checked by the
+ * caller) for `scheme`. */
+fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *system, fd_sk_scheme scheme,
+                               fd_forcing *forcing, const fd_alloc_fns *fns);
+void fd__syskernel_free(fd_syskernel **k);
+
+/* The largest decay rate of all banks (0 without banks). */
+double fd__syskernel_fastest_rate(const fd_syskernel *k);
+
+/* One step of z from t to t + h. FD_OK, or FD_ECANCELLED (a user element
+ * returned non-zero; z unchanged). */
+fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z);
+
+#endif /* FD_SYSTEM_KERNEL_H */

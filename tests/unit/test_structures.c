@@ -1,0 +1,184 @@
+/* SPDX-License-Identifier: MIT */
+/* Structures against exact references: the steady-state amplitude of every
+ * DOF of a 2-DOF and a 3-DOF system with springpots of two different orders
+ * under a harmonic load, below, near and above their modes, against
+ * |[Z(W)^-1 p]_i| with the true (iW)^a (fd_system_response), for the compact
+ * bank (ETD-RK4) and GL-Newmark. */
+#include <string.h>
+
+#include "fd_test.h"
+
+#define PI 3.14159265358979323846
+#define MAX_DOFS 3
+
+/* Least-squares fit of every DOF to A cos Wt + B sin Wt over t >= t_from. */
+typedef struct fit {
+    double omega, t_from;
+    size_t n;
+    fd_test_fit dof[MAX_DOFS];
+} fit;
+
+static int fit_output(double t, const double *x, const double *v, const double *obs, void *user)
+{
+    (void)obs;
+    fit *f = user;
+    for (size_t i = 0; i < f->n; ++i)
+        fd_test_fit_output(t, x[i], v[i], &f->dof[i]);
+    return 0;
+}
+
+/* The test systems. kind 0: two masses (1, 0.5), springs 4 (to ground) and 2,
+ * springpots 0.3 D^0.5 (to ground) and 0.2 D^0.3 (between), load on DOF 0;
+ * modes 1.414 and 2.828 rad/s. kind 1: a chain of three unit masses, springs
+ * 3, 2, 1, springpots 0.8 D^0.4, 0.6 D^0.4 and 0.5 D^0.7 on storeys 1, 2, 3,
+ * load on the top; undamped modes 0.644, 1.515, 2.508 rad/s. */
+static size_t make_system(int kind, int gl, double dt, double t_end, fd_system **out)
+{
+    static const double alphas[2][2] = {{0.5, 0.3}, {0.4, 0.7}};
+    fd_frac *op[2] = {NULL, NULL};
+    for (int k = 0; k < 2; ++k) {
+        if (gl)
+            assert_ok(fd_frac_create_gl(&op[k], alphas[kind][k], NULL));
+        else
+            assert_ok(fd_frac_create_maxwell_compact(&op[k], alphas[kind][k], dt, t_end, 1e-8,
+                                                     NULL));
+    }
+    fd_system *s = NULL;
+    size_t n;
+    if (kind == 0) {
+        n = 2;
+        assert_ok(fd_system_create(&s, n, NULL));
+        assert_ok(fd_system_set_mass(s, 1, 0.5));
+        assert_ok(fd_system_add_spring(s, 0, FD_GROUND, 4.0, 0.0));
+        assert_ok(fd_system_add_spring(s, 1, 0, 2.0, 0.0));
+        assert_ok(fd_system_add_springpot(s, 0, FD_GROUND, 0.3, op[0]));
+        assert_ok(fd_system_add_springpot(s, 1, 0, 0.2, op[1]));
+        assert_ok(fd_system_add_load(s, 0, 1.0));
+    } else {
+        n = 3;
+        assert_ok(fd_system_create(&s, n, NULL));
+        assert_ok(fd_system_add_spring(s, 0, FD_GROUND, 3.0, 0.0));
+        assert_ok(fd_system_add_spring(s, 1, 0, 2.0, 0.0));
+        assert_ok(fd_system_add_spring(s, 2, 1, 1.0, 0.0));
+        assert_ok(fd_system_add_springpot(s, 0, FD_GROUND, 0.8, op[0]));
+        assert_ok(fd_system_add_springpot(s, 1, 0, 0.6, op[0]));
+        assert_ok(fd_system_add_springpot(s, 2, 1, 0.5, op[1]));
+        assert_ok(fd_system_add_load(s, 2, 1.0));
+    }
+    fd_frac_free(&op[0]);
+    fd_frac_free(&op[1]);
+    *out = s;
+    return n;
+}
+
+/* The fitted amplitude of every DOF at W over the last 8 periods before
+ * t_end; returns the DOF count. */
+static size_t fitted_amplitudes(int kind, int gl, double W, double dt, double t_end,
+                                fd_system **sys_out, double *amp)
+{
+    fd_system *s = NULL;
+    const size_t n = make_system(kind, gl, dt, t_end, &s);
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_harmonic(&load, 1.0, W, NULL));
+    fd_driver *d = NULL;
+    assert_ok(fd_driver_create_system(&d, s, dt, NULL));
+    fd_method method;
+    assert_ok(fd_driver_method(d, &method));
+    assert_int_equal(method, gl ? FD_METHOD_NEWMARK : FD_METHOD_ETDRK4);
+    /* The last 8 periods. A fractional system's transient from rest decays
+     * slowly (a power law, slowest at low W): at W = 0.4 on 3 DOF the fit
+     * is 2.8e-3 off at t = 160, 4.5e-5 at t = 240 and 3e-6 at t = 400. */
+    fit f = {.omega = W, .t_from = t_end - 8.0 * 2.0 * PI / W, .n = n};
+    for (size_t i = 0; i < n; ++i)
+        f.dof[i] = (fd_test_fit){.omega = W, .t_from = f.t_from};
+    assert_ok(fd_driver_set_system_output(d, 1, fit_output, &f));
+    assert_ok(fd_driver_run(d, load, t_end));
+    for (size_t i = 0; i < n; ++i) {
+        double lag;
+        fd_test_fit_result(&f.dof[i], &amp[i], &lag);
+    }
+    fd_driver_free(&d);
+    fd_forcing_free(&load);
+    if (sys_out)
+        *sys_out = s;
+    else
+        fd_system_free(&s);
+    return n;
+}
+
+/* Worst relative amplitude error over the DOFs at W, against the exact
+ * response (exact = 1) or the bank's own (exact = 0). */
+static double amplitude_error(int kind, int gl, double W, double dt, double t_end, int exact)
+{
+    fd_system *s = NULL;
+    double amp[MAX_DOFS], re[MAX_DOFS], im[MAX_DOFS], worst = 0.0;
+    const size_t n = fitted_amplitudes(kind, gl, W, dt, t_end, &s, amp);
+    assert_ok(fd_system_response(s, W, exact, n, re, im));
+    for (size_t i = 0; i < n; ++i)
+        worst = fmax(worst, fabs(amp[i] / hypot(re[i], im[i]) - 1.0));
+    fd_system_free(&s);
+    return worst;
+}
+
+static const double frequencies[2][5] = {{0.7, 1.41, 2.1, 2.83, 4.0}, {0.4, 0.64, 1.51, 2.51, 3.5}};
+
+/* --quick (sanitizer builds): GL-Newmark, O(N^2), at one frequency only. */
+static int quick;
+
+static void compact_bank_amplitudes_match_the_exact_response(void **state)
+{
+    (void)state;
+    /* Done when: within 1e-4 of |Z(W)^-1 p| with the true (iW)^a. The compact
+     * bank at 1e-8 fits the kernel to 1e-8 on [dt, t_end]; its own response
+     * (exact = 0) separates the integrator's share. Measured (the log):
+     * <= 4e-5 at dt = 0.0025; the error at W = 3.5 halves with dt (8.5e-5 at
+     * dt = 0.005), the unresolved kernel below one step (issue 14). */
+    for (int kind = 0; kind < 2; ++kind)
+        for (int k = 0; k < 5; ++k) {
+            const double W = frequencies[kind][k];
+            const double e_exact = amplitude_error(kind, 0, W, 0.0025, 400.0, 1);
+            const double e_bank = amplitude_error(kind, 0, W, 0.0025, 400.0, 0);
+            print_message("# %d DOF, W = %.2f: compact bank %.2e (vs exact), %.2e (vs its "
+                          "own response)\n",
+                          kind + 2, W, e_exact, e_bank);
+            assert_true(e_exact < 1e-4);
+        }
+}
+
+static void gl_newmark_amplitudes_match_the_exact_response(void **state)
+{
+    (void)state;
+    /* Done when: within 3e-3. GL-Newmark is first order in dt (measured
+     * 1.1e-4 .. 3.7e-3 on one DOF at dt = 0.01); here dt = 0.002, t = 240. */
+    for (int kind = 0; kind < 2; ++kind)
+        for (int k = 0; k < 5 && !quick; ++k) {
+            const double W = frequencies[kind][k];
+            const double e = amplitude_error(kind, 1, W, 0.002, 240.0, 1);
+            print_message("# %d DOF, W = %.2f: GL-Newmark %.2e\n", kind + 2, W, e);
+            assert_true(e < 3e-3);
+        }
+    /* --quick: the two methods on the same response from rest (transient
+     * included) at t = 30: the same physics, so within the methods' errors
+     * (measured 1.7e-3 and 5.1e-4; bound 5e-3). */
+    for (int kind = 0; kind < 2 && quick; ++kind) {
+        const double W = frequencies[kind][2];
+        double a_gl[MAX_DOFS], a_bank[MAX_DOFS], worst = 0.0;
+        const size_t n = fitted_amplitudes(kind, 1, W, 0.002, 30.0, NULL, a_gl);
+        fitted_amplitudes(kind, 0, W, 0.002, 30.0, NULL, a_bank);
+        for (size_t i = 0; i < n; ++i)
+            worst = fmax(worst, fabs(a_gl[i] / a_bank[i] - 1.0));
+        print_message("# %d DOF, W = %.2f, t = 30: GL-Newmark vs compact bank %.2e\n",
+                      kind + 2, W, worst);
+        assert_true(worst < 5e-3);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(compact_bank_amplitudes_match_the_exact_response),
+        cmocka_unit_test(gl_newmark_amplitudes_match_the_exact_response),
+    };
+    return cmocka_run_group_tests_name("structures", tests, NULL, NULL);
+}
