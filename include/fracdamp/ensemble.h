@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /**
  * @file ensemble.h
- * @brief Monte Carlo ensembles: N samples of a model under a random load,
- *        with response statistics, on any number of threads.
+ * @brief Monte Carlo ensembles: N samples of a model (a Duffing oscillator
+ *        or a structure) under a random load, with response statistics, on
+ *        any number of threads.
  *
  * Sample i runs the model from its initial state under the load reseeded to
  * (seed, i) (fd_forcing_reseed), with the method fd_driver would choose
@@ -23,6 +24,15 @@
  * values outside it are counted (fd_ensemble_outside) and still enter the
  * moments.
  *
+ * Structures (since 1.1, fd_ensemble_create_system): the statistics are
+ * kept for Q = 2 n + m quantities, numbered q = 0 .. n-1 the DOFs'
+ * displacements, n .. 2n-1 their velocities, 2n .. 2n+m-1 the observed
+ * quantities x_a - x_b (fd_system_add_observed), and read per quantity
+ * (fd_ensemble_quantity_*); a Duffing model has Q = 2 (x, x'). The getters
+ * without "quantity" report the first DOF. A fixed histogram range
+ * (fd_ensemble_set_range) applies its x range to every displacement and
+ * observed quantity, its v range to every velocity.
+ *
  * Results belong to the configuration they were computed with: a setter that
  * changes what a run computes (samples, seed, every, window, bins, range,
  * bound, Newton) discards them, and the result getters return FD_ESTATE
@@ -40,6 +50,7 @@
 #include "export.h"
 #include "forcing.h"
 #include "status.h"
+#include "system.h"
 
 FD_BEGIN_DECLS
 
@@ -65,6 +76,15 @@ typedef int (*fd_progress_fn)(size_t done, size_t total, void *user);
 FD_API fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model,
                                     const fd_forcing *load, double dt, double t_end,
                                     const fd_allocator *alloc);
+
+/**
+ * Ensemble of a structure (since 1.1; borrowed, read-only while running)
+ * under `load`, each sample integrated as fd_driver_create_system would.
+ * @return as fd_ensemble_create; FD_EBACKEND (springpots of both kinds).
+ */
+FD_API fd_status fd_ensemble_create_system(fd_ensemble **out, const fd_system *system,
+                                           const fd_forcing *load, double dt, double t_end,
+                                           const fd_allocator *alloc);
 
 /** Free the ensemble and set `*ensemble` to NULL. NULL and `*ensemble == NULL` are no-ops. */
 FD_API void fd_ensemble_free(fd_ensemble **ensemble);
@@ -164,6 +184,41 @@ FD_API fd_status fd_ensemble_outside(const fd_ensemble *ensemble, uint64_t *x_ou
 
 /** After FD_EDIVERGED: the smallest diverged sample index. @return FD_OK; FD_ENULL; FD_ESTATE. */
 FD_API fd_status fd_ensemble_failed_sample(const fd_ensemble *ensemble, size_t *sample);
+
+/** The number of quantities Q (since 1.1; see the file comment). @return FD_OK; FD_ENULL. */
+FD_API fd_status fd_ensemble_quantities(const fd_ensemble *ensemble, size_t *count);
+
+/**
+ * Per-row mean and variance of quantity q (since 1.1); `rows` must equal
+ * fd_ensemble_rows(). Any output array may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (q >= Q, or rows); FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_quantity_moments(const fd_ensemble *ensemble, size_t q, size_t rows,
+                                              double *t, double *mean, double *var);
+
+/**
+ * Pooled mean and variance of quantity q over the stationary window (since
+ * 1.1). Either output may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (q >= Q); FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_quantity_stationary(const fd_ensemble *ensemble, size_t q,
+                                                 double *mean, double *var);
+
+/**
+ * Quantity q's window pdf (since 1.1): bin centres, histogram pdf, and the
+ * Gaussian pdf of its pooled mean and variance; `bins` must be the
+ * configured count; any array may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_quantity_pdf(const fd_ensemble *ensemble, size_t q, size_t bins,
+                                          double *centre, double *pdf, double *gauss);
+
+/**
+ * Window values of quantity q outside its histogram range (since 1.1).
+ * @return FD_OK; FD_ENULL; FD_ESIZE (q >= Q); FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_t q,
+                                              uint64_t *outside);
 
 FD_END_DECLS
 

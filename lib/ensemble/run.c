@@ -1,0 +1,321 @@
+/* SPDX-License-Identifier: MIT */
+/* fd_ensemble_run: the pilot pass that fixes the histogram ranges, then the
+ * main pass, each an ordered parallel loop (engine.h) over workers that own
+ * a driver and a load copy. A sample's output rows hold the Q quantities
+ * (ensemble.h); its window moments and histogram counts are summarised on
+ * its worker, then merged in sample order. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <math.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "engine.h"
+#include "ensemble_impl.h"
+#include "fracdamp/driver.h"
+
+#define PILOT_SAMPLES 8
+#define PILOT_MARGIN 0.25
+
+typedef enum pass_kind {
+    PASS_PILOT, /* window min/max only; order does not matter */
+    PASS_MAIN,  /* statistics, merged in sample order */
+} pass_kind;
+
+/* One finished sample: its rows and its window summary. */
+typedef struct result {
+    double *values; /* rows x Q */
+    size_t filled;
+    fd_moments *win; /* Q */
+    fd_histogram *hist; /* Q, counts into the pass's block */
+} result;
+
+typedef struct pass {
+    fd_ensemble *e;
+    pass_kind kind;
+    size_t first_row; /* first row in the window */
+    double *min, *max; /* pilot: per quantity */
+} pass;
+
+typedef struct worker {
+    const pass *p;
+    fd_forcing *load;
+    fd_driver *driver;
+    result *r; /* being filled by the driver's output */
+} worker;
+
+static int worker_output(double t, const double *x, const double *v, const double *obs,
+                         void *user)
+{
+    (void)t;
+    const worker *w = user;
+    const fd_ensemble *e = w->p->e;
+    result *r = w->r;
+    double *row = r->values + r->filled * e->quantities;
+    const size_t observed = e->quantities - 2 * e->n;
+    memcpy(row, x, e->n * sizeof(double));
+    memcpy(row + e->n, v, e->n * sizeof(double));
+    if (observed)
+        memcpy(row + 2 * e->n, obs, observed * sizeof(double));
+    ++r->filled;
+    return 0;
+}
+
+/* Everything computed from one sample outside the lock. */
+static void result_summarise(result *r, const pass *p)
+{
+    const fd_ensemble *e = p->e;
+    const size_t Q = e->quantities;
+    for (size_t q = 0; q < Q; ++q)
+        r->win[q] = (fd_moments){0.0, 0.0, 0.0};
+    if (p->kind == PASS_MAIN) {
+        memset(r->hist[0].count, 0, Q * e->bins * sizeof(uint64_t));
+        for (size_t q = 0; q < Q; ++q)
+            r->hist[q].outside = 0;
+    }
+    for (size_t k = p->first_row; k < r->filled; ++k) {
+        const double *row = r->values + k * Q;
+        for (size_t q = 0; q < Q; ++q) {
+            fd__moments_add(&r->win[q], row[q]);
+            if (p->kind == PASS_MAIN)
+                fd__histogram_add(&r->hist[q], e->bins, row[q]);
+        }
+    }
+}
+
+static fd_status compute_sample(void *ctx, void *worker_state, size_t sample, void *out)
+{
+    const pass *p = ctx;
+    worker *w = worker_state;
+    result *r = out;
+    w->r = r;
+    r->filled = 0;
+    fd_forcing_reseed(w->load, p->e->seed, sample);
+    const fd_status st = fd_driver_run(w->driver, w->load, p->e->t_end);
+    if (st == FD_OK)
+        result_summarise(r, p);
+    return st;
+}
+
+/* In sample order. */
+static int merge_sample(void *ctx, size_t sample, const void *in)
+{
+    const pass *p = ctx;
+    const result *r = in;
+    fd_ensemble *e = p->e;
+    const size_t Q = e->quantities;
+    if (p->kind == PASS_PILOT) {
+        for (size_t k = p->first_row; k < r->filled; ++k)
+            for (size_t q = 0; q < Q; ++q) {
+                p->min[q] = fmin(p->min[q], r->values[k * Q + q]);
+                p->max[q] = fmax(p->max[q], r->values[k * Q + q]);
+            }
+        return 0;
+    }
+    for (size_t k = 0; k < e->rows * Q; ++k)
+        fd__moments_add(&e->row[k], r->values[k]);
+    for (size_t q = 0; q < Q; ++q) {
+        fd__moments_merge(&e->win[q], &r->win[q]);
+        for (size_t b = 0; b < e->bins; ++b)
+            e->hist[q].count[b] += r->hist[q].count[b];
+        e->hist[q].outside += r->hist[q].outside;
+    }
+    return e->progress && e->progress(sample + 1, e->samples, e->progress_user) != 0;
+}
+
+static fd_status worker_setup(worker *w, const pass *p)
+{
+    const fd_ensemble *e = p->e;
+    const fd_allocator hook = {e->alloc};
+    memset(w, 0, sizeof *w);
+    w->p = p;
+    fd_status st = fd_forcing_clone(e->load, &w->load);
+    if (st == FD_OK)
+        st = e->model ? fd_driver_create(&w->driver, e->model, e->dt, &hook)
+                      : fd_driver_create_system(&w->driver, e->system, e->dt, &hook);
+    if (st == FD_OK)
+        st = fd_driver_set_bound(w->driver, e->bound);
+    if (st == FD_OK && e->newton_iter > 0)
+        st = fd_driver_set_newton(w->driver, e->newton_iter, e->newton_tol);
+    if (st == FD_OK)
+        st = fd_driver_set_system_output(w->driver, e->every, worker_output, w);
+    return st;
+}
+
+static void worker_release(worker *w)
+{
+    fd_driver_free(&w->driver);
+    fd_forcing_free(&w->load);
+}
+
+static size_t thread_count(const fd_ensemble *e, size_t work)
+{
+    size_t n = e->threads;
+    if (n == 0) {
+        const long online = sysconf(_SC_NPROCESSORS_ONLN);
+        n = online > 0 ? (size_t)online : 1;
+    }
+    return n < work ? n : work;
+}
+
+/* Everything a pass allocates, in one place so that one path frees it. */
+typedef struct pass_memory {
+    worker *workers;
+    void **worker_state, **results;
+    result *slots;
+    double *values;
+    fd_moments *win;
+    fd_histogram *hist;
+    uint64_t *counts;
+} pass_memory;
+
+static void pass_memory_free(const fd_alloc_fns *fns, pass_memory *m)
+{
+    fd__free(fns, m->workers);
+    fd__free(fns, m->worker_state);
+    fd__free(fns, m->results);
+    fd__free(fns, m->slots);
+    fd__free(fns, m->values);
+    fd__free(fns, m->win);
+    fd__free(fns, m->hist);
+    fd__free(fns, m->counts);
+}
+
+static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
+{
+    const size_t nthreads = thread_count(e, end), slots = 2 * nthreads;
+    const size_t Q = e->quantities, bins = p->kind == PASS_MAIN ? e->bins : 0;
+    pass_memory mem = {
+        .workers = fd__alloc_array(&e->alloc, nthreads, sizeof(worker)),
+        .worker_state = fd__alloc_array(&e->alloc, nthreads, sizeof(void *)),
+        .results = fd__alloc_array(&e->alloc, slots, sizeof(void *)),
+        .slots = fd__alloc_array(&e->alloc, slots, sizeof(result)),
+        .values = fd__alloc_array(&e->alloc, slots, e->rows * Q * sizeof(double)),
+        .win = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_moments)),
+        .hist = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_histogram)),
+        .counts = fd__alloc_array(&e->alloc, slots, (bins ? Q * bins : 1) * sizeof(uint64_t)),
+    };
+    fd_status st = mem.workers && mem.worker_state && mem.results && mem.slots && mem.values &&
+                           mem.win && mem.hist && mem.counts
+                       ? FD_OK
+                       : FD_ENOMEM;
+    size_t ready = 0; /* workers set up, to be released */
+    if (st == FD_OK) {
+        for (size_t k = 0; k < slots; ++k) {
+            result *r = &mem.slots[k];
+            r->values = mem.values + e->rows * Q * k;
+            r->win = mem.win + Q * k;
+            r->hist = mem.hist + Q * k;
+            for (size_t q = 0; q < Q; ++q)
+                r->hist[q] = (fd_histogram){e->hist ? e->hist[q].lo : 0.0,
+                                            e->hist ? e->hist[q].width : 1.0,
+                                            mem.counts + (Q * k + q) * bins, 0};
+            mem.results[k] = r;
+        }
+        while (st == FD_OK && ready < nthreads) {
+            st = worker_setup(&mem.workers[ready], p);
+            mem.worker_state[ready] = &mem.workers[ready];
+            if (st != FD_OK)
+                worker_release(&mem.workers[ready]);
+            else
+                ++ready;
+        }
+    }
+    if (st == FD_OK) {
+        const fd_engine_job job = {&e->alloc, p,     nthreads,       mem.worker_state,
+                                   slots,     mem.results, compute_sample, merge_sample};
+        size_t failed = SIZE_MAX;
+        st = fd__engine_run(&job, end, &failed);
+        if (failed != SIZE_MAX)
+            e->failed_sample = failed;
+    }
+    for (size_t k = 0; k < ready; ++k)
+        worker_release(&mem.workers[k]);
+    pass_memory_free(&e->alloc, &mem);
+    return st;
+}
+
+size_t fd__ensemble_rows(const fd_ensemble *e)
+{
+    return (size_t)round(e->t_end / e->dt) / e->every + 1;
+}
+
+/* The histogram ranges: fixed, or the pilot's window range widened by 25 %
+ * on each side. */
+static fd_status set_ranges(fd_ensemble *e, size_t first_row)
+{
+    const size_t Q = e->quantities, n = e->n;
+    if (e->fixed_range) {
+        for (size_t q = 0; q < Q; ++q) {
+            const int velocity = q >= n && q < 2 * n;
+            e->lo[q] = velocity ? e->v_lo : e->x_lo;
+            e->hi[q] = velocity ? e->v_hi : e->x_hi;
+        }
+        return FD_OK;
+    }
+    double *minmax = fd__alloc_array(&e->alloc, Q, 2 * sizeof(double));
+    if (!minmax)
+        return FD_ENOMEM;
+    pass pilot = {e, PASS_PILOT, first_row, minmax, minmax + Q};
+    for (size_t q = 0; q < Q; ++q) {
+        pilot.min[q] = INFINITY;
+        pilot.max[q] = -INFINITY;
+    }
+    const size_t samples = e->samples < PILOT_SAMPLES ? e->samples : PILOT_SAMPLES;
+    const fd_status st = run_pass(e, &pilot, samples);
+    if (st == FD_OK)
+        for (size_t q = 0; q < Q; ++q) {
+            const double w = pilot.max[q] > pilot.min[q] ? pilot.max[q] - pilot.min[q] : 1.0;
+            e->lo[q] = pilot.min[q] - PILOT_MARGIN * w;
+            e->hi[q] = pilot.max[q] + PILOT_MARGIN * w;
+        }
+    fd__free(&e->alloc, minmax);
+    return st;
+}
+
+fd_status fd_ensemble_run(fd_ensemble *e)
+{
+    if (!e)
+        return FD_ENULL;
+    fd__ensemble_release_results(e);
+    e->rows = fd__ensemble_rows(e);
+    /* First row r with r K dt >= t_stat (up to rounding of the grid). */
+    const double r_stat = ceil(e->t_stat / (e->dt * (double)e->every) - 1e-9);
+    const size_t first_row = r_stat > 0.0 ? (size_t)r_stat : 0, Q = e->quantities;
+
+    fd_status st = set_ranges(e, first_row);
+    if (st == FD_OK) {
+        e->row = fd__alloc_array(&e->alloc, e->rows, Q * sizeof(fd_moments));
+        e->win = fd__alloc_array(&e->alloc, Q, sizeof(fd_moments));
+        e->hist = fd__alloc_array(&e->alloc, Q, sizeof(fd_histogram));
+        uint64_t *counts = fd__alloc_array(&e->alloc, Q, e->bins * sizeof(uint64_t));
+        if (!e->row || !e->win || !e->hist || !counts) {
+            fd__free(&e->alloc, counts);
+            if (e->hist)
+                e->hist[0].count = NULL;
+            st = FD_ENOMEM;
+        } else {
+            memset(e->row, 0, e->rows * Q * sizeof(fd_moments));
+            memset(counts, 0, Q * e->bins * sizeof(uint64_t));
+            for (size_t q = 0; q < Q; ++q) {
+                e->win[q] = (fd_moments){0.0, 0.0, 0.0};
+                e->hist[q] = (fd_histogram){e->lo[q], (e->hi[q] - e->lo[q]) / (double)e->bins,
+                                            counts + q * e->bins, 0};
+            }
+        }
+    }
+    if (st == FD_OK) {
+        pass main_pass = {e, PASS_MAIN, first_row, NULL, NULL};
+        st = run_pass(e, &main_pass, e->samples);
+    }
+    if (st != FD_OK) {
+        const size_t failed = e->failed_sample;
+        fd__ensemble_release_results(e);
+        e->failed_sample = failed;
+        e->have_results = st == FD_EDIVERGED ? -1 : 0;
+        return st;
+    }
+    e->have_results = 1;
+    return FD_OK;
+}
+
