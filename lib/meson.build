@@ -46,12 +46,12 @@ libfracdamp = library('fracdamp', fd_sources,
 # library, so it can use nothing but the public API. Its parsers and its
 # writer are a static library of their own, which the fuzz targets link too.
 fd_cli_sources = files(
-  'cli/build.c', 'cli/csv.c', 'cli/number.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
+  'cli/build.c', 'cli/csv.c', 'cli/lines.c', 'cli/model.c', 'cli/number.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
   'cli/signals.c', 'cli/spec.c',
 )
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,
-  files('cli/bench.c', 'cli/ensemble.c', 'cli/main.c', 'cli/sample.c'),
+  files('cli/bench.c', 'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/main.c', 'cli/sample.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),
   dependencies: [m_dep, threads_dep],

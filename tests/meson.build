@@ -134,6 +134,10 @@ test('cli_file', sh,
   args: [files('cli/test-file.sh'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
+test('cli_model', sh,
+  args: [files('cli/test-model.sh'), fracdamp_exe],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
 test('cli_output', sh,
   args: [files('cli/test-output.sh'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 300, is_parallel: false)

@@ -23,6 +23,10 @@
  * drift, suspension travel) are reported beside the DOFs by the driver and
  * the ensembles.
  *
+ * The integrators sum the element forces by kind (springpots, springs,
+ * dashpots, user elements, each in the order added), so results do not
+ * depend on the order elements were added in.
+ *
  * The system is parameters only, like fd_duffing (which is its one-DOF
  * case: mass 1, a springpot c and a spring omega0^2, eps to the ground,
  * load scale s): the integrators copy what they need. Springpots on Maxwell

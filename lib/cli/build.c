@@ -10,6 +10,7 @@
 
 #include "cli.h"
 #include "csv.h"
+#include "model.h"
 
 /* RK4 is stable while r dt <= 2.785; the default log grid stays below. */
 #define RK4_LIMIT 2.785
@@ -26,27 +27,28 @@ static int failed(const char *cmd, const char *option, const char *what, fd_stat
     return cli_usage_error(cmd, option, "%s: %s", what, fd_status_string(st));
 }
 
+/* The operator of order `alpha` that --method and --grid ask for. */
 static int build_operator(const char *cmd, const cli_run *run, const cli_grid *grid,
-                          fd_frac **op)
+                          double alpha, fd_frac **op)
 {
     fd_status st;
     if (strcmp(run->method, "gl") == 0) {
-        st = fd_frac_create_gl(op, run->alpha, NULL);
+        st = fd_frac_create_gl(op, alpha, NULL);
     } else if (grid->kind == CLI_GRID_PAPER) {
-        st = fd_frac_create_maxwell_grid(op, run->alpha, FD_FRAC_GRID_PAPER, NULL);
+        st = fd_frac_create_maxwell_grid(op, alpha, FD_FRAC_GRID_PAPER, NULL);
     } else if (grid->kind == CLI_GRID_COMPACT) {
-        st = fd_frac_create_maxwell_compact(op, run->alpha, run->dt, run->t_end, grid->tol, NULL);
+        st = fd_frac_create_maxwell_compact(op, alpha, run->dt, run->t_end, grid->tol, NULL);
         if (st == FD_ESIZE)
             return cli_usage_error(cmd, "grid", "'%s' needs more than %d states for this "
-                                                "--t-end / --dt", run->grid,
-                                   FD_FRAC_COMPACT_MAX_STATES);
+                                                "--t-end / --dt (alpha %g)", run->grid,
+                                   FD_FRAC_COMPACT_MAX_STATES, alpha);
     } else {
         const double ymax = grid->ymax > 0.0 ? grid->ymax : sqrt(LOG_GRID_RDT / run->dt);
         if (!(ymax > grid->ymin) || !isfinite(ymax))
             return cli_usage_error(cmd, "grid", "'%s': YMAX = sqrt(2.5 / dt) = %g is not above "
                                                 "YMIN = %g; give YMIN:YMAX", run->grid, ymax,
                                    grid->ymin);
-        st = fd_frac_create_maxwell_log(op, run->alpha, grid->n, grid->ymin, ymax, NULL);
+        st = fd_frac_create_maxwell_log(op, alpha, grid->n, grid->ymin, ymax, NULL);
     }
     return st == FD_OK ? CLI_EXIT_OK : failed(cmd, "grid", "the fractional operator", st);
 }
@@ -170,37 +172,65 @@ static fd_status build_load(const cli_run *run, cli_psd *psd, fd_forcing **forci
     return fd_forcing_create_harmonic(forcing, run->amp, run->omega, NULL);
 }
 
+/* The inputs of the load, before anything is built: the record and PSD
+ * files (their errors name a line), and every check of the spectrum. */
+static int load_inputs(const char *cmd, const cli_run *run, cli_specs *specs, fd_forcing **record)
+{
+    int rc = CLI_EXIT_OK;
+    if (strncmp(run->forcing, "file:", 5) == 0)
+        rc = cli_load_record(cmd, run->forcing + 5, run->scale, run->base, run->t_end, record);
+    if (rc == CLI_EXIT_OK && specs->psd.kind == CLI_PSD_FILE)
+        rc = load_spectrum(cmd, run, &specs->psd);
+    if (rc == CLI_EXIT_OK && strcmp(run->forcing, "spectral") == 0)
+        rc = check_spectrum(cmd, run, &specs->psd);
+    /* White noise holds N(0, 2 pi S0 / dt) over each step. */
+    if (rc == CLI_EXIT_OK && strcmp(run->forcing, "white") == 0 &&
+        !isfinite(sqrt(2.0 * PI * run->S0 / run->dt)))
+        rc = cli_usage_error(cmd, "S0", "the white noise's standard deviation sqrt(2 pi S0 / dt) "
+                                        "with --S0 %g, --dt %g overflows", run->S0, run->dt);
+    return rc;
+}
+
+/* The load itself (the record, if any, already is) and its envelope. */
+static int finish_load(const char *cmd, const cli_run *run, cli_specs *specs, fd_forcing **load)
+{
+    const char *option = "forcing";
+    if (!*load) {
+        const fd_status st = build_load(run, &specs->psd, load, &option);
+        if (st != FD_OK)
+            return failed(cmd, option, "the load", st);
+    }
+    const fd_status st = apply_envelope(&specs->envelope, load);
+    return st == FD_OK ? CLI_EXIT_OK : failed(cmd, "envelope", "the envelope", st);
+}
+
+/* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
+ * Other banks are stepped by ETD-RK4 where RK4 would be unstable. */
+static int check_rk4(const char *cmd, const cli_run *run, const cli_specs *specs,
+                     const fd_frac *op)
+{
+    if (strcmp(run->method, "gl") == 0 || specs->grid.kind != CLI_GRID_PAPER ||
+        !(run->dt > rk4_dt_limit(op)))
+        return CLI_EXIT_OK;
+    return cli_usage_error(cmd, "dt",
+                           "%g is beyond RK4's stability limit %.3g for this grid (fastest "
+                           "Maxwell state); use a smaller --dt or another --grid",
+                           run->dt, rk4_dt_limit(op));
+}
+
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing)
 {
     cli_specs specs;
     int rc = cli_check(cmd, run, &specs);
     if (rc != CLI_EXIT_OK)
         return rc;
-    /* Files first: their errors are the user's to fix and name a line. */
     fd_forcing *load = NULL;
     fd_frac *op = NULL;
-    const int spectral = strcmp(run->forcing, "spectral") == 0;
-    if (strncmp(run->forcing, "file:", 5) == 0)
-        rc = cli_load_record(cmd, run->forcing + 5, run->scale, run->base, run->t_end, &load);
-    if (rc == CLI_EXIT_OK && specs.psd.kind == CLI_PSD_FILE)
-        rc = load_spectrum(cmd, run, &specs.psd);
-    if (rc == CLI_EXIT_OK && spectral)
-        rc = check_spectrum(cmd, run, &specs.psd);
-    /* White noise holds N(0, 2 pi S0 / dt) over each step. */
-    if (rc == CLI_EXIT_OK && strcmp(run->forcing, "white") == 0 &&
-        !isfinite(sqrt(2.0 * PI * run->S0 / run->dt)))
-        rc = cli_usage_error(cmd, "S0", "the white noise's standard deviation sqrt(2 pi S0 / dt) "
-                                        "with --S0 %g, --dt %g overflows", run->S0, run->dt);
+    rc = load_inputs(cmd, run, &specs, &load);
     if (rc == CLI_EXIT_OK)
-        rc = build_operator(cmd, run, &specs.grid, &op);
-    /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
-     * Other banks are stepped by ETD-RK4 where RK4 would be unstable. */
-    if (rc == CLI_EXIT_OK && strcmp(run->method, "gl") != 0 &&
-        specs.grid.kind == CLI_GRID_PAPER && run->dt > rk4_dt_limit(op))
-        rc = cli_usage_error(cmd, "dt",
-                             "%g is beyond RK4's stability limit %.3g for this grid "
-                             "(fastest Maxwell state); use a smaller --dt or another --grid",
-                             run->dt, rk4_dt_limit(op));
+        rc = build_operator(cmd, run, &specs.grid, run->alpha, &op);
+    if (rc == CLI_EXIT_OK)
+        rc = check_rk4(cmd, run, &specs, op);
     if (rc == CLI_EXIT_OK) {
         fd_status st = fd_duffing_create(model, run->c, run->omega0, run->eps, op, NULL);
         if (st == FD_OK)
@@ -208,22 +238,130 @@ int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcin
         if (st != FD_OK)
             rc = failed(cmd, "eps", "the model", st);
     }
-    const char *option = "forcing";
-    if (rc == CLI_EXIT_OK && !load) {
-        const fd_status st = build_load(run, &specs.psd, &load, &option);
-        if (st != FD_OK)
-            rc = failed(cmd, option, "the load", st);
-    }
-    if (rc == CLI_EXIT_OK) {
-        const fd_status st = apply_envelope(&specs.envelope, &load);
-        if (st != FD_OK)
-            rc = failed(cmd, "envelope", "the envelope", st);
-    }
+    if (rc == CLI_EXIT_OK)
+        rc = finish_load(cmd, run, &specs, &load);
     fd_frac_free(&op);
     cli_specs_free(&specs); /* the load has sampled the spectrum */
     if (rc != CLI_EXIT_OK) {
         fd_forcing_free(&load);
         fd_duffing_free(model);
+        return rc;
+    }
+    *forcing = load;
+    return CLI_EXIT_OK;
+}
+
+/* One springpot's operator: the one already made for its alpha, if any
+ * (the system copies it), else a new one. */
+typedef struct op_cache {
+    double alpha[16];
+    fd_frac *op[16];
+    size_t n;
+} op_cache;
+
+static int springpot_operator(const char *cmd, const cli_run *run, const cli_specs *specs,
+                              const cli_model_element *el, op_cache *cache, fd_frac **op,
+                              fd_frac **scratch)
+{
+    for (size_t k = 0; k < cache->n; ++k)
+        if (cache->alpha[k] == el->alpha) {
+            *op = cache->op[k];
+            return CLI_EXIT_OK;
+        }
+    if (specs->grid.kind == CLI_GRID_COMPACT && strcmp(run->method, "gl") != 0 &&
+        !(el->alpha >= FD_FRAC_COMPACT_MIN_ALPHA && el->alpha <= FD_FRAC_COMPACT_MAX_ALPHA))
+        return cli_usage_error(cmd, "model", "%s:%zu: a compact bank (--grid %s) needs %g <= "
+                                             "alpha <= %g, got %g",
+                               run->model, el->line, run->grid, FD_FRAC_COMPACT_MIN_ALPHA,
+                               FD_FRAC_COMPACT_MAX_ALPHA, el->alpha);
+    const int rc = build_operator(cmd, run, &specs->grid, el->alpha, op);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    if (cache->n < sizeof cache->alpha / sizeof cache->alpha[0]) {
+        cache->alpha[cache->n] = el->alpha;
+        cache->op[cache->n++] = *op;
+    } else {
+        *scratch = *op; /* not kept: the caller frees it after use */
+    }
+    return CLI_EXIT_OK;
+}
+
+/* The fd_system of a model description. */
+static int build_structure(const char *cmd, const cli_run *run, const cli_specs *specs,
+                           const cli_model *desc, fd_system **out)
+{
+    fd_system *sys = NULL;
+    op_cache cache = {{0}, {NULL}, 0};
+    fd_status st = fd_system_create(&sys, desc->dofs, NULL);
+    int rc = st == FD_OK ? CLI_EXIT_OK : failed(cmd, "model", "the structure", st);
+    for (size_t i = 0; i < desc->dofs && rc == CLI_EXIT_OK; ++i) {
+        const cli_model_dof *d = &desc->dof[i];
+        st = fd_system_set_mass(sys, i, d->mass);
+        if (st == FD_OK)
+            st = fd_system_set_initial(sys, i, d->x0, d->v0);
+        if (st == FD_OK && d->load != 0.0)
+            st = fd_system_add_load(sys, i, d->load);
+        if (st != FD_OK)
+            rc = failed(cmd, "model", d->name, st);
+    }
+    for (size_t e = 0; e < desc->elements && rc == CLI_EXIT_OK; ++e) {
+        const cli_model_element *el = &desc->element[e];
+        const size_t b = el->b == (size_t)-1 ? FD_GROUND : el->b;
+        fd_frac *op = NULL, *scratch = NULL;
+        switch (el->kind) {
+        case CLI_MODEL_SPRING:
+            st = fd_system_add_spring(sys, el->a, b, el->k, el->e3);
+            break;
+        case CLI_MODEL_DASHPOT:
+            st = fd_system_add_dashpot(sys, el->a, b, el->c);
+            break;
+        case CLI_MODEL_SPRINGPOT:
+            rc = springpot_operator(cmd, run, specs, el, &cache, &op, &scratch);
+            if (rc == CLI_EXIT_OK)
+                rc = check_rk4(cmd, run, specs, op);
+            st = rc == CLI_EXIT_OK ? fd_system_add_springpot(sys, el->a, b, el->c, op) : FD_OK;
+            fd_frac_free(&scratch);
+            break;
+        }
+        if (rc == CLI_EXIT_OK && st != FD_OK)
+            rc = failed(cmd, "model", "an element", st);
+    }
+    for (size_t o = 0; o < desc->observed && rc == CLI_EXIT_OK; ++o) {
+        const size_t b = desc->obs[o].b == (size_t)-1 ? FD_GROUND : desc->obs[o].b;
+        st = fd_system_add_observed(sys, desc->obs[o].a, b);
+        if (st != FD_OK)
+            rc = failed(cmd, "model", desc->obs[o].name, st);
+    }
+    for (size_t k = 0; k < cache.n; ++k)
+        fd_frac_free(&cache.op[k]);
+    if (rc != CLI_EXIT_OK) {
+        fd_system_free(&sys);
+        return rc;
+    }
+    *out = sys;
+    return CLI_EXIT_OK;
+}
+
+int cli_build_system(const char *cmd, const cli_run *run, cli_model *desc, fd_system **system,
+                     fd_forcing **forcing)
+{
+    cli_specs specs;
+    int rc = cli_check(cmd, run, &specs);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    fd_forcing *load = NULL;
+    rc = cli_model_load(cmd, run->model, desc);
+    if (rc == CLI_EXIT_OK)
+        rc = load_inputs(cmd, run, &specs, &load);
+    if (rc == CLI_EXIT_OK)
+        rc = build_structure(cmd, run, &specs, desc, system);
+    if (rc == CLI_EXIT_OK)
+        rc = finish_load(cmd, run, &specs, &load);
+    cli_specs_free(&specs);
+    if (rc != CLI_EXIT_OK) {
+        fd_forcing_free(&load);
+        fd_system_free(system);
+        cli_model_free(desc);
         return rc;
     }
     *forcing = load;

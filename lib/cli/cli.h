@@ -72,11 +72,15 @@ int cli_wants_help(int argc, char **argv, int first, const cli_option *opts, siz
 
 typedef struct cli_run {
     const char *preset, *method, *grid, *forcing, *out, *psd, *envelope;
+    const char *model; /* --model FILE, or NULL: the oscillator */
     double alpha, c, omega0, eps, x0, v0;
     double dt, t_end, amp, omega, S0, dw, bound, scale;
     size_t every, M, newton;
     uint64_t seed;
     int base; /* --base: the record is a ground acceleration; load = -a_g */
+    struct {  /* options that appeared (those --model excludes) */
+        int preset, alpha, c, omega0, eps, x0, v0, base;
+    } given;
 } cli_run;
 
 /* Defaults of the paper's first parameter set. */
@@ -97,6 +101,12 @@ int cli_check(const char *cmd, const cli_run *run, cli_specs *specs);
  * line naming the option and returns CLI_EXIT_USAGE; nothing is left
  * allocated. */
 int cli_build(const char *cmd, const cli_run *run, fd_duffing **model, fd_forcing **forcing);
+
+/* --model FILE: read the model file into *model (the names, for outputs)
+ * and build its structure and the load; as cli_build otherwise. */
+struct cli_model;
+int cli_build_system(const char *cmd, const cli_run *run, struct cli_model *model,
+                     fd_system **system, fd_forcing **forcing);
 
 /* Print the help of the run options to `to`. */
 void cli_run_help(FILE *to);

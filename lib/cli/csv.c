@@ -1,7 +1,5 @@
 /* SPDX-License-Identifier: MIT */
 /* The two-column CSV reader of csv.h. */
-#define _POSIX_C_SOURCE 200809L /* getc_unlocked */
-
 #include "csv.h"
 
 #include <errno.h>
@@ -12,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "lines.h"
 #include "number.h"
 
 const cli_csv_kind CLI_CSV_RECORD = {"forcing", "t,f", "t", "f", 0};
@@ -21,10 +20,7 @@ typedef struct reader {
     const char *cmd;
     const cli_csv_kind *kind;
     const char *path;
-    FILE *fp;
-    size_t line;
-    char buf[CLI_CSV_LINE_MAX + 1];
-    size_t len;
+    cli_lines lines;
 } reader;
 
 #if defined(__GNUC__)
@@ -40,31 +36,6 @@ static int bad(const reader *r, size_t line, const char *fmt, ...)
     if (line > 0)
         return cli_usage_error(r->cmd, r->kind->option, "%s:%zu: %s", r->path, line, what);
     return cli_usage_error(r->cmd, r->kind->option, "%s: %s", r->path, what);
-}
-
-enum { LINE_OK, LINE_END, LINE_TOO_LONG, LINE_NUL, LINE_ERROR };
-
-/* The next line into r->buf, without its end ("\n" or "\r\n"). */
-static int next_line(reader *r)
-{
-    int c;
-    r->len = 0;
-    while ((c = getc_unlocked(r->fp)) != EOF && c != '\n') {
-        if (c == '\0')
-            return LINE_NUL;
-        if (r->len == CLI_CSV_LINE_MAX)
-            return LINE_TOO_LONG;
-        r->buf[r->len++] = (char)c;
-    }
-    if (c == EOF && ferror(r->fp))
-        return LINE_ERROR;
-    if (c == EOF && r->len == 0)
-        return LINE_END;
-    ++r->line;
-    if (r->len > 0 && r->buf[r->len - 1] == '\r')
-        --r->len;
-    r->buf[r->len] = '\0';
-    return LINE_OK;
 }
 
 static int is_blank(char c) { return c == ' ' || c == '\t'; }
@@ -105,37 +76,38 @@ static int field(const reader *r, const char *start, const char *end, const char
     if (why == CLI_NUM_OK)
         return CLI_EXIT_OK;
     const int shown = (int)(end - start < 40 ? end - start : 40);
-    return bad(r, r->line, "%s '%.*s%s' %s", name, shown, start, end - start > 40 ? "..." : "",
+    return bad(r, r->lines.number, "%s '%.*s%s' %s", name, shown, start,
+               end - start > 40 ? "..." : "",
                cli_num_reason(why));
 }
 
-/* One data row of r->buf appended to c. */
+/* One data row of r->lines.text appended to c. */
 static int parse_row(const reader *r, double scale, cli_columns *c, size_t *cap)
 {
-    const char *end = r->buf + r->len;
-    const char *comma = memchr(r->buf, ',', r->len);
+    const char *end = r->lines.text + r->lines.len;
+    const char *comma = memchr(r->lines.text, ',', r->lines.len);
     if (!comma || memchr(comma + 1, ',', (size_t)(end - comma - 1)))
-        return bad(r, r->line, "expected two columns %s", r->kind->header);
+        return bad(r, r->lines.number, "expected two columns %s", r->kind->header);
     double x, y;
-    int rc = field(r, r->buf, comma, r->kind->x, &x);
+    int rc = field(r, r->lines.text, comma, r->kind->x, &x);
     if (rc == CLI_EXIT_OK)
         rc = field(r, comma + 1, end, r->kind->y, &y);
     if (rc != CLI_EXIT_OK)
         return rc;
     if (c->n > 0 && !(x > c->x[c->n - 1]))
-        return bad(r, r->line, "%s is not strictly increasing", r->kind->x);
+        return bad(r, r->lines.number, "%s is not strictly increasing", r->kind->x);
     const double value = y * scale;
     if (!isfinite(value))
-        return bad(r, r->line, "the scaled value %s x %g is not finite", r->kind->y, scale);
+        return bad(r, r->lines.number, "the scaled value %s x %g is not finite", r->kind->y, scale);
     if (r->kind->nonnegative && value < 0.0)
-        return bad(r, r->line, "%s is negative", r->kind->y);
+        return bad(r, r->lines.number, "%s is negative", r->kind->y);
     if (c->n == CLI_CSV_MAX_ROWS)
-        return bad(r, r->line, "more than %d rows", CLI_CSV_MAX_ROWS);
+        return bad(r, r->lines.number, "more than %d rows", CLI_CSV_MAX_ROWS);
     if (c->n == *cap && !grow(c, cap))
-        return bad(r, r->line, "out of memory");
+        return bad(r, r->lines.number, "out of memory");
     c->x[c->n] = x;
     c->y[c->n] = value;
-    c->line[c->n++] = r->line;
+    c->line[c->n++] = r->lines.number;
     return CLI_EXIT_OK;
 }
 
@@ -156,21 +128,21 @@ int cli_csv_read(const char *cmd, const cli_csv_kind *kind, FILE *fp, const char
     r->cmd = cmd;
     r->kind = kind;
     r->path = path;
-    r->fp = fp;
-    r->line = 0;
+    cli_lines_init(&r->lines, fp);
     cli_columns c = {0, NULL, NULL, NULL};
     size_t cap = 0;
-    int rc = CLI_EXIT_OK, header = 0, got;
-    while (rc == CLI_EXIT_OK && (got = next_line(r)) != LINE_END) {
-        const size_t at = r->line + 1; /* the line being read when it failed */
-        if (got == LINE_TOO_LONG) {
-            rc = bad(r, at, "line too long (over %d characters)", CLI_CSV_LINE_MAX);
-        } else if (got == LINE_NUL) {
+    int rc = CLI_EXIT_OK, header = 0;
+    cli_line got;
+    while (rc == CLI_EXIT_OK && (got = cli_lines_next(&r->lines)) != CLI_LINE_END) {
+        const size_t at = r->lines.number + 1; /* the line being read when it failed */
+        if (got == CLI_LINE_TOO_LONG) {
+            rc = bad(r, at, "line too long (over %d characters)", CLI_LINE_MAX);
+        } else if (got == CLI_LINE_NUL) {
             rc = bad(r, at, "a NUL byte: not a text file");
-        } else if (got == LINE_ERROR) {
+        } else if (got == CLI_LINE_ERROR) {
             rc = bad(r, 0, "read error: %s", strerror(errno));
         } else {
-            const char *s = r->buf, *e = r->buf + r->len;
+            const char *s = r->lines.text, *e = r->lines.text + r->lines.len;
             trim(&s, &e);
             if (s == e || *s == '#')
                 continue;
@@ -180,7 +152,7 @@ int cli_csv_read(const char *cmd, const cli_csv_kind *kind, FILE *fp, const char
                        memcmp(s, kind->header, (size_t)(e - s)) == 0) {
                 header = 1;
             } else {
-                rc = bad(r, r->line, "expected the header '%s'", kind->header);
+                rc = bad(r, r->lines.number, "expected the header '%s'", kind->header);
             }
         }
     }

@@ -14,7 +14,6 @@
 
 #include <fracdamp/fracdamp.h>
 
-#define CLI_CSV_LINE_MAX 4096
 #define CLI_CSV_MAX_ROWS 50000000 /* 1.2 GB of rows: beyond, refuse */
 
 typedef struct cli_csv_kind {

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "ensemble_csv.h"
+#include "model.h"
 #include "output.h"
 
 #define CMD "ensemble"
@@ -68,54 +70,6 @@ static void ensemble_help(FILE *to)
                 "3 a sample diverged; 128 + N after signal N (130 SIGINT, 143 SIGTERM).\n"
                 "The outputs are written together: a failed run leaves none of them, and\n"
                 "no two options may name the same file.\n");
-}
-
-static int write_moments(const fd_ensemble *ens, FILE *fp)
-{
-    size_t rows = 0;
-    fd_ensemble_rows(ens, &rows);
-    double *buf = malloc(5 * rows * sizeof *buf);
-    if (!buf)
-        return -1;
-    double *t = buf, *mx = buf + rows, *vx = buf + 2 * rows, *mv = buf + 3 * rows,
-           *vv = buf + 4 * rows;
-    fd_ensemble_moments(ens, rows, t, mx, vx, mv, vv);
-    int bad = fputs("t,mean_x,var_x,mean_v,var_v\n", fp) < 0;
-    for (size_t r = 0; r < rows && !bad; ++r)
-        bad = fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g\n", t[r], mx[r], vx[r], mv[r], vv[r]) < 0;
-    free(buf);
-    return bad ? -1 : 0;
-}
-
-static int write_pdf(const fd_ensemble *ens, size_t bins, FILE *fp)
-{
-    double *buf = malloc(6 * bins * sizeof *buf);
-    if (!buf)
-        return -1;
-    double *x = buf, *px = buf + bins, *gx = buf + 2 * bins, *v = buf + 3 * bins,
-           *pv = buf + 4 * bins, *gv = buf + 5 * bins;
-    fd_ensemble_pdf(ens, bins, x, px, gx, v, pv, gv);
-    int bad = fputs("x,pdf_x,gauss_x,v,pdf_v,gauss_v\n", fp) < 0;
-    for (size_t b = 0; b < bins && !bad; ++b)
-        bad = fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", x[b], px[b], gx[b], v[b],
-                      pv[b], gv[b]) < 0;
-    free(buf);
-    return bad ? -1 : 0;
-}
-
-static int write_stats(const fd_ensemble *ens, size_t samples, double t_stat, double t_end,
-                       FILE *fp)
-{
-    double mx, vx, mv, vv;
-    uint64_t ox, ov;
-    fd_ensemble_stationary(ens, &mx, &vx, &mv, &vv);
-    fd_ensemble_outside(ens, &ox, &ov);
-    if (fputs("mean_x,var_x,mean_v,var_v,samples,t_stat,t_end,outside_x,outside_v\n", fp) < 0)
-        return -1;
-    return fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g,%llu,%llu\n", mx, vx, mv, vv,
-                   samples, t_stat, t_end, (unsigned long long)ox, (unsigned long long)ov) < 0
-               ? -1
-               : 0;
 }
 
 static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *ens)
@@ -185,14 +139,18 @@ int cli_ensemble(int argc, char **argv)
         return rc < 0 ? CLI_EXIT_OK : rc;
 
     fd_duffing *model = NULL;
+    fd_system *sys = NULL;
+    cli_model desc = {0, 0, 0, NULL, NULL, NULL};
     fd_forcing *load = NULL;
-    rc = cli_build(CMD, &run, &model, &load);
+    rc = run.model ? cli_build_system(CMD, &run, &desc, &sys, &load)
+                   : cli_build(CMD, &run, &model, &load);
     if (rc != CLI_EXIT_OK)
         return rc;
     fd_ensemble *ens = NULL;
     cli_outputs outputs;
     cli_outputs_init(&outputs, CMD);
-    fd_status st = fd_ensemble_create(&ens, model, load, run.dt, run.t_end, NULL);
+    fd_status st = model ? fd_ensemble_create(&ens, model, load, run.dt, run.t_end, NULL)
+                         : fd_ensemble_create_system(&ens, sys, load, run.dt, run.t_end, NULL);
     if (st == FD_OK)
         st = configure(&run, &eo, ens);
     progress_bar bar = {-1};
@@ -216,11 +174,20 @@ int cli_ensemble(int argc, char **argv)
     st = fd_ensemble_run(ens);
     if (st == FD_OK) {
         const double t_stat = isnan(eo.t_stat) ? 0.5 * run.t_end : eo.t_stat;
-        const char *failed = write_moments(ens, out) != 0                      ? "out"
-                             : pdf && write_pdf(ens, eo.bins, pdf) != 0           ? "pdf"
-                             : stats && write_stats(ens, eo.samples, t_stat, run.t_end, stats)
-                                 ? "stats"
-                                 : NULL;
+        const char *failed = NULL;
+        if (model)
+            failed = cli_write_moments(ens, out) != 0                    ? "out"
+                     : pdf && cli_write_pdf(ens, eo.bins, pdf) != 0      ? "pdf"
+                     : stats && cli_write_stats(ens, eo.samples, t_stat, run.t_end, stats)
+                         ? "stats"
+                         : NULL;
+        else
+            failed = cli_write_system_moments(ens, &desc, out) != 0               ? "out"
+                     : pdf && cli_write_system_pdf(ens, &desc, eo.bins, pdf) != 0 ? "pdf"
+                     : stats && cli_write_system_stats(ens, &desc, eo.samples, t_stat,
+                                                       run.t_end, stats)
+                         ? "stats"
+                         : NULL;
         if (failed) {
             cli_error(CMD, "--%s: writing the output failed: %s", failed, strerror(errno));
             rc = CLI_EXIT_RUNTIME;
@@ -244,5 +211,7 @@ done:
     fd_ensemble_free(&ens);
     fd_forcing_free(&load);
     fd_duffing_free(&model);
+    fd_system_free(&sys);
+    cli_model_free(&desc);
     return rc;
 }

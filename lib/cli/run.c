@@ -49,13 +49,14 @@ void cli_run_defaults(cli_run *run)
 size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
 {
     const cli_option all[] = {
-        CLI_OPTION("preset", CLI_TEXT, &run->preset, "paper1 | paper2: the paper's parameter sets"),
-        CLI_OPTION("alpha", CLI_DOUBLE, &run->alpha, "order a of D^a, 0 < a < 1"),
-        CLI_OPTION("c", CLI_DOUBLE, &run->c, "fractional damping coefficient, >= 0"),
-        CLI_OPTION("omega0", CLI_DOUBLE, &run->omega0, "natural frequency, >= 0"),
-        CLI_OPTION("eps", CLI_DOUBLE, &run->eps, "cubic stiffness e0 (< 0: softening)"),
-        CLI_OPTION("x0", CLI_DOUBLE, &run->x0, "initial displacement"),
-        CLI_OPTION("v0", CLI_DOUBLE, &run->v0, "initial velocity"),
+        {"preset", CLI_TEXT, &run->preset, "paper1 | paper2: the paper's parameter sets",
+         &run->given.preset},
+        {"alpha", CLI_DOUBLE, &run->alpha, "order a of D^a, 0 < a < 1", &run->given.alpha},
+        {"c", CLI_DOUBLE, &run->c, "fractional damping coefficient, >= 0", &run->given.c},
+        {"omega0", CLI_DOUBLE, &run->omega0, "natural frequency, >= 0", &run->given.omega0},
+        {"eps", CLI_DOUBLE, &run->eps, "cubic stiffness e0 (< 0: softening)", &run->given.eps},
+        {"x0", CLI_DOUBLE, &run->x0, "initial displacement", &run->given.x0},
+        {"v0", CLI_DOUBLE, &run->v0, "initial velocity", &run->given.v0},
         CLI_OPTION("method", CLI_TEXT, &run->method,
                    "maxwell (RK4 on a Maxwell bank) | gl (GL-Newmark)"),
         CLI_OPTION("grid", CLI_TEXT, &run->grid,
@@ -69,8 +70,9 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
                    "[0, t-end])"),
         CLI_OPTION("scale", CLI_DOUBLE, &run->scale,
                    "file loads: multiply the values (e.g. 9.81: g to m/s^2)"),
-        CLI_OPTION("base", CLI_FLAG, &run->base,
-                   "file loads: the record is a ground acceleration; load = -a_g"),
+        {"base", CLI_FLAG, &run->base,
+                   "file loads: the record is a ground acceleration; load = -a_g",
+                   &run->given.base},
         CLI_OPTION("amp", CLI_DOUBLE, &run->amp, "harmonic amplitude A of A cos(W t)"),
         CLI_OPTION("omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"),
         CLI_OPTION("S0", CLI_DOUBLE, &run->S0,
@@ -93,6 +95,10 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         CLI_OPTION("bound", CLI_DOUBLE, &run->bound, "divergence bound on |x| and |v|, > 0"),
         CLI_OPTION("newton", CLI_COUNT, &run->newton,
                    "GL only: Newton iterations per step (0 = paper)"),
+        CLI_OPTION("model", CLI_TEXT, &run->model,
+                   "FILE: a structure (docs/structures.md) instead of the oscillator of\n"
+                   "             --alpha, --c, --omega0, --eps, --x0, --v0, which then do not\n"
+                   "             apply"),
         CLI_OPTION("out", CLI_TEXT, &run->out, "output CSV file (default: standard output)"),
     };
     const size_t n = sizeof all / sizeof all[0];
@@ -147,6 +153,21 @@ int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run 
 int cli_check(const char *cmd, const cli_run *run, cli_specs *specs)
 {
     memset(specs, 0, sizeof *specs);
+    if (run->model) {
+        static const char *const oscillator[] = {"preset", "alpha", "c", "omega0", "eps",
+                                                 "x0", "v0"};
+        const int given[] = {run->given.preset, run->given.alpha, run->given.c,
+                             run->given.omega0, run->given.eps, run->given.x0, run->given.v0};
+        for (size_t k = 0; k < sizeof given / sizeof given[0]; ++k)
+            if (given[k])
+                return cli_usage_error(cmd, oscillator[k], "does not apply with --model (the "
+                                                           "model file gives the structure)");
+        if (run->given.base)
+            return cli_usage_error(cmd, "base", "does not apply with --model (write a base "
+                                                "line in the model file)");
+        if (!*run->model)
+            return cli_usage_error(cmd, "model", "needs a file name");
+    }
     /* Values first, each naming its option; then the specs. */
     if (!(run->alpha > 0.0 && run->alpha < 1.0))
         return cli_usage_error(cmd, "alpha", "must be in (0, 1), got %g", run->alpha);
@@ -227,7 +248,7 @@ int cli_check(const char *cmd, const cli_run *run, cli_specs *specs)
                                           "level)");
     if (specs->grid.kind == CLI_GRID_COMPACT && !is_gl && !(run->t_end > run->dt))
         return cli_usage_error(cmd, "grid", "a compact bank needs --t-end > --dt");
-    if (specs->grid.kind == CLI_GRID_COMPACT && !is_gl &&
+    if (specs->grid.kind == CLI_GRID_COMPACT && !is_gl && !run->model &&
         !(run->alpha >= FD_FRAC_COMPACT_MIN_ALPHA && run->alpha <= FD_FRAC_COMPACT_MAX_ALPHA))
         return cli_usage_error(cmd, "alpha", "a compact bank needs %g <= a <= %g, got %g",
                                FD_FRAC_COMPACT_MIN_ALPHA, FD_FRAC_COMPACT_MAX_ALPHA,

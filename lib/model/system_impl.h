@@ -39,6 +39,14 @@ static inline double fd__system_deformation(const double *x, size_t a, size_t b)
     return b == FD_GROUND ? x[a] : x[a] - x[b];
 }
 
+/* The order in which the integrators evaluate (and sum) element forces:
+ * by kind, springpots first, then springs, dashpots, user elements, each
+ * kind in declaration order. A system's results then do not depend on the
+ * order its elements were declared in, and its one-DOF case performs the
+ * Duffing model's operations (x'' = s f - c D^a x - q(x)), bit for bit. */
+static const fd_element_kind FD_EVALUATION_ORDER[4] = {FD_ELEMENT_SPRINGPOT, FD_ELEMENT_SPRING,
+                                                       FD_ELEMENT_DASHPOT, FD_ELEMENT_USER};
+
 /* The one-DOF system of a Duffing model: mass 1, its springpot c D^a x
  * (the model's operator) and its spring omega0^2 x + eps x^3 to the ground,
  * in that order, load p = the model's load scale, its initial state. The

@@ -303,9 +303,12 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
     memcpy(s->v0, sys->v0, n * sizeof(double));
     const fd_allocator hook = {*fns};
     fd_status st = FD_OK;
-    for (size_t e = 0; e < sys->elements && st == FD_OK; ++e) {
-        const fd_element *src = &sys->element[e];
-        nm_element *el = &s->el[e];
+    for (size_t k = 0; k < 4 * sys->elements && st == FD_OK; ++k) {
+        /* In the evaluation order (system_impl.h): pass k / elements. */
+        const fd_element *src = &sys->element[k % sys->elements];
+        if (src->kind != FD_EVALUATION_ORDER[k / sys->elements])
+            continue;
+        nm_element *el = &s->el[s->elements];
         *el = (nm_element){src->kind, src->a, src->b, src->k, src->e3, src->c, src->fn,
                            src->user, NULL, 0.0, 0.0, 0.0, 0.0};
         ++s->elements;

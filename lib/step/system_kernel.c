@@ -48,6 +48,28 @@ static size_t per_state(fd_sk_scheme scheme)
     return 2 + FD_BANK_COEFS(1) + (scheme == FD_SK_ETD4 ? FD_BANK_ETD_COEFS(1) + 3 : 0);
 }
 
+/* A springpot's bank: its coefficients copied, its states placed after the
+ * ones before it (in declaration order), its per-step arrays from *p. */
+static void add_bank(fd_syskernel *k, fd_sk_element *ke, const fd_element *el,
+                     const fd_system *sys, fd_sk_scheme scheme, size_t *offset, double **p)
+{
+    ke->bank = k->banks;
+    fd_sk_bank *bk = &k->bank[k->banks++];
+    size_t m = 0;
+    fd_frac_states(el->op, &m);
+    *bk = (fd_sk_bank){.a = el->a, .b = el->b, .n = m, .offset = *offset, .c = el->c};
+    bk->d0 = fd__system_deformation(sys->x0, el->a, el->b);
+    bk->rate = *p, *p += m;
+    bk->weight = *p, *p += m;
+    bk->coef = *p, *p += FD_BANK_COEFS(m);
+    if (scheme == FD_SK_ETD4)
+        bk->etd = *p, *p += FD_BANK_ETD_COEFS(m);
+    if (m > 0)
+        fd_frac_maxwell_coefficients(el->op, m, bk->rate, bk->weight);
+    fd_frac_maxwell_tails(el->op, &bk->k_elastic, &bk->k_viscous);
+    *offset += m;
+}
+
 fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_scheme scheme,
                                fd_forcing *forcing, const fd_alloc_fns *fns)
 {
@@ -104,29 +126,18 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
     memcpy(k->x0, sys->x0, n * sizeof(double));
     memcpy(k->v0, sys->v0, n * sizeof(double));
 
-    size_t offset = 0;
-    for (size_t e = 0; e < sys->elements; ++e) {
-        const fd_element *el = &sys->element[e];
-        fd_sk_element *ke = &k->element[e];
-        *ke = (fd_sk_element){el->kind, el->a, el->b, el->k, el->e3, el->c, 0, el->fn, el->user};
-        if (el->kind != FD_ELEMENT_SPRINGPOT)
-            continue;
-        ke->bank = k->banks;
-        fd_sk_bank *bk = &k->bank[k->banks++];
-        size_t m = 0;
-        fd_frac_states(el->op, &m);
-        *bk = (fd_sk_bank){.a = el->a, .b = el->b, .n = m, .offset = offset, .c = el->c};
-        bk->d0 = fd__system_deformation(sys->x0, el->a, el->b);
-        bk->rate = p, p += m;
-        bk->weight = p, p += m;
-        bk->coef = p, p += FD_BANK_COEFS(m);
-        if (scheme == FD_SK_ETD4)
-            bk->etd = p, p += FD_BANK_ETD_COEFS(m);
-        if (m > 0)
-            fd_frac_maxwell_coefficients(el->op, m, bk->rate, bk->weight);
-        fd_frac_maxwell_tails(el->op, &bk->k_elastic, &bk->k_viscous);
-        offset += m;
-    }
+    size_t offset = 0, slot = 0;
+    for (int pass = 0; pass < 4; ++pass)
+        for (size_t e = 0; e < sys->elements; ++e) {
+            const fd_element *el = &sys->element[e];
+            if (el->kind != FD_EVALUATION_ORDER[pass])
+                continue;
+            fd_sk_element *ke = &k->element[slot++];
+            *ke = (fd_sk_element){el->kind, el->a, el->b, el->k, el->e3, el->c, 0, el->fn,
+                                  el->user};
+            if (el->kind == FD_ELEMENT_SPRINGPOT)
+                add_bank(k, ke, el, sys, scheme, &offset, &p);
+        }
     k->elements = sys->elements;
     if (scheme == FD_SK_ETD4) {
         k->ua = p, p += states;

@@ -5,7 +5,7 @@
 # go to a work corpus in the build tree, never into the source tree.
 fuzz_cli_inc = include_directories('../../lib/cli')
 fuzz_runner = files('run-fuzz.sh')
-foreach name : ['numbers', 'specs', 'csv', 'options']
+foreach name : ['numbers', 'specs', 'csv', 'options', 'model']
   exe = executable('fuzz_' + name, 'fuzz_' + name + '.c', fd_cli_sources,
     include_directories: [fd_public_inc, fuzz_cli_inc],
     c_args: ['-fsanitize=fuzzer'],

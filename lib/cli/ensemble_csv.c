@@ -1,0 +1,145 @@
+/* SPDX-License-Identifier: MIT */
+/* The CSV files of fracdamp ensemble (a public contract, docs/cli.md):
+ * moments over time (--out), the window's pdfs (--pdf) and pooled
+ * statistics (--stats), for the oscillator and, with --model, for every DOF
+ * and observed quantity of a structure. %.17g round-trips every double. */
+#include <stdlib.h>
+
+#include "ensemble_csv.h"
+
+int cli_write_moments(const fd_ensemble *ens, FILE *fp)
+{
+    size_t rows = 0;
+    fd_ensemble_rows(ens, &rows);
+    double *buf = malloc(5 * rows * sizeof *buf);
+    if (!buf)
+        return -1;
+    double *t = buf, *mx = buf + rows, *vx = buf + 2 * rows, *mv = buf + 3 * rows,
+           *vv = buf + 4 * rows;
+    fd_ensemble_moments(ens, rows, t, mx, vx, mv, vv);
+    int bad = fputs("t,mean_x,var_x,mean_v,var_v\n", fp) < 0;
+    for (size_t r = 0; r < rows && !bad; ++r)
+        bad = fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g\n", t[r], mx[r], vx[r], mv[r], vv[r]) < 0;
+    free(buf);
+    return bad ? -1 : 0;
+}
+
+int cli_write_pdf(const fd_ensemble *ens, size_t bins, FILE *fp)
+{
+    double *buf = malloc(6 * bins * sizeof *buf);
+    if (!buf)
+        return -1;
+    double *x = buf, *px = buf + bins, *gx = buf + 2 * bins, *v = buf + 3 * bins,
+           *pv = buf + 4 * bins, *gv = buf + 5 * bins;
+    fd_ensemble_pdf(ens, bins, x, px, gx, v, pv, gv);
+    int bad = fputs("x,pdf_x,gauss_x,v,pdf_v,gauss_v\n", fp) < 0;
+    for (size_t b = 0; b < bins && !bad; ++b)
+        bad = fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", x[b], px[b], gx[b], v[b],
+                      pv[b], gv[b]) < 0;
+    free(buf);
+    return bad ? -1 : 0;
+}
+
+int cli_write_stats(const fd_ensemble *ens, size_t samples, double t_stat, double t_end,
+                       FILE *fp)
+{
+    double mx, vx, mv, vv;
+    uint64_t ox, ov;
+    fd_ensemble_stationary(ens, &mx, &vx, &mv, &vv);
+    fd_ensemble_outside(ens, &ox, &ov);
+    if (fputs("mean_x,var_x,mean_v,var_v,samples,t_stat,t_end,outside_x,outside_v\n", fp) < 0)
+        return -1;
+    return fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g,%llu,%llu\n", mx, vx, mv, vv,
+                   samples, t_stat, t_end, (unsigned long long)ox, (unsigned long long)ov) < 0
+               ? -1
+               : 0;
+}
+
+/* ---- --model: every DOF and observed quantity ---- */
+
+int cli_write_system_moments(const fd_ensemble *ens, const cli_model *desc, FILE *fp)
+{
+    size_t rows = 0, Q = 0;
+    fd_ensemble_rows(ens, &rows);
+    fd_ensemble_quantities(ens, &Q);
+    double *buf = malloc((2 * Q + 1) * rows * sizeof *buf);
+    if (!buf)
+        return -1;
+    double *t = buf, *mean = buf + rows, *var = buf + (Q + 1) * rows;
+    for (size_t q = 0; q < Q; ++q)
+        fd_ensemble_quantity_moments(ens, q, rows, q ? NULL : t, mean + q * rows, var + q * rows);
+    const size_t n = desc->dofs;
+    int bad = fputs("t", fp) < 0;
+    for (size_t i = 0; i < n && !bad; ++i)
+        bad = fprintf(fp, ",mean_x_%s,var_x_%s,mean_v_%s,var_v_%s", desc->dof[i].name,
+                      desc->dof[i].name, desc->dof[i].name, desc->dof[i].name) < 0;
+    for (size_t k = 0; k < desc->observed && !bad; ++k)
+        bad = fprintf(fp, ",mean_x_%s,var_x_%s", desc->obs[k].name, desc->obs[k].name) < 0;
+    bad = bad || fputc('\n', fp) == EOF;
+    for (size_t r = 0; r < rows && !bad; ++r) {
+        bad = fprintf(fp, "%.17g", t[r]) < 0;
+        for (size_t i = 0; i < n && !bad; ++i)
+            bad = fprintf(fp, ",%.17g,%.17g,%.17g,%.17g", mean[i * rows + r], var[i * rows + r],
+                          mean[(n + i) * rows + r], var[(n + i) * rows + r]) < 0;
+        for (size_t k = 0; k < desc->observed && !bad; ++k)
+            bad = fprintf(fp, ",%.17g,%.17g", mean[(2 * n + k) * rows + r],
+                          var[(2 * n + k) * rows + r]) < 0;
+        bad = bad || fputc('\n', fp) == EOF;
+    }
+    free(buf);
+    return bad ? -1 : 0;
+}
+
+int cli_write_system_pdf(const fd_ensemble *ens, const cli_model *desc, size_t bins, FILE *fp)
+{
+    double *buf = malloc(6 * bins * sizeof *buf);
+    if (!buf)
+        return -1;
+    double *x = buf, *px = buf + bins, *gx = buf + 2 * bins, *v = buf + 3 * bins,
+           *pv = buf + 4 * bins, *gv = buf + 5 * bins;
+    const size_t n = desc->dofs;
+    int bad = fputs("dof,x,pdf_x,gauss_x,v,pdf_v,gauss_v\n", fp) < 0;
+    for (size_t i = 0; i < n && !bad; ++i) {
+        fd_ensemble_quantity_pdf(ens, i, bins, x, px, gx);
+        fd_ensemble_quantity_pdf(ens, n + i, bins, v, pv, gv);
+        for (size_t b = 0; b < bins && !bad; ++b)
+            bad = fprintf(fp, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", desc->dof[i].name,
+                          x[b], px[b], gx[b], v[b], pv[b], gv[b]) < 0;
+    }
+    for (size_t k = 0; k < desc->observed && !bad; ++k) {
+        fd_ensemble_quantity_pdf(ens, 2 * n + k, bins, x, px, gx);
+        for (size_t b = 0; b < bins && !bad; ++b)
+            bad = fprintf(fp, "%s,%.17g,%.17g,%.17g,,,\n", desc->obs[k].name, x[b], px[b],
+                          gx[b]) < 0;
+    }
+    free(buf);
+    return bad ? -1 : 0;
+}
+
+int cli_write_system_stats(const fd_ensemble *ens, const cli_model *desc, size_t samples,
+                           double t_stat, double t_end, FILE *fp)
+{
+    const size_t n = desc->dofs;
+    int bad = fputs("dof,mean_x,var_x,mean_v,var_v,samples,t_stat,t_end,outside_x,outside_v\n",
+                    fp) < 0;
+    for (size_t i = 0; i < n && !bad; ++i) {
+        double mx, vx, mv, vv;
+        uint64_t ox, ov;
+        fd_ensemble_quantity_stationary(ens, i, &mx, &vx);
+        fd_ensemble_quantity_stationary(ens, n + i, &mv, &vv);
+        fd_ensemble_quantity_outside(ens, i, &ox);
+        fd_ensemble_quantity_outside(ens, n + i, &ov);
+        bad = fprintf(fp, "%s,%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g,%llu,%llu\n",
+                      desc->dof[i].name, mx, vx, mv, vv, samples, t_stat, t_end,
+                      (unsigned long long)ox, (unsigned long long)ov) < 0;
+    }
+    for (size_t k = 0; k < desc->observed && !bad; ++k) {
+        double mx, vx;
+        uint64_t ox;
+        fd_ensemble_quantity_stationary(ens, 2 * n + k, &mx, &vx);
+        fd_ensemble_quantity_outside(ens, 2 * n + k, &ox);
+        bad = fprintf(fp, "%s,%.17g,%.17g,,,%zu,%.17g,%.17g,%llu,\n", desc->obs[k].name, mx, vx,
+                      samples, t_stat, t_end, (unsigned long long)ox) < 0;
+    }
+    return bad ? -1 : 0;
+}

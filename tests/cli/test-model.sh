@@ -1,0 +1,168 @@
+#!/bin/sh
+# fracdamp sample/ensemble --model FILE: a one-DOF model file is the
+# oscillator of the SDOF options, bit for bit, for every method and grid;
+# the CSV headers of a structure; thread-independent ensembles; every kind
+# of bad model file its own case (exit 2, one line naming --model, the file
+# and the line, no output file). One TAP line per case.
+# usage: test-model.sh FRACDAMP_PROGRAM
+set -u
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+n=0 failed=0
+pass() { n=$((n + 1)); echo "ok $n - $1"; }
+fail() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+
+# The paper's first oscillator (c = 1, omega0 = 1, eps = 2, a = 0.3) as a
+# model file, the spring first: the integrators sum forces in a fixed order
+# of kinds, so the order of the lines changes no bit.
+cat >"$tmp/one.model" <<'EOF'
+# x'' + D^0.3 x + x + 2 x^3 = w(t)
+dof m mass=1 x0=0.1 v0=-0.2   # the only DOF
+spring m ground k=1 e3=2
+springpot ground m c=1 alpha=0.3
+load m scale=1
+EOF
+for how in "--grid paper" "--grid compact" "--grid log" "--method gl" "--method gl --newton 3"; do
+    # shellcheck disable=SC2086
+    "$bin" sample --t-end 20 --every 20 --x0 0.1 --v0 -0.2 $how --out "$tmp/sdof.csv" &&
+        "$bin" sample --model "$tmp/one.model" --t-end 20 --every 20 $how --out "$tmp/model.csv"
+    rc=$?
+    if [ $rc -eq 0 ] && [ "$(head -n 1 "$tmp/model.csv")" = "t,x_m,v_m" ] &&
+        [ "$(tail -n +2 "$tmp/sdof.csv")" = "$(tail -n +2 "$tmp/model.csv")" ]; then
+        pass "one-DOF model file = the SDOF options, bit for bit ($how)"
+    else
+        fail "one-DOF model file = the SDOF options, bit for bit ($how)" "exit $rc"
+    fi
+done
+
+cat >"$tmp/frame.model" <<'EOF'
+# two storeys on a moving base, a fractional damper in each
+dof s1 mass=1
+dof s2 mass=0.5
+spring s1 ground k=40
+spring s2 s1 k=20 e3=5
+springpot s1 ground c=0.8 alpha=0.5
+springpot s2 s1 c=0.5 alpha=0.3
+dashpot s2 ground c=0.02
+base
+observe drift2 s2 s1
+EOF
+"$bin" sample --model "$tmp/frame.model" --t-end 2 --every 100 --grid compact --out "$tmp/f.csv"
+[ $? -eq 0 ] && [ "$(head -n 1 "$tmp/f.csv")" = "t,x_s1,x_s2,v_s1,v_s2,x_drift2" ] &&
+    [ "$(wc -l <"$tmp/f.csv")" -eq 12 ] &&
+    awk -F, 'NR > 1 { d = $3 - $2 - $6; if (d < 0) d = -d; if (d > m) m = d } END { exit !(m < 1e-15) }' "$tmp/f.csv" &&
+    pass "sample --model: header t,x_*,v_*,x_<observed>; drift = x_s2 - x_s1" ||
+    fail "sample --model: header t,x_*,v_*,x_<observed>; drift = x_s2 - x_s1" "$(head -n 2 "$tmp/f.csv")"
+small="--samples 5 --t-end 6 --every 50 --M 60 --grid compact"
+# shellcheck disable=SC2086
+"$bin" ensemble --model "$tmp/frame.model" $small --threads 1 --out "$tmp/m1.csv" --pdf "$tmp/p1.csv" \
+    --stats "$tmp/s1.csv" &&
+    "$bin" ensemble --model "$tmp/frame.model" $small --threads 2 --out "$tmp/m2.csv" --pdf "$tmp/p2.csv" \
+        --stats "$tmp/s2.csv"
+rc=$?
+if [ $rc -eq 0 ] && cmp -s "$tmp/m1.csv" "$tmp/m2.csv" && cmp -s "$tmp/p1.csv" "$tmp/p2.csv" &&
+    cmp -s "$tmp/s1.csv" "$tmp/s2.csv"; then
+    pass "ensemble --model: byte-identical files on 1 and 2 threads"
+else
+    fail "ensemble --model: byte-identical files on 1 and 2 threads" "exit $rc"
+fi
+[ "$(head -n 1 "$tmp/m1.csv")" = "t,mean_x_s1,var_x_s1,mean_v_s1,var_v_s1,mean_x_s2,var_x_s2,mean_v_s2,var_v_s2,mean_x_drift2,var_x_drift2" ] &&
+    pass "ensemble --model moments header" || fail "ensemble --model moments header" "$(head -n 1 "$tmp/m1.csv")"
+[ "$(head -n 1 "$tmp/s1.csv")" = "dof,mean_x,var_x,mean_v,var_v,samples,t_stat,t_end,outside_x,outside_v" ] &&
+    [ "$(cut -d, -f1 "$tmp/s1.csv" | tail -n +2 | tr '\n' ' ')" = "s1 s2 drift2 " ] &&
+    [ "$(sed -n 4p "$tmp/s1.csv" | cut -d, -f4,5,10)" = ",," ] &&
+    pass "ensemble --model --stats: a row per DOF, then per observed quantity (v empty)" ||
+    fail "ensemble --model --stats rows" "$(cat "$tmp/s1.csv")"
+[ "$(head -n 1 "$tmp/p1.csv")" = "dof,x,pdf_x,gauss_x,v,pdf_v,gauss_v" ] && [ "$(wc -l <"$tmp/p1.csv")" -eq 301 ] &&
+    pass "ensemble --model --pdf: a leading dof column, bins per quantity" ||
+    fail "ensemble --model --pdf" "$(head -n 2 "$tmp/p1.csv")"
+
+# Options of the oscillator do not apply to a model.
+for opt in "--alpha 0.5" "--c 2" "--omega0 2" "--eps 1" "--x0 1" "--v0 1" "--preset paper2" "--base"; do
+    # shellcheck disable=SC2086
+    "$bin" sample --model "$tmp/frame.model" --t-end 1 $opt --out "$tmp/x.csv" 2>"$tmp/err"
+    rc=$?
+    name=${opt%% *}
+    if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- "$name.*--model" "$tmp/err" &&
+        [ ! -e "$tmp/x.csv" ]; then
+        pass "--model with $name: exit 2 naming $name"
+    else
+        fail "--model with $name: exit 2 naming $name" "exit $rc" "$(cat "$tmp/err")"
+    fi
+done
+
+# bad_model DESC PATTERN CONTENT-COMMAND: exit 2, one line naming --model
+# and matching PATTERN (the file:line), no output.
+bad_model() {
+    desc=$1 pattern=$2
+    shift 2
+    "$@" >"$tmp/bad.model"
+    rm -f "$tmp/out.csv"
+    "$bin" sample --model "$tmp/bad.model" --t-end 1 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+    rc=$?
+    if [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- '--model' "$tmp/err" &&
+        grep -qE -- "$pattern" "$tmp/err" && [ ! -e "$tmp/out.csv" ]; then
+        pass "bad model: $desc"
+    else
+        fail "bad model: $desc" "exit $rc" "$(cat "$tmp/err")"
+    fi
+}
+ok='dof a mass=1\nspring a ground k=1\nload a scale=1\n'
+bad_model "unknown keyword" "bad.model:2:.*unknown declaration 'mass'" printf 'dof a mass=1\nmass a 1\nload a scale=1\n'
+bad_model "unknown key" "bad.model:2:.*spring has no key 'kk'" printf 'dof a mass=1\nspring a ground kk=1\nload a scale=1\n'
+bad_model "missing name" "bad.model:2:.*spring needs 2 names" printf 'dof a mass=1\nspring a k=1\nload a scale=1\n'
+bad_model "extra name" "bad.model:2:.*dashpot takes 2 names" printf 'dof a mass=1\ndashpot a ground x c=1\nload a scale=1\n'
+bad_model "missing required key" "bad.model:2:.*springpot needs alpha" printf 'dof a mass=1\nspringpot a ground c=1\nload a scale=1\n'
+bad_model "missing mass" "bad.model:1:.*dof needs mass" printf 'dof a x0=1\nload a scale=1\n'
+bad_model "duplicate key" "bad.model:2:.*'k' given twice" printf 'dof a mass=1\nspring a ground k=1 k=2\nload a scale=1\n'
+bad_model "a name after the keys" "bad.model:2:.*names come before" printf 'dof a mass=1\nspring a k=1 ground\nload a scale=1\n'
+bad_model "undefined name" "bad.model:2:.*'b' is not a declared dof" printf 'dof a mass=1\nspring a b k=1\nload a scale=1\n'
+bad_model "undefined load target" "bad.model:2:.*'z' is not a declared dof" printf 'dof a mass=1\nload z scale=1\n'
+bad_model "duplicate dof" "bad.model:3:.*dof 'a' declared twice \(first on line 1\)" printf 'dof a mass=1\nload a scale=1\ndof a mass=2\n'
+bad_model "duplicate observed" "bad.model:4:.*'d' declared twice \(first on line 3\)" printf 'dof a mass=1\nbase\nobserve d a ground\nobserve d a ground\n'
+bad_model "observed named as a dof" "bad.model:3:.*taken by a dof" printf 'dof a mass=1\nbase\nobserve a a ground\n'
+bad_model "ground as a dof name" "bad.model:1:.*reserved" printf 'dof ground mass=1\nbase\n'
+bad_model "mass = 0" "bad.model:1:.*mass must be > 0" printf 'dof a mass=0\nbase\n'
+bad_model "negative mass" "bad.model:1:.*mass must be > 0" printf 'dof a mass=-1\nbase\n'
+bad_model "alpha = 0" "bad.model:2:.*alpha must be in \(0, 1\)" printf 'dof a mass=1\nspringpot a ground c=1 alpha=0\nbase\n'
+bad_model "alpha = 1" "bad.model:2:.*alpha must be in \(0, 1\)" printf 'dof a mass=1\nspringpot a ground c=1 alpha=1\nbase\n'
+bad_model "negative stiffness" "bad.model:2:.*k must be >= 0" printf 'dof a mass=1\nspring a ground k=-1\nbase\n'
+bad_model "negative damping" "bad.model:2:.*c must be >= 0" printf 'dof a mass=1\ndashpot a ground c=-1\nbase\n'
+bad_model "NaN" "bad.model:2:.*k='nan' is not a decimal" printf 'dof a mass=1\nspring a ground k=nan\nbase\n'
+bad_model "infinity" "bad.model:1:.*mass='inf'" printf 'dof a mass=inf\nbase\n'
+bad_model "overflowing number" "bad.model:1:.*too large" printf 'dof a mass=1e999\nbase\n'
+bad_model "malformed number" "bad.model:2:.*k='1x'" printf 'dof a mass=1\nspring a ground k=1x\nbase\n'
+bad_model "hex number" "bad.model:1:.*mass='0x1'" printf 'dof a mass=0x1\nbase\n'
+bad_model "element joining a DOF to itself" "bad.model:2:.*joins a to itself" printf 'dof a mass=1\nspring a a k=1\nbase\n'
+bad_model "element from ground to ground" "bad.model:2:.*joins ground to itself" printf 'dof a mass=1\nspring ground ground k=1\nbase\n'
+bad_model "observed from the ground" "bad.model:3:.*'ground' cannot be used here" printf 'dof a mass=1\nbase\nobserve d ground a\n'
+bad_model "base given twice" "bad.model:3:.*base given twice" printf 'dof a mass=1\nbase\nbase\n'
+bad_model "no load or base" "no load or base line" printf 'dof a mass=1\nspring a ground k=1\n'
+bad_model "no dof" "no dof line" printf '# nothing but\nbase\n'
+bad_model "empty file" "empty" printf ''
+bad_model "only comments" "empty" printf '# a\n\n   # b\n'
+bad_model "not a name" "bad.model:1:.*'3a' is not a name" printf 'dof 3a mass=1\nbase\n'
+bad_model "a name too long" "bad.model:1:.*longer than 64" sh -c 'printf "dof "; head -c 70 /dev/zero | tr "\0" "a"; printf " mass=1\nbase\n"'
+bad_model "NUL byte" "bad.model:2:.*NUL" printf 'dof a mass=1\nbase\000\n'
+bad_model "invalid UTF-8" "bad.model:2:.*not UTF-8" printf 'dof a mass=1\n# \377\376\nbase\n'
+bad_model "binary junk" "bad.model:1:" head -c 3000 /dev/urandom
+bad_model "a line too long" "bad.model:2:.*too long" sh -c 'printf "dof a mass=1\n#"; head -c 5000 /dev/zero | tr "\0" "x"; printf "\nbase\n"'
+mkdir "$tmp/adir"
+"$bin" sample --model "$tmp/adir" --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--model.*is a directory' "$tmp/err" && pass "bad model: a directory" ||
+    fail "bad model: a directory" "$(cat "$tmp/err")"
+"$bin" sample --model "$tmp/none.model" --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--model' "$tmp/err" && pass "bad model: a missing file" ||
+    fail "bad model: a missing file" "$(cat "$tmp/err")"
+printf 'dof a mass=1\nspringpot a ground c=1 alpha=0.99\nbase\n' >"$tmp/hi.model"
+"$bin" sample --model "$tmp/hi.model" --grid compact --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--model: .*hi.model:2: a compact bank' "$tmp/err" &&
+    pass "a springpot's alpha beyond the compact bank's range names its line" ||
+    fail "a springpot's alpha beyond the compact bank's range names its line" "$(cat "$tmp/err")"
+printf "$ok" >"$tmp/ok.model"
+"$bin" sample --model "$tmp/ok.model" --t-end 1 --forcing harmonic --out "$tmp/ok.csv" &&
+    pass "a minimal model file runs" || fail "a minimal model file runs"
+
+echo "1..$n"
+[ $failed -eq 0 ]
