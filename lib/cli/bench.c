@@ -169,6 +169,52 @@ static fd_status time_sample(const bench_opts *o, int kind, double t_end, size_t
     return st;
 }
 
+/* An n-storey shear frame on a moving base: unit masses, storey springs
+ * 100 (1 - 0.5 (i / n)) and a compact bank (a = 0.3, 1e-6) per storey,
+ * under the paper's noise as ground acceleration. Median seconds of `reps`
+ * samples of t_end, and its state count. */
+static fd_status time_structure(const bench_opts *o, size_t n, size_t reps, double *seconds,
+                                size_t *states)
+{
+    fd_system *sys = NULL;
+    fd_frac *op = NULL;
+    fd_forcing *noise = NULL;
+    fd_driver *drv = NULL;
+    double times[BENCH_MAX_REPS];
+    fd_status st = fd_frac_create_maxwell_compact(&op, 0.3, o->dt, o->t_end, 1e-6, NULL);
+    if (st == FD_OK)
+        st = fd_system_create(&sys, n, NULL);
+    for (size_t i = 0; i < n && st == FD_OK; ++i) {
+        const size_t below = i == 0 ? FD_GROUND : i - 1;
+        st = fd_system_add_spring(sys, i, below, 100.0 * (1.0 - 0.5 * (double)i / (double)n),
+                                  0.0);
+        if (st == FD_OK)
+            st = fd_system_add_springpot(sys, i, below, 1.0, op);
+    }
+    if (st == FD_OK)
+        st = fd_system_add_base(sys);
+    if (st == FD_OK)
+        st = fd_system_state_size(sys, states);
+    if (st == FD_OK)
+        st = make_noise(o, &noise);
+    if (st == FD_OK)
+        st = fd_driver_create_system(&drv, sys, o->dt, NULL);
+    for (size_t r = 0; r < reps && st == FD_OK; ++r) {
+        st = fd_forcing_reseed(noise, 1, r);
+        const double t0 = now_s();
+        if (st == FD_OK)
+            st = fd_driver_run(drv, noise, o->t_end);
+        times[r] = now_s() - t0;
+    }
+    if (st == FD_OK)
+        *seconds = median(times, reps);
+    fd_driver_free(&drv);
+    fd_forcing_free(&noise);
+    fd_system_free(&sys);
+    fd_frac_free(&op);
+    return st;
+}
+
 /* The noise alone: the values RK4 reads, on the half-step grid. */
 static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
 {
@@ -235,7 +281,8 @@ static void bench_help(FILE *to)
             "usage: fracdamp bench [options]\n"
             "Time one sample of the paper's oscillator (a = 0.3, e0 = 2) under its spectral\n"
             "noise with the Maxwell bank on the paper grid (RK4) and with GL-Newmark, the\n"
-            "noise alone, and ensembles on 1 and 2 threads; print ns per step and GFLOP/s\n"
+            "noise alone, n-storey structures (n = 1, 2, 10, 50), and ensembles on 1 and 2\n"
+            "threads; print ns per step and GFLOP/s\n"
             "against this core's FMA peak (a synthetic FMA loop). Medians of --reps runs.\n"
             "Options:\n"
             "  --reps N      repetitions per figure, 1 .. %d (default 5)\n"
@@ -374,6 +421,25 @@ int cli_bench(int argc, char **argv)
         }
         printf("\n");
     }
+    /* Structures: the cost per DOF against the one-DOF compact sample. */
+    printf("structures (n storeys, a compact bank each, ETD-RK4), ms/sample:");
+    double t_ten = 0.0;
+    static const size_t storeys[] = {1, 2, 10, 50};
+    for (size_t k = 0; k < sizeof storeys / sizeof storeys[0]; ++k) {
+        double t_n = 0.0;
+        size_t dim = 0;
+        st = time_structure(&o, storeys[k], o.reps < 3 ? o.reps : 3, &t_n, &dim);
+        if (st != FD_OK) {
+            fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+            return CLI_EXIT_RUNTIME;
+        }
+        if (storeys[k] == 10)
+            t_ten = t_n;
+        printf("  %zu: %.1f (%zu states)", storeys[k], 1e3 * t_n, dim);
+        fflush(stdout);
+    }
+    printf("\n10 storeys / one-DOF compact sample          %8.1f (10x the states)\n",
+           t_ten / t_compact);
     double r1 = 0.0, r2 = 0.0;
     st = time_ensembles(&o, &r1, &r2);
     if (st != FD_OK) {

@@ -139,6 +139,11 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
                 add_bank(k, ke, el, sys, scheme, &offset, &p);
         }
     k->elements = sys->elements;
+    k->duffing = n == 1 && k->elements == 2 && k->element[0].kind == FD_ELEMENT_SPRINGPOT &&
+                 k->element[1].kind == FD_ELEMENT_SPRING && k->element[0].b == FD_GROUND &&
+                 k->element[1].b == FD_GROUND;
+    k->spring_k = k->element[1].k;
+    k->spring_e3 = k->element[1].e3;
     if (scheme == FD_SK_ETD4) {
         k->ua = p, p += states;
         k->ub = p, p += states;
@@ -370,6 +375,59 @@ static fd_status etd4_fused(fd_syskernel *k, double t, double h, const double w[
     return FD_OK;
 }
 
+/* ---- The Duffing shape, scalar ---- */
+
+/* x'' of the one DOF for the bank force S: accelerations()'s operations. */
+static inline double duffing_accel(const fd_syskernel *k, double w, double x, double v, double S)
+{
+    const fd_sk_bank *bk = &k->bank[0];
+    double acc = k->load_p[0] * w;
+    acc -= bk->c * (S + bk->k_elastic * (x - bk->d0) + bk->k_viscous * v);
+    acc -= (k->spring_k + k->spring_e3 * x * x) * x;
+    return acc / k->mass[0];
+}
+
+static void duffing_rk4(fd_syskernel *k, double h, const double w[3], double *z)
+{
+    const fd_sk_bank *bk = &k->bank[0];
+    double *u = z + 2, d[4];
+    fd__bank_dots(k->simd, bk->n, u, bk->coef, d);
+    const double x = z[0], v = z[1], half = 0.5 * h, *sum = bk->sum;
+    const double a1 = duffing_accel(k, w[0], x, v, d[0]);
+    const double x2 = x + half * v, v2 = v + half * a1;
+    const double a2 = duffing_accel(k, w[1], x2, v2, d[1] + half * v * sum[0]);
+    const double x3 = x + half * v2, v3 = v + half * a2;
+    const double a3 = duffing_accel(k, w[1], x3, v3,
+                                    d[2] + half * v2 * sum[0] - 0.25 * h * h * v * sum[1]);
+    const double x4 = x + h * v3, v4 = v + h * a3;
+    const double s4 = d[3] + h * v3 * sum[0] - half * h * v2 * sum[1] +
+                      0.25 * h * h * h * v * sum[2];
+    const double a4 = duffing_accel(k, w[2], x4, v4, s4);
+    const double sixth = h / 6.0;
+    fd__bank_update(k->simd, bk->n, u, bk->coef, v, v2, v3, sixth * v4);
+    z[0] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
+    z[1] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
+}
+
+static void duffing_etd4(fd_syskernel *k, double h, const double w[3], double *z)
+{
+    const fd_sk_bank *bk = &k->bank[0];
+    double *u = z + 2, d[4];
+    fd__bank_dots(k->simd, bk->n, u, bk->coef, d);
+    const double x = z[0], v = z[1], half = 0.5 * h, *sum = bk->sum;
+    const double acc_u = duffing_accel(k, w[0], x, v, d[0]);
+    const double xa = x + half * v, va = v + half * acc_u;
+    const double acc_a = duffing_accel(k, w[1], xa, va, d[1] + v * sum[0]);
+    const double xb = x + half * va, vb = v + half * acc_a;
+    const double acc_b = duffing_accel(k, w[1], xb, vb, d[1] + va * sum[0]);
+    const double xc = x + h * vb, vc = v + h * acc_b;
+    const double acc_c = duffing_accel(k, w[2], xc, vc, d[2] + v * sum[1] + 2.0 * vb * sum[0]);
+    const double sixth = h / 6.0;
+    z[0] = x + sixth * (v + 2.0 * (va + vb) + vc);
+    z[1] = v + sixth * (acc_u + 2.0 * (acc_a + acc_b) + acc_c);
+    fd__bank_update(k->simd, bk->n, u, bk->coef, v, va + vb, vc, 0.0);
+}
+
 /* ---- The reference forms: the textbook algorithms, stage by stage ---- */
 
 /* dz = F(t, z) of the whole first-order system. */
@@ -483,6 +541,13 @@ fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z)
         prepare(k, h);
     double w[3];
     step_loads(k, t, h, w);
+    if (k->duffing && k->simd != FD_SIMD_REFERENCE) {
+        if (k->scheme == FD_SK_RK4)
+            duffing_rk4(k, h, w, z);
+        else
+            duffing_etd4(k, h, w, z);
+        return FD_OK;
+    }
     if (k->scheme == FD_SK_RK4)
         return k->simd == FD_SIMD_REFERENCE ? rk4_reference(k, t, h, w, z)
                                             : rk4_fused(k, t, h, w, z);

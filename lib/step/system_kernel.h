@@ -66,7 +66,12 @@ typedef struct fd_syskernel {
     double *k1, *k2, *k3, *k4, *stage;
     double *ua, *ub, *uc;
     fd_forcing *forcing; /* borrowed; NULL = no load */
-    int cancelled;       /* a user element asked to stop */
+    /* The Duffing shape - one DOF, a springpot and a spring to the ground -
+     * is stepped by scalar code with the same operations as the general
+     * one (the general one costs ~4x the scalar work per step for n = 1;
+     * measured in the commit). */
+    int duffing;
+    double spring_k, spring_e3;
 } fd_syskernel;
 
 /* Compile `system` (every springpot on a Maxwell bank: checked by the

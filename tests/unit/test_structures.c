@@ -173,12 +173,107 @@ static void gl_newmark_amplitudes_match_the_exact_response(void **state)
     }
 }
 
+/* ---- Nonlinear: GL-Newmark and the compact bank on the same cubic frame ---- */
+
+typedef struct record3 {
+    double *x; /* rows x 3 */
+    size_t n, cap;
+} record3;
+
+static int keep3(double t, const double *x, const double *v, const double *obs, void *user)
+{
+    (void)t;
+    (void)v;
+    (void)obs;
+    record3 *r = user;
+    if (r->n == r->cap)
+        return 1;
+    memcpy(r->x + 3 * r->n++, x, 3 * sizeof(double));
+    return 0;
+}
+
+/* The 3-storey frame of make_system (kind 1) with cubic storey springs
+ * (e3 = 4, 3, 2: hardening), under a spectral load on the top, 100 s; the
+ * trajectory every 0.01 s. */
+static void cubic_run(int gl, double dt, record3 *r)
+{
+    fd_system *s = NULL;
+    static const double alphas[3] = {0.4, 0.4, 0.7}, c[3] = {0.8, 0.6, 0.5}, k[3] = {3, 2, 1},
+                        e3[3] = {4, 3, 2};
+    assert_ok(fd_system_create(&s, 3, NULL));
+    for (size_t i = 0; i < 3; ++i) {
+        fd_frac *op = NULL;
+        if (gl)
+            assert_ok(fd_frac_create_gl(&op, alphas[i], NULL));
+        else
+            assert_ok(fd_frac_create_maxwell_compact(&op, alphas[i], dt, 100.0, 1e-8, NULL));
+        const size_t below = i == 0 ? FD_GROUND : i - 1;
+        assert_ok(fd_system_add_spring(s, i, below, k[i], e3[i]));
+        assert_ok(fd_system_add_springpot(s, i, below, c[i], op));
+        fd_frac_free(&op);
+    }
+    assert_ok(fd_system_add_load(s, 2, 1.0));
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, 1.0 / (2.0 * PI), 0.05, 100, 5, 0, NULL));
+    fd_driver *d = NULL;
+    assert_ok(fd_driver_create_system(&d, s, dt, NULL));
+    if (gl)
+        assert_ok(fd_driver_set_newton(d, 5, 1e-12));
+    r->n = 0;
+    assert_ok(fd_driver_set_system_output(d, (size_t)llround(0.01 / dt), keep3, r));
+    assert_ok(fd_driver_run(d, load, 100.0));
+    assert_int_equal(r->n, 10001);
+    fd_driver_free(&d);
+    fd_forcing_free(&load);
+    fd_system_free(&s);
+}
+
+static void nonlinear_frame_gl_and_compact_bank_agree(void **state)
+{
+    (void)state;
+    /* Done when: GL-Newmark at dt = 0.0005 (with Newton: the cubic springs
+     * solved at each step) and the compact bank at dt = 0.002 agree within
+     * 1e-3 of the response RMS over 100 s, every storey. */
+    if (quick)
+        skip();
+    record3 a = {calloc(3 * 10001, sizeof(double)), 0, 10001};
+    record3 b = {calloc(3 * 10001, sizeof(double)), 0, 10001};
+    assert_non_null(a.x);
+    assert_non_null(b.x);
+    cubic_run(1, 0.0005, &a);
+    cubic_run(0, 0.002, &b);
+    for (size_t i = 0; i < 3; ++i) {
+        double ra = 0.0, rb = 0.0, rd = 0.0, worst = 0.0;
+        for (size_t k = 0; k < a.n; ++k) {
+            const double xa = a.x[3 * k + i], xb = b.x[3 * k + i];
+            ra += xa * xa;
+            rb += xb * xb;
+            rd += (xa - xb) * (xa - xb);
+            worst = fmax(worst, fabs(xa - xb));
+        }
+        ra = sqrt(ra / (double)a.n);
+        rb = sqrt(rb / (double)a.n);
+        rd = sqrt(rd / (double)a.n);
+        print_message("# cubic 3 DOF, storey %zu: RMS %.5f (GL) %.5f (compact), relative "
+                      "difference %.2e; RMS of x_GL - x_compact %.2e, max %.2e (of the RMS)\n",
+                      i + 1, ra, rb, fabs(ra / rb - 1.0), rd / rb, worst / rb);
+        /* The response RMS within 1e-3; the trajectories too, in the RMS of
+         * their difference (pointwise they differ by up to 1.4e-3 of the
+         * RMS: GL's first-order phase error at the peaks). */
+        assert_true(fabs(ra / rb - 1.0) < 1e-3);
+        assert_true(rd < 1e-3 * rb);
+    }
+    free(a.x);
+    free(b.x);
+}
+
 int main(int argc, char **argv)
 {
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(compact_bank_amplitudes_match_the_exact_response),
         cmocka_unit_test(gl_newmark_amplitudes_match_the_exact_response),
+        cmocka_unit_test(nonlinear_frame_gl_and_compact_bank_agree),
     };
     return cmocka_run_group_tests_name("structures", tests, NULL, NULL);
 }

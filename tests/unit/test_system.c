@@ -235,6 +235,52 @@ static void duffing_is_its_one_dof_system(void **state)
     fd_forcing_free(&load);
 }
 
+/* The one-DOF Duffing shape has a scalar fast path; a dashpot with c = 0
+ * (which subtracts exactly 0) sends the same system down the general path:
+ * both must give the same bits, for RK4 and ETD-RK4. */
+static void duffing_fast_path_is_the_general_path(void **state)
+{
+    (void)state;
+    static record a, b;
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, 1.0 / (2.0 * PI), 0.05, 200, 4, 0, NULL));
+    for (int compact = 0; compact < 2; ++compact) {
+        fd_frac *op = NULL;
+        if (compact)
+            assert_ok(fd_frac_create_maxwell_compact(&op, 0.6, 0.005, 10.0, 1e-6, NULL));
+        else
+            assert_ok(fd_frac_create_maxwell_grid(&op, 0.3, FD_FRAC_GRID_PAPER, NULL));
+        fd_system *s[2] = {NULL, NULL};
+        for (int k = 0; k < 2; ++k) {
+            assert_ok(fd_system_create(&s[k], 1, NULL));
+            assert_ok(fd_system_set_mass(s[k], 0, 1.7));
+            assert_ok(fd_system_set_initial(s[k], 0, 0.1, 0.2));
+            assert_ok(fd_system_add_spring(s[k], 0, FD_GROUND, 2.0, -0.3));
+            assert_ok(fd_system_add_springpot(s[k], 0, FD_GROUND, 0.9, op));
+            if (k)
+                assert_ok(fd_system_add_dashpot(s[k], 0, FD_GROUND, 0.0));
+            assert_ok(fd_system_add_load(s[k], 0, 1.3));
+        }
+        fd_driver *d0 = NULL, *d1 = NULL;
+        assert_ok(fd_driver_create_system(&d0, s[0], 0.005, NULL));
+        assert_ok(fd_driver_create_system(&d1, s[1], 0.005, NULL));
+        a.n = b.n = 0;
+        assert_ok(fd_driver_set_system_output(d0, 5, keep_system, &a));
+        assert_ok(fd_driver_set_system_output(d1, 5, keep_system, &b));
+        assert_ok(fd_driver_run(d0, load, 10.0));
+        assert_ok(fd_driver_run(d1, load, 10.0));
+        assert_int_equal(a.n, b.n);
+        assert_memory_equal(a.x, b.x, a.n * sizeof(double));
+        assert_memory_equal(a.v, b.v, a.n * sizeof(double));
+        fd_driver_free(&d0);
+        fd_driver_free(&d1);
+        fd_system_free(&s[0]);
+        fd_system_free(&s[1]);
+        fd_frac_free(&op);
+    }
+    fd_forcing_free(&load);
+}
+
 /* ---- User elements ---- */
 
 /* A user element f = k d + c d' must act exactly as a spring plus a dashpot. */
@@ -329,6 +375,7 @@ int main(void)
         cmocka_unit_test(response_of_one_dof_is_the_closed_form),
         cmocka_unit_test(response_of_two_dofs_is_the_2x2_inverse),
         cmocka_unit_test(duffing_is_its_one_dof_system),
+        cmocka_unit_test(duffing_fast_path_is_the_general_path),
         cmocka_unit_test(user_elements_act_as_their_forces),
     };
     return cmocka_run_group_tests_name("system", tests, NULL, NULL);
