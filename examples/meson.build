@@ -7,6 +7,8 @@ examples = {
   'ensemble_variance': 'ensemble_variance.c',
   'accuracy_study': 'accuracy_study.c',
   'ground_motion': 'ground_motion.c',
+  'frame_response': 'frame_response.c',
+  'quarter_car': 'quarter_car.c',
 }
 example_exes = {}
 foreach name, source : examples

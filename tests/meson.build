@@ -118,6 +118,17 @@ if get_option('examples')
     suite: 'examples', timeout: 300)
 endif
 
+if get_option('examples')
+  # The structures tutorial at the command line: a 10-storey building.
+  test('example_building', find_program('bash'),
+    args: ['-c', '"$1" "$2" > "$3.now" && diff -u "$4" "$3.now"', 'golden',
+           files('../examples/building.sh'), meson.project_build_root(),
+           meson.current_build_dir() / 'building',
+           meson.project_source_root() / 'examples' / 'golden' / 'building.out'],
+    depends: [fracdamp_exe],
+    suite: 'examples', timeout: 300)
+endif
+
 test('cli_sample', sh,
   args: [files('cli/test-sample.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
