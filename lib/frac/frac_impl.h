@@ -9,6 +9,7 @@
 #include "../core/alloc_internal.h"
 #include "../core/simd.h"
 #include "fracdamp/frac.h"
+#include "gl_history.h"
 
 typedef struct fd_maxwell {
     size_t n;
@@ -91,11 +92,5 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
 void fd__maxwell_set_tails(fd_frac *op, double y_low, double y_high);
 fd_status fd__gl_init(fd_frac *op);
 
-/* GL internals for the Newmark stepper, which needs the memory term
- * R = sum_{k=1..len} g_k (x_{len-k} - x_0) of the next sample before that
- * sample is known. Call order per sample: reserve, memory, append. */
-fd_status fd__gl_reserve(fd_frac *op); /* room for one more sample */
-double fd__gl_memory(fd_frac *op);
-void fd__gl_append(fd_frac *op, double x);
 
 #endif /* FD_FRAC_IMPL_H */

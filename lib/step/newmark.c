@@ -37,7 +37,7 @@
 #include <string.h>
 
 #include "../forcing/forcing_impl.h"
-#include "../frac/frac_impl.h"
+#include "../frac/gl_history.h"
 #include "../model/duffing_impl.h"
 #include "../model/system_impl.h"
 #include "fracdamp/newmark.h"
