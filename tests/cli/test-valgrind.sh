@@ -12,6 +12,8 @@ n=0 failed=0
 printf 't,f\n0,1\n2,-1\n' >"$tmp/rec.csv"
 printf 'w,S\n0,1\n0.9,1e308\n30,1\n' >"$tmp/huge.csv"
 mkdir "$tmp/dir"
+printf 'dof a mass=1\ndof b mass=0.5\nspring a ground k=4\nspring b a k=2 e3=1\nspringpot a ground c=0.3 alpha=0.5\nspringpot b a c=0.2 alpha=0.3\nbase\nobserve d b a\n' >"$tmp/frame.model"
+printf 'dof a mass=1\nspring a a k=1\nbase\n' >"$tmp/bad.model"
 while IFS='|' read -r expect args; do
     n=$((n + 1))
     # shellcheck disable=SC2086
@@ -39,6 +41,9 @@ done <<'RUNS'
 2|ensemble --samples 2 --t-end 1 --out y.csv --pdf dir
 2|sample --out --help
 3|sample --forcing harmonic --eps -1 --amp 5 --omega 0.5 --t-end 100 --out d.csv
+0|sample --model frame.model --t-end 0.5 --grid compact --out e.csv
+0|ensemble --model frame.model --samples 3 --threads 2 --t-end 1 --M 20 --method gl --out f.csv --pdf g.csv --stats h.csv
+2|sample --model bad.model --t-end 1
 RUNS
 echo "1..$n"
 [ $failed -eq 0 ]
