@@ -142,8 +142,10 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
     k->duffing = n == 1 && k->elements == 2 && k->element[0].kind == FD_ELEMENT_SPRINGPOT &&
                  k->element[1].kind == FD_ELEMENT_SPRING && k->element[0].b == FD_GROUND &&
                  k->element[1].b == FD_GROUND;
-    k->spring_k = k->element[1].k;
-    k->spring_e3 = k->element[1].e3;
+    if (k->duffing) {
+        k->spring_k = k->element[1].k;
+        k->spring_e3 = k->element[1].e3;
+    }
     if (scheme == FD_SK_ETD4) {
         k->ua = p, p += states;
         k->ub = p, p += states;
