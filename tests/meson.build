@@ -158,8 +158,11 @@ test('cli_signals', python3,
   args: [files('cli/test-signals.py'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
+# 300 damaged inputs per kind; 100 under a sanitizer (each run starts the
+# sanitizer runtime: 70 ms).
 test('cli_mutate', python3,
-  args: [files('cli/test-mutate.py'), fracdamp_exe],
+  args: [files('cli/test-mutate.py'), fracdamp_exe,
+         get_option('b_sanitize') != 'none' ? '100' : '300'],
   suite: 'cli', protocol: 'tap', timeout: 600)
 
 # The program itself under memcheck (the valgrind setup wraps executables,
