@@ -57,6 +57,15 @@ int cli_usage_error(const char *cmd, const char *name, const char *fmt, ...)
 #endif
     ;
 
+/* A usage error in a file: "--OPTION: PATH:LINE: MESSAGE" (no ":LINE" for
+ * line 0, the file as a whole); returns CLI_EXIT_USAGE. */
+int cli_file_error(const char *cmd, const char *option, const char *path, size_t line,
+                   const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
 /* Print "fracdamp CMD: MESSAGE" as one line, as cli_usage_error. */
 void cli_error(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)

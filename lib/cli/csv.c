@@ -4,7 +4,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -23,20 +22,9 @@ typedef struct reader {
     cli_lines lines;
 } reader;
 
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static int bad(const reader *r, size_t line, const char *fmt, ...)
-{
-    char what[400];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    if (line > 0)
-        return cli_usage_error(r->cmd, r->kind->option, "%s:%zu: %s", r->path, line, what);
-    return cli_usage_error(r->cmd, r->kind->option, "%s: %s", r->path, what);
-}
+/* An error at `line` of the file (0: the file as a whole). */
+#define bad(r, line, ...) \
+    cli_file_error((r)->cmd, (r)->kind->option, (r)->path, (line), __VA_ARGS__)
 
 static int is_blank(char c) { return c == ' ' || c == '\t'; }
 

@@ -7,7 +7,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -63,20 +62,8 @@ typedef struct parser {
     size_t n, cap;
 } parser;
 
-#if defined(__GNUC__)
-__attribute__((format(printf, 3, 4)))
-#endif
-static int bad(const parser *p, size_t line, const char *fmt, ...)
-{
-    char what[600];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    if (line > 0)
-        return cli_usage_error(p->cmd, "model", "%s:%zu: %s", p->path, line, what);
-    return cli_usage_error(p->cmd, "model", "%s: %s", p->path, what);
-}
+/* An error at `line` of the file (0: the file as a whole). */
+#define bad(r, line, ...) cli_file_error((r)->cmd, "model", (r)->path, (line), __VA_ARGS__)
 
 static int is_blank(char c) { return c == ' ' || c == '\t'; }
 

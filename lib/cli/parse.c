@@ -36,6 +36,19 @@ int cli_usage_error(const char *cmd, const char *name, const char *fmt, ...)
     return CLI_EXIT_USAGE;
 }
 
+int cli_file_error(const char *cmd, const char *option, const char *path, size_t line,
+                   const char *fmt, ...)
+{
+    char what[MESSAGE_MAX + 1];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (line > 0)
+        return cli_usage_error(cmd, option, "%s:%zu: %s", path, line, what);
+    return cli_usage_error(cmd, option, "%s: %s", path, what);
+}
+
 void cli_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;

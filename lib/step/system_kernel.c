@@ -284,6 +284,22 @@ static void advance(size_t n, double c, const double *x, const double *vin, cons
     }
 }
 
+/* The first stage of either scheme: every bank's four dot products with
+ * the step's starting states (the vector pass), its deformation rate, and
+ * the accelerations at t. 1 if a user element stopped. */
+static int first_stage(fd_syskernel *k, double w, double t, const double *z)
+{
+    const size_t n = k->n;
+    const double *x = z, *v = z + n, *u = z + 2 * n;
+    for (size_t b = 0; b < k->banks; ++b) {
+        fd__bank_dots(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
+                      k->dots + 4 * b);
+        k->bank_force[b] = k->dots[4 * b];
+    }
+    bank_rates(k, v, k->rate_d[0]);
+    return accelerations(k, w, t, x, v, k->bank_force, k->acc[0]);
+}
+
 /* ---- RK4, fused ---- */
 
 static fd_status rk4_fused(fd_syskernel *k, double t, double h, const double w[3], double *z)
@@ -294,13 +310,7 @@ static fd_status rk4_fused(fd_syskernel *k, double t, double h, const double w[3
     double *v2 = k->vstage[1], *v3 = k->vstage[2], *v4 = k->vstage[3];
     const double half = 0.5 * h;
     double *force = k->bank_force;
-    for (size_t b = 0; b < B; ++b)
-        fd__bank_dots(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
-                      k->dots + 4 * b);
-    bank_rates(k, v, d1);
-    for (size_t b = 0; b < B; ++b)
-        force[b] = k->dots[4 * b];
-    if (accelerations(k, w[0], t, x, v, force, k->acc[0]))
+    if (first_stage(k, w[0], t, z))
         return FD_ECANCELLED;
     advance(n, half, x, v, v, k->acc[0], k->xs, v2);
     bank_rates(k, v2, d2);
@@ -343,13 +353,7 @@ static fd_status etd4_fused(fd_syskernel *k, double t, double h, const double w[
     double *va = k->vstage[1], *vb = k->vstage[2], *vc = k->vstage[3];
     double *force = k->bank_force;
     const double half = 0.5 * h;
-    for (size_t b = 0; b < B; ++b)
-        fd__bank_dots(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
-                      k->dots + 4 * b);
-    bank_rates(k, v, d1);
-    for (size_t b = 0; b < B; ++b)
-        force[b] = k->dots[4 * b];
-    if (accelerations(k, w[0], t, x, v, force, k->acc[0]))
+    if (first_stage(k, w[0], t, z))
         return FD_ECANCELLED;
     advance(n, half, x, v, v, k->acc[0], k->xs, va);
     bank_rates(k, va, da);
