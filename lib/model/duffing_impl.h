@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* Private: the Duffing model as the steppers read it. */
+/* Private: the Duffing model's parameters (its one-DOF system: system.c). */
 #ifndef FD_DUFFING_IMPL_H
 #define FD_DUFFING_IMPL_H
 
@@ -12,16 +12,5 @@ struct fd_duffing {
     double x0, v0;
     fd_frac *op; /* owned copy */
 };
-
-/* Restoring force q(x) = omega0^2 x + eps x^3 and its slope q'(x). */
-static inline double fd__duffing_spring(const fd_duffing *m, double x)
-{
-    return (m->omega0 * m->omega0 + m->eps * x * x) * x;
-}
-
-static inline double fd__duffing_stiffness(const fd_duffing *m, double x)
-{
-    return m->omega0 * m->omega0 + 3.0 * m->eps * x * x;
-}
 
 #endif /* FD_DUFFING_IMPL_H */
