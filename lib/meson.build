@@ -2,6 +2,7 @@ fd_map = files('fracdamp.map')
 
 fd_sources = files(
   'core/alloc.c',
+  'core/caputo.c',
   'core/fft.c',
   'core/simd.c',
   'core/status.c',
@@ -20,13 +21,16 @@ fd_sources = files(
   'frac/gl.c',
   'frac/gl_kernel.c',
   'frac/maxwell.c',
+  'frac/split.c',
   'model/duffing.c',
   'model/system.c',
   'rng/rng.c',
   'step/bank_kernel.c',
+  'step/duffing_kernel.c',
   'step/etd4.c',
   'step/newmark.c',
   'step/rk4.c',
+  'step/split_kernel.c',
   'step/system_kernel.c',
 )
 

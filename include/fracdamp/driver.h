@@ -59,7 +59,8 @@ typedef struct fd_driver fd_driver;
 /**
  * Driver for `model` with step dt. The model is borrowed: it must outlive the
  * driver and not change while a run is in progress.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt); FD_EDOMAIN (dt <= 0); FD_ENOMEM.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (dt); FD_EDOMAIN (dt <= 0, or below the
+ *         lag of a split bank, fd_frac_maxwell_split_lag); FD_ENOMEM.
  */
 FD_API fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
                                   const fd_allocator *alloc);

@@ -136,6 +136,34 @@ FD_API fd_status fd_frac_create_maxwell_compact(fd_frac **out, double alpha, dou
                                                 const fd_allocator *alloc);
 
 /**
+ * Split compact bank (since 1.1): the convergent form of the compact bank.
+ * The same fitted exponentials as fd_frac_create_maxwell_compact(), but
+ * they carry only the history older than one step - lags >= dt, where the
+ * fit holds - while the last step's share of D^a is integrated exactly,
+ * with the true kernel t^(-a)/Gamma(1-a) against a polynomial of x' over
+ * that step (product integration); there is no viscous tail. The states are
+ * advanced by exact exponential updates, so no state limits the step.
+ * Accuracy: the stream and bulk calls follow the L1-2 scheme (x' from the
+ * parabola through the last three samples, error O(dt^(3-a))); fd_rk4 and
+ * fd_etd4 (which step a split bank the same way) reach order >= 2 in dt
+ * for the response (docs/accuracy.md). Stream and bulk steps must be
+ * >= dt, and so must the steppers' (FD_EDOMAIN otherwise).
+ * A model on a split bank has 4 more states per springpot than the bank's
+ * n: fd_duffing_state_size() and fd_system_state_size() count them.
+ * @return as fd_frac_create_maxwell_compact().
+ */
+FD_API fd_status fd_frac_create_maxwell_split(fd_frac **out, double alpha, double dt,
+                                              double horizon, double tol,
+                                              const fd_allocator *alloc);
+
+/**
+ * The split lag of a Maxwell bank (since 1.1): the step its exponentials
+ * begin after (fd_frac_create_maxwell_split), or 0 for a classic bank.
+ * @return FD_OK; FD_ENULL; FD_EBACKEND.
+ */
+FD_API fd_status fd_frac_maxwell_split_lag(const fd_frac *op, double *lag);
+
+/**
  * Max relative error of the bank's kernel k_e + sum_j w_j e^(-r_j t) against
  * t^(-a)/Gamma(1-a) over 4000 log-spaced t in [t_min, t_max].
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (t_min <= 0,
@@ -207,8 +235,9 @@ FD_API fd_status fd_frac_maxwell_coefficients(const fd_frac *op, size_t n, doubl
  * (states with y > y_high are quasi-static: u_y ~= x'/y^2). 0 for a cut-off
  * means no tail on that side; (0, 0) removes both. The tails are used by the
  * stream, bulk and response calls and by models built on the operator.
+ * A split bank takes the elastic tail only (its short lags are exact).
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (negative, or
- *         0 < y_high <= y_low); FD_EBACKEND.
+ *         0 < y_high <= y_low, or y_high > 0 on a split bank); FD_EBACKEND.
  */
 FD_API fd_status fd_frac_maxwell_set_tails(fd_frac *op, double y_low, double y_high);
 
@@ -234,7 +263,9 @@ FD_API fd_status fd_frac_maxwell_eval(const fd_frac *op, const double *u, double
 /**
  * Steady-state frequency response of the bank, G(omega) = sum_j w_j
  * i omega / (r_j + i omega) + k_e + i omega k_v, which approximates (i omega)^a =
- * omega^a e^(i a pi / 2) for omega > 0. Real and imaginary parts go to
+ * omega^a e^(i a pi / 2) for omega > 0. For a split bank (since 1.1) it is
+ * the response of its continuous model: the exact kernel below the split
+ * lag, the exponentials beyond it. Real and imaginary parts go to
  * `*re` and `*im`. Useful to judge a grid before using it.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (omega < 0); FD_EBACKEND.
  */

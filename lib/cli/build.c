@@ -37,7 +37,9 @@ static int build_operator(const char *cmd, const cli_run *run, const cli_grid *g
     } else if (grid->kind == CLI_GRID_PAPER) {
         st = fd_frac_create_maxwell_grid(op, alpha, FD_FRAC_GRID_PAPER, NULL);
     } else if (grid->kind == CLI_GRID_COMPACT) {
-        st = fd_frac_create_maxwell_compact(op, alpha, run->dt, run->t_end, grid->tol, NULL);
+        st = grid->tail
+                 ? fd_frac_create_maxwell_compact(op, alpha, run->dt, run->t_end, grid->tol, NULL)
+                 : fd_frac_create_maxwell_split(op, alpha, run->dt, run->t_end, grid->tol, NULL);
         if (st == FD_ESIZE)
             return cli_usage_error(cmd, "grid", "'%s' needs more than %d states for this "
                                                 "--t-end / --dt (alpha %g)", run->grid,

@@ -60,7 +60,8 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         CLI_OPTION("method", CLI_TEXT, &run->method,
                    "maxwell (RK4 on a Maxwell bank) | gl (GL-Newmark)"),
         CLI_OPTION("grid", CLI_TEXT, &run->grid,
-                   "paper | compact[:TOL] | log[:N[:YMIN:YMAX]] (Maxwell bank nodes)"),
+                   "paper | compact[:TOL] | compact-tail[:TOL] | log[:N[:YMIN:YMAX]]\n"
+                   "             (Maxwell bank nodes)"),
         CLI_OPTION("dt", CLI_DOUBLE, &run->dt, "time step, > 0"),
         CLI_OPTION("t-end", CLI_DOUBLE, &run->t_end, "end time, >= 0"),
         CLI_OPTION("every", CLI_COUNT, &run->every, "write every K-th step, >= 1"),
@@ -120,7 +121,10 @@ void cli_run_help(FILE *to)
                 "  --forcing spectral --S0 1/(2 pi) --dw 0.05 --M 500 --seed 1\n"
                 "  --amp 1 --omega 1 --bound 1e10 --newton 0. paper2: --alpha 0.6 --eps 4.\n"
                 "Grid compact: the fewest states whose kernel is within TOL (default 1e-6)\n"
-                "  of t^-a / Gamma(1-a) on [dt, t-end]; stepped by ETD-RK4.\n"
+                "  of t^-a / Gamma(1-a) on [dt, t-end], for the history older than one step;\n"
+                "  the last step is integrated exactly (split bank, order >= 2 in dt).\n"
+                "Grid compact-tail: the same states with a viscous tail for the last step,\n"
+                "  stepped by ETD-RK4 (fracdamp 1.1.0's compact; order ~ 1 - a).\n"
                 "Grid log: N nodes log-spaced on [YMIN, YMAX] with analytic tails; defaults\n"
                 "  N = 48, YMIN = 1e-4, YMAX = sqrt(2.5 / dt) (RK4-stable).\n");
 }

@@ -208,12 +208,14 @@ int cli_spec_grid(const char *cmd, const char *spec, cli_grid *g)
 {
     static const char *const tol[] = {"TOL"};
     const char *rest = "";
-    *g = (cli_grid){CLI_GRID_PAPER, 1e-6, LOG_GRID_N, LOG_GRID_YMIN, 0.0};
+    *g = (cli_grid){CLI_GRID_PAPER, 1e-6, 0, LOG_GRID_N, LOG_GRID_YMIN, 0.0};
     if (strcmp(spec, "paper") == 0)
         return CLI_EXIT_OK;
-    if (strcmp(spec, "compact") == 0 || starts(spec, "compact:", &rest)) {
+    const int tail = strcmp(spec, "compact-tail") == 0 || starts(spec, "compact-tail:", &rest);
+    if (tail || strcmp(spec, "compact") == 0 || starts(spec, "compact:", &rest)) {
         g->kind = CLI_GRID_COMPACT;
-        if (strcmp(spec, "compact") == 0)
+        g->tail = tail;
+        if (strcmp(spec, "compact") == 0 || strcmp(spec, "compact-tail") == 0)
             return CLI_EXIT_OK;
         const int rc = reals(cmd, "grid", spec, rest, ':', 1, tol, &g->tol);
         if (rc == CLI_EXIT_OK && !(g->tol >= FD_FRAC_COMPACT_MIN_TOL && g->tol < 1.0))
@@ -226,7 +228,8 @@ int cli_spec_grid(const char *cmd, const char *spec, cli_grid *g)
         return strcmp(spec, "log") == 0 ? CLI_EXIT_OK : parse_log(cmd, spec, rest, g);
     }
     return cli_usage_error(cmd, "grid",
-                           "unknown grid '%s' (paper | compact[:TOL] | log[:N[:YMIN:YMAX]])",
+                           "unknown grid '%s' (paper | compact[:TOL] | compact-tail[:TOL] | "
+                           "log[:N[:YMIN:YMAX]])",
                            spec);
 }
 

@@ -55,6 +55,7 @@ typedef enum cli_grid_kind { CLI_GRID_PAPER, CLI_GRID_COMPACT, CLI_GRID_LOG } cl
 typedef struct cli_grid {
     cli_grid_kind kind;
     double tol;        /* compact */
+    int tail;          /* compact-tail: the classic bank, viscous tail, no split */
     size_t n;          /* log: nodes */
     double ymin, ymax; /* log; ymax <= 0: the RK4-stable default for dt */
 } cli_grid;

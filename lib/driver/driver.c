@@ -39,17 +39,25 @@ struct fd_driver {
     double *obs;     /* the observed quantities of an output */
 };
 
-/* The largest decay rate of the springpots' banks (0 for none or GL). */
-static fd_status fastest_rate(const fd_system *sys, double *rate)
+/* The largest decay rate of the springpots' classic banks (0 for none, GL
+ * or split banks). */
+static fd_status fastest_rate(const fd_system *sys, double *rate, double *min_step)
 {
     *rate = 0.0;
+    *min_step = 0.0;
     for (size_t e = 0; e < sys->elements; ++e) {
         const fd_element *el = &sys->element[e];
         size_t n = 0;
         fd_frac_backend backend = FD_FRAC_GL;
         if (el->kind == FD_ELEMENT_SPRINGPOT)
             fd_frac_get_backend(el->op, &backend);
-        if (backend != FD_FRAC_MAXWELL || fd_frac_states(el->op, &n) != FD_OK || n == 0)
+        double lag = 0.0;
+        if (backend == FD_FRAC_MAXWELL)
+            fd_frac_maxwell_split_lag(el->op, &lag);
+        *min_step = fmax(*min_step, lag);
+        /* A split bank's states take exact exponential steps: no limit. */
+        if (backend != FD_FRAC_MAXWELL || lag > 0.0 || fd_frac_states(el->op, &n) != FD_OK ||
+            n == 0)
             continue;
         double *r = fd__alloc_array(&sys->alloc, n, sizeof *r);
         if (!r)
@@ -76,11 +84,13 @@ static fd_status driver_new(fd_driver **out, const fd_duffing *model, const fd_s
     fd_status st = model ? fd__system_from_duffing(model, &fns, &own) : FD_OK;
     const fd_system *sys = model ? own : system;
     fd_frac_backend backend = FD_FRAC_MAXWELL;
-    double fastest = 0.0;
+    double fastest = 0.0, min_step = 0.0;
     if (st == FD_OK)
         st = fd_system_backend(sys, &backend);
     if (st == FD_OK)
-        st = fastest_rate(sys, &fastest);
+        st = fastest_rate(sys, &fastest, &min_step);
+    if (st == FD_OK && dt < min_step)
+        st = FD_EDOMAIN; /* a split bank's history is fitted for longer steps */
     const size_t n = st == FD_OK ? sys->n : 0, observed = st == FD_OK ? sys->observed_count : 0;
     fd_system_free(&own);
     if (st != FD_OK)

@@ -228,28 +228,18 @@ static double kernel_error(double a, size_t n, const double *rate, const double 
     return worst;
 }
 
-fd_status fd_frac_create_maxwell_compact(fd_frac **out, double alpha, double dt, double horizon,
-                                         double tol, const fd_allocator *alloc)
+/* The compact search: the fewest states (rates, weights, viscous tail) for
+ * validated arguments. FD_ESIZE if none meets tol. */
+static fd_status compact_fit(double alpha, double dt, double horizon, double tol,
+                             const fd_alloc_fns *fns, compact_bank *out)
 {
-    if (!out)
-        return FD_ENULL;
-    if (!isfinite(alpha) || !isfinite(dt) || !isfinite(horizon) || !isfinite(tol))
-        return FD_ENOTFINITE;
-    if (!(alpha >= FD_FRAC_COMPACT_MIN_ALPHA && alpha <= FD_FRAC_COMPACT_MAX_ALPHA) ||
-        !(dt > 0.0) || !(horizon > dt) || !(tol >= FD_FRAC_COMPACT_MIN_TOL && tol < 1.0))
-        return FD_EDOMAIN;
-    if (horizon / dt > 1e9)
-        return FD_ESIZE;
-    fd_alloc_fns fns;
-    fd__alloc_init(&fns, alloc);
-    double *scratch = fd__alloc_array(&fns, 5 * (MEASURE_MAX + 1), sizeof(double));
-    compact_bank *best = fns.malloc_fn(2 * sizeof(compact_bank), fns.user);
-    if (!scratch || !best) {
-        fd__free(&fns, scratch);
-        fd__free(&fns, best);
+    double *scratch = fd__alloc_array(fns, 5 * (MEASURE_MAX + 1), sizeof(double));
+    compact_bank *trial = fns->malloc_fn(sizeof(compact_bank), fns->user);
+    if (!scratch || !trial) {
+        fd__free(fns, scratch);
+        fd__free(fns, trial);
         return FD_ENOMEM;
     }
-    compact_bank *trial = best + 1;
     compact_problem p = {alpha, dt, horizon, tol, scratch, scratch + MEASURE_MAX + 1,
                          scratch + 2 * (MEASURE_MAX + 1)};
     /* Search from coarse (few nodes) to fine; any bank not smaller than the
@@ -278,30 +268,79 @@ fd_status fd_frac_create_maxwell_compact(fd_frac **out, double alpha, double dt,
                                                       dt, horizon, DENSE_POINTS, tol);
                     if (dense <= tol && trial->n < best_n) {
                         best_n = trial->n;
-                        *best = *trial;
+                        *out = *trial;
                         break;
                     }
                 }
     }
-    fd__free(&fns, scratch);
-    if (best_n == SIZE_MAX) {
-        fd__free(&fns, best);
-        return FD_ESIZE; /* the tolerance needs more states than allowed */
-    }
-    /* As an fd_frac: y = sqrt(r), dy from w = mu_a dy y^(2a-1). */
+    fd__free(fns, scratch);
+    fd__free(fns, trial);
+    return best_n == SIZE_MAX ? FD_ESIZE : FD_OK; /* more states than allowed */
+}
+
+static fd_status compact_status(fd_frac **out, double alpha, double dt, double horizon,
+                                double tol)
+{
+    if (!out)
+        return FD_ENULL;
+    if (!isfinite(alpha) || !isfinite(dt) || !isfinite(horizon) || !isfinite(tol))
+        return FD_ENOTFINITE;
+    if (!(alpha >= FD_FRAC_COMPACT_MIN_ALPHA && alpha <= FD_FRAC_COMPACT_MAX_ALPHA) ||
+        !(dt > 0.0) || !(horizon > dt) || !(tol >= FD_FRAC_COMPACT_MIN_TOL && tol < 1.0))
+        return FD_EDOMAIN;
+    if (horizon / dt > 1e9)
+        return FD_ESIZE;
+    return FD_OK;
+}
+
+/* The handle of a fitted bank: y = sqrt(r), dy from w = mu_a dy y^(2a-1). */
+static fd_status compact_handle(fd_frac **out, double alpha, const compact_bank *bank,
+                                const fd_allocator *alloc)
+{
     const double mu = 2.0 * sin(alpha * FD_PI) / FD_PI;
     double y[FD_FRAC_COMPACT_MAX_STATES + GAUSS_MAX], dy[FD_FRAC_COMPACT_MAX_STATES + GAUSS_MAX];
-    for (size_t j = 0; j < best->n; ++j) {
-        y[j] = sqrt(best->rate[j]);
-        dy[j] = best->weight[j] / (mu * pow(y[j], 2.0 * alpha - 1.0));
+    for (size_t j = 0; j < bank->n; ++j) {
+        y[j] = sqrt(bank->rate[j]);
+        dy[j] = bank->weight[j] / (mu * pow(y[j], 2.0 * alpha - 1.0));
     }
-    const double k_viscous = best->k_viscous;
-    const size_t n = best->n;
-    fd__free(&fns, best);
-    fd_status st = fd_frac_create_maxwell_nodes(out, alpha, n, y, dy, alloc);
+    return fd_frac_create_maxwell_nodes(out, alpha, bank->n, y, dy, alloc);
+}
+
+/* Fit and wrap: `split` keeps the kernel's first step exact (no viscous tail). */
+static fd_status compact_create(fd_frac **out, double alpha, double dt, double horizon,
+                                double tol, int split, const fd_allocator *alloc)
+{
+    fd_status st = compact_status(out, alpha, dt, horizon, tol);
+    if (st != FD_OK)
+        return st;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    compact_bank *best = fns.malloc_fn(sizeof *best, fns.user);
+    if (!best)
+        return FD_ENOMEM;
+    st = compact_fit(alpha, dt, horizon, tol, &fns, best);
     if (st == FD_OK)
-        (*out)->b.mw.k_viscous = k_viscous;
+        st = compact_handle(out, alpha, best, alloc);
+    if (st == FD_OK) {
+        if (split)
+            (*out)->b.mw.split_lag = dt;
+        else
+            (*out)->b.mw.k_viscous = best->k_viscous;
+    }
+    fd__free(&fns, best);
     return st;
+}
+
+fd_status fd_frac_create_maxwell_compact(fd_frac **out, double alpha, double dt, double horizon,
+                                         double tol, const fd_allocator *alloc)
+{
+    return compact_create(out, alpha, dt, horizon, tol, 0, alloc);
+}
+
+fd_status fd_frac_create_maxwell_split(fd_frac **out, double alpha, double dt, double horizon,
+                                       double tol, const fd_allocator *alloc)
+{
+    return compact_create(out, alpha, dt, horizon, tol, 1, alloc);
 }
 
 fd_status fd_frac_maxwell_kernel_error(const fd_frac *op, double t_min, double t_max,

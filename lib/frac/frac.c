@@ -312,6 +312,8 @@ fd_status fd_frac_maxwell_set_tails(fd_frac *op, double y_low, double y_high)
         return FD_ENOTFINITE;
     if (y_low < 0.0 || y_high < 0.0 || (y_high > 0.0 && y_high <= y_low))
         return FD_EDOMAIN;
+    if (y_high > 0.0 && op->b.mw.split_lag > 0.0)
+        return FD_EDOMAIN; /* a split bank's short lags are exact already */
     fd__maxwell_set_tails(op, y_low, y_high);
     return FD_OK;
 }
@@ -324,6 +326,16 @@ fd_status fd_frac_maxwell_tails(const fd_frac *op, double *k_elastic, double *k_
         return FD_EBACKEND;
     *k_elastic = op->b.mw.k_elastic;
     *k_viscous = op->b.mw.k_viscous;
+    return FD_OK;
+}
+
+fd_status fd_frac_maxwell_split_lag(const fd_frac *op, double *lag)
+{
+    if (!op || !lag)
+        return FD_ENULL;
+    if (op->ops->backend != FD_FRAC_MAXWELL)
+        return FD_EBACKEND;
+    *lag = op->b.mw.split_lag;
     return FD_OK;
 }
 
@@ -365,8 +377,12 @@ fd_status fd_frac_maxwell_response(const fd_frac *op, double omega, double *re, 
         return FD_ENOTFINITE;
     if (omega < 0.0)
         return FD_EDOMAIN;
-    /* i w / (r + i w) = (w^2 + i w r) / (r^2 + w^2), real arithmetic only. */
     const fd_maxwell *mw = &op->b.mw;
+    if (mw->split_lag > 0.0) {
+        fd__split_response(op, omega, re, im);
+        return FD_OK;
+    }
+    /* i w / (r + i w) = (w^2 + i w r) / (r^2 + w^2), real arithmetic only. */
     const double w2 = omega * omega;
     double acc_re = 0.0, acc_im = 0.0;
     for (size_t j = 0; j < mw->n; ++j) {
@@ -408,6 +424,14 @@ static fd_status step_status(double dt)
     return FD_OK;
 }
 
+/* A split bank's history is fitted for lags >= its split lag only. */
+static fd_status split_step_status(const fd_frac *op, double dt)
+{
+    if (op->ops->backend == FD_FRAC_MAXWELL && dt < op->b.mw.split_lag)
+        return FD_EDOMAIN;
+    return FD_OK;
+}
+
 fd_status fd_frac_stream_begin(fd_frac *op, double dt, double x0)
 {
     if (!op)
@@ -415,6 +439,8 @@ fd_status fd_frac_stream_begin(fd_frac *op, double dt, double x0)
     if (!isfinite(x0))
         return FD_ENOTFINITE;
     fd_status st = step_status(dt);
+    if (st == FD_OK)
+        st = split_step_status(op, dt);
     if (st != FD_OK)
         return st;
     op->ops->begin(op, dt, x0);
@@ -454,6 +480,8 @@ fd_status fd_frac_apply(const fd_frac *op, double dt, size_t n, const double *x,
     if (!op || !x || !dax)
         return FD_ENULL;
     fd_status st = step_status(dt);
+    if (st == FD_OK)
+        st = split_step_status(op, dt);
     if (st != FD_OK)
         return st;
     /* The largest scratch is GL's two n-arrays; refuse sizes it cannot hold. */

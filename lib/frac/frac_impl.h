@@ -13,12 +13,18 @@
 
 typedef struct fd_maxwell {
     size_t n;
-    /* One block of 7n doubles: the bank (y, dy, rate, weight) and the stream
-     * state (u, decay, gain), so a handle is one allocation and a stream
-     * never allocates. */
+    /* One block of 9n doubles: the bank (y, dy, rate, weight) and the stream
+     * state (u, decay, gain, and for a split bank lag_weight, gain1), so a
+     * handle is one allocation and a stream never allocates. */
     double *y, *dy, *rate, *weight;
-    double *u, *decay, *gain;
-    double x_prev;
+    double *u, *decay, *gain, *lag_weight, *gain1;
+    double x_prev, x_prev2;
+    /* A split bank (fd_frac_create_maxwell_split): the states carry the
+     * history up to one step back, the last step is integrated exactly with
+     * the true kernel. split_lag is the shortest lag the bank was fitted for
+     * (0: a classic bank); local[] the exact weights of the stream's step. */
+    double split_lag;
+    double local[2];
     /* Analytic tails of the y-integral outside the nodes:
      * D^a x += k_elastic (x - x_0) + k_viscous x'. Zero when not set. */
     double k_elastic, k_viscous;
@@ -91,6 +97,8 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
 /* Set the tails for validated cut-offs (0 = no tail on that side). */
 void fd__maxwell_set_tails(fd_frac *op, double y_low, double y_high);
 fd_status fd__gl_init(fd_frac *op);
+/* G(omega) of a split bank's continuous model (split.c). */
+void fd__split_response(const fd_frac *op, double omega, double *re, double *im);
 
 
 #endif /* FD_FRAC_IMPL_H */

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "../core/caputo.h"
 #include "../core/constants.h"
 #include "frac_impl.h"
 
@@ -16,6 +17,8 @@ static void maxwell_set_block(fd_maxwell *mw, double *block, size_t n)
     mw->u = block + 4 * n;
     mw->decay = block + 5 * n;
     mw->gain = block + 6 * n;
+    mw->lag_weight = block + 7 * n;
+    mw->gain1 = block + 8 * n;
 }
 
 fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy)
@@ -23,7 +26,7 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
     const double a = op->alpha;
     const double mu = 2.0 * sin(a * FD_PI) / FD_PI;
     fd_maxwell *mw = &op->b.mw;
-    double *block = fd__alloc_array(&op->alloc, n, 7 * sizeof(double));
+    double *block = fd__alloc_array(&op->alloc, n, 9 * sizeof(double));
     if (!block)
         return FD_ENOMEM;
     maxwell_set_block(mw, block, n);
@@ -40,8 +43,10 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
             return FD_EDOMAIN;
         }
     }
-    memset(mw->u, 0, 3 * n * sizeof(double));
-    mw->x_prev = 0.0;
+    memset(mw->u, 0, 5 * n * sizeof(double));
+    mw->x_prev = mw->x_prev2 = 0.0;
+    mw->split_lag = 0.0;
+    mw->local[0] = mw->local[1] = 0.0;
     mw->x0 = 0.0;
     mw->k_elastic = 0.0;
     mw->k_viscous = 0.0;
@@ -56,6 +61,7 @@ static fd_status maxwell_copy(const fd_frac *src, fd_frac *dst)
     if (st == FD_OK) {
         dst->b.mw.k_elastic = src->b.mw.k_elastic;
         dst->b.mw.k_viscous = src->b.mw.k_viscous;
+        dst->b.mw.split_lag = src->b.mw.split_lag;
     }
     return st;
 }
@@ -87,12 +93,66 @@ static double maxwell_step(size_t n, double *u, const double *decay, const doubl
     return acc;
 }
 
+/* A split bank's stream. Over the step [t_(m-1), t_m] that ends at sample m,
+ * x is the parabola through samples m-2, m-1, m (the line through m-1, m on
+ * the first step), so x' = q0 + q1 s there (s from t_(m-1)). Then
+ *     D^a x(t_m) = sum_j w_j e^(-r_j dt) u_j(t_(m-1))
+ *                  + q0 int_0^dt k(dt - s) ds + q1 int_0^dt k(dt - s) s ds,
+ * the history read from the states one step back (lags >= dt, where the
+ * bank is fitted) and the last step with the exact kernel k; afterwards each
+ * state takes the step exactly, u_j <- e^(-r_j dt) u_j + M0_j q0 + M1_j q1.
+ * This is the L1-2 scheme of Gao, Sun & Zhang (J. Comput. Phys. 259, 2014)
+ * with the history in exponentials: error O(dt^(3-a)) for smooth x. */
+static void split_prepare(fd_maxwell *mw, double alpha, double dt)
+{
+    for (size_t j = 0; j < mw->n; ++j) {
+        double M[3];
+        fd__exp_moments(mw->rate[j], dt, M);
+        mw->decay[j] = exp(-mw->rate[j] * dt);
+        mw->lag_weight[j] = mw->weight[j] * mw->decay[j];
+        mw->gain[j] = M[0];
+        mw->gain1[j] = M[1];
+    }
+    fd__caputo_moments(alpha, dt, 0.0, 1, mw->local);
+}
+
+/* The history at one step back, then the step taken by the states. One
+ * order of operations for stream and bulk. */
+static double split_step(const fd_maxwell *mw, double *u, const double *decay,
+                         const double *gain, const double *gain1, const double *lag_weight,
+                         double q0, double q1)
+{
+    double acc = 0.0;
+    for (size_t j = 0; j < mw->n; ++j) {
+        acc += lag_weight[j] * u[j];
+        u[j] = decay[j] * u[j] + gain[j] * q0 + gain1[j] * q1;
+    }
+    return acc + (mw->local[0] * q0 + mw->local[1] * q1);
+}
+
+/* x' on the step ending at x: the slope and curvature of the parabola
+ * through the last three samples (first: the line through two). */
+static void split_slope(double dt, int first, double x2, double x1, double x, double *q0,
+                        double *q1)
+{
+    if (first) {
+        *q0 = (x - x1) / dt;
+        *q1 = 0.0;
+    } else {
+        *q0 = (x - x2) / (2.0 * dt);
+        *q1 = (x - 2.0 * x1 + x2) / (dt * dt);
+    }
+}
+
 static void maxwell_begin(fd_frac *op, double dt, double x0)
 {
     fd_maxwell *mw = &op->b.mw;
-    maxwell_prepare(mw->n, mw->rate, dt, mw->decay, mw->gain);
+    if (mw->split_lag > 0.0)
+        split_prepare(mw, op->alpha, dt);
+    else
+        maxwell_prepare(mw->n, mw->rate, dt, mw->decay, mw->gain);
     memset(mw->u, 0, mw->n * sizeof(double));
-    mw->x_prev = x0;
+    mw->x_prev = mw->x_prev2 = x0;
     mw->x0 = x0;
 }
 
@@ -106,6 +166,16 @@ static double maxwell_tails(const fd_maxwell *mw, double x, double x0, double sl
 static fd_status maxwell_push(fd_frac *op, double x, double *dax)
 {
     fd_maxwell *mw = &op->b.mw;
+    if (mw->split_lag > 0.0) {
+        double q0, q1;
+        split_slope(op->dt, op->stream_len == 1, mw->x_prev2, mw->x_prev, x, &q0, &q1);
+        *dax = split_step(mw, mw->u, mw->decay, mw->gain, mw->gain1, mw->lag_weight, q0, q1) +
+               mw->k_elastic * (x - mw->x0);
+        mw->x_prev2 = mw->x_prev;
+        mw->x_prev = x;
+        ++op->stream_len;
+        return FD_OK;
+    }
     const double slope = (x - mw->x_prev) / op->dt;
     *dax = maxwell_step(mw->n, mw->u, mw->decay, mw->gain, mw->weight, slope) +
            maxwell_tails(mw, x, mw->x0, slope);
@@ -114,10 +184,37 @@ static fd_status maxwell_push(fd_frac *op, double x, double *dax)
     return FD_OK;
 }
 
+static fd_status split_apply(const fd_frac *op, double dt, size_t n, const double *x,
+                             double *dax)
+{
+    fd_maxwell mw = op->b.mw; /* a copy: local[] is the apply's own */
+    double *scratch = fd__alloc_array(&op->alloc, mw.n, 5 * sizeof(double));
+    if (!scratch)
+        return FD_ENOMEM;
+    mw.u = scratch;
+    mw.decay = scratch + mw.n;
+    mw.gain = scratch + 2 * mw.n;
+    mw.gain1 = scratch + 3 * mw.n;
+    mw.lag_weight = scratch + 4 * mw.n;
+    split_prepare(&mw, op->alpha, dt);
+    memset(mw.u, 0, mw.n * sizeof(double));
+    dax[0] = 0.0;
+    for (size_t i = 1; i < n; ++i) {
+        double q0, q1;
+        split_slope(dt, i == 1, i >= 2 ? x[i - 2] : x[0], x[i - 1], x[i], &q0, &q1);
+        dax[i] = split_step(&mw, mw.u, mw.decay, mw.gain, mw.gain1, mw.lag_weight, q0, q1) +
+                 mw.k_elastic * (x[i] - x[0]);
+    }
+    fd__free(&op->alloc, scratch);
+    return FD_OK;
+}
+
 static fd_status maxwell_apply(const fd_frac *op, double dt, size_t n, const double *x,
                                double *dax)
 {
     const fd_maxwell *mw = &op->b.mw;
+    if (mw->split_lag > 0.0)
+        return split_apply(op, dt, n, x, dax);
     double *scratch = fd__alloc_array(&op->alloc, mw->n, 3 * sizeof(double));
     if (!scratch)
         return FD_ENOMEM;

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "duffing_impl.h"
+#include "system_impl.h"
 
 static fd_status duffing_new(fd_duffing **out, double c, double omega0, double eps,
                              double load_scale, const fd_frac *op, const fd_allocator *alloc)
@@ -117,9 +118,7 @@ fd_status fd_duffing_state_size(const fd_duffing *model, size_t *dim)
 {
     if (!model || !dim)
         return FD_ENULL;
-    size_t n = 0;
-    fd_frac_states(model->op, &n);
-    *dim = 2 + n;
+    *dim = 2 + fd__springpot_states(model->op);
     return FD_OK;
 }
 

@@ -242,10 +242,8 @@ fd_status fd_system_state_size(const fd_system *s, size_t *dim)
         return FD_ENULL;
     size_t total = 2 * s->n;
     for (size_t e = 0; e < s->elements; ++e) {
-        size_t states = 0;
         if (s->element[e].kind == FD_ELEMENT_SPRINGPOT)
-            fd_frac_states(s->element[e].op, &states);
-        total += states; /* GL reports 0 */
+            total += fd__springpot_states(s->element[e].op); /* GL: 0 */
     }
     *dim = total;
     return FD_OK;

@@ -6,6 +6,22 @@
 #include "../core/alloc_internal.h"
 #include "fracdamp/duffing.h"
 #include "fracdamp/system.h"
+#include "fracdamp/frac.h"
+
+/* A springpot on a split bank (fd_frac_create_maxwell_split) carries, after
+ * its bank's n states, the step before the current one: its deformation
+ * rate as q0 + q1 s + q2 s^2 (s from that step's start) and its length. */
+#define FD_SPLIT_LOCAL 4
+
+/* The model states a springpot's operator adds: n, + FD_SPLIT_LOCAL if split. */
+static inline size_t fd__springpot_states(const fd_frac *op)
+{
+    size_t n = 0;
+    double lag = 0.0;
+    fd_frac_states(op, &n);
+    fd_frac_maxwell_split_lag(op, &lag);
+    return lag > 0.0 ? n + FD_SPLIT_LOCAL : n;
+}
 
 typedef enum fd_element_kind {
     FD_ELEMENT_SPRING,

@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "../core/caputo.h"
+
 /* The two passes, written once and compiled per instruction set. Lane l of
  * each dot product accumulates the states j = l (mod 8) and the lanes are
  * added in one fixed tree, so the AVX2 and AVX-512 builds (both with FMA)
@@ -93,33 +95,6 @@ void fd__bank_rk4_coefficients(size_t n, const double *rate, const double *weigh
     sum[2] = swr2;
 }
 
-/* phi_1, phi_2, phi_3 at z <= 0 (real). */
-static void phi123(double z, double *p1, double *p2, double *p3)
-{
-    if (fabs(z) < 1.0) {
-        /* phi_k(z) = sum_n z^n / (n + k)!; 20 terms give < 1e-19 at |z| < 1. */
-        double s1 = 0.0, s2 = 0.0, s3 = 0.0;
-        double term1 = 1.0, term2 = 0.5, term3 = 1.0 / 6.0; /* z^0 / k! */
-        for (int n = 0; n < 20; ++n) {
-            s1 += term1;
-            s2 += term2;
-            s3 += term3;
-            term1 *= z / (double)(n + 2);
-            term2 *= z / (double)(n + 3);
-            term3 *= z / (double)(n + 4);
-        }
-        *p1 = s1;
-        *p2 = s2;
-        *p3 = s3;
-        return;
-    }
-    /* phi_{k+1} = (phi_k - 1/k!) / z from phi_0 = e^z: for |z| >= 1 the
-     * subtractions lose at most a few bits. */
-    *p1 = expm1(z) / z;
-    *p2 = (*p1 - 1.0) / z;
-    *p3 = (*p2 - 0.5) / z;
-}
-
 void fd__bank_etd4_coefficients(size_t n, const double *rate, const double *weight, double h,
                                 double *etd, double *c, double sum[2])
 {
@@ -128,8 +103,8 @@ void fd__bank_etd4_coefficients(size_t n, const double *rate, const double *weig
     for (size_t j = 0; j < n; ++j) {
         const double z = -rate[j] * h;
         double p1, p2, p3, q1, q2, q3;
-        phi123(z, &p1, &p2, &p3);
-        phi123(0.5 * z, &q1, &q2, &q3);
+        fd__phi123(z, &p1, &p2, &p3);
+        fd__phi123(0.5 * z, &q1, &q2, &q3);
         E[j] = exp(z);
         E2[j] = exp(0.5 * z);
         Q[j] = 0.5 * h * q1;

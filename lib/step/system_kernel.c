@@ -13,6 +13,7 @@
 
 #include "../forcing/forcing_impl.h"
 #include "bank_kernel.h"
+#include "split_kernel.h"
 
 /* ---- Building ---- */
 
@@ -31,8 +32,7 @@ static fd_status count(const fd_system *sys, size_t *banks, size_t *states)
         fd_frac_get_backend(el->op, &backend);
         if (backend != FD_FRAC_MAXWELL)
             return FD_EBACKEND;
-        size_t n = 0;
-        fd_frac_states(el->op, &n);
+        const size_t n = fd__springpot_states(el->op);
         if (n > SIZE_MAX / 32 - *states)
             return FD_ESIZE;
         *states += n;
@@ -67,7 +67,13 @@ static void add_bank(fd_syskernel *k, fd_sk_element *ke, const fd_element *el,
     if (m > 0)
         fd_frac_maxwell_coefficients(el->op, m, bk->rate, bk->weight);
     fd_frac_maxwell_tails(el->op, &bk->k_elastic, &bk->k_viscous);
-    *offset += m;
+    double lag = 0.0;
+    fd_frac_maxwell_split_lag(el->op, &lag);
+    fd_frac_alpha(el->op, &bk->alpha);
+    bk->split = lag > 0.0;
+    bk->split_lag = lag;
+    bk->hp = bk->h = NAN;
+    *offset += m + (bk->split ? FD_SPLIT_LOCAL : 0);
 }
 
 fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_scheme scheme,
@@ -139,6 +145,8 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
                 add_bank(k, ke, el, sys, scheme, &offset, &p);
         }
     k->elements = sys->elements;
+    for (size_t b = 0; b < k->banks; ++b)
+        k->min_step = fmax(k->min_step, k->bank[b].split_lag);
     k->duffing = n == 1 && k->elements == 2 && k->element[0].kind == FD_ELEMENT_SPRINGPOT &&
                  k->element[1].kind == FD_ELEMENT_SPRING && k->element[0].b == FD_GROUND &&
                  k->element[1].b == FD_GROUND;
@@ -181,6 +189,8 @@ static void prepare(fd_syskernel *k, double h)
 {
     for (size_t b = 0; b < k->banks; ++b) {
         fd_sk_bank *bk = &k->bank[b];
+        if (bk->split)
+            continue; /* per step: split_begin() */
         if (k->scheme == FD_SK_RK4)
             fd__bank_rk4_coefficients(bk->n, bk->rate, bk->weight, h, bk->coef, bk->sum);
         else
@@ -292,12 +302,42 @@ static int first_stage(fd_syskernel *k, double w, double t, const double *z)
     const size_t n = k->n;
     const double *x = z, *v = z + n, *u = z + 2 * n;
     for (size_t b = 0; b < k->banks; ++b) {
-        fd__bank_dots(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
-                      k->dots + 4 * b);
-        k->bank_force[b] = k->dots[4 * b];
+        fd_sk_bank *bk = &k->bank[b];
+        if (bk->split)
+            fd__split_previous(bk, u + bk->offset + bk->n);
+        fd__bank_dots(k->simd, bk->n, u + bk->offset, bk->coef, k->dots + 4 * b);
+        k->bank_force[b] = bk->split ? fd__split_force(bk, 1, k->dots + 4 * b, 0.0, 0.0)
+                                     : k->dots[4 * b];
     }
     bank_rates(k, v, k->rate_d[0]);
     return accelerations(k, w, t, x, v, k->bank_force, k->acc[0]);
+}
+
+/* Split banks: coefficients for this step after the state's previous one. */
+static void split_begin(fd_syskernel *k, double h, const double *z)
+{
+    const double *u = z + 2 * k->n;
+    for (size_t b = 0; b < k->banks; ++b) {
+        fd_sk_bank *bk = &k->bank[b];
+        if (bk->split)
+            fd__split_prepare(bk, u[bk->offset + bk->n + 3], h);
+    }
+}
+
+/* Split banks after the step (x, v updated): the previous step into the
+ * states, this one into the local block. d1: the step's starting rates. */
+static void split_finish(fd_syskernel *k, double h, double *z, const double *d1)
+{
+    double *u = z + 2 * k->n;
+    for (size_t b = 0; b < k->banks; ++b) {
+        const fd_sk_bank *bk = &k->bank[b];
+        if (!bk->split)
+            continue;
+        const double slope = fd__system_deformation(k->acc[0], bk->a, bk->b);
+        const double d_end = fd__system_deformation(z + k->n, bk->a, bk->b);
+        fd__split_finish(k->simd, bk, u + bk->offset, u + bk->offset + bk->n, h, d1[b], slope,
+                         d_end);
+    }
 }
 
 /* ---- RK4, fused ---- */
@@ -315,14 +355,19 @@ static fd_status rk4_fused(fd_syskernel *k, double t, double h, const double w[3
     advance(n, half, x, v, v, k->acc[0], k->xs, v2);
     bank_rates(k, v2, d2);
     for (size_t b = 0; b < B; ++b)
-        force[b] = k->dots[4 * b + 1] + half * d1[b] * k->bank[b].sum[0];
+        force[b] = k->bank[b].split
+                       ? fd__split_force(&k->bank[b], 2, k->dots + 4 * b, d1[b], d2[b])
+                       : k->dots[4 * b + 1] + half * d1[b] * k->bank[b].sum[0];
     if (accelerations(k, w[1], t + half, k->xs, v2, force, k->acc[1]))
         return FD_ECANCELLED;
     advance(n, half, x, v2, v, k->acc[1], k->xs, v3);
     bank_rates(k, v3, d3);
     for (size_t b = 0; b < B; ++b) {
         const double *sum = k->bank[b].sum;
-        force[b] = k->dots[4 * b + 2] + half * d2[b] * sum[0] - 0.25 * h * h * d1[b] * sum[1];
+        force[b] = k->bank[b].split
+                       ? fd__split_force(&k->bank[b], 3, k->dots + 4 * b, d1[b], d3[b])
+                       : k->dots[4 * b + 2] + half * d2[b] * sum[0] -
+                             0.25 * h * h * d1[b] * sum[1];
     }
     if (accelerations(k, w[1], t + half, k->xs, v3, force, k->acc[2]))
         return FD_ECANCELLED;
@@ -330,16 +375,20 @@ static fd_status rk4_fused(fd_syskernel *k, double t, double h, const double w[3
     bank_rates(k, v4, d4);
     for (size_t b = 0; b < B; ++b) {
         const double *sum = k->bank[b].sum;
-        force[b] = k->dots[4 * b + 3] + h * d3[b] * sum[0] - half * h * d2[b] * sum[1] +
-                   0.25 * h * h * h * d1[b] * sum[2];
+        force[b] = k->bank[b].split
+                       ? fd__split_force(&k->bank[b], 4, k->dots + 4 * b, d1[b], d4[b])
+                       : k->dots[4 * b + 3] + h * d3[b] * sum[0] - half * h * d2[b] * sum[1] +
+                             0.25 * h * h * h * d1[b] * sum[2];
     }
     if (accelerations(k, w[2], t + h, k->xs, v4, force, k->acc[3]))
         return FD_ECANCELLED;
     const double sixth = h / 6.0;
     for (size_t b = 0; b < B; ++b)
-        fd__bank_update(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef, d1[b],
-                        d2[b], d3[b], sixth * d4[b]);
+        if (!k->bank[b].split)
+            fd__bank_update(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
+                            d1[b], d2[b], d3[b], sixth * d4[b]);
     combine(k, h, x, v);
+    split_finish(k, h, z, d1);
     return FD_OK;
 }
 
@@ -358,80 +407,35 @@ static fd_status etd4_fused(fd_syskernel *k, double t, double h, const double w[
     advance(n, half, x, v, v, k->acc[0], k->xs, va);
     bank_rates(k, va, da);
     for (size_t b = 0; b < B; ++b)
-        force[b] = k->dots[4 * b + 1] + d1[b] * k->bank[b].sum[0];
+        force[b] = k->bank[b].split
+                       ? fd__split_force(&k->bank[b], 2, k->dots + 4 * b, d1[b], da[b])
+                       : k->dots[4 * b + 1] + d1[b] * k->bank[b].sum[0];
     if (accelerations(k, w[1], t + half, k->xs, va, force, k->acc[1]))
         return FD_ECANCELLED;
     advance(n, half, x, va, v, k->acc[1], k->xs, vb);
     bank_rates(k, vb, db);
     for (size_t b = 0; b < B; ++b)
-        force[b] = k->dots[4 * b + 1] + da[b] * k->bank[b].sum[0];
+        force[b] = k->bank[b].split
+                       ? fd__split_force(&k->bank[b], 3, k->dots + 4 * b, d1[b], db[b])
+                       : k->dots[4 * b + 1] + da[b] * k->bank[b].sum[0];
     if (accelerations(k, w[1], t + half, k->xs, vb, force, k->acc[2]))
         return FD_ECANCELLED;
     advance(n, h, x, vb, v, k->acc[2], k->xs, vc);
     bank_rates(k, vc, dc);
     for (size_t b = 0; b < B; ++b)
-        force[b] = k->dots[4 * b + 2] + d1[b] * k->bank[b].sum[1] +
-                   2.0 * db[b] * k->bank[b].sum[0];
+        force[b] = k->bank[b].split
+                       ? fd__split_force(&k->bank[b], 4, k->dots + 4 * b, d1[b], dc[b])
+                       : k->dots[4 * b + 2] + d1[b] * k->bank[b].sum[1] +
+                             2.0 * db[b] * k->bank[b].sum[0];
     if (accelerations(k, w[2], t + h, k->xs, vc, force, k->acc[3]))
         return FD_ECANCELLED;
     combine(k, h, x, v);
     for (size_t b = 0; b < B; ++b)
-        fd__bank_update(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef, d1[b],
-                        da[b] + db[b], dc[b], 0.0);
+        if (!k->bank[b].split)
+            fd__bank_update(k->simd, k->bank[b].n, u + k->bank[b].offset, k->bank[b].coef,
+                            d1[b], da[b] + db[b], dc[b], 0.0);
+    split_finish(k, h, z, d1);
     return FD_OK;
-}
-
-/* ---- The Duffing shape, scalar ---- */
-
-/* x'' of the one DOF for the bank force S: accelerations()'s operations. */
-static inline double duffing_accel(const fd_syskernel *k, double w, double x, double v, double S)
-{
-    const fd_sk_bank *bk = &k->bank[0];
-    double acc = k->load_p[0] * w;
-    acc -= bk->c * (S + bk->k_elastic * (x - bk->d0) + bk->k_viscous * v);
-    acc -= (k->spring_k + k->spring_e3 * x * x) * x;
-    return acc / k->mass[0];
-}
-
-static void duffing_rk4(fd_syskernel *k, double h, const double w[3], double *z)
-{
-    const fd_sk_bank *bk = &k->bank[0];
-    double *u = z + 2, d[4];
-    fd__bank_dots(k->simd, bk->n, u, bk->coef, d);
-    const double x = z[0], v = z[1], half = 0.5 * h, *sum = bk->sum;
-    const double a1 = duffing_accel(k, w[0], x, v, d[0]);
-    const double x2 = x + half * v, v2 = v + half * a1;
-    const double a2 = duffing_accel(k, w[1], x2, v2, d[1] + half * v * sum[0]);
-    const double x3 = x + half * v2, v3 = v + half * a2;
-    const double a3 = duffing_accel(k, w[1], x3, v3,
-                                    d[2] + half * v2 * sum[0] - 0.25 * h * h * v * sum[1]);
-    const double x4 = x + h * v3, v4 = v + h * a3;
-    const double s4 = d[3] + h * v3 * sum[0] - half * h * v2 * sum[1] +
-                      0.25 * h * h * h * v * sum[2];
-    const double a4 = duffing_accel(k, w[2], x4, v4, s4);
-    const double sixth = h / 6.0;
-    fd__bank_update(k->simd, bk->n, u, bk->coef, v, v2, v3, sixth * v4);
-    z[0] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
-    z[1] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
-}
-
-static void duffing_etd4(fd_syskernel *k, double h, const double w[3], double *z)
-{
-    const fd_sk_bank *bk = &k->bank[0];
-    double *u = z + 2, d[4];
-    fd__bank_dots(k->simd, bk->n, u, bk->coef, d);
-    const double x = z[0], v = z[1], half = 0.5 * h, *sum = bk->sum;
-    const double acc_u = duffing_accel(k, w[0], x, v, d[0]);
-    const double xa = x + half * v, va = v + half * acc_u;
-    const double acc_a = duffing_accel(k, w[1], xa, va, d[1] + v * sum[0]);
-    const double xb = x + half * va, vb = v + half * acc_a;
-    const double acc_b = duffing_accel(k, w[1], xb, vb, d[1] + va * sum[0]);
-    const double xc = x + h * vb, vc = v + h * acc_b;
-    const double acc_c = duffing_accel(k, w[2], xc, vc, d[2] + v * sum[1] + 2.0 * vb * sum[0]);
-    const double sixth = h / 6.0;
-    z[0] = x + sixth * (v + 2.0 * (va + vb) + vc);
-    z[1] = v + sixth * (acc_u + 2.0 * (acc_a + acc_b) + acc_c);
-    fd__bank_update(k->simd, bk->n, u, bk->coef, v, va + vb, vc, 0.0);
 }
 
 /* ---- The reference forms: the textbook algorithms, stage by stage ---- */
@@ -543,17 +547,24 @@ static fd_status etd4_reference(fd_syskernel *k, double t, double h, const doubl
 
 fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z)
 {
+    if (h < k->min_step)
+        return FD_EDOMAIN;
     if (h != k->h)
         prepare(k, h);
+    split_begin(k, h, z);
     double w[3];
     step_loads(k, t, h, w);
-    if (k->duffing && k->simd != FD_SIMD_REFERENCE) {
-        if (k->scheme == FD_SK_RK4)
-            duffing_rk4(k, h, w, z);
+    if (k->duffing && (k->simd != FD_SIMD_REFERENCE || k->bank[0].split)) {
+        if (k->bank[0].split)
+            fd__duffing_split(k, h, w, z);
+        else if (k->scheme == FD_SK_RK4)
+            fd__duffing_rk4(k, h, w, z);
         else
-            duffing_etd4(k, h, w, z);
+            fd__duffing_etd4(k, h, w, z);
         return FD_OK;
     }
+    if (k->min_step > 0.0) /* split banks have one form, the fused one */
+        return k->scheme == FD_SK_RK4 ? rk4_fused(k, t, h, w, z) : etd4_fused(k, t, h, w, z);
     if (k->scheme == FD_SK_RK4)
         return k->simd == FD_SIMD_REFERENCE ? rk4_reference(k, t, h, w, z)
                                             : rk4_fused(k, t, h, w, z);

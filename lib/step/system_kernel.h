@@ -35,6 +35,14 @@ typedef struct fd_sk_bank {
      * for ETD-RK4's reference form E, E2, Q, f1, f2, f3 (6 n). */
     double *coef, *etd;
     double sum[3];
+    /* A split bank (split_kernel.h): its local block follows its n states;
+     * the coefficients are for the step h after a previous step hp (NaN:
+     * none yet), with the previous step's closed-form kernel moments, the
+     * current step's weights lambda and, per step, the previous step's part
+     * of the three stage forces. */
+    int split;
+    double split_lag, alpha, hp, h;
+    double moment[9], lambda[3], one_minus_a, prev[3];
 } fd_sk_bank;
 
 /* Any other element, compact. */
@@ -58,6 +66,7 @@ typedef struct fd_syskernel {
     fd_sk_element *element;
     fd_sk_bank *bank;
     double h; /* the coefficients are for this step; 0: none yet */
+    double min_step; /* the longest split lag: no step may be shorter */
     /* Work: stage states and accelerations (n each), stage bank forces and
      * deformation rates (per bank), the bank dot products (4 per bank), the
      * reference form's derivative arrays (dim each) and stage bank states. */
@@ -86,5 +95,11 @@ double fd__syskernel_fastest_rate(const fd_syskernel *k);
 /* One step of z from t to t + h. FD_OK, or FD_ECANCELLED (a user element
  * returned non-zero; z unchanged). */
 fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z);
+
+/* The Duffing shape's scalar steps (duffing_kernel.c): RK4, ETD-RK4, and
+ * either on a split bank. */
+void fd__duffing_rk4(fd_syskernel *k, double h, const double w[3], double *z);
+void fd__duffing_etd4(fd_syskernel *k, double h, const double w[3], double *z);
+void fd__duffing_split(fd_syskernel *k, double h, const double w[3], double *z);
 
 #endif /* FD_SYSTEM_KERNEL_H */
