@@ -34,14 +34,16 @@ numerics_tests = {
   'kernels': 'unit/test_kernels.c',
   'structures': 'unit/test_structures.c',
   'system_ensemble': 'unit/test_system_ensemble.c',
+  'split': 'unit/test_split.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.
 numerics_quick = get_option('b_sanitize') != 'none' ? ['--quick'] : []
 foreach name, source : numerics_tests
-  exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep])
+  exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep],
+    include_directories: include_directories('../examples'))
   test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300,
-    args: name in ['structures', 'system_ensemble'] ? numerics_quick : [])
+    args: name in ['structures', 'system_ensemble', 'split'] ? numerics_quick : [])
 endforeach
 
 # The public headers, compiled by strict consumers in the build tree.

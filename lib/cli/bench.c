@@ -119,7 +119,7 @@ static double fma_peak(const char **isa)
 
 /* ---- One sample ---- */
 
-enum { BENCH_PAPER, BENCH_GL, BENCH_COMPACT };
+enum { BENCH_PAPER, BENCH_GL, BENCH_COMPACT, BENCH_SPLIT };
 
 static fd_status make_model(const bench_opts *o, double alpha, int kind, double t_end,
                             fd_duffing **model)
@@ -128,6 +128,8 @@ static fd_status make_model(const bench_opts *o, double alpha, int kind, double 
     fd_status st = kind == BENCH_GL ? fd_frac_create_gl(&op, alpha, NULL)
                    : kind == BENCH_COMPACT
                        ? fd_frac_create_maxwell_compact(&op, alpha, o->dt, t_end, 1e-6, NULL)
+                   : kind == BENCH_SPLIT
+                       ? fd_frac_create_maxwell_split(&op, alpha, o->dt, t_end, 1e-6, NULL)
                        : fd_frac_create_maxwell_grid(&op, alpha, FD_FRAC_GRID_PAPER, NULL);
     if (st == FD_OK)
         st = fd_duffing_create(model, 1.0, 1.0, alpha < 0.5 ? 2.0 : 4.0, op, NULL);
@@ -181,7 +183,7 @@ static fd_status time_structure(const bench_opts *o, size_t n, size_t reps, doub
     fd_forcing *noise = NULL;
     fd_driver *drv = NULL;
     double times[BENCH_MAX_REPS];
-    fd_status st = fd_frac_create_maxwell_compact(&op, 0.3, o->dt, o->t_end, 1e-6, NULL);
+    fd_status st = fd_frac_create_maxwell_split(&op, 0.3, o->dt, o->t_end, 1e-6, NULL);
     if (st == FD_OK)
         st = fd_system_create(&sys, n, NULL);
     for (size_t i = 0; i < n && st == FD_OK; ++i) {
@@ -358,13 +360,15 @@ int cli_bench(int argc, char **argv)
         printf("FMA peak, one core               not measured: %s\n", isa);
 
     double t_mw = 0.0, t_noise = 0.0, t_gl = 0.0;
-    double t_compact = 0.0;
+    double t_compact = 0.0, t_split = 0.0;
     size_t compact_states = 0;
     fd_status st = time_sample(&o, BENCH_PAPER, o.t_end, o.reps, &t_mw);
     if (st == FD_OK)
         st = time_noise(&o, o.reps, &t_noise);
     if (st == FD_OK)
         st = time_sample(&o, BENCH_COMPACT, o.t_end, o.reps, &t_compact);
+    if (st == FD_OK)
+        st = time_sample(&o, BENCH_SPLIT, o.t_end, o.reps, &t_split);
     if (st == FD_OK) {
         fd_frac *op = NULL;
         st = fd_frac_create_maxwell_compact(&op, 0.3, o.dt, o.t_end, 1e-6, NULL);
@@ -388,8 +392,14 @@ int cli_bench(int argc, char **argv)
     printf(" (time less the noise)\n");
     printf("(c) noise alone (%zu half-step values)  %8.1f ms/sample  = %.0f %% of (a)\n",
            2 * (size_t)llround(steps) + 1, 1e3 * t_noise, 100.0 * t_noise / t_mw);
-    printf("compact bank (%zu states, 1e-6), ETD-RK4 %8.1f ms/sample  %7.0f ns/step\n",
-           compact_states, 1e3 * t_compact, 1e9 * t_compact / steps);
+    char label[64];
+    snprintf(label, sizeof label, "compact-tail (%zu states, 1e-6), ETD-RK4", compact_states);
+    printf("%-40s%8.1f ms/sample  %7.0f ns/step\n", label, 1e3 * t_compact,
+           1e9 * t_compact / steps);
+    /* The same states, split: what --grid compact runs. */
+    snprintf(label, sizeof label, "compact, split (%zu states, 1e-6)", compact_states);
+    printf("%-40s%8.1f ms/sample  %7.0f ns/step  (%.2fx compact-tail)\n", label,
+           1e3 * t_split, 1e9 * t_split / steps, t_split / t_compact);
     fflush(stdout);
     if (!o.skip_gl) {
         const size_t gl_reps = o.reps < 3 ? o.reps : 3;
@@ -422,7 +432,7 @@ int cli_bench(int argc, char **argv)
         printf("\n");
     }
     /* Structures: the cost per DOF against the one-DOF compact sample. */
-    printf("structures (n storeys, a compact bank each, ETD-RK4), ms/sample:");
+    printf("structures (n storeys, a split compact bank each), ms/sample:");
     double t_ten = 0.0;
     static const size_t storeys[] = {1, 2, 10, 50};
     for (size_t k = 0; k < sizeof storeys / sizeof storeys[0]; ++k) {
@@ -439,7 +449,7 @@ int cli_bench(int argc, char **argv)
         fflush(stdout);
     }
     printf("\n10 storeys / one-DOF compact sample          %8.1f (10x the states)\n",
-           t_ten / t_compact);
+           t_ten / t_split);
     double r1 = 0.0, r2 = 0.0;
     st = time_ensembles(&o, &r1, &r2);
     if (st != FD_OK) {

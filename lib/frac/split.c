@@ -29,17 +29,19 @@ static double complex lower_integral(double a, double x)
     }
     /* The whole integral is Gamma(1-a) e^(-i pi (1-a)/2); the part beyond
      * x, on the ray s = x - i y, is -i e^(-i x) int_0^inf (x - i y)^(-a)
-     * e^(-y) dy, a smooth integrand: composite Simpson on [0, 45]
-     * (e^-45 ~ 3e-20), step 0.05. */
-    const double step = 0.05;
-    const int cells = 900;
+     * e^(-y) dy, a smooth integrand: 8-point Gauss-Legendre on unit panels
+     * of [0, 45] (e^-45 ~ 3e-20), error far below 1e-15. */
+    static const double node[4] = {0.1834346424956498, 0.5255324099163290,
+                                   0.7966664774136267, 0.9602898564975363};
+    static const double weight[4] = {0.3626837833783620, 0.3137066458778873,
+                                     0.2223810344533745, 0.1012285362903763};
     double complex acc = 0.0;
-    for (int i = 0; i <= cells; ++i) {
-        const double y = step * (double)i;
-        const double wgt = i == 0 || i == cells ? 1.0 : (i % 2 ? 4.0 : 2.0);
-        acc += wgt * cpow(x - I * y, -a) * exp(-y);
-    }
-    const double complex beyond = -I * cexp(-I * x) * acc * (step / 3.0);
+    for (int panel = 0; panel < 45; ++panel)
+        for (int k = 0; k < 8; ++k) {
+            const double y = (double)panel + 0.5 + 0.5 * (k < 4 ? -node[k] : node[k - 4]);
+            acc += 0.5 * weight[k % 4] * cpow(x - I * y, -a) * exp(-y);
+        }
+    const double complex beyond = -I * cexp(-I * x) * acc;
     return tgamma(1.0 - a) * cexp(-I * FD_PI * (1.0 - a) / 2.0) - beyond;
 }
 

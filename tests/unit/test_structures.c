@@ -32,13 +32,19 @@ static int fit_output(double t, const double *x, const double *v, const double *
  * modes 1.414 and 2.828 rad/s. kind 1: a chain of three unit masses, springs
  * 3, 2, 1, springpots 0.8 D^0.4, 0.6 D^0.4 and 0.5 D^0.7 on storeys 1, 2, 3,
  * load on the top; undamped modes 0.644, 1.515, 2.508 rad/s. */
-static size_t make_system(int kind, int gl, double dt, double t_end, fd_system **out)
+/* The springpots' operators. */
+enum { OP_COMPACT = 0, OP_GL = 1, OP_SPLIT = 2 };
+
+static size_t make_system(int kind, int ops, double dt, double t_end, fd_system **out)
 {
     static const double alphas[2][2] = {{0.5, 0.3}, {0.4, 0.7}};
     fd_frac *op[2] = {NULL, NULL};
     for (int k = 0; k < 2; ++k) {
-        if (gl)
+        if (ops == OP_GL)
             assert_ok(fd_frac_create_gl(&op[k], alphas[kind][k], NULL));
+        else if (ops == OP_SPLIT)
+            assert_ok(fd_frac_create_maxwell_split(&op[k], alphas[kind][k], dt, t_end, 1e-8,
+                                                   NULL));
         else
             assert_ok(fd_frac_create_maxwell_compact(&op[k], alphas[kind][k], dt, t_end, 1e-8,
                                                      NULL));
@@ -73,18 +79,21 @@ static size_t make_system(int kind, int gl, double dt, double t_end, fd_system *
 
 /* The fitted amplitude of every DOF at W over the last 8 periods before
  * t_end; returns the DOF count. */
-static size_t fitted_amplitudes(int kind, int gl, double W, double dt, double t_end,
+static size_t fitted_amplitudes(int kind, int ops, double W, double dt, double t_end,
                                 fd_system **sys_out, double *amp)
 {
     fd_system *s = NULL;
-    const size_t n = make_system(kind, gl, dt, t_end, &s);
+    const size_t n = make_system(kind, ops, dt, t_end, &s);
     fd_forcing *load = NULL;
     assert_ok(fd_forcing_create_harmonic(&load, 1.0, W, NULL));
     fd_driver *d = NULL;
     assert_ok(fd_driver_create_system(&d, s, dt, NULL));
     fd_method method;
     assert_ok(fd_driver_method(d, &method));
-    assert_int_equal(method, gl ? FD_METHOD_NEWMARK : FD_METHOD_ETDRK4);
+    /* A split bank's states need no stiff stepper: the driver takes RK4. */
+    assert_int_equal(method, ops == OP_GL      ? FD_METHOD_NEWMARK
+                             : ops == OP_SPLIT ? FD_METHOD_RK4
+                                               : FD_METHOD_ETDRK4);
     /* The last 8 periods. A fractional system's transient from rest decays
      * slowly (a power law, slowest at low W): at W = 0.4 on 3 DOF the fit
      * is 2.8e-3 off at t = 160, 4.5e-5 at t = 240 and 3e-6 at t = 400. */
@@ -108,11 +117,11 @@ static size_t fitted_amplitudes(int kind, int gl, double W, double dt, double t_
 
 /* Worst relative amplitude error over the DOFs at W, against the exact
  * response (exact = 1) or the bank's own (exact = 0). */
-static double amplitude_error(int kind, int gl, double W, double dt, double t_end, int exact)
+static double amplitude_error(int kind, int ops, double W, double dt, double t_end, int exact)
 {
     fd_system *s = NULL;
     double amp[MAX_DOFS], re[MAX_DOFS], im[MAX_DOFS], worst = 0.0;
-    const size_t n = fitted_amplitudes(kind, gl, W, dt, t_end, &s, amp);
+    const size_t n = fitted_amplitudes(kind, ops, W, dt, t_end, &s, amp);
     assert_ok(fd_system_response(s, W, exact, n, re, im));
     for (size_t i = 0; i < n; ++i)
         worst = fmax(worst, fabs(amp[i] / hypot(re[i], im[i]) - 1.0));
@@ -142,6 +151,22 @@ static void compact_bank_amplitudes_match_the_exact_response(void **state)
                           "own response)\n",
                           kind + 2, W, e_exact, e_bank);
             assert_true(e_exact < 1e-4);
+        }
+}
+
+static void split_bank_amplitudes_match_the_exact_response(void **state)
+{
+    (void)state;
+    /* The split bank (issue 14) on the same systems at dt = 0.0025: its
+     * error is no longer the unresolved last step but the fit (1e-8), the
+     * transient left at t = 400 and the time step. Measured 2e-9 .. 1.2e-7
+     * (the compact-tail bank above: 1e-7 .. 4e-5). Bound 1e-6. */
+    for (int kind = 0; kind < 2; ++kind)
+        for (int k = 0; k < 5 && !(quick && k != 2); ++k) {
+            const double W = frequencies[kind][k];
+            const double e = amplitude_error(kind, OP_SPLIT, W, 0.0025, 400.0, 1);
+            print_message("# %d DOF, W = %.2f: split bank %.2e (vs exact)\n", kind + 2, W, e);
+            assert_true(e < 1e-6);
         }
 }
 
@@ -274,6 +299,7 @@ int main(int argc, char **argv)
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(compact_bank_amplitudes_match_the_exact_response),
+        cmocka_unit_test(split_bank_amplitudes_match_the_exact_response),
         cmocka_unit_test(gl_newmark_amplitudes_match_the_exact_response),
         cmocka_unit_test(nonlinear_frame_gl_and_compact_bank_agree),
     };
