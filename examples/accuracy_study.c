@@ -181,7 +181,7 @@ static void dt_row(const problem *p, int split, double tol, const double *ref)
         const double e = error_of(&run_rows, ref);
         printf(" %10.3e", e);
         if (k > 0)
-            printf(" (%5.2f)", log2(prev / e));
+            printf(" (%.2f)", log2(prev / e));
         prev = e;
     }
     printf("\n");
