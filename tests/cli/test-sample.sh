@@ -70,6 +70,9 @@ expect_usage "unknown grid" "--grid" $h --grid fine
 expect_usage "malformed log grid" "--grid" $h --grid log:1
 expect_usage "malformed compact grid" "--grid" $h --grid compact:abc
 expect_usage "compact tolerance out of range" "--grid" $h --grid compact:2
+expect_usage "compact-tail tolerance out of range" "--grid" $h --grid compact-tail:1e-11
+expect_usage "malformed compact-tail grid" "--grid" $h --grid compact-tail:
+expect_usage "unknown compact variant" "--grid" $h --grid compact-tails
 expect_usage "compact bank for a tiny a" "--alpha" $h --grid compact --alpha 0.01
 expect_usage "unknown forcing" "--forcing" --forcing sawtooth
 expect_usage "spectral M = 0" "--M" --t-end 1 --M 0
@@ -186,6 +189,21 @@ done
 "$bin" sample --method gl --t-end 2 --out "$tmp/gl.csv" && [ "$(wc -l <"$tmp/gl.csv")" -eq 1002 ] &&
     pass "GL-Newmark under the default spectral load" || fail "GL-Newmark under the default spectral load"
 
+# --grid compact is the split bank, compact-tail the 1.1.0 one: the same
+# states, different numbers. Halving dt moves the split response by 2.7e-8
+# (the two fits differ within their 1e-8; the time error is ~1e-9) and the
+# tailed one by 2.8e-6 (order 1 - a; docs/accuracy.md). Bounds 1e-7, 1e-6.
+for g in compact compact-tail; do
+    "$bin" sample --grid $g:1e-8 --forcing harmonic --eps 0 --dt 0.002 --t-end 20 --every 10 --out "$tmp/$g-1.csv" &&
+        "$bin" sample --grid $g:1e-8 --forcing harmonic --eps 0 --dt 0.001 --t-end 20 --every 20 --out "$tmp/$g-2.csv" ||
+        fail "--grid $g:1e-8 runs"
+done
+d_split=$(paste -d, "$tmp/compact-1.csv" "$tmp/compact-2.csv" | awk -F, 'NR > 1 { d = $2 - $5; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3g", m }')
+d_tail=$(paste -d, "$tmp/compact-tail-1.csv" "$tmp/compact-tail-2.csv" | awk -F, 'NR > 1 { d = $2 - $5; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3g", m }')
+awk -v s="$d_split" -v t="$d_tail" 'BEGIN { exit !(s < 1e-7 && t > 1e-6) }' &&
+    pass "--grid compact converges in dt (change $d_split), compact-tail barely ($d_tail)" ||
+    fail "--grid compact converges in dt, compact-tail barely" "split $d_split, tail $d_tail"
+
 # Steady state against |H(W)| (e0 = 0), both methods: the issue's check
 # (GL, W = 0.7, t-end 150, dt = 0.002) and more a and W at dt = 0.005.
 # Measured errors: GL <= 9e-4, log grid <= 2e-4 at dt = 0.002.
@@ -200,7 +218,7 @@ within "$e" 0.005 && pass "GL amplitude at W = 0.7 within 0.5 % of |H| ($e)" ||
     fail "GL amplitude at W = 0.7 within 0.5 % of |H|" "relative error $e"
 for a in 0.3 0.6; do
     for W in 0.5 1.5 3; do
-        for m in gl "maxwell --grid log" "maxwell --grid compact"; do
+        for m in gl "maxwell --grid log" "maxwell --grid compact" "maxwell --grid compact-tail"; do
             # shellcheck disable=SC2086
             "$bin" sample --method $m --alpha $a --eps 0 --forcing harmonic --omega $W \
                 --dt 0.005 --t-end 150 --every 2 --out "$tmp/h.csv"
