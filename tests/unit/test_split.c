@@ -463,6 +463,46 @@ static void rk4_etd4_and_systems_step_a_split_bank_alike(void **state)
     fd_frac_free(&op);
 }
 
+/* The moments of a 20-sample nonlinear ensemble on `threads` threads. */
+static void ensemble_moments(size_t threads, double *out, size_t rows)
+{
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_maxwell_split(&op, 0.6, 0.005, 20.0, 1e-8, NULL));
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 4.0, op, NULL));
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, 1.0 / (2.0 * PI), 0.2, 50, 3, 0, NULL));
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, m, load, 0.005, 20.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 20));
+    assert_ok(fd_ensemble_set_threads(e, threads));
+    assert_ok(fd_ensemble_set_every(e, 100));
+    assert_ok(fd_ensemble_run(e));
+    size_t n = 0;
+    assert_ok(fd_ensemble_rows(e, &n));
+    assert_int_equal(n, rows);
+    assert_ok(fd_ensemble_moments(e, rows, NULL, out, out + rows, out + 2 * rows,
+                                  out + 3 * rows));
+    fd_ensemble_free(&e);
+    fd_forcing_free(&load);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+}
+
+static void split_ensembles_are_the_same_bits_on_any_thread_count(void **state)
+{
+    (void)state;
+    /* Each worker's stepper caches its split coefficients per (previous
+     * step, step); the cache only saves work, so samples give the same bits
+     * wherever they run. */
+    enum { ROWS = 41 };
+    double one[4 * ROWS], three[4 * ROWS];
+    ensemble_moments(1, one, ROWS);
+    ensemble_moments(3, three, ROWS);
+    assert_memory_equal(one, three, sizeof one);
+    assert_true(one[ROWS + ROWS - 1] > 0.0); /* a real variance */
+}
+
 int main(int argc, char **argv)
 {
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
@@ -474,6 +514,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(split_harmonic_amplitude_is_within_2e_6),
         cmocka_unit_test(split_stationary_variance_is_within_2e_6),
         cmocka_unit_test(rk4_etd4_and_systems_step_a_split_bank_alike),
+        cmocka_unit_test(split_ensembles_are_the_same_bits_on_any_thread_count),
     };
     return cmocka_run_group_tests_name("split", tests, NULL, NULL);
 }
