@@ -79,7 +79,9 @@ FD_API fd_status fd_duffing_operator(const fd_duffing *model, const fd_frac **op
 
 /**
  * Size of the model's first-order state z = [x, x', u_1 .. u_n]: 2 + the
- * operator's fd_frac_states() (2 for a GL operator).
+ * operator's fd_frac_states() (2 for a GL operator). A split bank (since
+ * 1.1) adds its local block after u: the previous step's x' as
+ * q0 + q1 s + q2 s^2 and that step's length (0 before the first step).
  * @return FD_OK; FD_ENULL.
  */
 FD_API fd_status fd_duffing_state_size(const fd_duffing *model, size_t *dim);

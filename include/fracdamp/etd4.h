@@ -63,9 +63,10 @@ FD_API fd_status fd_etd4_create_system(fd_etd4 **out, const fd_system *system,
 FD_API void fd_etd4_free(fd_etd4 **stepper);
 
 /**
- * Advance z in place from t to t + h.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0);
- *         FD_ECANCELLED (a system's user element returned non-zero; z
+ * Advance z in place from t to t + h. A split bank
+ * (fd_frac_create_maxwell_split) is stepped exactly as fd_rk4 steps it.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0, or
+ *         below a split bank's lag; z unchanged); FD_ECANCELLED (a system's user element returned non-zero; z
  *         unchanged).
  */
 FD_API fd_status fd_etd4_step(fd_etd4 *stepper, double t, double h, double *z);

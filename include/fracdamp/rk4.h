@@ -65,7 +65,9 @@ FD_API fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model,
  * banks (or that has none): the state is z = [x, v, bank states]
  * (fd_system_state_size, fd_system_initial_state). The system is copied;
  * `forcing` is borrowed (NULL: no load). Explicit RK4 is stable while
- * r_max h <= ~2.78 for the fastest bank state (fd_driver checks it).
+ * r_max h <= ~2.78 for the fastest bank state (fd_driver checks it); the
+ * states of a split bank take exact steps and set no limit, but h must be
+ * >= its lag (fd_frac_create_maxwell_split; FD_EDOMAIN from the step).
  * @return FD_OK; FD_ENULL (out or system); FD_EBACKEND (a GL springpot:
  *         use fd_newmark); FD_ESIZE; FD_ENOMEM.
  */
@@ -80,9 +82,9 @@ FD_API fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim);
 
 /**
  * Advance z (dim entries) in place from t to t + h by one RK4 step.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0);
- *         FD_ECANCELLED (the user rhs, or a system's user element, returned
- *         non-zero; z unchanged).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0, or
+ *         below a split bank's lag; z unchanged); FD_ECANCELLED (the user
+ *         rhs, or a system's user element, returned non-zero; z unchanged).
  */
 FD_API fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z);
 

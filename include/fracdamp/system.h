@@ -154,7 +154,8 @@ FD_API fd_status fd_system_elements(const fd_system *system, size_t *count);
 /**
  * Size of the first-order state z = [x_1..x_n, v_1..v_n, the springpots'
  * Maxwell states in element order]: 2 n + the banks' states (GL springpots
- * add none).
+ * add none); a springpot on a split bank has its n states followed by 4 for
+ * the previous step (fd_duffing_state_size()).
  * @return FD_OK; FD_ENULL.
  */
 FD_API fd_status fd_system_state_size(const fd_system *system, size_t *dim);
