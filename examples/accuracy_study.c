@@ -125,16 +125,24 @@ typedef struct problem {
     int two_tone;
 } problem;
 
+/* The banks compared, and GL for the cross-check of the references. */
+enum { COMPACT_TAIL = 0, SPLIT = 1, GL = 2 };
+
 /* x on the rows for a bank (split or compact-tail at tol, fitted for step
- * fit_dt) stepped at dt; the wall time of the run in *seconds. */
-static void respond(const problem *p, int split, double tol, double fit_dt, double dt, rows *r,
-                    double *seconds)
+ * fit_dt; or GL-Newmark) stepped at dt; the wall time of the run in
+ * *seconds, the bank's states in *states (either may be NULL). */
+static void respond(const problem *p, int kind, double tol, double fit_dt, double dt, rows *r,
+                    double *seconds, size_t *states)
 {
     fd_frac *op = NULL;
-    if (split)
+    if (kind == SPLIT)
         check(fd_frac_create_maxwell_split(&op, p->a, fit_dt, T_END, tol, NULL), "split");
-    else
+    else if (kind == COMPACT_TAIL)
         check(fd_frac_create_maxwell_compact(&op, p->a, fit_dt, T_END, tol, NULL), "compact");
+    else
+        check(fd_frac_create_gl(&op, p->a, NULL), "gl");
+    if (states)
+        check(fd_frac_states(op, states), "states");
     fd_duffing *m = NULL;
     check(fd_duffing_create(&m, 1.0, 1.0, p->e0, op, NULL), "model");
     fd_forcing *load = NULL;
@@ -177,7 +185,10 @@ static void dt_row(const problem *p, int split, double tol, const double *ref)
     double prev = 0.0;
     for (int k = 0; k < 3; ++k) {
         const double dt = DT / (double)(1 << k);
-        respond(p, split, tol, dt, dt, &run_rows, NULL);
+        size_t n;
+        respond(p, split, tol, dt, dt, &run_rows, NULL, &n);
+        if (k == 0)
+            printf(" %6zu", n);
         const double e = error_of(&run_rows, ref);
         printf(" %10.3e", e);
         if (k > 0)
@@ -206,7 +217,7 @@ static void linear_table(void)
 {
     printf("\n# 2. x'' + D^a x + x = cos(1.2 t) from rest, [0, 50]: max |x - x_exact| / rms"
            " (order)\n");
-    printf("#  a   e0  bank            tol   dt 0.002    dt 0.001            dt 0.0005\n");
+    printf("#  a   e0  bank            tol states dt 0.002  dt 0.001         dt 0.0005\n");
     const double as[] = {0.3, 0.5, 0.6}, tols[] = {1e-6, 1e-8, 1e-10};
     for (int ia = 0; ia < 3; ++ia) {
         const problem p = {as[ia], 0.0, 0};
@@ -227,21 +238,21 @@ static void diagnosis(void)
     /* The fit alone: tighter tolerance, same dt. */
     printf("# fit:     tol 1e-6 / 1e-8 / 1e-10 at dt 0.002         ");
     for (int k = 6; k <= 10; k += 2) {
-        respond(&p, 0, pow(10.0, -k), DT, DT, &run_rows, NULL);
+        respond(&p, COMPACT_TAIL, pow(10.0, -k), DT, DT, &run_rows, NULL, NULL);
         printf(" %10.3e", error_of(&run_rows, ref_rows));
     }
     /* The stepper alone: the bank built for dt = 0.002 (its tail too),
      * stepped at dt / 2 and dt / 4: ETD-RK4's share of the error. */
     printf("\n# stepper: one bank (1e-8, fitted for 0.002) at dt 0.002 / 0.001 / 0.0005");
     for (int k = 0; k < 3; ++k) {
-        respond(&p, 0, 1e-8, DT, DT / (double)(1 << k), &run_rows, NULL);
+        respond(&p, COMPACT_TAIL, 1e-8, DT, DT / (double)(1 << k), &run_rows, NULL, NULL);
         printf(" %10.3e", error_of(&run_rows, ref_rows));
     }
     /* The last step alone: the same states, the tail replaced by the exact
      * local term. */
     printf("\n# step:    the same states split, 1e-6 / 1e-8 / 1e-10 at dt 0.002");
     for (int k = 6; k <= 10; k += 2) {
-        respond(&p, 1, pow(10.0, -k), DT, DT, &run_rows, NULL);
+        respond(&p, SPLIT, pow(10.0, -k), DT, DT, &run_rows, NULL, NULL);
         printf(" %10.3e", error_of(&run_rows, ref_rows));
     }
     printf("\n");
@@ -253,20 +264,31 @@ static void duffing_table(void)
 {
     printf("\n# 4. Duffing against the split bank at dt 0.0005/8, 1e-10 (reference error:"
            " its distance to dt 0.0005/16)\n");
-    printf("#  a   e0  bank            tol   dt 0.002    dt 0.001            dt 0.0005\n");
+    printf("#  a   e0  bank            tol states dt 0.002  dt 0.001         dt 0.0005\n");
     static const problem cases[] = {{0.3, 2.0, 0}, {0.6, 4.0, 1}};
     static double finer[ROWS];
     for (int c = 0; c < 2; ++c) {
         const problem *p = &cases[c];
         const double h = DT / 32.0;
-        respond(p, 1, 1e-10, h, h, &run_rows, NULL);
+        respond(p, SPLIT, 1e-10, h, h, &run_rows, NULL, NULL);
         memcpy(ref_rows, run_rows.x, sizeof ref_rows);
-        respond(p, 1, 1e-10, h / 2.0, h / 2.0, &run_rows, NULL);
+        respond(p, SPLIT, 1e-10, h / 2.0, h / 2.0, &run_rows, NULL, NULL);
         memcpy(finer, run_rows.x, sizeof finer);
         run_rows = (rows){.every = 1};
         memcpy(run_rows.x, finer, sizeof finer);
-        printf("# a = %.1f, e0 = %.0f, %s load: reference error %.1e\n", p->a, p->e0,
-               p->two_tone ? "two-tone" : "harmonic", error_of(&run_rows, ref_rows));
+        const double self = error_of(&run_rows, ref_rows);
+        /* An independent method: GL-Newmark (first order) at dt 0.001 and
+         * 0.0005, Richardson-extrapolated (2 x_fine - x_coarse). */
+        respond(p, GL, 0.0, 0.0, 0.001, &run_rows, NULL, NULL);
+        memcpy(finer, run_rows.x, sizeof finer);
+        respond(p, GL, 0.0, 0.0, 0.0005, &run_rows, NULL, NULL);
+        const double gl_fine = error_of(&run_rows, ref_rows);
+        for (size_t i = 0; i < ROWS; ++i)
+            run_rows.x[i] = 2.0 * run_rows.x[i] - finer[i];
+        printf("# a = %.1f, e0 = %.0f, %s load: reference error %.1e; GL-Newmark at dt 0.0005"
+               " %.1e from it, extrapolated from 0.001 and 0.0005 %.1e\n",
+               p->a, p->e0, p->two_tone ? "two-tone" : "harmonic", self, gl_fine,
+               error_of(&run_rows, ref_rows));
         for (int split = 0; split < 2; ++split)
             for (int it = 0; it < 3; ++it)
                 dt_row(p, split, it == 0 ? 1e-6 : it == 1 ? 1e-8 : 1e-10, ref_rows);
@@ -284,7 +306,7 @@ static void cost(void)
             const double dt = DT / (double)(1 << k);
             double t[5];
             for (int r = 0; r < 5; ++r)
-                respond(&p, split, 1e-8, dt, dt, &run_rows, &t[r]);
+                respond(&p, split, 1e-8, dt, dt, &run_rows, &t[r], NULL);
             for (int i = 1; i < 5; ++i) /* insertion sort of 5 */
                 for (int j = i; j > 0 && t[j] < t[j - 1]; --j) {
                     const double s = t[j];
