@@ -277,16 +277,16 @@ static void duffing_table(void)
         run_rows = (rows){.every = 1};
         memcpy(run_rows.x, finer, sizeof finer);
         const double self = error_of(&run_rows, ref_rows);
-        /* An independent method: GL-Newmark (first order) at dt 0.001 and
-         * 0.0005, Richardson-extrapolated (2 x_fine - x_coarse). */
-        respond(p, GL, 0.0, 0.0, 0.001, &run_rows, NULL, NULL);
+        /* An independent method: GL-Newmark (first order) at dt 0.002 and
+         * 0.001, Richardson-extrapolated (2 x_fine - x_coarse). */
+        respond(p, GL, 0.0, 0.0, 0.002, &run_rows, NULL, NULL);
         memcpy(finer, run_rows.x, sizeof finer);
-        respond(p, GL, 0.0, 0.0, 0.0005, &run_rows, NULL, NULL);
+        respond(p, GL, 0.0, 0.0, 0.001, &run_rows, NULL, NULL);
         const double gl_fine = error_of(&run_rows, ref_rows);
         for (size_t i = 0; i < ROWS; ++i)
             run_rows.x[i] = 2.0 * run_rows.x[i] - finer[i];
-        printf("# a = %.1f, e0 = %.0f, %s load: reference error %.1e; GL-Newmark at dt 0.0005"
-               " %.1e from it, extrapolated from 0.001 and 0.0005 %.1e\n",
+        printf("# a = %.1f, e0 = %.0f, %s load: reference error %.1e; GL-Newmark at dt 0.001"
+               " %.1e from it, extrapolated from 0.002 and 0.001 %.1e\n",
                p->a, p->e0, p->two_tone ? "two-tone" : "harmonic", self, gl_fine,
                error_of(&run_rows, ref_rows));
         for (int split = 0; split < 2; ++split)

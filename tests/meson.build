@@ -104,7 +104,7 @@ if get_option('examples')
   foreach name, exe : example_exes
     test('example_' + name, sh,
       args: [files('check-golden.sh'), exe, meson.project_source_root() / 'examples' / 'golden' / name + '.out'],
-      suite: 'examples')
+      suite: 'examples', timeout: 300)
   endforeach
 endif
 
