@@ -24,6 +24,8 @@ fd_sources = files(
   'frac/split.c',
   'model/duffing.c',
   'model/system.c',
+  'moments/moments.c',
+  'moments/quadrature.c',
   'rng/rng.c',
   'step/bank_kernel.c',
   'step/duffing_kernel.c',
@@ -55,7 +57,8 @@ fd_cli_sources = files(
 )
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,
-  files('cli/bench.c', 'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/main.c', 'cli/sample.c'),
+  files('cli/bench.c', 'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/main.c', 'cli/moments.c',
+        'cli/sample.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),
   dependencies: [m_dep, threads_dep],

@@ -18,6 +18,7 @@ unit_tests = {
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
   'system': 'unit/test_system.c',
+  'moments': 'unit/test_moments.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -133,6 +134,10 @@ endif
 
 test('cli_sample', sh,
   args: [files('cli/test-sample.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
+test('cli_moments', sh,
+  args: [files('cli/test-moments.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
 test('cli_ensemble', sh,

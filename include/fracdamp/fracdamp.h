@@ -23,5 +23,6 @@
 #include "newmark.h"
 #include "driver.h"
 #include "ensemble.h"
+#include "moments.h"
 
 #endif /* FRACDAMP_FRACDAMP_H */

@@ -21,6 +21,7 @@ fd_public_headers = files(
   'export.h',
   'forcing.h',
   'frac.h',
+  'moments.h',
   'fracdamp.h',
   'newmark.h',
   'rk4.h',

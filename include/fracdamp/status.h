@@ -24,7 +24,8 @@ typedef enum fd_status {
     FD_EBACKEND = 6,    /**< operation not provided by this handle's backend */
     FD_ESTATE = 7,      /**< call not valid in the handle's current state */
     FD_EDIVERGED = 8,   /**< the integrated state stopped being finite or exceeded its bound */
-    FD_ECANCELLED = 9   /**< a user callback asked to stop */
+    FD_ECANCELLED = 9,  /**< a user callback asked to stop */
+    FD_ENOCONVERGE = 10 /**< an iteration or quadrature did not reach its tolerance (since 1.1) */
 } fd_status;
 
 /**

@@ -206,6 +206,16 @@ static int finish_load(const char *cmd, const cli_run *run, cli_specs *specs, fd
     return st == FD_OK ? CLI_EXIT_OK : failed(cmd, "envelope", "the envelope", st);
 }
 
+int cli_psd_specs(const char *cmd, const cli_run *run, cli_specs *specs)
+{
+    int rc = cli_check(cmd, run, specs);
+    if (rc == CLI_EXIT_OK && specs->psd.kind == CLI_PSD_FILE)
+        rc = load_spectrum(cmd, run, &specs->psd);
+    if (rc != CLI_EXIT_OK)
+        cli_specs_free(specs);
+    return rc;
+}
+
 /* The paper grid is the paper's method, RK4: refuse a dt it cannot take.
  * Other banks are stepped by ETD-RK4 where RK4 would be unstable. */
 static int check_rk4(const char *cmd, const cli_run *run, const cli_specs *specs,

@@ -117,6 +117,10 @@ struct cli_model;
 int cli_build_system(const char *cmd, const cli_run *run, struct cli_model *model,
                      fd_system **system, fd_forcing **forcing);
 
+/* cli_check, and the --psd file read: *specs can then give S(w)
+ * (cli_psd_value) over the whole axis; cli_specs_free() it after. */
+int cli_psd_specs(const char *cmd, const cli_run *run, cli_specs *specs);
+
 /* Print the help of the run options to `to`. */
 void cli_run_help(FILE *to);
 
@@ -124,5 +128,6 @@ void cli_run_help(FILE *to);
 int cli_sample(int argc, char **argv);
 int cli_ensemble(int argc, char **argv);
 int cli_bench(int argc, char **argv);
+int cli_moments(int argc, char **argv);
 
 #endif /* FRACDAMP_CLI_H */

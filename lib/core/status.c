@@ -13,7 +13,8 @@
     X(FD_EBACKEND, "operation not provided by this handle's backend")           \
     X(FD_ESTATE, "call not valid in the handle's current state")                \
     X(FD_EDIVERGED, "the integration diverged (state not finite or beyond its bound)") \
-    X(FD_ECANCELLED, "a user callback asked to stop")
+    X(FD_ECANCELLED, "a user callback asked to stop")                          \
+    X(FD_ENOCONVERGE, "an iteration or quadrature did not reach its tolerance")
 
 const char *fd_status_string(fd_status status)
 {

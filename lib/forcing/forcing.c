@@ -562,3 +562,22 @@ fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, s
         values[m] = grid_value(forcing, delta, first + m);
     return FD_OK;
 }
+
+fd_status fd__forcing_spectrum(const fd_forcing *forcing, size_t *M, double *omega,
+                               double *power)
+{
+    while (forcing->kind == FD_FORCING_MODULATED)
+        forcing = forcing->p.modulated.inner;
+    if (forcing->kind != FD_FORCING_SPECTRAL)
+        return FD_EBACKEND;
+    const fd_spectral *sp = &forcing->p.spectral;
+    *M = sp->M;
+    for (size_t k = 0; k < sp->M; ++k) {
+        const double amp = sp->amp_k ? sp->amp_k[k] : sp->amp;
+        if (omega)
+            omega[k] = (double)(k + 1) * sp->dw;
+        if (power)
+            power[k] = 0.5 * amp * amp;
+    }
+    return FD_OK;
+}

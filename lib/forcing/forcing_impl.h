@@ -124,6 +124,13 @@ struct fd_forcing {
     } p;
 };
 
+/* The harmonics of a spectral load, or of the load a modulated one
+ * modulates: their number in *M and, where the arrays are not NULL, w_k and
+ * the one-sided power S(w_k) dw = A_k^2 / 2 of each. FD_EBACKEND for any
+ * other load. */
+fd_status fd__forcing_spectrum(const fd_forcing *forcing, size_t *M, double *omega,
+                               double *power);
+
 /* f(t) anywhere, exact (the public fd_forcing_eval without checks). */
 double fd__forcing_value(fd_forcing *forcing, double t);
 

@@ -355,6 +355,35 @@ static int solve_complex(double complex *Z, double complex *x, size_t n)
     return 1;
 }
 
+int fd__system_solve(const fd_system *s, double omega, int exact, const double *spring_k,
+                     double complex *Z, double complex *x)
+{
+    const size_t n = s->n;
+    for (size_t i = 0; i < n * n; ++i)
+        Z[i] = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        Z[i * n + i] = -omega * omega * s->mass[i];
+        x[i] = s->load[i];
+    }
+    for (size_t e = 0; e < s->elements; ++e) {
+        const fd_element *el = &s->element[e];
+        double complex k = 0.0;
+        if (el->kind == FD_ELEMENT_SPRING)
+            k = spring_k ? spring_k[e] : el->k;
+        else if (el->kind == FD_ELEMENT_DASHPOT)
+            k = I * (omega * el->c);
+        else
+            k = el->c * springpot_response(el, omega, exact);
+        stamp(Z, n, el->a, el->b, k);
+    }
+    if (!solve_complex(Z, x, n))
+        return 0;
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(creal(x[i])) || !isfinite(cimag(x[i])))
+            return 0;
+    return 1;
+}
+
 fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t dofs,
                              double *re, double *im)
 {
@@ -370,40 +399,20 @@ fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t
         if (s->element[e].kind == FD_ELEMENT_USER)
             return FD_EBACKEND;
     const size_t n = s->n;
+    if (n > SIZE_MAX / n)
+        return FD_ENOMEM;
     double complex *Z = fd__alloc_array(&s->alloc, n * n + n, sizeof *Z);
-    if (!Z || n > SIZE_MAX / n)
+    if (!Z)
         return FD_ENOMEM;
     double complex *x = Z + n * n;
-    for (size_t i = 0; i < n * n; ++i)
-        Z[i] = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        Z[i * n + i] = -omega * omega * s->mass[i];
-        x[i] = s->load[i];
-    }
-    for (size_t e = 0; e < s->elements; ++e) {
-        const fd_element *el = &s->element[e];
-        double complex k = 0.0;
-        if (el->kind == FD_ELEMENT_SPRING)
-            k = el->k;
-        else if (el->kind == FD_ELEMENT_DASHPOT)
-            k = I * (omega * el->c);
-        else
-            k = el->c * springpot_response(el, omega, exact);
-        stamp(Z, n, el->a, el->b, k);
-    }
-    const int ok = solve_complex(Z, x, n);
+    const int ok = fd__system_solve(s, omega, exact, NULL, Z, x);
     if (ok)
         for (size_t i = 0; i < n; ++i) {
             re[i] = creal(x[i]);
             im[i] = cimag(x[i]);
         }
     fd__free(&s->alloc, Z);
-    if (!ok)
-        return FD_EDOMAIN;
-    for (size_t i = 0; i < n; ++i)
-        if (!isfinite(re[i]) || !isfinite(im[i]))
-            return FD_EDOMAIN;
-    return FD_OK;
+    return ok ? FD_OK : FD_EDOMAIN;
 }
 
 /* ---- Duffing as a one-DOF system ---- */

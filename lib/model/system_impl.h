@@ -71,4 +71,13 @@ static const fd_element_kind FD_EVALUATION_ORDER[4] = {FD_ELEMENT_SPRINGPOT, FD_
 fd_status fd__system_from_duffing(const fd_duffing *model, const fd_alloc_fns *fns,
                                   fd_system **out);
 
+/* X = Z(omega)^-1 p, Z = -omega^2 M + sum_e B_e k_e(omega): springs with
+ * their linear k (or spring_k[e], indexed by element, if not NULL: an
+ * equivalent linearisation), dashpots i omega c, springpots c (i omega)^a
+ * (exact) or their bank's response. User elements must be absent (the
+ * caller checks). Z: n x n work, x: n outputs. 0 if Z is singular or X is
+ * not finite. */
+int fd__system_solve(const fd_system *s, double omega, int exact, const double *spring_k,
+                     _Complex double *Z, _Complex double *x);
+
 #endif /* FD_SYSTEM_IMPL_H */

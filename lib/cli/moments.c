@@ -1,0 +1,222 @@
+/* SPDX-License-Identifier: MIT */
+/* fracdamp moments: stationary variances without sampling - the exact ones
+ * of a linear model, or by statistical linearisation of its cubic springs
+ * (moments.h). CSV "dof,var_x,var_v": one row per DOF ("x" for the
+ * oscillator), then one per observed quantity with var_v empty. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "model.h"
+#include "output.h"
+
+#define CMD "moments"
+#define MAX_ITER 1000
+
+typedef struct moments_opts {
+    const char *spectrum, *op;
+    int spectrum_given, linearize;
+    double tol;
+    size_t max_iter;
+} moments_opts;
+
+static void moments_help(FILE *to)
+{
+    fprintf(to, "usage: fracdamp moments [options]\n"
+                "Stationary variances of x and v of the oscillator or of every DOF of\n"
+                "--model, and of its observed quantities, without sampling: exact for a\n"
+                "linear model, by statistical linearisation (Gaussian closure) of cubic\n"
+                "springs with --linearize. CSV 'dof,var_x,var_v' (the oscillator's one row\n"
+                "is 'x'; observed quantities follow the DOFs, var_v empty) to --out.\n"
+                "Options (the sample options, of which the load's apply, and):\n"
+                "  --spectrum   harmonics: sum over the spectral load's M harmonics, what its\n"
+                "               Monte Carlo estimates (default for --forcing spectral) |\n"
+                "               continuous: the integral of the PSD over (0, inf), adaptive\n"
+                "               quadrature (the default, and the only, for --forcing white)\n"
+                "  --operator   exact: the true (i w)^a (default) | bank: the --grid bank's\n"
+                "               own response, to see its error apart\n"
+                "  --linearize  allow the statistical linearisation of cubic springs (needed\n"
+                "               when --eps or a spring's e3 is not 0)\n"
+                "  --tol        relative tolerance of the quadrature and of the\n"
+                "               linearisation's fixed point, in [1e-13, 0.1) (default 1e-10)\n"
+                "  --max-iter   linearisation iterations, 1 .. %d (default 200)\n",
+            MAX_ITER);
+    cli_run_help(to);
+    fprintf(to, "Exit status: 0 success, 1 run-time failure (no fixed point, the quadrature\n"
+                "short of --tol), 2 invalid option or value (a load that is not random, a\n"
+                "model without stiffness).\n");
+}
+
+/* Parse and check; exit code (-1: help printed). */
+static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo)
+{
+    cli_option opts[40];
+    cli_run_defaults(run);
+    *mo = (moments_opts){"harmonics", "exact", 0, 0, 1e-10, 200};
+    size_t nopts = cli_run_options(run, opts, 40);
+    const cli_option extra[] = {
+        {"spectrum", CLI_TEXT, &mo->spectrum, NULL, &mo->spectrum_given},
+        CLI_OPTION("operator", CLI_TEXT, &mo->op, NULL),
+        CLI_OPTION("linearize", CLI_FLAG, &mo->linearize, NULL),
+        CLI_OPTION("tol", CLI_DOUBLE, &mo->tol, NULL),
+        CLI_OPTION("max-iter", CLI_COUNT, &mo->max_iter, NULL),
+    };
+    for (size_t k = 0; k < sizeof extra / sizeof extra[0]; ++k)
+        opts[nopts++] = extra[k];
+    if (cli_wants_help(argc, argv, 2, opts, nopts)) {
+        moments_help(stdout);
+        return -1;
+    }
+    int rc = cli_apply_preset(CMD, argc, argv, 2, run);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    const int white = strcmp(run->forcing, "white") == 0;
+    if (!white && strcmp(run->forcing, "spectral") != 0)
+        return cli_usage_error(CMD, "forcing", "moments need a random load: spectral or white, "
+                                               "got '%s'", run->forcing);
+    if (!mo->spectrum_given && white)
+        mo->spectrum = "continuous";
+    if (strcmp(mo->spectrum, "harmonics") != 0 && strcmp(mo->spectrum, "continuous") != 0)
+        return cli_usage_error(CMD, "spectrum", "unknown spectrum '%s' (harmonics | continuous)",
+                               mo->spectrum);
+    if (white && strcmp(mo->spectrum, "harmonics") == 0)
+        return cli_usage_error(CMD, "spectrum", "white noise has no harmonics; use continuous");
+    if (strcmp(mo->op, "exact") != 0 && strcmp(mo->op, "bank") != 0)
+        return cli_usage_error(CMD, "operator", "unknown operator '%s' (exact | bank)", mo->op);
+    if (!(mo->tol >= 1e-13 && mo->tol < 0.1))
+        return cli_usage_error(CMD, "tol", "must be in [1e-13, 0.1), got %g", mo->tol);
+    if (mo->max_iter < 1 || mo->max_iter > MAX_ITER)
+        return cli_usage_error(CMD, "max-iter", "must be in 1 .. %d", MAX_ITER);
+    if (strcmp(run->envelope, "none") != 0)
+        return cli_usage_error(CMD, "envelope", "the stationary moments have no envelope (the "
+                                                "process it modulates is used without it)");
+    return CLI_EXIT_OK;
+}
+
+/* A cubic spring anywhere: --eps, or a model spring's e3. */
+static int is_nonlinear(const cli_run *run, const cli_model *desc)
+{
+    if (!run->model)
+        return run->eps != 0.0;
+    for (size_t e = 0; e < desc->elements; ++e)
+        if (desc->element[e].kind == CLI_MODEL_SPRING && desc->element[e].e3 != 0.0)
+            return 1;
+    return 0;
+}
+
+static int write_rows(FILE *fp, const fd_moments *mo, const cli_model *desc, int system)
+{
+    const size_t n = system ? desc->dofs : 1, m = system ? desc->observed : 0;
+    double *buf = malloc((2 * n + m + 1) * sizeof *buf);
+    if (!buf) {
+        errno = ENOMEM;
+        return 1;
+    }
+    double *vx = buf, *vv = buf + n, *vo = buf + 2 * n;
+    fd_moments_variances(mo, n, vx, vv);
+    fd_moments_observed_variances(mo, m, m ? vo : NULL);
+    int bad = fputs("dof,var_x,var_v\n", fp) < 0;
+    for (size_t i = 0; i < n && !bad; ++i)
+        bad = fprintf(fp, "%s,%.17g,%.17g\n", system ? desc->dof[i].name : "x", vx[i], vv[i]) < 0;
+    for (size_t k = 0; k < m && !bad; ++k)
+        bad = fprintf(fp, "%s,%.17g,\n", desc->obs[k].name, vo[k]) < 0;
+    free(buf);
+    return bad;
+}
+
+/* A failed computation: the option to blame, or a run-time failure. */
+static int compute_failed(const cli_run *run, const moments_opts *o, fd_status st)
+{
+    switch (st) {
+    case FD_EDOMAIN:
+        return cli_usage_error(CMD, run->model ? "model" : "omega0",
+                               "the model is singular at some frequency (no stiffness holds "
+                               "a DOF, so var x is infinite)");
+    case FD_ENOCONVERGE:
+        if (o->linearize)
+            cli_error(CMD, "the linearisation found no fixed point to --tol %g within "
+                           "--max-iter %zu (or its quadrature fell short)",
+                      o->tol, o->max_iter);
+        else
+            cli_error(CMD, "the quadrature did not reach --tol %g (is the variance finite? "
+                           "a DOF without stiffness has var x infinite)",
+                      o->tol);
+        return CLI_EXIT_RUNTIME;
+    case FD_ENOTFINITE:
+        return cli_usage_error(CMD, "psd", "the PSD is not finite somewhere on (0, inf)");
+    default:
+        cli_error(CMD, "%s", fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+}
+
+int cli_moments(int argc, char **argv)
+{
+    cli_run run;
+    moments_opts o;
+    int rc = moments_options(argc, argv, &run, &o);
+    if (rc != CLI_EXIT_OK)
+        return rc < 0 ? CLI_EXIT_OK : rc;
+    const int continuous = strcmp(o.spectrum, "continuous") == 0;
+    cli_specs specs;
+    memset(&specs, 0, sizeof specs);
+    fd_duffing *model = NULL;
+    fd_system *sys = NULL;
+    cli_model desc = {0, 0, 0, NULL, NULL, NULL};
+    fd_forcing *load = NULL;
+    fd_moments *mo = NULL;
+    cli_outputs outputs;
+    cli_outputs_init(&outputs, CMD);
+    rc = run.model ? cli_build_system(CMD, &run, &desc, &sys, &load)
+                   : cli_build(CMD, &run, &model, &load);
+    if (rc == CLI_EXIT_OK && continuous)
+        rc = cli_psd_specs(CMD, &run, &specs);
+    if (rc != CLI_EXIT_OK)
+        goto done;
+    if (is_nonlinear(&run, &desc) && !o.linearize) {
+        rc = cli_usage_error(CMD, "linearize", "the model has cubic springs (%s); its "
+                                               "moments need --linearize",
+                             run.model ? "a spring's e3" : "--eps");
+        goto done;
+    }
+    fd_status st = model ? fd_moments_create_duffing(&mo, model, NULL)
+                         : fd_moments_create(&mo, sys, NULL);
+    if (st == FD_OK && strcmp(o.op, "bank") == 0)
+        st = fd_moments_set_operator(mo, FD_MOMENTS_BANK);
+    if (st == FD_OK && o.linearize)
+        st = fd_moments_set_linearization(mo, o.tol, (unsigned)o.max_iter);
+    if (st != FD_OK) {
+        cli_error(CMD, "%s", fd_status_string(st));
+        rc = CLI_EXIT_RUNTIME;
+        goto done;
+    }
+    FILE *out = NULL;
+    rc = cli_outputs_add(&outputs, "out", run.out, &out);
+    if (rc != CLI_EXIT_OK)
+        goto done;
+    st = continuous ? fd_moments_stationary_psd(mo, cli_psd_value, &specs.psd, o.tol)
+                    : fd_moments_stationary_spectral(mo, load);
+    if (st != FD_OK) {
+        rc = compute_failed(&run, &o, st);
+        goto done;
+    }
+    if (write_rows(out, mo, &desc, run.model != NULL)) {
+        cli_error(CMD, "--out: writing the output failed: %s", strerror(errno));
+        rc = CLI_EXIT_RUNTIME;
+    } else {
+        rc = cli_outputs_commit(&outputs);
+    }
+done:
+    cli_outputs_discard(&outputs);
+    fd_moments_free(&mo);
+    cli_specs_free(&specs);
+    fd_forcing_free(&load);
+    fd_duffing_free(&model);
+    fd_system_free(&sys);
+    cli_model_free(&desc);
+    return rc;
+}

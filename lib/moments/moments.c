@@ -1,0 +1,380 @@
+/* SPDX-License-Identifier: MIT */
+/* Stationary second moments in the frequency domain (moments.h): the sum
+ * over a spectral load's harmonics or the adaptive integral of a PSD, of
+ * the squared frequency responses of every DOF, velocity and observed
+ * quantity; cubic springs by statistical linearisation around it. */
+#include <complex.h>
+#include <math.h>
+#include <string.h>
+
+#include "../forcing/forcing_impl.h"
+#include "../model/system_impl.h"
+#include "fracdamp/moments.h"
+#include "quadrature.h"
+
+#define QUAD_INTERVALS 4000
+
+struct fd_moments {
+    fd_alloc_fns alloc;
+    const fd_system *sys; /* borrowed, or `own` */
+    fd_system *own;
+    fd_moments_operator op;
+    double lin_tol;
+    unsigned lin_max; /* 0: linearisation not allowed */
+    size_t n, m, q;   /* DOFs, observed, quantities 2 n + m + springs */
+    size_t cubic;     /* springs with e3 != 0 */
+    size_t *cubic_el; /* their element indices */
+    /* Work and results, one block. */
+    double complex *Z, *X;
+    double *spring_k, *e2, *sums, *result;
+    int computed;
+    unsigned iterations;
+    double residual, rel_err;
+};
+
+static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *own,
+                             const fd_alloc_fns *fns)
+{
+    for (size_t e = 0; e < sys->elements; ++e)
+        if (sys->element[e].kind == FD_ELEMENT_USER)
+            return FD_EBACKEND;
+    fd_moments *mo = fns->malloc_fn(sizeof *mo, fns->user);
+    if (!mo)
+        return FD_ENOMEM;
+    memset(mo, 0, sizeof *mo);
+    mo->alloc = *fns;
+    mo->sys = sys;
+    mo->own = own;
+    mo->op = FD_MOMENTS_EXACT;
+    mo->n = sys->n;
+    mo->m = sys->observed_count;
+    for (size_t e = 0; e < sys->elements; ++e)
+        if (sys->element[e].kind == FD_ELEMENT_SPRING && sys->element[e].e3 != 0.0)
+            ++mo->cubic;
+    mo->q = 2 * mo->n + mo->m + mo->cubic;
+    const size_t n = mo->n, E = sys->elements ? sys->elements : 1;
+    mo->Z = n <= SIZE_MAX / 4 / n ? fd__alloc_array(fns, n * n + n, sizeof *mo->Z) : NULL;
+    double *block = fd__alloc_array(fns, 2 * E + 3 * mo->q, sizeof(double));
+    mo->cubic_el = fd__alloc_array(fns, mo->cubic ? mo->cubic : 1, sizeof(size_t));
+    if (!mo->Z || !block || !mo->cubic_el) {
+        fd__free(fns, mo->Z);
+        fd__free(fns, block);
+        fd__free(fns, mo->cubic_el);
+        fns->free_fn(mo, fns->user);
+        return FD_ENOMEM;
+    }
+    mo->X = mo->Z + n * n;
+    mo->spring_k = block;
+    mo->e2 = block + E;
+    mo->sums = block + 2 * E;
+    mo->result = mo->sums + mo->q;
+    for (size_t e = 0, c = 0; e < sys->elements; ++e) {
+        mo->spring_k[e] = sys->element[e].k;
+        if (sys->element[e].kind == FD_ELEMENT_SPRING && sys->element[e].e3 != 0.0)
+            mo->cubic_el[c++] = e;
+    }
+    *out = mo;
+    return FD_OK;
+}
+
+fd_status fd_moments_create(fd_moments **out, const fd_system *system, const fd_allocator *alloc)
+{
+    if (!out || !system)
+        return FD_ENULL;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    return moments_new(out, system, NULL, &fns);
+}
+
+fd_status fd_moments_create_duffing(fd_moments **out, const fd_duffing *model,
+                                    const fd_allocator *alloc)
+{
+    if (!out || !model)
+        return FD_ENULL;
+    fd_alloc_fns fns;
+    fd__alloc_init(&fns, alloc);
+    fd_system *sys = NULL;
+    fd_status st = fd__system_from_duffing(model, &fns, &sys);
+    if (st == FD_OK)
+        st = moments_new(out, sys, sys, &fns);
+    if (st != FD_OK)
+        fd_system_free(&sys);
+    return st;
+}
+
+void fd_moments_free(fd_moments **moments)
+{
+    if (!moments || !*moments)
+        return;
+    fd_moments *mo = *moments;
+    const fd_alloc_fns fns = mo->alloc;
+    fd_system_free(&mo->own);
+    fd__free(&fns, mo->Z);
+    fd__free(&fns, mo->spring_k);
+    fd__free(&fns, mo->cubic_el);
+    fns.free_fn(mo, fns.user);
+    *moments = NULL;
+}
+
+fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operator op)
+{
+    if (!moments)
+        return FD_ENULL;
+    if (op != FD_MOMENTS_EXACT && op != FD_MOMENTS_BANK)
+        return FD_EDOMAIN;
+    moments->op = op;
+    return FD_OK;
+}
+
+fd_status fd_moments_set_linearization(fd_moments *moments, double tol, unsigned max_iter)
+{
+    if (!moments)
+        return FD_ENULL;
+    if (!isfinite(tol))
+        return FD_ENOTFINITE;
+    if (!(tol > 0.0 && tol < 1.0))
+        return FD_EDOMAIN;
+    moments->lin_tol = tol;
+    moments->lin_max = max_iter;
+    return FD_OK;
+}
+
+/* ---- One frequency ---- */
+
+/* sums[] += weight * (|X_i|^2, w^2 |X_i|^2, |X_a - X_b|^2 observed, and
+ * of each cubic spring) at w, with the current spring_k. */
+static fd_status add_frequency(fd_moments *mo, double omega, double weight, double *sums)
+{
+    const fd_system *s = mo->sys;
+    if (!fd__system_solve(s, omega, mo->op == FD_MOMENTS_EXACT, mo->spring_k, mo->Z, mo->X))
+        return FD_EDOMAIN;
+    const size_t n = mo->n;
+    const double complex *X = mo->X;
+    for (size_t i = 0; i < n; ++i) {
+        const double x2 = creal(X[i]) * creal(X[i]) + cimag(X[i]) * cimag(X[i]);
+        sums[i] += weight * x2;
+        sums[n + i] += weight * (omega * omega * x2);
+    }
+    for (size_t o = 0; o < mo->m; ++o) {
+        const size_t a = s->observed[2 * o], b = s->observed[2 * o + 1];
+        const double complex d = b == FD_GROUND ? X[a] : X[a] - X[b];
+        sums[2 * n + o] += weight * (creal(d) * creal(d) + cimag(d) * cimag(d));
+    }
+    for (size_t c = 0; c < mo->cubic; ++c) {
+        const fd_element *el = &s->element[mo->cubic_el[c]];
+        const double complex d = el->b == FD_GROUND ? X[el->a] : X[el->a] - X[el->b];
+        sums[2 * n + mo->m + c] += weight * (creal(d) * creal(d) + cimag(d) * cimag(d));
+    }
+    return FD_OK;
+}
+
+/* ---- The two spectra ---- */
+
+typedef struct spectrum {
+    size_t M;            /* harmonics; 0: a PSD */
+    const double *omega; /* harmonics: w_k and S(w_k) dw */
+    const double *power;
+    fd_psd_fn psd; /* a PSD: S(w) on w = scale u / (1 - u) */
+    void *user;
+    double scale, rel_tol;
+} spectrum;
+
+typedef struct quad_ctx {
+    fd_moments *mo;
+    const spectrum *sp;
+} quad_ctx;
+
+static fd_status psd_point(double u, double *out, void *user)
+{
+    const quad_ctx *ctx = user;
+    const double w = ctx->sp->scale * u / (1.0 - u);
+    const double jac = ctx->sp->scale / ((1.0 - u) * (1.0 - u));
+    memset(out, 0, ctx->mo->q * sizeof(double));
+    const double S = ctx->sp->psd(w, ctx->sp->user);
+    if (!isfinite(S))
+        return FD_ENOTFINITE;
+    if (S < 0.0)
+        return FD_EDOMAIN;
+    return S > 0.0 ? add_frequency(ctx->mo, w, S * jac, out) : FD_OK;
+}
+
+/* The variances with the current spring_k into out[q]. */
+static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
+{
+    if (sp->M == 0) {
+        quad_ctx ctx = {mo, sp};
+        return fd__quad_adaptive(psd_point, &ctx, mo->q, sp->rel_tol, QUAD_INTERVALS,
+                                 &mo->alloc, out, &mo->rel_err);
+    }
+    memset(out, 0, mo->q * sizeof(double));
+    for (size_t k = 0; k < sp->M; ++k) {
+        fd_status st = add_frequency(mo, sp->omega[k], sp->power[k], out);
+        if (st != FD_OK)
+            return st;
+    }
+    mo->rel_err = 0.0;
+    return FD_OK;
+}
+
+/* The fixed point k_eq = k + 3 e3 E[d^2](k_eq) by relaxed iteration on the
+ * variances s = E[d^2]: s <- s + r (g(s) - s), r halved while a step would
+ * make some k_eq negative or the change grow, and doubled back towards 1
+ * when it shrinks. Stops when max |g(s) - s| / g(s) <= lin_tol. */
+static fd_status linearize(fd_moments *mo, const spectrum *sp)
+{
+    const fd_system *s = mo->sys;
+    const size_t base = 2 * mo->n + mo->m;
+    double *g = mo->result, *var = mo->e2; /* e2[c]: the current s */
+    fd_status st = linear_pass(mo, sp, g);
+    for (size_t c = 0; c < mo->cubic && st == FD_OK; ++c)
+        var[c] = g[base + c];
+    double relax = 1.0, last_change = INFINITY;
+    mo->iterations = 0;
+    while (st == FD_OK) {
+        /* g holds the variances for k_eq(var). */
+        for (size_t c = 0; c < mo->cubic; ++c) {
+            const fd_element *el = &s->element[mo->cubic_el[c]];
+            mo->spring_k[mo->cubic_el[c]] = el->k + 3.0 * el->e3 * var[c];
+        }
+        st = linear_pass(mo, sp, g);
+        if (st != FD_OK)
+            break;
+        ++mo->iterations;
+        double change = 0.0;
+        for (size_t c = 0; c < mo->cubic; ++c)
+            change = fmax(change, fabs(g[base + c] - var[c]) / fabs(g[base + c]));
+        mo->residual = change;
+        if (!(change == change))
+            return FD_ENOCONVERGE;
+        if (change <= mo->lin_tol)
+            return FD_OK;
+        if (mo->iterations >= mo->lin_max)
+            return FD_ENOCONVERGE;
+        relax = change < last_change ? fmin(1.0, 2.0 * relax) : 0.5 * relax;
+        last_change = change;
+        for (size_t c = 0; c < mo->cubic; ++c) {
+            const fd_element *el = &s->element[mo->cubic_el[c]];
+            double step = relax * (g[base + c] - var[c]);
+            while (el->k + 3.0 * el->e3 * (var[c] + step) < 0.0 && fabs(step) > 0.0)
+                step *= 0.5; /* a softening spring: keep k_eq >= 0 */
+            var[c] += step;
+        }
+    }
+    return st;
+}
+
+static fd_status compute(fd_moments *mo, const spectrum *sp)
+{
+    mo->computed = 0;
+    mo->iterations = 0;
+    mo->residual = 0.0;
+    if (mo->cubic > 0 && mo->lin_max == 0)
+        return FD_EBACKEND;
+    for (size_t e = 0; e < mo->sys->elements; ++e)
+        mo->spring_k[e] = mo->sys->element[e].k;
+    fd_status st = mo->cubic > 0 ? linearize(mo, sp) : linear_pass(mo, sp, mo->result);
+    mo->computed = st == FD_OK;
+    return st;
+}
+
+fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *load)
+{
+    if (!moments || !load)
+        return FD_ENULL;
+    size_t M = 0;
+    fd_status st = fd__forcing_spectrum(load, &M, NULL, NULL);
+    if (st != FD_OK)
+        return st;
+    double *w = fd__alloc_array(&moments->alloc, M, 2 * sizeof(double));
+    if (!w)
+        return FD_ENOMEM;
+    fd__forcing_spectrum(load, &M, w, w + M);
+    const spectrum sp = {.M = M, .omega = w, .power = w + M};
+    st = compute(moments, &sp);
+    fd__free(&moments->alloc, w);
+    return st;
+}
+
+/* The quadrature's frequency scale: sqrt(sum of stiffness / sum of mass),
+ * where the response's features are. */
+static double frequency_scale(const fd_system *s)
+{
+    double k = 0.0, m = 0.0;
+    for (size_t e = 0; e < s->elements; ++e)
+        if (s->element[e].kind == FD_ELEMENT_SPRING)
+            k += s->element[e].k;
+    for (size_t i = 0; i < s->n; ++i)
+        m += s->mass[i];
+    return k > 0.0 && m > 0.0 ? sqrt(k / m) : 1.0;
+}
+
+fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *user,
+                                    double rel_tol)
+{
+    if (!moments || !psd)
+        return FD_ENULL;
+    if (!isfinite(rel_tol))
+        return FD_ENOTFINITE;
+    if (!(rel_tol >= 1e-13 && rel_tol < 0.1))
+        return FD_EDOMAIN;
+    const spectrum sp = {.psd = psd, .user = user, .scale = frequency_scale(moments->sys),
+                         .rel_tol = rel_tol};
+    return compute(moments, &sp);
+}
+
+/* ---- Results ---- */
+
+fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *var_x,
+                               double *var_v)
+{
+    if (!moments)
+        return FD_ENULL;
+    if (dofs != moments->n)
+        return FD_ESIZE;
+    if (!moments->computed)
+        return FD_ESTATE;
+    for (size_t i = 0; i < dofs; ++i) {
+        if (var_x)
+            var_x[i] = moments->result[i];
+        if (var_v)
+            var_v[i] = moments->result[dofs + i];
+    }
+    return FD_OK;
+}
+
+fd_status fd_moments_observed_variances(const fd_moments *moments, size_t count, double *var)
+{
+    if (!moments || (!var && count > 0))
+        return FD_ENULL;
+    if (count != moments->m)
+        return FD_ESIZE;
+    if (!moments->computed)
+        return FD_ESTATE;
+    for (size_t o = 0; o < count; ++o)
+        var[o] = moments->result[2 * moments->n + o];
+    return FD_OK;
+}
+
+fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *iterations,
+                                        double *residual)
+{
+    if (!moments)
+        return FD_ENULL;
+    if (!moments->computed)
+        return FD_ESTATE;
+    if (iterations)
+        *iterations = moments->iterations;
+    if (residual)
+        *residual = moments->residual;
+    return FD_OK;
+}
+
+fd_status fd_moments_error_estimate(const fd_moments *moments, double *rel_err)
+{
+    if (!moments || !rel_err)
+        return FD_ENULL;
+    if (!moments->computed)
+        return FD_ESTATE;
+    *rel_err = moments->rel_err;
+    return FD_OK;
+}

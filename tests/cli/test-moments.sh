@@ -1,0 +1,120 @@
+#!/bin/sh
+# fracdamp moments through the built program: the CSV contract, the values
+# against independent sums (awk), the bank operator, bad input. One TAP line
+# per case.
+# usage: test-moments.sh FRACDAMP_PROGRAM SOURCE_ROOT
+set -u
+bin=$1 src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+n=0 failed=0
+pass() { n=$((n + 1)); echo "ok $n - $1"; }
+fail() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+
+expect_usage() { # DESC OPTION ARGS...
+    desc=$1 opt=$2
+    shift 2
+    rm -f "$tmp/m.csv"
+    "$bin" moments --out "$tmp/m.csv" "$@" >/dev/null 2>"$tmp/stderr"
+    rc=$?
+    if [ $rc -ne 2 ]; then
+        fail "$desc" "exit $rc, expected 2" "$(cat "$tmp/stderr")"
+    elif [ "$(wc -l <"$tmp/stderr")" -ne 1 ] || ! grep -q -- "--$opt" "$tmp/stderr"; then
+        fail "$desc" "stderr should be one line naming --$opt:" "$(cat "$tmp/stderr")"
+    elif [ -e "$tmp/m.csv" ] || ls -A "$tmp" | grep -q '^\.fracdamp-'; then
+        fail "$desc" "an output file was left behind"
+    else
+        pass "$desc"
+    fi
+}
+
+# sum_k 2 S0 dw |H(w_k)|^2 (and w_k^2 |H|^2) of x'' + c D^a x + w0^2 x,
+# independently, in awk: H = 1 / (w0^2 - w^2 + c w^a e^(i a pi / 2)).
+sums() { # A C W0 S0 DW M -> "var_x var_v"
+    awk -v a="$1" -v c="$2" -v w0="$3" -v S0="$4" -v dw="$5" -v M="$6" 'BEGIN {
+        pi = atan2(0, -1); vx = 0; vv = 0
+        for (k = 1; k <= M; k++) {
+            w = k * dw; m = exp(a * log(w))
+            re = w0 * w0 - w * w + c * m * cos(a * pi / 2); im = c * m * sin(a * pi / 2)
+            h2 = 1 / (re * re + im * im); vx += 2 * S0 * dw * h2; vv += 2 * S0 * dw * w * w * h2
+        }
+        printf "%.17g %.17g\n", vx, vv }'
+}
+rel() { awk -v x="$1" -v y="$2" 'BEGIN { d = x / y - 1; if (d < 0) d = -d; printf "%.3g", d }'; }
+below() { awk -v e="$1" -v tol="$2" 'BEGIN { exit !(e <= tol) }'; }
+
+"$bin" moments --help | grep -q -- '--linearize' && pass "moments --help" || fail "moments --help"
+
+# The oscillator, linear, the default paper load: to 1e-10 of the sums.
+"$bin" moments --eps 0 --out "$tmp/lin.csv"
+rc=$?
+set -- $(sums 0.3 1 1 0.15915494309189535 0.05 500)
+ex=$1 ev=$2
+vx=$(awk -F, 'NR == 2 { print $2 }' "$tmp/lin.csv")
+vv=$(awk -F, 'NR == 2 { print $3 }' "$tmp/lin.csv")
+if [ $rc -eq 0 ] && [ "$(head -1 "$tmp/lin.csv")" = "dof,var_x,var_v" ] &&
+    [ "$(awk -F, 'NR == 2 { print $1 }' "$tmp/lin.csv")" = x ] && [ "$(wc -l <"$tmp/lin.csv")" -eq 2 ] &&
+    below "$(rel "$vx" "$ex")" 1e-10 && below "$(rel "$vv" "$ev")" 1e-10; then
+    pass "linear oscillator: header, one row 'x', within 1e-10 of the sums ($(rel "$vx" "$ex"), $(rel "$vv" "$ev"))"
+else
+    fail "linear oscillator within 1e-10 of the sums" "exit $rc" "$(cat "$tmp/lin.csv")" "want $ex $ev"
+fi
+# The same, another order, a different load: paper set 2 linear, dw 0.1.
+"$bin" moments --preset paper2 --eps 0 --dw 0.1 --M 300 --S0 0.2 --out "$tmp/lin2.csv"
+set -- $(sums 0.6 1 1 0.2 0.1 300)
+vx=$(awk -F, 'NR == 2 { print $2 }' "$tmp/lin2.csv")
+below "$(rel "$vx" "$1")" 1e-10 && pass "paper2 linear, dw 0.1, M 300: within 1e-10 ($(rel "$vx" "$1"))" ||
+    fail "paper2 linear within 1e-10" "$vx against $1"
+
+# The bank's own response: within 2e-4 of the exact sums (issue 15); the
+# split bank far closer.
+for g in compact compact-tail; do
+    "$bin" moments --eps 0 --operator bank --grid $g --out "$tmp/bank.csv"
+    vx=$(awk -F, 'NR == 2 { print $2 }' "$tmp/bank.csv")
+    e=$(rel "$vx" "$ex")
+    below "$e" 2e-4 && pass "--operator bank --grid $g within 2e-4 of exact ($e)" ||
+        fail "--operator bank --grid $g within 2e-4 of exact" "$e"
+done
+
+# Linearised paper sets (docs/moments.md): E[x^2] 0.42180 and 0.20443.
+"$bin" moments --linearize --out "$tmp/s1.csv" && "$bin" moments --preset paper2 --linearize --out "$tmp/s2.csv"
+v1=$(awk -F, 'NR == 2 { printf "%.5f", $2 }' "$tmp/s1.csv")
+v2=$(awk -F, 'NR == 2 { printf "%.5f", $2 }' "$tmp/s2.csv")
+[ "$v1" = 0.42180 ] && [ "$v2" = 0.20443 ] && pass "linearised paper sets: $v1, $v2" ||
+    fail "linearised paper sets" "$v1 $v2"
+
+# A structure: one row per DOF in order, then the observed drifts.
+"$bin" moments --model "$src/examples/building10.model" --psd kanai-tajimi:15.6,0.6 --out "$tmp/b.csv"
+rc=$?
+rows=$(awk -F, 'NR > 1 && $3 != "" { d++ } NR > 1 && $3 == "" { o++ } END { print d + 0, o + 0 }' "$tmp/b.csv")
+dofs=$(grep -c '^dof ' "$src/examples/building10.model")
+obs=$(grep -c '^observe ' "$src/examples/building10.model")
+[ $rc -eq 0 ] && [ "$rows" = "$dofs $obs" ] && pass "10-storey model: $dofs DOF rows, then $obs observed" ||
+    fail "10-storey model rows" "exit $rc" "rows $rows, model $dofs $obs" "$(head -3 "$tmp/b.csv")"
+
+# White noise: the continuous spectrum; harmonics refused.
+"$bin" moments --eps 0 --forcing white --out "$tmp/w.csv" && "$bin" moments --eps 0 --spectrum continuous --out "$tmp/c.csv" &&
+    cmp -s "$tmp/w.csv" "$tmp/c.csv" && pass "--forcing white is the continuous white spectrum" ||
+    fail "--forcing white is the continuous white spectrum"
+
+expect_usage "unknown spectrum" spectrum --spectrum smooth
+expect_usage "harmonics of white noise" spectrum --forcing white --spectrum harmonics --eps 0
+expect_usage "unknown operator" operator --operator true
+expect_usage "tolerance 0" tol --tol 0
+expect_usage "tolerance 0.5" tol --tol 0.5
+expect_usage "no iterations" max-iter --max-iter 0 --linearize
+expect_usage "a harmonic load" forcing --forcing harmonic
+expect_usage "an envelope" envelope --envelope shinozuka-sato:0.1,0.5 --eps 0
+expect_usage "cubic without --linearize" linearize --eps 2
+# No stiffness at all: var x is infinite, the quadrature cannot converge;
+# a run-time failure (exit 1), one line, no file. (A springpot alone holds
+# the mass at low frequency: |H|^2 ~ w^(-2a), finite for a < 1/2.)
+rm -f "$tmp/m.csv"
+"$bin" moments --omega0 0 --c 0 --eps 0 --spectrum continuous --out "$tmp/m.csv" 2>"$tmp/stderr"
+rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && grep -q -- '--tol' "$tmp/stderr" && [ ! -e "$tmp/m.csv" ] &&
+    pass "no stiffness: exit 1, one line, no file" || fail "no stiffness: exit 1, one line, no file" "exit $rc" "$(cat "$tmp/stderr")"
+expect_usage "a bad --psd" psd --psd kanai-tajimi:0,0.6 --eps 0
+
+echo "1..$n"
+[ $failed -eq 0 ]

@@ -1,0 +1,363 @@
+/* SPDX-License-Identifier: MIT */
+/* Stationary moments without sampling (moments.h) against independent
+ * evaluations: the harmonic sums of |H|^2 done here by hand (the SDOF's
+ * closed H, a 3-DOF system's Z^-1 p by this file's own elimination), the
+ * white-noise integral as dw -> 0, and statistical linearisation against a
+ * fixed point solved in closed form. */
+#include <complex.h>
+#include <string.h>
+
+#include "fd_test.h"
+
+#define PI 3.14159265358979323846
+
+static double white_psd(double w, void *user)
+{
+    (void)w;
+    return *(const double *)user;
+}
+
+static double bad_psd(double w, void *user)
+{
+    (void)w;
+    return *(const double *)user;
+}
+
+/* sum_k 2 S0 dw |H(w_k)|^2 (and w_k^2 |H|^2) of x'' + c D^a x + w0^2 x. */
+static void sdof_sums(double a, double c, double S0, double dw, size_t M, double *vx, double *vv)
+{
+    *vx = *vv = 0.0;
+    for (size_t k = 1; k <= M; ++k) {
+        const double w = (double)k * dw;
+        const double complex H = 1.0 / (1.0 - w * w + c * cpow(I * w, a));
+        const double h2 = creal(H) * creal(H) + cimag(H) * cimag(H);
+        *vx += 2.0 * S0 * dw * h2;
+        *vv += 2.0 * S0 * dw * w * w * h2;
+    }
+}
+
+static void sdof_harmonics_are_the_exact_sums(void **state)
+{
+    (void)state;
+    /* The same sum in another order of operations: equal to ~1e-15; bound
+     * 1e-12 (issue 15 asks 1e-10). With the compact banks' own responses
+     * instead of (iw)^a: within their G(w) error, measured -2.2e-5 / -6.3e-5
+     * (compact-tail 1e-6, var x at a = 0.3 / 0.6) and 3.8e-9 / 3.2e-11
+     * (split 1e-8); bounds 2e-4 (the issue's) and 1e-6. */
+    const double S0 = 1.0 / (2.0 * PI), dw = 0.05, as[] = {0.3, 0.6};
+    for (int ia = 0; ia < 2; ++ia) {
+        const double a = as[ia];
+        fd_frac *gl = NULL, *tail = NULL, *split = NULL;
+        assert_ok(fd_frac_create_gl(&gl, a, NULL));
+        assert_ok(fd_frac_create_maxwell_compact(&tail, a, 0.002, 200.0, 1e-6, NULL));
+        assert_ok(fd_frac_create_maxwell_split(&split, a, 0.002, 200.0, 1e-8, NULL));
+        fd_forcing *load = NULL;
+        assert_ok(fd_forcing_create_spectral(&load, S0, dw, 500, 1, 0, NULL));
+        double ex, ev;
+        sdof_sums(a, 1.0, S0, dw, 500, &ex, &ev);
+        const fd_frac *ops[3] = {gl, tail, split};
+        for (int k = 0; k < 3; ++k) {
+            fd_duffing *m = NULL;
+            assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, ops[k], NULL));
+            fd_moments *mo = NULL;
+            assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+            if (k > 0)
+                assert_ok(fd_moments_set_operator(mo, FD_MOMENTS_BANK));
+            assert_ok(fd_moments_stationary_spectral(mo, load));
+            double vx, vv, err = 1.0;
+            assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+            assert_ok(fd_moments_error_estimate(mo, &err));
+            assert_true(err == 0.0);
+            print_message("# a = %.1f %s: var x %+.2e, var v %+.2e\n", a,
+                          k == 0 ? "exact" : k == 1 ? "compact-tail bank" : "split bank",
+                          vx / ex - 1.0, vv / ev - 1.0);
+            const double tol = k == 0 ? 1e-12 : k == 1 ? 2e-4 : 1e-6;
+            assert_close(vx, ex, 0.0, tol);
+            assert_close(vv, ev, 0.0, tol);
+            fd_moments_free(&mo);
+            fd_duffing_free(&m);
+        }
+        fd_forcing_free(&load);
+        fd_frac_free(&gl);
+        fd_frac_free(&tail);
+        fd_frac_free(&split);
+    }
+}
+
+/* Solve the 3 x 3 complex system Z x = p by Cramer's rule (independent of
+ * the library's elimination). */
+static void cramer3(double complex Z[3][3], const double complex p[3], double complex x[3])
+{
+    const double complex det = Z[0][0] * (Z[1][1] * Z[2][2] - Z[1][2] * Z[2][1]) -
+                               Z[0][1] * (Z[1][0] * Z[2][2] - Z[1][2] * Z[2][0]) +
+                               Z[0][2] * (Z[1][0] * Z[2][1] - Z[1][1] * Z[2][0]);
+    for (int c = 0; c < 3; ++c) {
+        double complex M[3][3];
+        memcpy(M, Z, sizeof M);
+        for (int r = 0; r < 3; ++r)
+            M[r][c] = p[r];
+        x[c] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+               det;
+    }
+}
+
+static void three_dofs_match_an_independent_sum(void **state)
+{
+    (void)state;
+    /* A chain of three masses (1, 1.5, 0.8), springs 3, 2, 1, springpots
+     * 0.8 D^0.4 (ground), 0.6 D^0.4 and 0.5 D^0.7 (storeys), a dashpot 0.1
+     * on the top storey, load on the top DOF, drifts of storeys 2 and 3
+     * observed. Spectral load S0 = 0.05, dw = 0.1, M = 300. */
+    const double masses[3] = {1.0, 1.5, 0.8}, k[3] = {3.0, 2.0, 1.0}, c[3] = {0.8, 0.6, 0.5};
+    const double al[3] = {0.4, 0.4, 0.7}, S0 = 0.05, dw = 0.1;
+    fd_system *s = NULL;
+    assert_ok(fd_system_create(&s, 3, NULL));
+    for (size_t i = 0; i < 3; ++i) {
+        fd_frac *op = NULL;
+        assert_ok(fd_frac_create_gl(&op, al[i], NULL));
+        assert_ok(fd_system_set_mass(s, i, masses[i]));
+        assert_ok(fd_system_add_spring(s, i, i == 0 ? FD_GROUND : i - 1, k[i], 0.0));
+        assert_ok(fd_system_add_springpot(s, i, i == 0 ? FD_GROUND : i - 1, c[i], op));
+        fd_frac_free(&op);
+    }
+    assert_ok(fd_system_add_dashpot(s, 2, 1, 0.1));
+    assert_ok(fd_system_add_load(s, 2, 1.0));
+    assert_ok(fd_system_add_observed(s, 1, 0));
+    assert_ok(fd_system_add_observed(s, 2, 1));
+    double ex[3] = {0}, ev[3] = {0}, eo[2] = {0};
+    for (size_t q = 1; q <= 300; ++q) {
+        const double w = (double)q * dw;
+        double complex Z[3][3] = {{0}}, p[3] = {0, 0, 1.0}, x[3];
+        for (int i = 0; i < 3; ++i) {
+            Z[i][i] += -w * w * masses[i];
+            const double complex kk = k[i] + c[i] * cpow(I * w, al[i]) + (i == 2 ? I * w * 0.1 : 0.0);
+            Z[i][i] += kk;
+            if (i > 0) {
+                Z[i - 1][i - 1] += kk;
+                Z[i][i - 1] -= kk;
+                Z[i - 1][i] -= kk;
+            }
+        }
+        cramer3(Z, p, x);
+        for (int i = 0; i < 3; ++i) {
+            const double x2 = creal(x[i] * conj(x[i]));
+            ex[i] += 2.0 * S0 * dw * x2;
+            ev[i] += 2.0 * S0 * dw * w * w * x2;
+        }
+        eo[0] += 2.0 * S0 * dw * creal((x[1] - x[0]) * conj(x[1] - x[0]));
+        eo[1] += 2.0 * S0 * dw * creal((x[2] - x[1]) * conj(x[2] - x[1]));
+    }
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, S0, dw, 300, 9, 4, NULL));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_stationary_spectral(mo, load));
+    double vx[3], vv[3], vo[2];
+    assert_ok(fd_moments_variances(mo, 3, vx, vv));
+    assert_ok(fd_moments_observed_variances(mo, 2, vo));
+    for (int i = 0; i < 3; ++i) {
+        assert_close(vx[i], ex[i], 0.0, 1e-12);
+        assert_close(vv[i], ev[i], 0.0, 1e-12);
+    }
+    assert_close(vo[0], eo[0], 0.0, 1e-12);
+    assert_close(vo[1], eo[1], 0.0, 1e-12);
+    fd_moments_free(&mo);
+    fd_forcing_free(&load);
+    fd_system_free(&s);
+}
+
+static void continuous_white_noise_is_the_limit_of_the_sums(void **state)
+{
+    (void)state;
+    /* sum_k S dw |H(k dw)|^2 over [dw, M dw] is a right-endpoint rule for
+     * the integral over (0, inf): as dw -> 0 with M dw = 400 its distance
+     * to the adaptive integral falls like dw (measured -1.52e-2, -3.18e-3,
+     * -6.46e-4 for var x at dw = 0.05, 0.01, 0.002, a = 0.6). The
+     * quadrature's own error estimate is <= its tolerance 1e-9. */
+    const double S0 = 0.1, S = 2.0 * S0, a = 0.6;
+    fd_frac *gl = NULL;
+    assert_ok(fd_frac_create_gl(&gl, a, NULL));
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, gl, NULL));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+    assert_ok(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-9));
+    double vx, vv, err;
+    assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+    assert_ok(fd_moments_error_estimate(mo, &err));
+    assert_true(err <= 1e-9);
+    double prev = INFINITY;
+    const double dws[] = {0.05, 0.01, 0.002};
+    for (int k = 0; k < 3; ++k) {
+        double sx, sv;
+        sdof_sums(a, 1.0, S0, dws[k], (size_t)llround(400.0 / dws[k]), &sx, &sv);
+        const double d = fabs(sx / vx - 1.0);
+        print_message("# dw = %g: harmonic sum var x %+.2e from the integral\n", dws[k],
+                      sx / vx - 1.0);
+        assert_true(d < 0.5 * prev);
+        prev = d;
+    }
+    assert_true(prev < 1e-3);
+    fd_moments_free(&mo);
+    fd_duffing_free(&m);
+    fd_frac_free(&gl);
+}
+
+static void linearization_reaches_the_closed_fixed_point(void **state)
+{
+    (void)state;
+    /* x'' + c x' + k x + e3 x^3 = w, white of one-sided S = 2 S0: the
+     * linearised system has var x = pi S0 / (c k_eq), k_eq = k + 3 e3 var x,
+     * so var x = (-k + sqrt(k^2 + 12 e3 pi S0 / c)) / (6 e3) and
+     * var v = pi S0 / c whatever k_eq. Measured: 2.4e-13 after 32
+     * iterations at tol 1e-12; bound 1e-10 (the integral's tolerance). */
+    const double k = 1.0, e3 = 0.5, c = 0.2, S0 = 0.05, S = 2.0 * S0;
+    fd_system *s = NULL;
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, k, e3));
+    assert_ok(fd_system_add_dashpot(s, 0, FD_GROUND, c));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_status(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11), FD_EBACKEND);
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
+    assert_ok(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11));
+    double vx, vv, residual;
+    unsigned it;
+    assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+    assert_ok(fd_moments_linearization_info(mo, &it, &residual));
+    const double closed = (-k + sqrt(k * k + 12.0 * e3 * PI * S0 / c)) / (6.0 * e3);
+    print_message("# closed fixed point: var x %+.2e after %u iterations (residual %.1e)\n",
+                  vx / closed - 1.0, it, residual);
+    assert_close(vx, closed, 0.0, 1e-10);
+    assert_close(vv, PI * S0 / c, 0.0, 1e-10);
+    assert_true(it >= 2 && residual <= 1e-12);
+    fd_moments_free(&mo);
+    fd_system_free(&s);
+}
+
+static void paper_sets_linearize(void **state)
+{
+    (void)state;
+    /* The paper's sets (a = 0.3, e0 = 2; a = 0.6, e0 = 4; c = w0 = 1)
+     * under its load's 500 harmonics: the values an independent
+     * calculation gave (../shared/DESIGN.md: 0.42180 / 1.94104 and
+     * 0.20443 / 0.86716). */
+    const double as[] = {0.3, 0.6}, es[] = {2.0, 4.0};
+    const double want[2][2] = {{0.42180, 1.94104}, {0.20443, 0.86716}};
+    fd_forcing *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&load, 1.0 / (2.0 * PI), 0.05, 500, 1, 0, NULL));
+    for (int s = 0; s < 2; ++s) {
+        fd_frac *gl = NULL;
+        assert_ok(fd_frac_create_gl(&gl, as[s], NULL));
+        fd_duffing *m = NULL;
+        assert_ok(fd_duffing_create(&m, 1.0, 1.0, es[s], gl, NULL));
+        fd_moments *mo = NULL;
+        assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+        assert_ok(fd_moments_set_linearization(mo, 1e-10, 100));
+        assert_ok(fd_moments_stationary_spectral(mo, load));
+        double vx, vv;
+        unsigned it;
+        assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+        assert_ok(fd_moments_linearization_info(mo, &it, NULL));
+        print_message("# set %d: E[x^2] %.5f, E[x'^2] %.5f, %u iterations\n", s + 1, vx, vv, it);
+        assert_close(vx, want[s][0], 5e-6, 0.0);
+        assert_close(vv, want[s][1], 5e-6, 0.0);
+        fd_moments_free(&mo);
+        fd_duffing_free(&m);
+        fd_frac_free(&gl);
+    }
+    fd_forcing_free(&load);
+}
+
+static int user_force(double d, double v, double t, double *f, double *dfdd, double *dfdv,
+                      void *user)
+{
+    (void)v;
+    (void)t;
+    (void)dfdd;
+    (void)dfdv;
+    (void)user;
+    *f = d;
+    return 0;
+}
+
+static void bad_input_gets_a_status(void **state)
+{
+    (void)state;
+    fd_moments *mo = NULL;
+    fd_system *s = NULL;
+    assert_status(fd_moments_create(NULL, s, NULL), FD_ENULL);
+    assert_status(fd_moments_create(&mo, NULL, NULL), FD_ENULL);
+    assert_status(fd_moments_create_duffing(&mo, NULL, NULL), FD_ENULL);
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_element(s, 0, FD_GROUND, user_force, NULL));
+    assert_status(fd_moments_create(&mo, s, NULL), FD_EBACKEND);
+    fd_system_free(&s);
+
+    /* A mass on a dashpot alone: no stiffness, var x infinite. */
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_dashpot(s, 0, FD_GROUND, 0.5));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, 0.0, 0.0));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    double v[2], S = 1.0, nan_value = NAN, negative = -1.0;
+    assert_status(fd_moments_variances(mo, 1, v, v + 1), FD_ESTATE);
+    assert_status(fd_moments_error_estimate(mo, v), FD_ESTATE);
+    assert_status(fd_moments_set_operator(mo, (fd_moments_operator)7), FD_EDOMAIN);
+    assert_status(fd_moments_set_operator(NULL, FD_MOMENTS_BANK), FD_ENULL);
+    assert_status(fd_moments_set_linearization(mo, 0.0, 10), FD_EDOMAIN);
+    assert_status(fd_moments_set_linearization(mo, 1.0, 10), FD_EDOMAIN);
+    assert_status(fd_moments_set_linearization(mo, NAN, 10), FD_ENOTFINITE);
+    assert_status(fd_moments_stationary_psd(mo, white_psd, &S, 0.5), FD_EDOMAIN);
+    assert_status(fd_moments_stationary_psd(mo, white_psd, &S, NAN), FD_ENOTFINITE);
+    assert_status(fd_moments_stationary_psd(mo, NULL, &S, 1e-6), FD_ENULL);
+    assert_status(fd_moments_stationary_psd(mo, bad_psd, &nan_value, 1e-6), FD_ENOTFINITE);
+    assert_status(fd_moments_stationary_psd(mo, bad_psd, &negative, 1e-6), FD_EDOMAIN);
+    /* Singular at w -> 0: the quadrature cannot converge. */
+    assert_status(fd_moments_stationary_psd(mo, white_psd, &S, 1e-6), FD_ENOCONVERGE);
+    fd_forcing *h = NULL, *sp = NULL;
+    assert_ok(fd_forcing_create_harmonic(&h, 1.0, 1.0, NULL));
+    assert_status(fd_moments_stationary_spectral(mo, h), FD_EBACKEND);
+    assert_status(fd_moments_stationary_spectral(mo, NULL), FD_ENULL);
+    assert_ok(fd_forcing_create_spectral(&sp, 0.1, 0.1, 100, 0, 0, NULL));
+    assert_ok(fd_moments_stationary_spectral(mo, sp)); /* fine at w >= dw */
+    assert_status(fd_moments_variances(mo, 2, v, v + 1), FD_ESIZE);
+    assert_status(fd_moments_observed_variances(mo, 1, v), FD_ESIZE);
+    assert_ok(fd_moments_observed_variances(mo, 0, NULL));
+    fd_moments_free(&mo);
+    fd_system_free(&s);
+
+    /* A softening spring driven hard has no fixed point. */
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, 1.0, -5.0));
+    assert_ok(fd_system_add_dashpot(s, 0, FD_GROUND, 0.1));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_set_linearization(mo, 1e-8, 50));
+    const fd_status st = fd_moments_stationary_spectral(mo, sp);
+    assert_true(st == FD_ENOCONVERGE || st == FD_EDOMAIN);
+    assert_status(fd_moments_variances(mo, 1, v, v + 1), FD_ESTATE);
+    assert_string_equal(fd_status_string(FD_ENOCONVERGE),
+                        "an iteration or quadrature did not reach its tolerance");
+    fd_moments_free(&mo);
+    fd_moments_free(&mo); /* NULL: a no-op */
+    fd_system_free(&s);
+    fd_forcing_free(&h);
+    fd_forcing_free(&sp);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sdof_harmonics_are_the_exact_sums),
+        cmocka_unit_test(three_dofs_match_an_independent_sum),
+        cmocka_unit_test(continuous_white_noise_is_the_limit_of_the_sums),
+        cmocka_unit_test(linearization_reaches_the_closed_fixed_point),
+        cmocka_unit_test(paper_sets_linearize),
+        cmocka_unit_test(bad_input_gets_a_status),
+    };
+    return cmocka_run_group_tests_name("moments", tests, NULL, NULL);
+}
