@@ -226,6 +226,66 @@ static fd_status run_modulated(const fd_allocator *alloc)
     return st;
 }
 
+static double flat_psd(double w, void *user)
+{
+    (void)w;
+    (void)user;
+    return 0.1;
+}
+
+/* Split banks (their stream and a stepper) and the moments calculator: its
+ * blocks, the harmonics' copy, the quadrature's intervals. */
+static fd_status run_split_and_moments(const fd_allocator *alloc)
+{
+    fd_frac *op = NULL, *copy = NULL;
+    fd_duffing *m = NULL;
+    fd_forcing *spec = NULL;
+    fd_moments *mo = NULL;
+    fd_system *s = NULL;
+    fd_etd4 *etd = NULL;
+    double dax[4] = {0.0, 0.1, 0.2, 0.3}, z[64] = {0};
+    fd_status st = fd_frac_create_maxwell_split(&op, 0.5, 0.01, 2.0, 1e-4, alloc);
+    if (st == FD_OK)
+        st = fd_frac_clone(op, &copy);
+    if (st == FD_OK)
+        st = fd_frac_apply(copy, 0.01, 4, dax, dax);
+    if (st == FD_OK)
+        st = fd_duffing_create(&m, 1.0, 1.0, 1.0, op, alloc);
+    if (st == FD_OK)
+        st = fd_etd4_create(&etd, m, NULL, alloc);
+    if (st == FD_OK)
+        st = fd_etd4_step(etd, 0.0, 0.01, z);
+    if (st == FD_OK)
+        st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc);
+    if (st == FD_OK)
+        st = fd_moments_create_duffing(&mo, m, alloc);
+    if (st == FD_OK)
+        st = fd_moments_set_linearization(mo, 1e-6, 50);
+    if (st == FD_OK)
+        st = fd_moments_stationary_spectral(mo, spec);
+    if (st == FD_OK)
+        st = fd_moments_stationary_psd(mo, flat_psd, NULL, 1e-6);
+    fd_moments_free(&mo);
+    if (st == FD_OK)
+        st = fd_system_create(&s, 1, alloc);
+    if (st == FD_OK)
+        st = fd_system_add_spring(s, 0, FD_GROUND, 1.0, 0.0);
+    if (st == FD_OK)
+        st = fd_system_add_springpot(s, 0, FD_GROUND, 0.5, op);
+    if (st == FD_OK)
+        st = fd_moments_create(&mo, s, alloc);
+    if (st == FD_OK)
+        st = fd_moments_stationary_spectral(mo, spec);
+    fd_moments_free(&mo);
+    fd_system_free(&s);
+    fd_forcing_free(&spec);
+    fd_etd4_free(&etd);
+    fd_duffing_free(&m);
+    fd_frac_free(&copy);
+    fd_frac_free(&op);
+    return st;
+}
+
 static fd_status run_allocator_itself(const fd_allocator *alloc)
 {
     (void)alloc;
@@ -317,6 +377,15 @@ static void modulated_loads_survive_every_failure(void **state)
     inject(run_modulated, 7);
 }
 
+static void split_banks_and_moments_survive_every_failure(void **state)
+{
+    (void)state;
+    /* hook; split bank (fit scratch, handle, block) and its clone; apply's
+     * scratch; model; stepper; load; moments (handle, 3 blocks, per pass
+     * the harmonics or the quadrature); system and its calculator */
+    inject(run_split_and_moments, 20);
+}
+
 static void allocator_creation_survives_failure(void **state)
 {
     (void)state;
@@ -363,6 +432,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(modulated_loads_survive_every_failure),
         cmocka_unit_test(allocator_creation_survives_failure),
+        cmocka_unit_test(split_banks_and_moments_survive_every_failure),
         cmocka_unit_test(gl_stream_survives_every_failure),
         cmocka_unit_test(maxwell_grid_and_clone_survive_every_failure),
         cmocka_unit_test(maxwell_apply_survives_every_failure),
