@@ -45,13 +45,22 @@ fracdamp_dep = declare_dependency(
 )
 meson.override_dependency('fracdamp', fracdamp_dep)
 
+# Debian's lapack.pc omits the Fortran runtime LAPACK needs when linked
+# statically; name it for static consumers where the compiler has it.
+fortran_private = []
+foreach rt : ['gfortran', 'quadmath']
+  if cc.find_library(rt, required: false).found()
+    fortran_private += '-l' + rt
+  endif
+endforeach
+
 pkg = import('pkgconfig')
 pkg.generate(libfracdamp,
   name: 'fracdamp',
   filebase: 'fracdamp',
   description: 'Oscillators with fractional-derivative damping: Maxwell-bank and Grunwald-Letnikov operators',
   url: 'https://example.invalid/libfracdamp',
-  libraries_private: [m_dep, threads_dep],
+  libraries_private: [m_dep, threads_dep] + fortran_private,
 )
 
 if get_option('examples')

@@ -1,5 +1,12 @@
 fd_map = files('fracdamp.map')
 
+# Dense linear algebra of the Lyapunov equations (lib/moments/lyapunov.c):
+# LAPACK through LAPACKE, and CBLAS (Debian's libblas carries it). Both
+# BSD-licensed; consumers of the static library get them through
+# Requires.private.
+lapacke_dep = dependency('lapacke')
+blas_dep = dependency('blas')
+
 fd_sources = files(
   'core/alloc.c',
   'core/caputo.c',
@@ -24,6 +31,7 @@ fd_sources = files(
   'frac/split.c',
   'model/duffing.c',
   'model/system.c',
+  'moments/lyapunov.c',
   'moments/moments.c',
   'moments/quadrature.c',
   'rng/rng.c',
@@ -44,7 +52,7 @@ libfracdamp = library('fracdamp', fd_sources,
   gnu_symbol_visibility: 'hidden',
   link_args: ['-Wl,--version-script=' + (meson.current_source_dir() / 'fracdamp.map')],
   link_depends: fd_map,
-  dependencies: [m_dep, threads_dep],
+  dependencies: [m_dep, threads_dep, lapacke_dep, blas_dep],
   install: true,
 )
 

@@ -18,7 +18,6 @@ unit_tests = {
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
   'system': 'unit/test_system.c',
-  'moments': 'unit/test_moments.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -36,6 +35,7 @@ numerics_tests = {
   'structures': 'unit/test_structures.c',
   'system_ensemble': 'unit/test_system_ensemble.c',
   'split': 'unit/test_split.c',
+  'moments': 'unit/test_moments.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.

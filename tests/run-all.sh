@@ -12,7 +12,8 @@
 set -u
 cd "$(dirname "$0")/.."
 sh .ci/ensure-packages.sh meson ninja-build pkg-config gcc g++ clang libc6-dev \
-    libcmocka-dev abigail-tools valgrind python3 gnuplot-nox libclang-rt-14-dev || exit 1
+    libcmocka-dev abigail-tools valgrind python3 gnuplot-nox libclang-rt-14-dev \
+    liblapacke-dev libblas-dev || exit 1
 
 status=0
 setup() { # DIR [meson options...]

@@ -43,7 +43,8 @@ done
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
 if [ -z "$fracdamp" ]; then
-    sh "$root/.ci/ensure-packages.sh" meson ninja-build pkg-config gcc libc6-dev gnuplot-nox
+    sh "$root/.ci/ensure-packages.sh" meson ninja-build pkg-config gcc libc6-dev gnuplot-nox \
+        liblapacke-dev libblas-dev
     if [ -d "$root/build/release" ]; then
         meson setup --reconfigure "$root/build/release" --buildtype=release -Dtests=false >/dev/null
     else

@@ -47,8 +47,25 @@ typedef enum fd_moments_operator {
     FD_MOMENTS_BANK = 2   /**< each springpot's own operator (a bank's response) */
 } fd_moments_operator;
 
+/** The filter that shapes white noise into the load, for the Lyapunov
+ * equations (fd_psd_kanai_tajimi, fd_psd_clough_penzien). Values only grow. */
+typedef enum fd_moments_filter {
+    FD_MOMENTS_WHITE = 1,         /**< the load is the white noise itself */
+    FD_MOMENTS_KANAI_TAJIMI = 2,  /**< y'' + 2 zg wg y' + wg^2 y = w, load wg^2 y + 2 zg wg y' */
+    FD_MOMENTS_CLOUGH_PENZIEN = 3 /**< Kanai-Tajimi through the high-pass z'' + 2 zf wf z' +
+                                       wf^2 z = f_KT, load z'' */
+} fd_moments_filter;
+
 /**
- * Calculator for a system (copied). User elements are not supported.
+ * One output row of fd_moments_transient(): the variances at t of x and v
+ * of each DOF and of each observed quantity. Return 0 to go on.
+ */
+typedef int (*fd_moments_row_fn)(double t, const double *var_x, const double *var_v,
+                                 const double *var_observed, void *user);
+
+/**
+ * Calculator for a system, borrowed: it must outlive the calculator and not
+ * change while it computes. User elements are not supported.
  * @return FD_OK; FD_ENULL; FD_EBACKEND (a user element); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_create(fd_moments **out, const fd_system *system,
@@ -112,6 +129,49 @@ FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_fo
  */
 FD_API fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *user,
                                            double rel_tol);
+
+/**
+ * The filter of the white noise for the Lyapunov equations (default
+ * FD_MOMENTS_WHITE); wf, zf are read for Clough-Penzien only.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (an unknown filter,
+ *         a frequency <= 0, a damping ratio <= 0).
+ */
+FD_API fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter filter, double wg,
+                                       double zg, double wf, double zf);
+
+/**
+ * Stationary variances of the bank model - the ordinary differential
+ * equations of x, v and every springpot's Maxwell states, z' = A z + b w -
+ * under white noise w of two-sided density S0 (E[w(t) w(s)] = 2 pi S0
+ * delta(t - s)) through the filter: P from A P + P A^T + 2 pi S0 b b^T = 0
+ * (LAPACK: the real Schur form of A, then the triangular Sylvester solve).
+ * Springpots must be Maxwell banks; a split bank enters with its states and
+ * a viscous term for the kernel below its lag that the states miss (its
+ * exact last step is not an ODE). Cubic springs as in
+ * fd_moments_stationary_spectral.
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (S0 <= 0, or the
+ *         model is not asymptotically stable: no stationary state);
+ *         FD_EBACKEND (a GL springpot; cubic springs without
+ *         linearisation); FD_ENOCONVERGE; FD_ENOMEM.
+ */
+FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
+
+/**
+ * The covariance of the bank model from rest, P(0) = 0,
+ *     P' = A P + P A^T + g(t)^2 2 pi S0 b b^T,
+ * stepped exactly from one output to the next (h = `step`), the matrix
+ * exponential and the load's integral from one Van Loan exponential, with
+ * g taken at each step's midpoint (error O(h^2) in g); `g` NULL means
+ * g = 1. Calls `fn` at t = 0, h, 2 h, ..., steps h. Linear models only
+ * (cubic springs: FD_EBACKEND). Afterwards fd_moments_variances() reads the
+ * last row.
+ * @return FD_OK; FD_ENULL (moments or fn); FD_ENOTFINITE; FD_EDOMAIN
+ *         (S0 <= 0, step <= 0); FD_ESIZE (steps == 0); FD_EBACKEND;
+ *         FD_ECANCELLED (fn returned non-zero); FD_ENOMEM.
+ */
+FD_API fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
+                                      void *g_user, double step, size_t steps,
+                                      fd_moments_row_fn fn, void *user);
 
 /**
  * The variances of the last successful computation: var x and var v of

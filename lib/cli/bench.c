@@ -3,9 +3,12 @@
  * alone, and of ensembles, against this core's FMA peak. Prints figures; it
  * is not a test (timings on a shared machine are noisy, hence medians). */
 #define _POSIX_C_SOURCE 200809L
+#include <fcntl.h>
 #include <math.h>
+#include <spawn.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -244,6 +247,66 @@ static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
 /* Samples per second of an ensemble of paper-grid samples on 1 and on 2
  * threads: the median of 3 runs each, alternating, so that a busy spell of
  * the host does not fall on one thread count only. */
+/* The paper's set 1 by statistical linearisation over its load's M
+ * harmonics: median library time of reps calculations, the iterations. */
+static fd_status time_moments(const bench_opts *o, size_t reps, double *seconds,
+                              unsigned *iterations)
+{
+    fd_frac *op = NULL;
+    fd_duffing *model = NULL;
+    fd_forcing *noise = NULL;
+    double times[BENCH_MAX_REPS];
+    fd_status st = fd_frac_create_gl(&op, 0.3, NULL);
+    if (st == FD_OK)
+        st = fd_duffing_create(&model, 1.0, 1.0, 2.0, op, NULL);
+    if (st == FD_OK)
+        st = make_noise(o, &noise);
+    for (size_t r = 0; r < reps && st == FD_OK; ++r) {
+        fd_moments *mo = NULL;
+        const double t0 = now_s();
+        st = fd_moments_create_duffing(&mo, model, NULL);
+        if (st == FD_OK)
+            st = fd_moments_set_linearization(mo, 1e-10, 200);
+        if (st == FD_OK)
+            st = fd_moments_stationary_spectral(mo, noise);
+        times[r] = now_s() - t0;
+        if (st == FD_OK)
+            st = fd_moments_linearization_info(mo, iterations, NULL);
+        fd_moments_free(&mo);
+    }
+    if (st == FD_OK)
+        *seconds = median(times, reps);
+    fd_forcing_free(&noise);
+    fd_duffing_free(&model);
+    fd_frac_free(&op);
+    return st;
+}
+
+/* Median wall time of `fracdamp moments --linearize` as a whole process
+ * (this program, its output discarded); < 0 if it cannot be run. */
+static double time_moments_process(size_t reps)
+{
+    double times[BENCH_MAX_REPS];
+    char self[] = "/proc/self/exe", a1[] = "moments", a2[] = "--linearize";
+    char *argv[] = {self, a1, a2, NULL};
+    extern char **environ;
+    for (size_t r = 0; r < reps; ++r) {
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+        pid_t pid;
+        const double t0 = now_s();
+        const int rc = posix_spawn(&pid, self, &fa, NULL, argv, environ);
+        posix_spawn_file_actions_destroy(&fa);
+        int status = 0;
+        if (rc != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
+            WEXITSTATUS(status) != 0)
+            return -1.0;
+        times[r] = now_s() - t0;
+    }
+    return median(times, reps);
+}
+
 static fd_status time_ensembles(const bench_opts *o, double *rate1, double *rate2)
 {
     fd_duffing *model = NULL;
@@ -462,5 +525,16 @@ int cli_bench(int argc, char **argv)
     printf("2 sets x 1000 such samples (the paper's Monte Carlo at the default settings) at "
            "that rate: %.0f s on 2 threads\n",
            2000.0 / r2);
+    double t_mom = 0.0;
+    unsigned iterations = 0;
+    st = time_moments(&o, o.reps, &t_mom, &iterations);
+    if (st != FD_OK) {
+        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+    const double t_proc = time_moments_process(o.reps);
+    printf("moments, set 1 linearised (%zu harmonics, %u iterations): %.2f ms in the library, "
+           "%.1f ms as 'fracdamp moments --linearize'\n",
+           o.M, iterations, 1e3 * t_mom, 1e3 * t_proc);
     return CLI_EXIT_OK;
 }

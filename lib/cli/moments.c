@@ -17,7 +17,7 @@
 
 typedef struct moments_opts {
     const char *spectrum, *op;
-    int spectrum_given, linearize;
+    int spectrum_given, linearize, transient;
     double tol;
     size_t max_iter;
 } moments_opts;
@@ -41,7 +41,13 @@ static void moments_help(FILE *to)
                 "               when --eps or a spring's e3 is not 0)\n"
                 "  --tol        relative tolerance of the quadrature and of the\n"
                 "               linearisation's fixed point, in [1e-13, 0.1) (default 1e-10)\n"
-                "  --max-iter   linearisation iterations, 1 .. %d (default 200)\n",
+                "  --max-iter   linearisation iterations, 1 .. %d (default 200)\n"
+                "  --transient  the variances from rest over [0, t-end] instead, every K dt\n"
+                "               (--every), by the Lyapunov equation of the --grid bank's ODE\n"
+                "               model under white noise (--S0), through a --psd\n"
+                "               kanai-tajimi or clough-penzien filter and --envelope if given;\n"
+                "               linear models only. CSV 't,var_x,var_v' (with --model\n"
+                "               't,var_x_A,var_v_A,...' per DOF, then 'var_x_O' per observed)\n",
             MAX_ITER);
     cli_run_help(to);
     fprintf(to, "Exit status: 0 success, 1 run-time failure (no fixed point, the quadrature\n"
@@ -54,7 +60,7 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
 {
     cli_option opts[40];
     cli_run_defaults(run);
-    *mo = (moments_opts){"harmonics", "exact", 0, 0, 1e-10, 200};
+    *mo = (moments_opts){"harmonics", "exact", 0, 0, 0, 1e-10, 200};
     size_t nopts = cli_run_options(run, opts, 40);
     const cli_option extra[] = {
         {"spectrum", CLI_TEXT, &mo->spectrum, NULL, &mo->spectrum_given},
@@ -62,6 +68,7 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
         CLI_OPTION("linearize", CLI_FLAG, &mo->linearize, NULL),
         CLI_OPTION("tol", CLI_DOUBLE, &mo->tol, NULL),
         CLI_OPTION("max-iter", CLI_COUNT, &mo->max_iter, NULL),
+        CLI_OPTION("transient", CLI_FLAG, &mo->transient, NULL),
     };
     for (size_t k = 0; k < sizeof extra / sizeof extra[0]; ++k)
         opts[nopts++] = extra[k];
@@ -91,9 +98,18 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
         return cli_usage_error(CMD, "tol", "must be in [1e-13, 0.1), got %g", mo->tol);
     if (mo->max_iter < 1 || mo->max_iter > MAX_ITER)
         return cli_usage_error(CMD, "max-iter", "must be in 1 .. %d", MAX_ITER);
-    if (strcmp(run->envelope, "none") != 0)
-        return cli_usage_error(CMD, "envelope", "the stationary moments have no envelope (the "
-                                                "process it modulates is used without it)");
+    if (strcmp(run->envelope, "none") != 0 && !mo->transient)
+        return cli_usage_error(CMD, "envelope", "the stationary moments have no envelope (it "
+                                                "applies with --transient)");
+    if (mo->transient && strcmp(run->method, "gl") == 0)
+        return cli_usage_error(CMD, "method", "--transient uses the bank's ODE model: --method "
+                                              "maxwell");
+    if (mo->transient && (mo->spectrum_given || strcmp(mo->op, "exact") != 0))
+        return cli_usage_error(CMD, mo->spectrum_given ? "spectrum" : "operator",
+                               "does not apply with --transient (the bank model, white noise)");
+    if (mo->transient && mo->linearize)
+        return cli_usage_error(CMD, "linearize", "--transient is for linear models (a "
+                                                 "time-varying linearisation is not there yet)");
     return CLI_EXIT_OK;
 }
 
@@ -126,6 +142,101 @@ static int write_rows(FILE *fp, const fd_moments *mo, const cli_model *desc, int
         bad = fprintf(fp, "%s,%.17g,\n", desc->obs[k].name, vo[k]) < 0;
     free(buf);
     return bad;
+}
+
+/* ---- --transient ---- */
+
+typedef struct transient_sink {
+    FILE *fp;
+    size_t n, m;
+    int failed; /* errno */
+} transient_sink;
+
+static int write_transient_row(double t, const double *vx, const double *vv, const double *vo,
+                               void *user)
+{
+    transient_sink *sink = user;
+    int bad = fprintf(sink->fp, "%.17g", t) < 0;
+    for (size_t i = 0; i < sink->n && !bad; ++i)
+        bad = fprintf(sink->fp, ",%.17g,%.17g", vx[i], vv[i]) < 0;
+    for (size_t k = 0; k < sink->m && !bad; ++k)
+        bad = fprintf(sink->fp, ",%.17g", vo[k]) < 0;
+    if (!bad)
+        bad = fputc('\n', sink->fp) == EOF;
+    if (bad)
+        sink->failed = errno ? errno : EIO;
+    return bad;
+}
+
+static int write_transient_header(FILE *fp, const cli_model *desc, int system)
+{
+    if (!system)
+        return fputs("t,var_x,var_v\n", fp) < 0;
+    int bad = fputs("t", fp) < 0;
+    for (size_t i = 0; i < desc->dofs && !bad; ++i)
+        bad = fprintf(fp, ",var_x_%s,var_v_%s", desc->dof[i].name, desc->dof[i].name) < 0;
+    for (size_t k = 0; k < desc->observed && !bad; ++k)
+        bad = fprintf(fp, ",var_x_%s", desc->obs[k].name) < 0;
+    return bad || fputc('\n', fp) == EOF;
+}
+
+/* The envelope of --envelope as a function of t. */
+static double envelope_of(double t, void *user)
+{
+    const cli_envelope *e = user;
+    return e->kind == CLI_ENVELOPE_SHINOZUKA_SATO
+               ? fd_envelope_shinozuka_sato(t, e->prm[0], e->prm[1])
+               : fd_envelope_trapezoid(t, e->prm[0], e->prm[1], e->prm[2]);
+}
+
+/* The white noise's filter from --psd; exit code. */
+static int set_filter(const cli_specs *specs, fd_moments *mo)
+{
+    const cli_psd *p = &specs->psd;
+    fd_status st = FD_OK;
+    if (p->kind == CLI_PSD_KANAI_TAJIMI)
+        st = fd_moments_set_filter(mo, FD_MOMENTS_KANAI_TAJIMI, p->wg, p->zg, 0.0, 0.0);
+    else if (p->kind == CLI_PSD_CLOUGH_PENZIEN)
+        st = fd_moments_set_filter(mo, FD_MOMENTS_CLOUGH_PENZIEN, p->wg, p->zg, p->wf, p->zf);
+    else if (p->kind != CLI_PSD_WHITE)
+        return cli_usage_error(CMD, "psd", "--transient needs white noise or a kanai-tajimi or "
+                                           "clough-penzien filter of it");
+    return st == FD_OK ? CLI_EXIT_OK : cli_usage_error(CMD, "psd", "%s", fd_status_string(st));
+}
+
+static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments *mo,
+                         const cli_model *desc, FILE *out)
+{
+    int rc = set_filter(specs, mo);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    const double h = run->dt * (double)run->every;
+    const size_t steps = (size_t)floor(run->t_end / h + 1e-9);
+    if (steps == 0)
+        return cli_usage_error(CMD, "t-end", "is shorter than one output step --every x --dt = %g",
+                               h);
+    transient_sink sink = {out, run->model ? desc->dofs : 1, run->model ? desc->observed : 0, 0};
+    if (write_transient_header(out, desc, run->model != NULL))
+        sink.failed = errno ? errno : EIO;
+    const int enveloped = specs->envelope.kind != CLI_ENVELOPE_NONE;
+    const fd_status st =
+        sink.failed ? FD_ECANCELLED
+                    : fd_moments_transient(mo, run->S0, enveloped ? envelope_of : NULL,
+                                           (void *)&specs->envelope, h, steps,
+                                           write_transient_row, &sink);
+    if (sink.failed) {
+        cli_error(CMD, "--out: writing the output failed: %s", strerror(sink.failed));
+        return CLI_EXIT_RUNTIME;
+    }
+    if (st == FD_EDOMAIN)
+        return cli_usage_error(CMD, run->model ? "model" : "c",
+                               "the bank model is not asymptotically stable (no damping?): "
+                               "its variance from rest grows without bound");
+    if (st != FD_OK) {
+        cli_error(CMD, "%s", fd_status_string(st));
+        return st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
+    }
+    return CLI_EXIT_OK;
 }
 
 /* A failed computation: the option to blame, or a run-time failure. */
@@ -173,7 +284,7 @@ int cli_moments(int argc, char **argv)
     cli_outputs_init(&outputs, CMD);
     rc = run.model ? cli_build_system(CMD, &run, &desc, &sys, &load)
                    : cli_build(CMD, &run, &model, &load);
-    if (rc == CLI_EXIT_OK && continuous)
+    if (rc == CLI_EXIT_OK && (continuous || o.transient))
         rc = cli_psd_specs(CMD, &run, &specs);
     if (rc != CLI_EXIT_OK)
         goto done;
@@ -198,6 +309,12 @@ int cli_moments(int argc, char **argv)
     rc = cli_outputs_add(&outputs, "out", run.out, &out);
     if (rc != CLI_EXIT_OK)
         goto done;
+    if (o.transient) {
+        rc = run_transient(&run, &specs, mo, &desc, out);
+        if (rc == CLI_EXIT_OK)
+            rc = cli_outputs_commit(&outputs);
+        goto done;
+    }
     st = continuous ? fd_moments_stationary_psd(mo, cli_psd_value, &specs.psd, o.tol)
                     : fd_moments_stationary_spectral(mo, load);
     if (st != FD_OK) {

@@ -10,27 +10,10 @@
 #include "../forcing/forcing_impl.h"
 #include "../model/system_impl.h"
 #include "fracdamp/moments.h"
+#include "moments_impl.h"
 #include "quadrature.h"
 
 #define QUAD_INTERVALS 4000
-
-struct fd_moments {
-    fd_alloc_fns alloc;
-    const fd_system *sys; /* borrowed, or `own` */
-    fd_system *own;
-    fd_moments_operator op;
-    double lin_tol;
-    unsigned lin_max; /* 0: linearisation not allowed */
-    size_t n, m, q;   /* DOFs, observed, quantities 2 n + m + springs */
-    size_t cubic;     /* springs with e3 != 0 */
-    size_t *cubic_el; /* their element indices */
-    /* Work and results, one block. */
-    double complex *Z, *X;
-    double *spring_k, *e2, *sums, *result;
-    int computed;
-    unsigned iterations;
-    double residual, rel_err;
-};
 
 static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *own,
                              const fd_alloc_fns *fns)
@@ -46,6 +29,7 @@ static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *
     mo->sys = sys;
     mo->own = own;
     mo->op = FD_MOMENTS_EXACT;
+    mo->filter = FD_MOMENTS_WHITE;
     mo->n = sys->n;
     mo->m = sys->observed_count;
     for (size_t e = 0; e < sys->elements; ++e)
@@ -177,6 +161,7 @@ typedef struct spectrum {
     fd_psd_fn psd; /* a PSD: S(w) on w = scale u / (1 - u) */
     void *user;
     double scale, rel_tol;
+    double lyapunov_S0; /* > 0: the stationary Lyapunov equation instead */
 } spectrum;
 
 typedef struct quad_ctx {
@@ -201,6 +186,10 @@ static fd_status psd_point(double u, double *out, void *user)
 /* The variances with the current spring_k into out[q]. */
 static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
 {
+    if (sp->lyapunov_S0 > 0.0) {
+        mo->rel_err = 0.0;
+        return fd__lyapunov_stationary(mo, sp->lyapunov_S0, out);
+    }
     if (sp->M == 0) {
         quad_ctx ctx = {mo, sp};
         return fd__quad_adaptive(psd_point, &ctx, mo->q, sp->rel_tol, QUAD_INTERVALS,
@@ -320,6 +309,41 @@ fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *us
     const spectrum sp = {.psd = psd, .user = user, .scale = frequency_scale(moments->sys),
                          .rel_tol = rel_tol};
     return compute(moments, &sp);
+}
+
+fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0)
+{
+    if (!moments)
+        return FD_ENULL;
+    if (!isfinite(S0))
+        return FD_ENOTFINITE;
+    if (!(S0 > 0.0))
+        return FD_EDOMAIN;
+    const spectrum sp = {.lyapunov_S0 = S0};
+    return compute(moments, &sp);
+}
+
+fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter filter, double wg,
+                                double zg, double wf, double zf)
+{
+    if (!moments)
+        return FD_ENULL;
+    if (filter == FD_MOMENTS_WHITE) {
+        moments->filter = filter;
+        return FD_OK;
+    }
+    if (!isfinite(wg) || !isfinite(zg) || !isfinite(wf) || !isfinite(zf))
+        return FD_ENOTFINITE;
+    const int cp = filter == FD_MOMENTS_CLOUGH_PENZIEN;
+    if ((filter != FD_MOMENTS_KANAI_TAJIMI && !cp) || !(wg > 0.0) || !(zg > 0.0) ||
+        (cp && (!(wf > 0.0) || !(zf > 0.0))))
+        return FD_EDOMAIN;
+    moments->filter = filter;
+    moments->filter_prm[0] = wg;
+    moments->filter_prm[1] = zg;
+    moments->filter_prm[2] = wf;
+    moments->filter_prm[3] = zf;
+    return FD_OK;
 }
 
 /* ---- Results ---- */

@@ -116,5 +116,32 @@ rc=$?
     pass "no stiffness: exit 1, one line, no file" || fail "no stiffness: exit 1, one line, no file" "exit $rc" "$(cat "$tmp/stderr")"
 expect_usage "a bad --psd" psd --psd kanai-tajimi:0,0.6 --eps 0
 
+# --transient: from rest towards the stationary value of the same bank
+# model (white noise: the frequency-domain integral with --operator bank).
+"$bin" moments --transient --eps 0 --grid compact-tail --every 500 --t-end 300 --out "$tmp/tr.csv" &&
+    "$bin" moments --eps 0 --grid compact-tail --operator bank --spectrum continuous --out "$tmp/st.csv"
+rc=$?
+last=$(tail -1 "$tmp/tr.csv" | awk -F, '{ print $2 }')
+stat=$(awk -F, 'NR == 2 { print $2 }' "$tmp/st.csv")
+e=$(rel "$last" "$stat")
+if [ $rc -eq 0 ] && [ "$(head -1 "$tmp/tr.csv")" = "t,var_x,var_v" ] && [ "$(wc -l <"$tmp/tr.csv")" -eq 302 ] &&
+    [ "$(sed -n 2p "$tmp/tr.csv")" = "0,0,0" ] && below "$e" 2e-3; then
+    pass "--transient: header, 301 rows from 0, var x(300) within 2e-3 of stationary ($e)"
+else
+    fail "--transient rows and limit" "exit $rc" "$(head -3 "$tmp/tr.csv")" "var x(300) $last, stationary $stat"
+fi
+"$bin" moments --transient --model "$src/examples/building10.model" --grid compact --psd kanai-tajimi:15.6,0.6 \
+    --envelope shinozuka-sato:0.13,0.5 --dt 0.01 --every 50 --t-end 5 --out "$tmp/tb.csv"
+cols=$(head -1 "$tmp/tb.csv" | awk -F, '{ print NF }')
+[ "$cols" -eq $((1 + 2 * dofs + obs)) ] && [ "$(wc -l <"$tmp/tb.csv")" -eq 12 ] &&
+    pass "--transient --model: t, var_x_/var_v_ per DOF, var_x_ per observed ($cols columns)" ||
+    fail "--transient --model columns" "$(head -1 "$tmp/tb.csv")"
+expect_usage "transient with GL" method --transient --method gl --eps 0
+expect_usage "transient linearised" linearize --transient --linearize --eps 0
+expect_usage "transient with a road PSD" psd --transient --psd iso8608:C,20 --eps 0
+expect_usage "transient with --spectrum" spectrum --transient --spectrum continuous --eps 0
+expect_usage "transient shorter than a row" t-end --transient --eps 0 --t-end 0.001 --every 10
+expect_usage "transient undamped" c --transient --eps 0 --c 0 --grid compact-tail
+
 echo "1..$n"
 [ $failed -eq 0 ]

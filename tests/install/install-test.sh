@@ -16,18 +16,20 @@ trap 'rm -rf "$root"' EXIT
 meson install -C "$build" --no-rebuild --quiet --destdir "$root" >/dev/null
 pc=$(find "$root" -name fracdamp.pc | head -n 1)
 [ -n "$pc" ] || { echo "fracdamp.pc was not installed"; exit 1; }
-# The sysroot prefixes the -I/-L paths of the .pc file with the temporary root.
-export PKG_CONFIG_SYSROOT_DIR="$root" PKG_CONFIG_LIBDIR="$(dirname "$pc")"
-unset PKG_CONFIG_PATH
-cflags=$(pkg-config --cflags fracdamp)
-libs=$(pkg-config --libs fracdamp)
-static_libs=$(pkg-config --static --libs fracdamp)
-libdir=$(pkg-config --variable=libdir fracdamp)
-# pkgconf already applies the sysroot to variables.
+# Our .pc file from the temporary root, with its prefix moved there; the
+# packages it requires privately (LAPACKE, BLAS) from the system's.
+prefix=$(sed -n 's/^prefix=//p' "$pc")
+export PKG_CONFIG_PATH="$(dirname "$pc")"
+unset PKG_CONFIG_LIBDIR PKG_CONFIG_SYSROOT_DIR
+pc_args="--define-variable=prefix=$root$prefix"
+cflags=$(pkg-config $pc_args --cflags fracdamp)
+libs=$(pkg-config $pc_args --libs fracdamp)
+static_libs=$(pkg-config $pc_args --static --libs fracdamp)
+libdir=$(pkg-config $pc_args --variable=libdir fracdamp)
 
 # Installed layout: real file (named by the version pkg-config reports),
 # soname link, development link.
-version=$(pkg-config --modversion fracdamp)
+version=$(pkg-config $pc_args --modversion fracdamp)
 [ -f "$libdir/libfracdamp.so.$version" ] && [ -L "$libdir/libfracdamp.so.1" ] &&
     [ -L "$libdir/libfracdamp.so" ] && [ -f "$libdir/libfracdamp.a" ] ||
     { echo "unexpected library layout in $libdir:"; ls -l "$libdir"; exit 1; }

@@ -349,6 +349,228 @@ static void bad_input_gets_a_status(void **state)
     fd_forcing_free(&sp);
 }
 
+static double kt_psd(double w, void *user)
+{
+    const double *p = user; /* level, wg, zg, wf, zf, clough-penzien? */
+    return p[5] > 0.0 ? fd_psd_clough_penzien(w, p[0], p[1], p[2], p[3], p[4])
+                      : fd_psd_kanai_tajimi(w, p[0], p[1], p[2]);
+}
+
+static void lyapunov_equals_the_banks_frequency_response(void **state)
+{
+    (void)state;
+    /* The bank model's stationary covariance (Schur + Sylvester) against
+     * the integral of S |H_bank|^2 (the same model in the frequency domain,
+     * quadrature at 1e-12): measured <= 2e-12 for white noise, the filters
+     * alike; bound 1e-8 (issue 15). A 2-DOF system with two banks and an
+     * observed drift too. Linearised, both paths reach the same fixed point. */
+    const double as[] = {0.3, 0.6}, S0 = 0.05;
+    for (int ia = 0; ia < 2; ++ia)
+        for (int filter = 0; filter < 3; ++filter) {
+            fd_frac *op = NULL;
+            assert_ok(fd_frac_create_maxwell_compact(&op, as[ia], 0.002, 200.0, 1e-8, NULL));
+            fd_duffing *m = NULL;
+            assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
+            fd_moments *mo = NULL;
+            assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+            double prm[6] = {2.0 * S0, 3.0, 0.4, 0.5, 0.7, filter == 2 ? 1.0 : 0.0};
+            if (filter > 0)
+                assert_ok(fd_moments_set_filter(mo, filter == 1 ? FD_MOMENTS_KANAI_TAJIMI
+                                                                : FD_MOMENTS_CLOUGH_PENZIEN,
+                                                prm[1], prm[2], prm[3], prm[4]));
+            assert_ok(fd_moments_stationary_lyapunov(mo, S0));
+            double lx, lv, fx, fv;
+            assert_ok(fd_moments_variances(mo, 1, &lx, &lv));
+            assert_ok(fd_moments_set_operator(mo, FD_MOMENTS_BANK));
+            if (filter == 0)
+                assert_ok(fd_moments_stationary_psd(mo, white_psd, &prm[0], 1e-12));
+            else
+                assert_ok(fd_moments_stationary_psd(mo, kt_psd, prm, 1e-12));
+            assert_ok(fd_moments_variances(mo, 1, &fx, &fv));
+            print_message("# a = %.1f, filter %d: Lyapunov vs frequency domain %+.1e, %+.1e\n",
+                          as[ia], filter, lx / fx - 1.0, lv / fv - 1.0);
+            assert_close(lx, fx, 0.0, 1e-8);
+            assert_close(lv, fv, 0.0, 1e-8);
+            fd_moments_free(&mo);
+            fd_duffing_free(&m);
+            fd_frac_free(&op);
+        }
+    /* Two DOFs, two alphas, a drift observed; and a cubic spring linearised. */
+    fd_frac *op1 = NULL, *op2 = NULL;
+    assert_ok(fd_frac_create_maxwell_compact(&op1, 0.5, 0.005, 100.0, 1e-6, NULL));
+    assert_ok(fd_frac_create_maxwell_compact(&op2, 0.3, 0.005, 100.0, 1e-6, NULL));
+    fd_system *s = NULL;
+    assert_ok(fd_system_create(&s, 2, NULL));
+    assert_ok(fd_system_set_mass(s, 1, 0.5));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, 4.0, 0.0));
+    assert_ok(fd_system_add_spring(s, 1, 0, 2.0, 1.5));
+    assert_ok(fd_system_add_springpot(s, 0, FD_GROUND, 0.3, op1));
+    assert_ok(fd_system_add_springpot(s, 1, 0, 0.2, op2));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_system_add_observed(s, 1, 0));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
+    assert_ok(fd_moments_stationary_lyapunov(mo, S0));
+    double lx[2], lv[2], lo, fx[2], fv[2], fo, S = 2.0 * S0;
+    assert_ok(fd_moments_variances(mo, 2, lx, lv));
+    assert_ok(fd_moments_observed_variances(mo, 1, &lo));
+    assert_ok(fd_moments_set_operator(mo, FD_MOMENTS_BANK));
+    assert_ok(fd_moments_stationary_psd(mo, white_psd, &S, 1e-12));
+    assert_ok(fd_moments_variances(mo, 2, fx, fv));
+    assert_ok(fd_moments_observed_variances(mo, 1, &fo));
+    for (int i = 0; i < 2; ++i) {
+        assert_close(lx[i], fx[i], 0.0, 1e-8);
+        assert_close(lv[i], fv[i], 0.0, 1e-8);
+    }
+    assert_close(lo, fo, 0.0, 1e-8);
+    fd_moments_free(&mo);
+    fd_system_free(&s);
+    fd_frac_free(&op1);
+    fd_frac_free(&op2);
+}
+
+typedef struct rows {
+    double t[8], vx[8], vv[8];
+    size_t n;
+    const double *want; /* times to keep */
+} rows;
+
+static int keep_times(double t, const double *vx, const double *vv, const double *vo, void *user)
+{
+    (void)vo;
+    rows *r = user;
+    for (size_t k = 0; r->want[k] > 0.0; ++k)
+        if (fabs(t - r->want[k]) < 1e-9) {
+            r->t[r->n] = t;
+            r->vx[r->n] = vx[0];
+            r->vv[r->n++] = vv[0];
+        }
+    return 0;
+}
+
+static double step_envelope(double t, void *user)
+{
+    (void)user;
+    return t < 10.0 ? 1.0 : 0.5;
+}
+
+static void transient_variance_matches_an_ensemble(void **state)
+{
+    (void)state;
+    /* From rest under white noise (S0 = 0.05, held over dt = 0.01 steps in
+     * the ensemble: its PSD is white to 1e-3 over the response's band):
+     * var x(t), var v(t) at t = 5, 20, 100 of the compact-tail bank model
+     * against 1000 samples of the same bank, seed 11. The response is
+     * Gaussian, so the estimate's standard error is var sqrt(2 / N);
+     * bound 4 of them, as issue 15 asks. Measured: printed (z-scores).
+     * The covariance is stepped exactly (h = 0.05); with an envelope
+     * g = 1 then 0.5 from t = 10, var falls towards a quarter. */
+    const double a = 0.5, S0 = 0.05, dt = 0.01;
+    const double want[] = {5.0, 20.0, 100.0, 0.0};
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_maxwell_compact(&op, a, dt, 100.0, 1e-6, NULL));
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, op, NULL));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+    rows lr = {.want = want};
+    assert_ok(fd_moments_transient(mo, S0, NULL, NULL, 0.05, 2000, keep_times, &lr));
+    assert_int_equal(lr.n, 3);
+    fd_forcing *white = NULL;
+    assert_ok(fd_forcing_create_white(&white, S0, dt, 11, 0, NULL));
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, m, white, dt, 100.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, 1000));
+    assert_ok(fd_ensemble_set_seed(e, 11));
+    assert_ok(fd_ensemble_set_every(e, 500)); /* rows every 5 s */
+    assert_ok(fd_ensemble_run(e));
+    double t[21], vx[21], vv[21];
+    assert_ok(fd_ensemble_moments(e, 21, t, NULL, vx, NULL, vv));
+    const size_t row_of[3] = {1, 4, 20};
+    for (int k = 0; k < 3; ++k) {
+        const size_t r = row_of[k];
+        assert_close(t[r], want[k], 1e-9, 0.0);
+        const double se_x = lr.vx[k] * sqrt(2.0 / 1000.0), se_v = lr.vv[k] * sqrt(2.0 / 1000.0);
+        const double zx = (vx[r] - lr.vx[k]) / se_x, zv = (vv[r] - lr.vv[k]) / se_v;
+        print_message("# t = %5.1f: var x %.4f (Lyapunov %.4f, z %+.2f), var v %.4f (%.4f, "
+                      "z %+.2f)\n",
+                      t[r], vx[r], lr.vx[k], zx, vv[r], lr.vv[k], zv);
+        assert_true(fabs(zx) < 4.0 && fabs(zv) < 4.0);
+    }
+    /* The envelope: g^2 = 1/4 after t = 10, so the variance heads to a
+     * quarter of the stationary one. */
+    double stat_x, stat_v;
+    assert_ok(fd_moments_stationary_lyapunov(mo, S0));
+    assert_ok(fd_moments_variances(mo, 1, &stat_x, &stat_v));
+    rows env = {.want = want};
+    assert_ok(fd_moments_transient(mo, S0, step_envelope, NULL, 0.05, 2000, keep_times, &env));
+    print_message("# envelope: var x(100) / stationary = %.4f, without %.4f\n",
+                  env.vx[2] / stat_x, lr.vx[2] / stat_x);
+    assert_close(env.vx[2] / stat_x, 0.25, 0.01, 0.0);
+    assert_close(lr.vx[2] / stat_x, 1.0, 0.01, 0.0);
+    fd_ensemble_free(&e);
+    fd_forcing_free(&white);
+    fd_moments_free(&mo);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+}
+
+static int no_rows(double t, const double *vx, const double *vv, const double *vo, void *user)
+{
+    (void)t;
+    (void)vx;
+    (void)vv;
+    (void)vo;
+    (void)user;
+    return 1;
+}
+
+static void lyapunov_bad_input_gets_a_status(void **state)
+{
+    (void)state;
+    fd_frac *gl = NULL, *bank = NULL;
+    assert_ok(fd_frac_create_gl(&gl, 0.5, NULL));
+    assert_ok(fd_frac_create_maxwell_compact(&bank, 0.5, 0.01, 50.0, 1e-4, NULL));
+    fd_duffing *m = NULL, *undamped = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, gl, NULL));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+    assert_status(fd_moments_stationary_lyapunov(mo, 0.1), FD_EBACKEND);
+    assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.1, 10, no_rows, NULL), FD_EBACKEND);
+    fd_moments_free(&mo);
+    assert_ok(fd_duffing_create(&undamped, 0.0, 1.0, 0.0, bank, NULL));
+    assert_ok(fd_moments_create_duffing(&mo, undamped, NULL));
+    assert_status(fd_moments_stationary_lyapunov(mo, 0.1), FD_EDOMAIN); /* c = 0: no stationary state */
+    assert_status(fd_moments_stationary_lyapunov(mo, 0.0), FD_EDOMAIN);
+    assert_status(fd_moments_stationary_lyapunov(mo, NAN), FD_ENOTFINITE);
+    assert_status(fd_moments_stationary_lyapunov(NULL, 0.1), FD_ENULL);
+    assert_status(fd_moments_set_filter(mo, FD_MOMENTS_KANAI_TAJIMI, 0.0, 0.5, 0.0, 0.0),
+                  FD_EDOMAIN);
+    assert_status(fd_moments_set_filter(mo, FD_MOMENTS_CLOUGH_PENZIEN, 1.0, 0.5, 1.0, 0.0),
+                  FD_EDOMAIN);
+    assert_status(fd_moments_set_filter(mo, (fd_moments_filter)9, 1.0, 0.5, 1.0, 0.5),
+                  FD_EDOMAIN);
+    assert_status(fd_moments_set_filter(mo, FD_MOMENTS_KANAI_TAJIMI, NAN, 0.5, 0.0, 0.0),
+                  FD_ENOTFINITE);
+    assert_status(fd_moments_set_filter(NULL, FD_MOMENTS_WHITE, 0, 0, 0, 0), FD_ENULL);
+    assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.0, 10, no_rows, NULL), FD_EDOMAIN);
+    assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.1, 0, no_rows, NULL), FD_ESIZE);
+    assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.1, 10, NULL, NULL), FD_ENULL);
+    fd_moments_free(&mo);
+    fd_duffing *ok = NULL;
+    assert_ok(fd_duffing_create(&ok, 1.0, 1.0, 0.0, bank, NULL));
+    assert_ok(fd_moments_create_duffing(&mo, ok, NULL));
+    assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.1, 10, no_rows, NULL),
+                  FD_ECANCELLED);
+    fd_moments_free(&mo);
+    fd_duffing_free(&ok);
+    fd_duffing_free(&undamped);
+    fd_duffing_free(&m);
+    fd_frac_free(&bank);
+    fd_frac_free(&gl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -358,6 +580,9 @@ int main(void)
         cmocka_unit_test(linearization_reaches_the_closed_fixed_point),
         cmocka_unit_test(paper_sets_linearize),
         cmocka_unit_test(bad_input_gets_a_status),
+        cmocka_unit_test(lyapunov_equals_the_banks_frequency_response),
+        cmocka_unit_test(transient_variance_matches_an_ensemble),
+        cmocka_unit_test(lyapunov_bad_input_gets_a_status),
     };
     return cmocka_run_group_tests_name("moments", tests, NULL, NULL);
 }

@@ -1,0 +1,433 @@
+/* SPDX-License-Identifier: MIT */
+/* The Lyapunov half of moments.h: the bank model as z' = A z + b w, its
+ * stationary covariance (real Schur form and triangular Sylvester solve,
+ * LAPACK) and its covariance from rest (Van Loan's exponential, stepped
+ * exactly). Matrices are column-major, entry (i, j) at [i + N j], as LAPACK
+ * and the BLAS want them, so that neither copies nor allocates. */
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#include "../core/constants.h"
+#include "moments_impl.h"
+
+#define AT(M, N, i, j) (M)[(size_t)(i) + (size_t)(N) * (size_t)(j)]
+
+/* ---- The bank model ---- */
+
+typedef struct bank_model {
+    size_t N;        /* states */
+    size_t filter0;  /* first filter state */
+    double *A, *b;   /* N x N, N */
+} bank_model;
+
+static size_t filter_states(fd_moments_filter f)
+{
+    return f == FD_MOMENTS_WHITE ? 0 : f == FD_MOMENTS_KANAI_TAJIMI ? 2 : 4;
+}
+
+/* States of the model: x, v, every springpot's bank, the filter. */
+static fd_status model_size(const fd_moments *mo, size_t *N)
+{
+    const fd_system *s = mo->sys;
+    size_t total = 2 * s->n;
+    for (size_t e = 0; e < s->elements; ++e) {
+        if (s->element[e].kind != FD_ELEMENT_SPRINGPOT)
+            continue;
+        fd_frac_backend backend = FD_FRAC_GL;
+        fd_frac_get_backend(s->element[e].op, &backend);
+        if (backend != FD_FRAC_MAXWELL)
+            return FD_EBACKEND;
+        size_t n = 0;
+        fd_frac_states(s->element[e].op, &n);
+        total += n;
+    }
+    *N = total + filter_states(mo->filter);
+    return total > 46340 ? FD_ESIZE : FD_OK; /* N^2 must fit a lapack_int */
+}
+
+/* acc[a] -= coef z_j, acc[b] += coef z_j: an element force's column j. */
+static void force_entry(bank_model *m, const fd_system *s, size_t a, size_t b, size_t j,
+                        double coef)
+{
+    AT(m->A, m->N, s->n + a, j) -= coef / s->mass[a];
+    if (b != FD_GROUND)
+        AT(m->A, m->N, s->n + b, j) += coef / s->mass[b];
+}
+
+/* f = coef (z_a - z_b) for states z at `base` (x: 0, v: n). */
+static void deformation_force(bank_model *m, const fd_system *s, size_t a, size_t b,
+                              size_t base, double coef)
+{
+    force_entry(m, s, a, b, base + a, coef);
+    if (b != FD_GROUND)
+        force_entry(m, s, a, b, base + b, -coef);
+}
+
+/* The viscous term a springpot's bank adds: its tail, or for a split bank
+ * the kernel's mass below the lag that its states do not carry,
+ * lag^(1-a)/Gamma(2-a) - sum_j w_j (1 - e^(-r_j lag)) / r_j. */
+static double viscous_term(const fd_frac *op, size_t n, const double *rate, const double *w,
+                           double k_viscous)
+{
+    double lag = 0.0, a = 0.5;
+    fd_frac_maxwell_split_lag(op, &lag);
+    if (!(lag > 0.0))
+        return k_viscous;
+    fd_frac_alpha(op, &a);
+    double carried = 0.0;
+    for (size_t j = 0; j < n; ++j)
+        carried += w[j] * (-expm1(-rate[j] * lag)) / rate[j];
+    return pow(lag, 1.0 - a) / tgamma(2.0 - a) - carried;
+}
+
+static fd_status build_model(fd_moments *mo, bank_model *m)
+{
+    const fd_system *s = mo->sys;
+    const size_t n = s->n, N = m->N;
+    memset(m->A, 0, N * N * sizeof(double));
+    memset(m->b, 0, N * sizeof(double));
+    for (size_t i = 0; i < n; ++i)
+        AT(m->A, N, i, n + i) = 1.0;
+    size_t next = 2 * n;
+    for (size_t e = 0; e < s->elements; ++e) {
+        const fd_element *el = &s->element[e];
+        switch (el->kind) {
+        case FD_ELEMENT_SPRING:
+            deformation_force(m, s, el->a, el->b, 0, mo->spring_k[e]);
+            break;
+        case FD_ELEMENT_DASHPOT:
+            deformation_force(m, s, el->a, el->b, n, el->c);
+            break;
+        case FD_ELEMENT_SPRINGPOT: {
+            size_t nb = 0;
+            fd_frac_states(el->op, &nb);
+            double *rate = fd__alloc_array(&mo->alloc, nb ? nb : 1, 2 * sizeof(double));
+            if (!rate)
+                return FD_ENOMEM;
+            double *w = rate + nb, ke = 0.0, kv = 0.0;
+            if (nb)
+                fd_frac_maxwell_coefficients(el->op, nb, rate, w);
+            fd_frac_maxwell_tails(el->op, &ke, &kv);
+            deformation_force(m, s, el->a, el->b, 0, el->c * ke);
+            deformation_force(m, s, el->a, el->b, n, el->c * viscous_term(el->op, nb, rate, w, kv));
+            for (size_t j = 0; j < nb; ++j) {
+                const size_t u = next + j;
+                force_entry(m, s, el->a, el->b, u, el->c * w[j]);
+                /* u_j' = d' - r_j u_j */
+                AT(m->A, N, u, u) = -rate[j];
+                AT(m->A, N, u, n + el->a) += 1.0;
+                if (el->b != FD_GROUND)
+                    AT(m->A, N, u, n + el->b) -= 1.0;
+            }
+            next += nb;
+            fd__free(&mo->alloc, rate);
+            break;
+        }
+        case FD_ELEMENT_USER:
+            return FD_EBACKEND;
+        }
+    }
+    m->filter0 = next;
+    const double wg = mo->filter_prm[0], zg = mo->filter_prm[1];
+    const double wf = mo->filter_prm[2], zf = mo->filter_prm[3];
+    /* Where the load enters each DOF: p_i / m_i times the filter's output,
+     * a combination of states (or the noise itself). */
+    double out[4] = {0.0, 0.0, 0.0, 0.0};
+    size_t y = next;
+    if (mo->filter == FD_MOMENTS_WHITE) {
+        for (size_t i = 0; i < n; ++i)
+            m->b[n + i] = s->load[i] / s->mass[i];
+        return FD_OK;
+    }
+    /* y'' = -wg^2 y - 2 zg wg y' + w; f_KT = wg^2 y + 2 zg wg y'. */
+    AT(m->A, N, y, y + 1) = 1.0;
+    AT(m->A, N, y + 1, y) = -wg * wg;
+    AT(m->A, N, y + 1, y + 1) = -2.0 * zg * wg;
+    m->b[y + 1] = 1.0;
+    out[0] = wg * wg;
+    out[1] = 2.0 * zg * wg;
+    if (mo->filter == FD_MOMENTS_CLOUGH_PENZIEN) {
+        /* z'' = f_KT - wf^2 z - 2 zf wf z'; the load is z''. */
+        const size_t z = y + 2;
+        AT(m->A, N, z, z + 1) = 1.0;
+        AT(m->A, N, z + 1, y) = out[0];
+        AT(m->A, N, z + 1, y + 1) = out[1];
+        AT(m->A, N, z + 1, z) = -wf * wf;
+        AT(m->A, N, z + 1, z + 1) = -2.0 * zf * wf;
+        out[2] = -wf * wf;
+        out[3] = -2.0 * zf * wf;
+    }
+    for (size_t i = 0; i < n; ++i)
+        for (size_t k = 0; k < filter_states(mo->filter); ++k)
+            AT(m->A, N, n + i, y + k) += s->load[i] / s->mass[i] * out[k];
+    return FD_OK;
+}
+
+/* var of x, v, observed and cubic springs' deformations from P. */
+static void read_variances(const fd_moments *mo, const double *P, size_t N, double *out)
+{
+    const fd_system *s = mo->sys;
+    const size_t n = s->n;
+    for (size_t i = 0; i < n; ++i) {
+        out[i] = AT(P, N, i, i);
+        out[n + i] = AT(P, N, n + i, n + i);
+    }
+    for (size_t o = 0; o < mo->m + mo->cubic; ++o) {
+        size_t a, b;
+        if (o < mo->m) {
+            a = s->observed[2 * o];
+            b = s->observed[2 * o + 1];
+        } else {
+            a = s->element[mo->cubic_el[o - mo->m]].a;
+            b = s->element[mo->cubic_el[o - mo->m]].b;
+        }
+        out[2 * n + o] = b == FD_GROUND ? AT(P, N, a, a)
+                                        : AT(P, N, a, a) + AT(P, N, b, b) - 2.0 * AT(P, N, a, b);
+    }
+}
+
+/* C = alpha op(X) op(Y) + beta C, N x N. */
+static void gemm(size_t N, int tx, int ty, double alpha, const double *X, const double *Y,
+                 double beta, double *C)
+{
+    const int n = (int)N;
+    cblas_dgemm(CblasColMajor, tx ? CblasTrans : CblasNoTrans, ty ? CblasTrans : CblasNoTrans,
+                n, n, n, alpha, X, n, Y, n, beta, C, n);
+}
+
+/* ---- Stationary ---- */
+
+/* Scratch doubles stationary_covariance() needs beyond the model. */
+#define STATIONARY_WORK(N) (4 * (N) * (N) + 3 * (N))
+
+/* P from A P + P A^T + 2 pi S0 b b^T = 0 for the built model m, into P
+ * (N x N); work: STATIONARY_WORK(N) doubles. FD_EDOMAIN unless A is
+ * asymptotically stable. */
+static fd_status stationary_covariance(const bank_model *m, double S0, double *P, double *work)
+{
+    const size_t N = m->N;
+    const lapack_int n = (lapack_int)N;
+    double *U = work, *T = U + N * N, *C = T + N * N, *lwork = C + N * N;
+    double *wr = lwork + N * N, *wi = wr + N, *ub = wi + N;
+    lapack_int sdim = 0;
+    memcpy(T, m->A, N * N * sizeof(double));
+    if (LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, n, T, n, &sdim, wr, wi, U, n, lwork,
+                           (lapack_int)(N * N), NULL) != 0)
+        return FD_EDOMAIN;
+    for (size_t i = 0; i < N; ++i)
+        if (!(wr[i] < 0.0))
+            return FD_EDOMAIN; /* not asymptotically stable: no stationary state */
+    /* C = U^T (-Q) U with Q = 2 pi S0 b b^T: -2 pi S0 (U^T b)(U^T b)^T. */
+    cblas_dgemv(CblasColMajor, CblasTrans, n, n, 1.0, U, n, m->b, 1, 0.0, ub, 1);
+    for (size_t j = 0; j < N; ++j)
+        for (size_t i = 0; i < N; ++i)
+            AT(C, N, i, j) = -2.0 * FD_PI * S0 * ub[i] * ub[j];
+    double scale = 1.0;
+    const lapack_int info =
+        LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'T', 1, n, n, T, n, T, n, C, n, &scale);
+    if (info < 0 || !(scale > 0.0))
+        return FD_EDOMAIN;
+    if (scale != 1.0)
+        for (size_t i = 0; i < N * N; ++i)
+            C[i] /= scale;
+    /* P = U X U^T */
+    gemm(N, 0, 0, 1.0, U, C, 0.0, T);
+    gemm(N, 0, 1, 1.0, T, U, 0.0, P);
+    return FD_OK;
+}
+
+fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out)
+{
+    size_t N = 0;
+    fd_status st = model_size(mo, &N);
+    if (st != FD_OK)
+        return st;
+    double *block = fd__alloc_array(&mo->alloc, 3 * N * N + N + STATIONARY_WORK(N),
+                                    sizeof(double));
+    if (!block)
+        return FD_ENOMEM;
+    bank_model m = {N, 0, block, block + N * N};
+    double *P = m.b + N;
+    st = build_model(mo, &m);
+    if (st == FD_OK)
+        st = stationary_covariance(&m, S0, P, P + N * N);
+    if (st == FD_OK)
+        read_variances(mo, P, N, out);
+    fd__free(&mo->alloc, block);
+    return st;
+}
+
+/* ---- Matrix exponential ---- */
+
+/* e^X in place for an n x n X (column-major), scaling and squaring with
+ * the degree-13 Pade approximant (Higham, SIAM J. Matrix Anal. Appl. 26,
+ * 2005). work: 6 n^2 doubles, ipiv n. */
+static fd_status expm(size_t n, double *X, double *work, lapack_int *ipiv)
+{
+    static const double c[14] = {64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
+                                 1187353796428800.0,  129060195264000.0,   10559470521600.0,
+                                 670442572800.0,      33522128640.0,       1323241920.0,
+                                 40840800.0,          960960.0,            16380.0,
+                                 182.0,               1.0};
+    const size_t nn = n * n;
+    double norm = 0.0; /* the 1-norm */
+    for (size_t j = 0; j < n; ++j) {
+        double col = 0.0;
+        for (size_t i = 0; i < n; ++i)
+            col += fabs(AT(X, n, i, j));
+        norm = fmax(norm, col);
+    }
+    if (!isfinite(norm))
+        return FD_ENOTFINITE;
+    int squarings = 0;
+    if (norm > 5.371920351148152)
+        squarings = (int)ceil(log2(norm / 5.371920351148152));
+    const double shrink = ldexp(1.0, -squarings);
+    for (size_t i = 0; i < nn; ++i)
+        X[i] *= shrink;
+    double *A2 = work, *A4 = A2 + nn, *A6 = A4 + nn, *Uq = A6 + nn, *V = Uq + nn, *tmp = V + nn;
+    gemm(n, 0, 0, 1.0, X, X, 0.0, A2);
+    gemm(n, 0, 0, 1.0, A2, A2, 0.0, A4);
+    gemm(n, 0, 0, 1.0, A4, A2, 0.0, A6);
+    /* U = X [A6 (c13 A6 + c11 A4 + c9 A2) + c7 A6 + c5 A4 + c3 A2 + c1 I],
+     * V = A6 (c12 A6 + c10 A4 + c8 A2) + c6 A6 + c4 A4 + c2 A2 + c0 I. */
+    for (size_t i = 0; i < nn; ++i)
+        tmp[i] = c[13] * A6[i] + c[11] * A4[i] + c[9] * A2[i];
+    gemm(n, 0, 0, 1.0, A6, tmp, 0.0, V);
+    for (size_t i = 0; i < nn; ++i)
+        V[i] += c[7] * A6[i] + c[5] * A4[i] + c[3] * A2[i];
+    for (size_t i = 0; i < n; ++i)
+        AT(V, n, i, i) += c[1];
+    gemm(n, 0, 0, 1.0, X, V, 0.0, Uq);
+    for (size_t i = 0; i < nn; ++i)
+        tmp[i] = c[12] * A6[i] + c[10] * A4[i] + c[8] * A2[i];
+    gemm(n, 0, 0, 1.0, A6, tmp, 0.0, V);
+    for (size_t i = 0; i < nn; ++i)
+        V[i] += c[6] * A6[i] + c[4] * A4[i] + c[2] * A2[i];
+    for (size_t i = 0; i < n; ++i)
+        AT(V, n, i, i) += c[0];
+    /* (V - U) E = (V + U) */
+    for (size_t i = 0; i < nn; ++i) {
+        const double v = V[i], u = Uq[i];
+        tmp[i] = v - u;
+        X[i] = v + u;
+    }
+    const lapack_int info =
+        LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, tmp, (lapack_int)n,
+                           ipiv, X, (lapack_int)n);
+    if (info != 0)
+        return FD_EDOMAIN;
+    for (int k = 0; k < squarings; ++k) {
+        gemm(n, 0, 0, 1.0, X, X, 0.0, tmp);
+        memcpy(X, tmp, nn * sizeof(double));
+    }
+    return FD_OK;
+}
+
+/* ---- From rest ---- */
+
+typedef struct transient_work {
+    size_t N;
+    double *Phi, *Qh, *P, *tmp, *X, *ework, *vars;
+    lapack_int *ipiv;
+} transient_work;
+
+/* Phi = e^(A h) and Qh = int_0^h e^(A s) Q e^(A^T s) ds. (Van Loan's block
+ * exponential would hold e^(-A h), which overflows for the fast bank
+ * states; with the stationary X of A X + X A^T + Q = 0 instead,
+ * Qh = X - Phi X Phi^T exactly, since d/ds e^(As) X e^(A^T s) =
+ * -e^(As) Q e^(A^T s).) */
+static fd_status step_matrices(const bank_model *m, double S0, double h, transient_work *w)
+{
+    const size_t N = m->N, NN = N * N;
+    fd_status st = stationary_covariance(m, S0, w->X, w->ework);
+    if (st != FD_OK)
+        return st;
+    for (size_t i = 0; i < NN; ++i)
+        w->Phi[i] = h * m->A[i];
+    st = expm(N, w->Phi, w->ework, w->ipiv);
+    if (st != FD_OK)
+        return st;
+    gemm(N, 0, 0, 1.0, w->Phi, w->X, 0.0, w->tmp);
+    gemm(N, 0, 1, 1.0, w->tmp, w->Phi, 0.0, w->Qh);
+    for (size_t i = 0; i < NN; ++i)
+        w->Qh[i] = w->X[i] - w->Qh[i];
+    return FD_OK;
+}
+
+static fd_status emit(fd_moments *mo, transient_work *w, double t, fd_moments_row_fn fn,
+                      void *user)
+{
+    read_variances(mo, w->P, w->N, w->vars);
+    const size_t n = mo->n;
+    return fn(t, w->vars, w->vars + n, w->vars + 2 * n, user) ? FD_ECANCELLED : FD_OK;
+}
+
+fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g, void *g_user,
+                               double step, size_t steps, fd_moments_row_fn fn, void *user)
+{
+    if (!moments || !fn)
+        return FD_ENULL;
+    if (!isfinite(S0) || !isfinite(step))
+        return FD_ENOTFINITE;
+    if (!(S0 > 0.0) || !(step > 0.0))
+        return FD_EDOMAIN;
+    if (steps == 0)
+        return FD_ESIZE;
+    fd_moments *mo = moments;
+    mo->computed = 0;
+    if (mo->cubic > 0)
+        return FD_EBACKEND; /* a time-varying k_eq: not yet */
+    for (size_t e = 0; e < mo->sys->elements; ++e)
+        mo->spring_k[e] = mo->sys->element[e].k;
+    size_t N = 0;
+    fd_status st = model_size(mo, &N);
+    if (st != FD_OK)
+        return st;
+    const size_t NN = N * N, ework = 6 * NN + STATIONARY_WORK(N);
+    double *block = fd__alloc_array(&mo->alloc, 6 * NN + N + ework + mo->q, sizeof(double));
+    lapack_int *ipiv = fd__alloc_array(&mo->alloc, N, sizeof *ipiv);
+    if (!block || !ipiv) {
+        fd__free(&mo->alloc, block);
+        fd__free(&mo->alloc, ipiv);
+        return FD_ENOMEM;
+    }
+    bank_model m = {N, 0, block, block + NN};
+    transient_work w = {N, m.b + N, NULL, NULL, NULL, NULL, NULL, NULL, ipiv};
+    w.Qh = w.Phi + NN;
+    w.P = w.Qh + NN;
+    w.tmp = w.P + NN;
+    w.X = w.tmp + NN;
+    w.ework = w.X + NN;
+    w.vars = w.ework + ework;
+    st = build_model(mo, &m);
+    if (st == FD_OK)
+        st = step_matrices(&m, S0, step, &w);
+    memset(w.P, 0, NN * sizeof(double));
+    if (st == FD_OK)
+        st = emit(mo, &w, 0.0, fn, user);
+    for (size_t k = 0; k < steps && st == FD_OK; ++k) {
+        /* P <- Phi P Phi^T + g(t + h/2)^2 Qh */
+        const double gm = g ? g(((double)k + 0.5) * step, g_user) : 1.0;
+        if (!isfinite(gm)) {
+            st = FD_ENOTFINITE;
+            break;
+        }
+        gemm(N, 0, 0, 1.0, w.Phi, w.P, 0.0, w.tmp);
+        gemm(N, 0, 1, 1.0, w.tmp, w.Phi, 0.0, w.P);
+        for (size_t i = 0; i < NN; ++i)
+            w.P[i] += gm * gm * w.Qh[i];
+        st = emit(mo, &w, (double)(k + 1) * step, fn, user);
+    }
+    if (st == FD_OK) {
+        memcpy(mo->result, w.vars, mo->q * sizeof(double));
+        mo->computed = 1;
+        mo->rel_err = 0.0;
+        mo->iterations = 0;
+    }
+    fd__free(&mo->alloc, ipiv);
+    fd__free(&mo->alloc, block);
+    return st;
+}
