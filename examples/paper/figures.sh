@@ -28,6 +28,7 @@ for s in 1 2; do
     tag="e0 = $e, a = $a"
     num() { printf "fig%02d" $((f + $1)); }
     d="$data/set$s"
+    lin() { awk -F, -v c="$1" 'NR == 2 { print $c }' "${d}_linearized.csv"; } # var x | var v
     plot "$(num 0)-displacement-sample.png" "Fig. $((f)): displacement sample ($tag)" "t [s]" "x(t)" \
         "plot [0:$t_end] '${d}_sample_gl.csv' skip 1 every 4 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'GL-Newmark', \
          '${d}_sample_maxwell.csv' skip 1 every 4 using 1:2 with lines lw 1 dt 2 lc rgb '#d62728' title 'Maxwell bank (paper grid)'"
@@ -39,12 +40,16 @@ for s in 1 2; do
         "t [s]" "E[x^2]" \
         "plot [0:$t_end] '${d}_moments_gl.csv' skip 1 every 4 using 1:(\$2**2 + \$3*($ngl - 1.0)/$ngl) with lines lw 2 lc rgb '#1f77b4' title 'GL-Newmark ($ngl samples)', \
          '${d}_moments_maxwell_sub.csv' skip 1 every 4 using 1:(\$2**2 + \$3*($ngl - 1.0)/$ngl) with lines lw 1 dt 2 lc rgb '#ff7f0e' title 'Maxwell bank, the same $ngl samples', \
-         '${d}_moments_maxwell.csv' skip 1 every 4 using 1:(\$2**2 + \$3*($n - 1.0)/$n) with lines lw 1 lc rgb '#d62728' title 'Maxwell bank ($n samples)'"
+         '${d}_moments_maxwell.csv' skip 1 every 4 using 1:(\$2**2 + \$3*($n - 1.0)/$n) with lines lw 1 lc rgb '#d62728' title 'Maxwell bank ($n samples)', \
+         '${d}_transient_linear.csv' skip 1 every 4 using 1:2 with lines lw 1 lc rgb '#2ca02c' title 'linear (e0 = 0) from rest, Lyapunov', \
+         $(lin 2) with lines lw 1 dt 3 lc rgb 'black' title 'statistical linearisation, stationary'"
     plot "$(num 3)-velocity-second-moment.png" "Fig. $((f + 3)): velocity second moment ($tag)" \
         "t [s]" "E[x'^2]" \
         "plot [0:$t_end] '${d}_moments_gl.csv' skip 1 every 4 using 1:(\$4**2 + \$5*($ngl - 1.0)/$ngl) with lines lw 2 lc rgb '#1f77b4' title 'GL-Newmark ($ngl samples)', \
          '${d}_moments_maxwell_sub.csv' skip 1 every 4 using 1:(\$4**2 + \$5*($ngl - 1.0)/$ngl) with lines lw 1 dt 2 lc rgb '#ff7f0e' title 'Maxwell bank, the same $ngl samples', \
-         '${d}_moments_maxwell.csv' skip 1 every 4 using 1:(\$4**2 + \$5*($n - 1.0)/$n) with lines lw 1 lc rgb '#d62728' title 'Maxwell bank ($n samples)'"
+         '${d}_moments_maxwell.csv' skip 1 every 4 using 1:(\$4**2 + \$5*($n - 1.0)/$n) with lines lw 1 lc rgb '#d62728' title 'Maxwell bank ($n samples)', \
+         '${d}_transient_linear.csv' skip 1 every 4 using 1:3 with lines lw 1 lc rgb '#2ca02c' title 'linear (e0 = 0) from rest, Lyapunov', \
+         $(lin 3) with lines lw 1 dt 3 lc rgb 'black' title 'statistical linearisation, stationary'"
     plot "$(num 4)-displacement-pdf.png" "Fig. $((f + 4)): displacement pdf, t >= t_end / 2 ($tag)" "x" "p(x)" \
         "plot '${d}_pdf_gl.csv' skip 1 using 1:2 with points pt 7 ps 0.6 lc rgb '#1f77b4' title 'GL-Newmark', \
          '${d}_pdf_maxwell.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#d62728' title 'Maxwell bank', \

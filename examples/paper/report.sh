@@ -30,7 +30,9 @@ samples are the first $ngl Maxwell samples, phase for phase); dt = 0.002,
 - Maxwell bank: RK4 on the paper's grid (200 steps on y in [0, 0.05], 100 on
   [0.05, 20], n = 300 states), $n samples per set.
 - Maxwell bank, compact: ours, \`--grid compact\` (kernel within 1e-6 of
-  t^-a/Gamma(1-a) on [dt, t_end], 20-27 states), ETD-RK4, $n samples per set.
+  t^-a/Gamma(1-a) on lags [dt, t_end], 20-27 states, the last step
+  integrated exactly: the split bank, docs/accuracy.md), RK4, $n samples
+  per set.
 - GL-Newmark: Grunwald-Letnikov series with the linear-acceleration Newmark
   method (one history sum per step), $ngl samples per set.
 
@@ -63,14 +65,15 @@ as t_end^2, the Maxwell bank's as t_end.
 
 Same samples for both methods (the first $ngl):
 
-| set | E[x^2] GL | paper grid | difference | compact | difference | E[x'^2] GL | paper grid | difference | compact | difference |
-|---|---|---|---|---|---|---|---|---|---|---|
+| set | E[x^2] GL | paper grid | difference | compact | difference | statistical linearisation | difference | E[x'^2] GL | paper grid | difference | compact | difference | statistical linearisation | difference |
+|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|
 MD
 for s in 1 2; do
     gx=$(m2 "$data/set${s}_stats_gl.csv" 1) gv=$(m2 "$data/set${s}_stats_gl.csv" 3)
     mx=$(m2 "$data/set${s}_stats_maxwell_sub.csv" 1) mv=$(m2 "$data/set${s}_stats_maxwell_sub.csv" 3)
     cx=$(m2 "$data/set${s}_stats_compact_sub.csv" 1) cv=$(m2 "$data/set${s}_stats_compact_sub.csv" 3)
-    echo "| $s | $gx | $mx | $(rel "$mx" "$gx") | $cx | $(rel "$cx" "$gx") | $gv | $mv | $(rel "$mv" "$gv") | $cv | $(rel "$cv" "$gv") |"
+    lx=$(fmt "$(col "$data/set${s}_linearized.csv" 2)" %.6f) lv=$(fmt "$(col "$data/set${s}_linearized.csv" 3)" %.6f)
+    echo "| $s | $gx | $mx | $(rel "$mx" "$gx") | $cx | $(rel "$cx" "$gx") | $lx | $(rel "$lx" "$gx") | $gv | $mv | $(rel "$mv" "$gv") | $cv | $(rel "$cv" "$gv") | $lv | $(rel "$lv" "$gv") |"
 done
 cat <<MD
 
@@ -78,6 +81,15 @@ All $n samples, paper grid: E[x^2] = $(m2 "$data/set1_stats_maxwell.csv" 1) (set
 E[x'^2] = $(m2 "$data/set1_stats_maxwell.csv" 3) (set 1), $(m2 "$data/set2_stats_maxwell.csv" 3) (set 2).
 All $n samples, compact bank: E[x^2] = $(m2 "$data/set1_stats_compact.csv" 1) (set 1), $(m2 "$data/set2_stats_compact.csv" 1) (set 2);
 E[x'^2] = $(m2 "$data/set1_stats_compact.csv" 3) (set 1), $(m2 "$data/set2_stats_compact.csv" 3) (set 2).
+
+Statistical linearisation (Gaussian closure, k_eq = w0^2 + 3 e0 E[x^2], over
+the load's 500 harmonics, \`fracdamp moments --linearize\`, no sampling):
+E[x^2] = $(fmt "$(col "$data/set1_linearized.csv" 2)" %.6f) (set 1), $(fmt "$(col "$data/set2_linearized.csv" 2)" %.6f) (set 2) against the compact bank's
+$(rel "$(col "$data/set1_linearized.csv" 2)" "$(m2 "$data/set1_stats_compact.csv" 1)") and $(rel "$(col "$data/set2_linearized.csv" 2)" "$(m2 "$data/set2_stats_compact.csv" 1)"); E[x'^2] $(rel "$(col "$data/set1_linearized.csv" 3)" "$(m2 "$data/set1_stats_compact.csv" 3)") and $(rel "$(col "$data/set2_linearized.csv" 3)" "$(m2 "$data/set2_stats_compact.csv" 3)"),
+in $(fmt "$(cat "$data/set1_linearized.time")" %.3f) s and $(fmt "$(cat "$data/set2_linearized.time")" %.3f) s whole-process. Gaussian closure misses the
+non-Gaussian displacement of the hardening spring (docs/moments.md). The
+second-moment figures add the linear (e0 = 0) variance from rest by the
+Lyapunov equation (green) and the linearised stationary level (dotted).
 
 ## Control: e0 = 0 against the exact linear variances
 

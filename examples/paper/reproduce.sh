@@ -130,6 +130,15 @@ for s in "${sets[@]}"; do
         "$fracdamp" ensemble --alpha "$a" --eps 0 "${common[@]}" "${how[@]}" --samples 4 "${thread_opt[@]}" \
             --every 5 --t-stat "$t_stat" --out "$unused" --stats "$data/set${s}_control_$m.csv"
     done
+    # Without sampling (docs/moments.md): the stationary moments by
+    # statistical linearisation over the load's own harmonics, and the
+    # linear (e0 = 0) covariance from rest by the Lyapunov equation of the
+    # compact bank's model under the white noise the harmonics sample.
+    log "set $s: moments without sampling"
+    run_timed "set${s}_linearized" "$fracdamp" moments --alpha "$a" --eps "$e" "${common[@]}" \
+        --linearize --out "$data/set${s}_linearized.csv"
+    "$fracdamp" moments --alpha "$a" --eps 0 "${common[@]}" --grid compact --transient \
+        --every "$every" --out "$data/set${s}_transient_linear.csv"
     awk -v a="$a" 'BEGIN {
         pi = atan2(0, -1); S0 = 1 / (2 * pi); dw = 0.05
         for (k = 1; k <= 500; k++) {
