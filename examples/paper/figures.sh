@@ -42,6 +42,7 @@ for s in 1 2; do
          '${d}_moments_maxwell_sub.csv' skip 1 every 4 using 1:(\$2**2 + \$3*($ngl - 1.0)/$ngl) with lines lw 1 dt 2 lc rgb '#ff7f0e' title 'Maxwell bank, the same $ngl samples', \
          '${d}_moments_maxwell.csv' skip 1 every 4 using 1:(\$2**2 + \$3*($n - 1.0)/$n) with lines lw 1 lc rgb '#d62728' title 'Maxwell bank ($n samples)', \
          '${d}_transient_linear.csv' skip 1 every 4 using 1:2 with lines lw 1 lc rgb '#2ca02c' title 'linear (e0 = 0) from rest, Lyapunov', \
+         '${d}_transient_linearized.csv' skip 1 using 1:2 with lines lw 1.5 lc rgb 'black' title 'statistical linearisation from rest', \
          $(lin 2) with lines lw 1 dt 3 lc rgb 'black' title 'statistical linearisation, stationary'"
     plot "$(num 3)-velocity-second-moment.png" "Fig. $((f + 3)): velocity second moment ($tag)" \
         "t [s]" "E[x'^2]" \
@@ -49,6 +50,7 @@ for s in 1 2; do
          '${d}_moments_maxwell_sub.csv' skip 1 every 4 using 1:(\$4**2 + \$5*($ngl - 1.0)/$ngl) with lines lw 1 dt 2 lc rgb '#ff7f0e' title 'Maxwell bank, the same $ngl samples', \
          '${d}_moments_maxwell.csv' skip 1 every 4 using 1:(\$4**2 + \$5*($n - 1.0)/$n) with lines lw 1 lc rgb '#d62728' title 'Maxwell bank ($n samples)', \
          '${d}_transient_linear.csv' skip 1 every 4 using 1:3 with lines lw 1 lc rgb '#2ca02c' title 'linear (e0 = 0) from rest, Lyapunov', \
+         '${d}_transient_linearized.csv' skip 1 using 1:3 with lines lw 1.5 lc rgb 'black' title 'statistical linearisation from rest', \
          $(lin 3) with lines lw 1 dt 3 lc rgb 'black' title 'statistical linearisation, stationary'"
     plot "$(num 4)-displacement-pdf.png" "Fig. $((f + 4)): displacement pdf, t >= t_end / 2 ($tag)" "x" "p(x)" \
         "plot '${d}_pdf_gl.csv' skip 1 using 1:2 with points pt 7 ps 0.6 lc rgb '#1f77b4' title 'GL-Newmark', \

@@ -89,7 +89,8 @@ $(rel "$(col "$data/set1_linearized.csv" 2)" "$(m2 "$data/set1_stats_compact.csv
 in $(fmt "$(cat "$data/set1_linearized.time")" %.3f) s and $(fmt "$(cat "$data/set2_linearized.time")" %.3f) s whole-process. Gaussian closure misses the
 non-Gaussian displacement of the hardening spring (docs/moments.md). The
 second-moment figures add the linear (e0 = 0) variance from rest by the
-Lyapunov equation (green) and the linearised stationary level (dotted).
+Lyapunov equation (green), the linearised one from rest (black: k_eq
+following E[x^2](t)) and its stationary level (dotted).
 
 ## Control: e0 = 0 against the exact linear variances
 

@@ -139,6 +139,10 @@ for s in "${sets[@]}"; do
         --linearize --out "$data/set${s}_linearized.csv"
     "$fracdamp" moments --alpha "$a" --eps 0 "${common[@]}" --grid compact --transient \
         --every "$every" --out "$data/set${s}_transient_linear.csv"
+    # Linearised from rest, k_eq following E[x^2](t): rows every 0.1 s (the
+    # covariance step; halving it moves var x by 5e-4 at t = 5).
+    "$fracdamp" moments --alpha "$a" --eps "$e" "${common[@]}" --grid compact --transient \
+        --linearize --every 50 --out "$data/set${s}_transient_linearized.csv"
     awk -v a="$a" 'BEGIN {
         pi = atan2(0, -1); S0 = 1 / (2 * pi); dw = 0.05
         for (k = 1; k <= 500; k++) {

@@ -162,12 +162,16 @@ FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
  * stepped exactly from one output to the next (h = `step`), the matrix
  * exponential and the load's integral from one Van Loan exponential, with
  * g taken at each step's midpoint (error O(h^2) in g); `g` NULL means
- * g = 1. Calls `fn` at t = 0, h, 2 h, ..., steps h. Linear models only
- * (cubic springs: FD_EBACKEND). Afterwards fd_moments_variances() reads the
- * last row.
+ * g = 1. Calls `fn` at t = 0, h, 2 h, ..., steps h. Cubic springs need
+ * fd_moments_set_linearization(): their k_eq = k + 3 e3 E[d^2](t) follows
+ * the covariance, each step taken with k_eq at its start and again at the
+ * mean of start and prediction (second order in h). Afterwards
+ * fd_moments_variances() reads the last row.
  * @return FD_OK; FD_ENULL (moments or fn); FD_ENOTFINITE; FD_EDOMAIN
- *         (S0 <= 0, step <= 0); FD_ESIZE (steps == 0); FD_EBACKEND;
- *         FD_ECANCELLED (fn returned non-zero); FD_ENOMEM.
+ *         (S0 <= 0, step <= 0, or a model that is not asymptotically
+ *         stable); FD_ESIZE (steps == 0); FD_EBACKEND (a GL springpot;
+ *         cubic springs without linearisation); FD_ECANCELLED (fn
+ *         returned non-zero); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
                                       void *g_user, double step, size_t steps,

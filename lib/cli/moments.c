@@ -46,7 +46,8 @@ static void moments_help(FILE *to)
                 "               (--every), by the Lyapunov equation of the --grid bank's ODE\n"
                 "               model under white noise (--S0), through a --psd\n"
                 "               kanai-tajimi or clough-penzien filter and --envelope if given;\n"
-                "               linear models only. CSV 't,var_x,var_v' (with --model\n"
+                "               cubic springs (--linearize) with k_eq following E[d^2](t).\n"
+                "               CSV 't,var_x,var_v' (with --model\n"
                 "               't,var_x_A,var_v_A,...' per DOF, then 'var_x_O' per observed)\n",
             MAX_ITER);
     cli_run_help(to);
@@ -107,9 +108,6 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
     if (mo->transient && (mo->spectrum_given || strcmp(mo->op, "exact") != 0))
         return cli_usage_error(CMD, mo->spectrum_given ? "spectrum" : "operator",
                                "does not apply with --transient (the bank model, white noise)");
-    if (mo->transient && mo->linearize)
-        return cli_usage_error(CMD, "linearize", "--transient is for linear models (a "
-                                                 "time-varying linearisation is not there yet)");
     return CLI_EXIT_OK;
 }
 

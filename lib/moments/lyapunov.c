@@ -365,6 +365,35 @@ static fd_status emit(fd_moments *mo, transient_work *w, double t, fd_moments_ro
     return fn(t, w->vars, w->vars + n, w->vars + 2 * n, user) ? FD_ECANCELLED : FD_OK;
 }
 
+/* k_eq = k + 3 e3 E[d^2] of every cubic spring from the covariance P. */
+static void equivalent_springs(fd_moments *mo, const double *P, size_t N, double *vars)
+{
+    read_variances(mo, P, N, vars);
+    const size_t base = 2 * mo->n + mo->m;
+    for (size_t c = 0; c < mo->cubic; ++c) {
+        const fd_element *el = &mo->sys->element[mo->cubic_el[c]];
+        const double k = el->k + 3.0 * el->e3 * vars[base + c];
+        mo->spring_k[mo->cubic_el[c]] = k > 0.0 ? k : 0.0;
+    }
+}
+
+/* Phi and Qh for the springs as they are now. */
+static fd_status rebuild(fd_moments *mo, bank_model *m, double S0, double h, transient_work *w)
+{
+    fd_status st = build_model(mo, m);
+    return st == FD_OK ? step_matrices(m, S0, h, w) : st;
+}
+
+/* P_out = Phi P Phi^T + g^2 Qh. */
+static void advance(const transient_work *w, double g, const double *P, double *P_out)
+{
+    const size_t N = w->N, NN = N * N;
+    gemm(N, 0, 0, 1.0, w->Phi, P, 0.0, w->tmp);
+    gemm(N, 0, 1, 1.0, w->tmp, w->Phi, 0.0, P_out);
+    for (size_t i = 0; i < NN; ++i)
+        P_out[i] += g * g * w->Qh[i];
+}
+
 fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g, void *g_user,
                                double step, size_t steps, fd_moments_row_fn fn, void *user)
 {
@@ -378,8 +407,8 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
         return FD_ESIZE;
     fd_moments *mo = moments;
     mo->computed = 0;
-    if (mo->cubic > 0)
-        return FD_EBACKEND; /* a time-varying k_eq: not yet */
+    if (mo->cubic > 0 && mo->lin_max == 0)
+        return FD_EBACKEND;
     for (size_t e = 0; e < mo->sys->elements; ++e)
         mo->spring_k[e] = mo->sys->element[e].k;
     size_t N = 0;
@@ -387,7 +416,7 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
     if (st != FD_OK)
         return st;
     const size_t NN = N * N, ework = 6 * NN + STATIONARY_WORK(N);
-    double *block = fd__alloc_array(&mo->alloc, 6 * NN + N + ework + mo->q, sizeof(double));
+    double *block = fd__alloc_array(&mo->alloc, 7 * NN + N + ework + mo->q, sizeof(double));
     lapack_int *ipiv = fd__alloc_array(&mo->alloc, N, sizeof *ipiv);
     if (!block || !ipiv) {
         fd__free(&mo->alloc, block);
@@ -402,23 +431,35 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
     w.X = w.tmp + NN;
     w.ework = w.X + NN;
     w.vars = w.ework + ework;
-    st = build_model(mo, &m);
-    if (st == FD_OK)
-        st = step_matrices(&m, S0, step, &w);
+    double *predicted = w.vars + mo->q;
     memset(w.P, 0, NN * sizeof(double));
+    /* Cubic springs: k_eq follows E[d^2](t). Each step is taken with k_eq
+     * at its start (predictor), then again with k_eq at the mean of the
+     * start and the prediction (corrector): second order in h. */
+    st = rebuild(mo, &m, S0, step, &w);
     if (st == FD_OK)
         st = emit(mo, &w, 0.0, fn, user);
     for (size_t k = 0; k < steps && st == FD_OK; ++k) {
-        /* P <- Phi P Phi^T + g(t + h/2)^2 Qh */
         const double gm = g ? g(((double)k + 0.5) * step, g_user) : 1.0;
         if (!isfinite(gm)) {
             st = FD_ENOTFINITE;
             break;
         }
-        gemm(N, 0, 0, 1.0, w.Phi, w.P, 0.0, w.tmp);
-        gemm(N, 0, 1, 1.0, w.tmp, w.Phi, 0.0, w.P);
-        for (size_t i = 0; i < NN; ++i)
-            w.P[i] += gm * gm * w.Qh[i];
+        if (mo->cubic > 0) {
+            equivalent_springs(mo, w.P, N, w.vars);
+            st = rebuild(mo, &m, S0, step, &w);
+            if (st != FD_OK)
+                break;
+            advance(&w, gm, w.P, predicted);
+            for (size_t i = 0; i < NN; ++i)
+                predicted[i] = 0.5 * (predicted[i] + w.P[i]);
+            equivalent_springs(mo, predicted, N, w.vars);
+            st = rebuild(mo, &m, S0, step, &w);
+            if (st != FD_OK)
+                break;
+        }
+        advance(&w, gm, w.P, predicted);
+        memcpy(w.P, predicted, NN * sizeof(double));
         st = emit(mo, &w, (double)(k + 1) * step, fn, user);
     }
     if (st == FD_OK) {

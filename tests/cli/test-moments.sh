@@ -137,7 +137,7 @@ cols=$(head -1 "$tmp/tb.csv" | awk -F, '{ print NF }')
     pass "--transient --model: t, var_x_/var_v_ per DOF, var_x_ per observed ($cols columns)" ||
     fail "--transient --model columns" "$(head -1 "$tmp/tb.csv")"
 expect_usage "transient with GL" method --transient --method gl --eps 0
-expect_usage "transient linearised" linearize --transient --linearize --eps 0
+expect_usage "transient cubic without --linearize" linearize --transient --eps 2
 expect_usage "transient with a road PSD" psd --transient --psd iso8608:C,20 --eps 0
 expect_usage "transient with --spectrum" spectrum --transient --spectrum continuous --eps 0
 expect_usage "transient shorter than a row" t-end --transient --eps 0 --t-end 0.001 --every 10

@@ -516,6 +516,62 @@ static void transient_variance_matches_an_ensemble(void **state)
     fd_frac_free(&op);
 }
 
+typedef struct last_row {
+    double t, vx, vv, at5_x;
+} last_row;
+
+static int keep_last(double t, const double *vx, const double *vv, const double *vo, void *user)
+{
+    (void)vo;
+    last_row *r = user;
+    r->t = t;
+    r->vx = vx[0];
+    r->vv = vv[0];
+    if (fabs(t - 5.0) < 1e-9)
+        r->at5_x = vx[0];
+    return 0;
+}
+
+static void linearized_transient_reaches_the_linearized_stationary_state(void **state)
+{
+    (void)state;
+    /* The paper's set 1 (a = 0.3, e0 = 2) on a compact-tail bank under
+     * white noise: k_eq(t) follows E[x^2](t) from rest and the variances
+     * settle on the stationary fixed point of the same model (measured
+     * -7.4e-8 / -1.3e-8 at t = 200, the power-law tail; bound 1e-5). The
+     * predictor-corrector's step error: var x(5) moves 5.3e-4, then 1.6e-4
+     * as h halves from 0.1 to 0.025, order 1.68 (second order, blunted by
+     * the non-smooth start from rest); bound 1.4. */
+    const double S0 = 1.0 / (2.0 * PI);
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_maxwell_compact(&op, 0.3, 0.002, 200.0, 1e-6, NULL));
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 2.0, op, NULL));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create_duffing(&mo, m, NULL));
+    last_row coarse = {0}, fine = {0}, finer = {0};
+    assert_status(fd_moments_transient(mo, S0, NULL, NULL, 0.1, 2000, keep_last, &coarse),
+                  FD_EBACKEND);
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
+    assert_ok(fd_moments_transient(mo, S0, NULL, NULL, 0.1, 2000, keep_last, &coarse));
+    assert_ok(fd_moments_transient(mo, S0, NULL, NULL, 0.05, 100, keep_last, &fine));
+    assert_ok(fd_moments_transient(mo, S0, NULL, NULL, 0.025, 200, keep_last, &finer));
+    assert_ok(fd_moments_stationary_lyapunov(mo, S0));
+    double sx, sv;
+    assert_ok(fd_moments_variances(mo, 1, &sx, &sv));
+    const double d1 = fabs(coarse.at5_x - fine.at5_x), d2 = fabs(fine.at5_x - finer.at5_x);
+    print_message("# linearised from rest: var x(200) %+.1e, var v(200) %+.1e of stationary; "
+                  "var x(5) changes %.1e, %.1e (h 0.1 -> 0.05 -> 0.025): order %.2f\n",
+                  coarse.vx / sx - 1.0, coarse.vv / sv - 1.0, d1 / finer.at5_x,
+                  d2 / finer.at5_x, log2(d1 / d2));
+    assert_close(coarse.vx, sx, 0.0, 1e-5);
+    assert_close(coarse.vv, sv, 0.0, 1e-5);
+    assert_true(log2(d1 / d2) > 1.4);
+    fd_moments_free(&mo);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+}
+
 static int no_rows(double t, const double *vx, const double *vv, const double *vo, void *user)
 {
     (void)t;
@@ -583,6 +639,7 @@ int main(void)
         cmocka_unit_test(lyapunov_equals_the_banks_frequency_response),
         cmocka_unit_test(transient_variance_matches_an_ensemble),
         cmocka_unit_test(lyapunov_bad_input_gets_a_status),
+        cmocka_unit_test(linearized_transient_reaches_the_linearized_stationary_state),
     };
     return cmocka_run_group_tests_name("moments", tests, NULL, NULL);
 }
