@@ -31,6 +31,7 @@ fd_sources = files(
   'frac/split.c',
   'model/duffing.c',
   'model/system.c',
+  'moments/closure.c',
   'moments/lyapunov.c',
   'moments/moments.c',
   'moments/quadrature.c',

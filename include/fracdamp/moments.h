@@ -19,8 +19,11 @@
  * the bank's share of a simulation's error can be seen apart.
  *
  * Cubic springs k d + e3 d^3 are replaced by their Gaussian statistical
- * linearisation k_eq = k + 3 e3 E[d^2] (Roberts & Spanos), iterated to a
- * fixed point; the result is the equivalent linear system's variances.
+ * linearisation k_eq = k + 3 e3 E[d^2] (Roberts & Spanos), and user
+ * elements f(d, d') by k_eq = E[df/dd], c_eq = E[df/dd'] over the Gaussian
+ * (d, d') (a 16 x 16 Gauss-Hermite rule on their callback's slopes),
+ * iterated to a fixed point; the result is the equivalent linear system's
+ * variances.
  *
  * Handles are independent; a const handle may be read concurrently.
  */
@@ -65,8 +68,9 @@ typedef int (*fd_moments_row_fn)(double t, const double *var_x, const double *va
 
 /**
  * Calculator for a system, borrowed: it must outlive the calculator and not
- * change while it computes. User elements are not supported.
- * @return FD_OK; FD_ENULL; FD_EBACKEND (a user element); FD_ENOMEM.
+ * change while it computes. User elements are linearised (their callbacks
+ * are called from the computing thread, with t = 0 for stationary moments).
+ * @return FD_OK; FD_ENULL; FD_ENOMEM.
  */
 FD_API fd_status fd_moments_create(fd_moments **out, const fd_system *system,
                                    const fd_allocator *alloc);
@@ -90,12 +94,13 @@ FD_API void fd_moments_free(fd_moments **moments);
 FD_API fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operator op);
 
 /**
- * Allow the statistical linearisation of cubic springs: iterate until the
- * relative change of every spring's E[d^2] is <= tol (> 0), at most
- * max_iter (>= 1) times (default: not allowed, and a model with e3 != 0
- * gives FD_EBACKEND). The iteration is k_eq <- k + 3 e3 E[d^2](k_eq),
- * relaxed (halved steps) when a step would make some k_eq < 0 or the change
- * grow. max_iter = 0 turns the linearisation off again.
+ * Allow the statistical linearisation of cubic springs and user elements:
+ * iterate until the relative change of every linearised element's E[d^2]
+ * (and a user element's E[d'^2]) is <= tol (> 0), at most max_iter (>= 1)
+ * times (default: not allowed, and a model with e3 != 0 or a user element
+ * gives FD_EBACKEND). The iteration is relaxed on the variances (halved
+ * steps while the change grows); a softening spring's k_eq is kept >= 0.
+ * max_iter = 0 turns the linearisation off again.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (tol <= 0 or >= 1).
  */
 FD_API fd_status fd_moments_set_linearization(fd_moments *moments, double tol,
@@ -106,9 +111,11 @@ FD_API fd_status fd_moments_set_linearization(fd_moments *moments, double tol,
  * fd_forcing_create_spectral or fd_forcing_create_spectral_psd; a modulated
  * one counts as the load it modulates): sum_k S(w_k) dw |Q(w_k)|^2.
  * @return FD_OK; FD_ENULL; FD_EBACKEND (not a spectral load, or cubic
- *         springs without linearisation allowed); FD_EDOMAIN (the system
- *         is singular at a harmonic, e.g. no stiffness: var x infinite);
- *         FD_ENOCONVERGE (linearisation: no fixed point within max_iter);
+ *         springs or user elements without linearisation allowed);
+ *         FD_EDOMAIN (the system is singular at a harmonic, e.g. no
+ *         stiffness: var x infinite); FD_ENOCONVERGE (linearisation: no
+ *         fixed point within max_iter); FD_ECANCELLED, FD_ENOTFINITE (a
+ *         user element's callback stopped or gave a non-finite slope);
  *         FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *load);

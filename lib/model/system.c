@@ -355,8 +355,8 @@ static int solve_complex(double complex *Z, double complex *x, size_t n)
     return 1;
 }
 
-int fd__system_solve(const fd_system *s, double omega, int exact, const double *spring_k,
-                     double complex *Z, double complex *x)
+int fd__system_solve(const fd_system *s, double omega, int exact, const double *elem_k,
+                     const double *elem_c, double complex *Z, double complex *x)
 {
     const size_t n = s->n;
     for (size_t i = 0; i < n * n; ++i)
@@ -369,9 +369,11 @@ int fd__system_solve(const fd_system *s, double omega, int exact, const double *
         const fd_element *el = &s->element[e];
         double complex k = 0.0;
         if (el->kind == FD_ELEMENT_SPRING)
-            k = spring_k ? spring_k[e] : el->k;
+            k = elem_k ? elem_k[e] : el->k;
         else if (el->kind == FD_ELEMENT_DASHPOT)
             k = I * (omega * el->c);
+        else if (el->kind == FD_ELEMENT_USER)
+            k = elem_k[e] + I * (omega * elem_c[e]);
         else
             k = el->c * springpot_response(el, omega, exact);
         stamp(Z, n, el->a, el->b, k);
@@ -405,7 +407,7 @@ fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t
     if (!Z)
         return FD_ENOMEM;
     double complex *x = Z + n * n;
-    const int ok = fd__system_solve(s, omega, exact, NULL, Z, x);
+    const int ok = fd__system_solve(s, omega, exact, NULL, NULL, Z, x);
     if (ok)
         for (size_t i = 0; i < n; ++i) {
             re[i] = creal(x[i]);

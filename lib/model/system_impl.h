@@ -72,12 +72,12 @@ fd_status fd__system_from_duffing(const fd_duffing *model, const fd_alloc_fns *f
                                   fd_system **out);
 
 /* X = Z(omega)^-1 p, Z = -omega^2 M + sum_e B_e k_e(omega): springs with
- * their linear k (or spring_k[e], indexed by element, if not NULL: an
+ * their linear k (or elem_k[e], indexed by element, if not NULL: an
  * equivalent linearisation), dashpots i omega c, springpots c (i omega)^a
- * (exact) or their bank's response. User elements must be absent (the
- * caller checks). Z: n x n work, x: n outputs. 0 if Z is singular or X is
- * not finite. */
-int fd__system_solve(const fd_system *s, double omega, int exact, const double *spring_k,
-                     _Complex double *Z, _Complex double *x);
+ * (exact) or their bank's response, user elements elem_k[e] + i omega
+ * elem_c[e] (both arrays needed then). Z: n x n work, x: n outputs. 0 if
+ * Z is singular or X is not finite. */
+int fd__system_solve(const fd_system *s, double omega, int exact, const double *elem_k,
+                     const double *elem_c, _Complex double *Z, _Complex double *x);
 
 #endif /* FD_SYSTEM_IMPL_H */

@@ -95,7 +95,11 @@ static fd_status build_model(fd_moments *mo, bank_model *m)
         const fd_element *el = &s->element[e];
         switch (el->kind) {
         case FD_ELEMENT_SPRING:
-            deformation_force(m, s, el->a, el->b, 0, mo->spring_k[e]);
+            deformation_force(m, s, el->a, el->b, 0, mo->elem_k[e]);
+            break;
+        case FD_ELEMENT_USER: /* its equivalent linear element */
+            deformation_force(m, s, el->a, el->b, 0, mo->elem_k[e]);
+            deformation_force(m, s, el->a, el->b, n, mo->elem_c[e]);
             break;
         case FD_ELEMENT_DASHPOT:
             deformation_force(m, s, el->a, el->b, n, el->c);
@@ -125,8 +129,6 @@ static fd_status build_model(fd_moments *mo, bank_model *m)
             fd__free(&mo->alloc, rate);
             break;
         }
-        case FD_ELEMENT_USER:
-            return FD_EBACKEND;
         }
     }
     m->filter0 = next;
@@ -165,8 +167,11 @@ static fd_status build_model(fd_moments *mo, bank_model *m)
     return FD_OK;
 }
 
-/* var of x, v, observed and cubic springs' deformations from P. */
-static void read_variances(const fd_moments *mo, const double *P, size_t N, double *out)
+/* var of x, v, observed and (var d, var d') of the linearised elements
+ * from P; with cov not NULL, also cov(d, d') of each linearised element
+ * (3 per element: var d, var d', cov, the closure's input). */
+static void read_variances(const fd_moments *mo, const double *P, size_t N, double *out,
+                           double *closure_in)
 {
     const fd_system *s = mo->sys;
     const size_t n = s->n;
@@ -174,18 +179,27 @@ static void read_variances(const fd_moments *mo, const double *P, size_t N, doub
         out[i] = AT(P, N, i, i);
         out[n + i] = AT(P, N, n + i, n + i);
     }
-    for (size_t o = 0; o < mo->m + mo->cubic; ++o) {
-        size_t a, b;
-        if (o < mo->m) {
-            a = s->observed[2 * o];
-            b = s->observed[2 * o + 1];
-        } else {
-            a = s->element[mo->cubic_el[o - mo->m]].a;
-            b = s->element[mo->cubic_el[o - mo->m]].b;
-        }
-        out[2 * n + o] = b == FD_GROUND ? AT(P, N, a, a)
-                                        : AT(P, N, a, a) + AT(P, N, b, b) - 2.0 * AT(P, N, a, b);
+    /* cov(z_a - z_b, z_c - z_d) for state blocks p (a, b) and q (c, d). */
+#define COV(pa, pb, qa, qb)                                                         \
+    (AT(P, N, pa, qa) - ((pb) == SIZE_MAX ? 0.0 : AT(P, N, pb, qa)) -                 \
+     ((qb) == SIZE_MAX ? 0.0 : AT(P, N, pa, qb)) +                                    \
+     ((pb) == SIZE_MAX || (qb) == SIZE_MAX ? 0.0 : AT(P, N, pb, qb)))
+    for (size_t o = 0; o < mo->m; ++o) {
+        const size_t a = s->observed[2 * o], b = s->observed[2 * o + 1];
+        out[2 * n + o] = COV(a, b, a, b);
     }
+    for (size_t c = 0; c < mo->nonlinear; ++c) {
+        const fd_element *el = &s->element[mo->nl_el[c]];
+        const size_t a = el->a, b = el->b, va = n + a, vb = b == FD_GROUND ? SIZE_MAX : n + b;
+        out[2 * n + mo->m + 2 * c] = COV(a, b, a, b);
+        out[2 * n + mo->m + 2 * c + 1] = COV(va, vb, va, vb);
+        if (closure_in) {
+            closure_in[3 * c] = out[2 * n + mo->m + 2 * c];
+            closure_in[3 * c + 1] = out[2 * n + mo->m + 2 * c + 1];
+            closure_in[3 * c + 2] = COV(a, b, va, vb);
+        }
+    }
+#undef COV
 }
 
 /* C = alpha op(X) op(Y) + beta C, N x N. */
@@ -254,7 +268,7 @@ fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out)
     if (st == FD_OK)
         st = stationary_covariance(&m, S0, P, P + N * N);
     if (st == FD_OK)
-        read_variances(mo, P, N, out);
+        read_variances(mo, P, N, out, NULL);
     fd__free(&mo->alloc, block);
     return st;
 }
@@ -360,21 +374,17 @@ static fd_status step_matrices(const bank_model *m, double S0, double h, transie
 static fd_status emit(fd_moments *mo, transient_work *w, double t, fd_moments_row_fn fn,
                       void *user)
 {
-    read_variances(mo, w->P, w->N, w->vars);
+    read_variances(mo, w->P, w->N, w->vars, NULL);
     const size_t n = mo->n;
     return fn(t, w->vars, w->vars + n, w->vars + 2 * n, user) ? FD_ECANCELLED : FD_OK;
 }
 
-/* k_eq = k + 3 e3 E[d^2] of every cubic spring from the covariance P. */
-static void equivalent_springs(fd_moments *mo, const double *P, size_t N, double *vars)
+/* The equivalent elements for the covariance P at time t. */
+static fd_status equivalent_elements(fd_moments *mo, const double *P, size_t N, double t,
+                                     double *vars)
 {
-    read_variances(mo, P, N, vars);
-    const size_t base = 2 * mo->n + mo->m;
-    for (size_t c = 0; c < mo->cubic; ++c) {
-        const fd_element *el = &mo->sys->element[mo->cubic_el[c]];
-        const double k = el->k + 3.0 * el->e3 * vars[base + c];
-        mo->spring_k[mo->cubic_el[c]] = k > 0.0 ? k : 0.0;
-    }
+    read_variances(mo, P, N, vars, mo->e2);
+    return fd__closure(mo, mo->e2, t);
 }
 
 /* Phi and Qh for the springs as they are now. */
@@ -407,10 +417,8 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
         return FD_ESIZE;
     fd_moments *mo = moments;
     mo->computed = 0;
-    if (mo->cubic > 0 && mo->lin_max == 0)
+    if (mo->nonlinear > 0 && mo->lin_max == 0)
         return FD_EBACKEND;
-    for (size_t e = 0; e < mo->sys->elements; ++e)
-        mo->spring_k[e] = mo->sys->element[e].k;
     size_t N = 0;
     fd_status st = model_size(mo, &N);
     if (st != FD_OK)
@@ -433,10 +441,16 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
     w.vars = w.ework + ework;
     double *predicted = w.vars + mo->q;
     memset(w.P, 0, NN * sizeof(double));
-    /* Cubic springs: k_eq follows E[d^2](t). Each step is taken with k_eq
+    for (size_t e = 0; e < mo->sys->elements; ++e) {
+        mo->elem_k[e] = mo->sys->element[e].k;
+        mo->elem_c[e] = 0.0;
+    }
+    st = equivalent_elements(mo, w.P, N, 0.0, w.vars); /* the slopes at rest */
+    /* Linearised elements follow the covariance. Each step is taken with k_eq
      * at its start (predictor), then again with k_eq at the mean of the
      * start and the prediction (corrector): second order in h. */
-    st = rebuild(mo, &m, S0, step, &w);
+    if (st == FD_OK)
+        st = rebuild(mo, &m, S0, step, &w);
     if (st == FD_OK)
         st = emit(mo, &w, 0.0, fn, user);
     for (size_t k = 0; k < steps && st == FD_OK; ++k) {
@@ -445,16 +459,19 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
             st = FD_ENOTFINITE;
             break;
         }
-        if (mo->cubic > 0) {
-            equivalent_springs(mo, w.P, N, w.vars);
-            st = rebuild(mo, &m, S0, step, &w);
+        if (mo->nonlinear > 0) {
+            const double t0 = (double)k * step;
+            st = equivalent_elements(mo, w.P, N, t0, w.vars);
+            if (st == FD_OK)
+                st = rebuild(mo, &m, S0, step, &w);
             if (st != FD_OK)
                 break;
             advance(&w, gm, w.P, predicted);
             for (size_t i = 0; i < NN; ++i)
                 predicted[i] = 0.5 * (predicted[i] + w.P[i]);
-            equivalent_springs(mo, predicted, N, w.vars);
-            st = rebuild(mo, &m, S0, step, &w);
+            st = equivalent_elements(mo, predicted, N, t0 + 0.5 * step, w.vars);
+            if (st == FD_OK)
+                st = rebuild(mo, &m, S0, step, &w);
             if (st != FD_OK)
                 break;
         }

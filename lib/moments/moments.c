@@ -15,12 +15,15 @@
 
 #define QUAD_INTERVALS 4000
 
+/* Linearised: a cubic spring, or any user element. */
+static int is_nonlinear(const fd_element *el)
+{
+    return (el->kind == FD_ELEMENT_SPRING && el->e3 != 0.0) || el->kind == FD_ELEMENT_USER;
+}
+
 static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *own,
                              const fd_alloc_fns *fns)
 {
-    for (size_t e = 0; e < sys->elements; ++e)
-        if (sys->element[e].kind == FD_ELEMENT_USER)
-            return FD_EBACKEND;
     fd_moments *mo = fns->malloc_fn(sizeof *mo, fns->user);
     if (!mo)
         return FD_ENOMEM;
@@ -33,30 +36,31 @@ static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *
     mo->n = sys->n;
     mo->m = sys->observed_count;
     for (size_t e = 0; e < sys->elements; ++e)
-        if (sys->element[e].kind == FD_ELEMENT_SPRING && sys->element[e].e3 != 0.0)
-            ++mo->cubic;
-    mo->q = 2 * mo->n + mo->m + mo->cubic;
+        mo->nonlinear += is_nonlinear(&sys->element[e]);
+    mo->q = 2 * mo->n + mo->m + 2 * mo->nonlinear;
     const size_t n = mo->n, E = sys->elements ? sys->elements : 1;
     mo->Z = n <= SIZE_MAX / 4 / n ? fd__alloc_array(fns, n * n + n, sizeof *mo->Z) : NULL;
-    double *block = fd__alloc_array(fns, 2 * E + 3 * mo->q, sizeof(double));
-    mo->cubic_el = fd__alloc_array(fns, mo->cubic ? mo->cubic : 1, sizeof(size_t));
-    if (!mo->Z || !block || !mo->cubic_el) {
+    double *block = fd__alloc_array(fns, 5 * E + 3 * mo->q, sizeof(double));
+    mo->nl_el = fd__alloc_array(fns, mo->nonlinear ? mo->nonlinear : 1, sizeof(size_t));
+    fd_status st = !mo->Z || !block || !mo->nl_el ? FD_ENOMEM : FD_OK;
+    if (st == FD_OK)
+        st = fd__gauss_hermite(FD_GH_NODES, mo->gh_x, mo->gh_w);
+    if (st != FD_OK) {
         fd__free(fns, mo->Z);
         fd__free(fns, block);
-        fd__free(fns, mo->cubic_el);
+        fd__free(fns, mo->nl_el);
         fns->free_fn(mo, fns->user);
-        return FD_ENOMEM;
+        return st;
     }
     mo->X = mo->Z + n * n;
-    mo->spring_k = block;
-    mo->e2 = block + E;
-    mo->sums = block + 2 * E;
+    mo->elem_k = block;
+    mo->elem_c = block + E;
+    mo->e2 = block + 2 * E; /* 3 per linearised element */
+    mo->sums = block + 5 * E;
     mo->result = mo->sums + mo->q;
-    for (size_t e = 0, c = 0; e < sys->elements; ++e) {
-        mo->spring_k[e] = sys->element[e].k;
-        if (sys->element[e].kind == FD_ELEMENT_SPRING && sys->element[e].e3 != 0.0)
-            mo->cubic_el[c++] = e;
-    }
+    for (size_t e = 0, c = 0; e < sys->elements; ++e)
+        if (is_nonlinear(&sys->element[e]))
+            mo->nl_el[c++] = e;
     *out = mo;
     return FD_OK;
 }
@@ -94,8 +98,8 @@ void fd_moments_free(fd_moments **moments)
     const fd_alloc_fns fns = mo->alloc;
     fd_system_free(&mo->own);
     fd__free(&fns, mo->Z);
-    fd__free(&fns, mo->spring_k);
-    fd__free(&fns, mo->cubic_el);
+    fd__free(&fns, mo->elem_k);
+    fd__free(&fns, mo->nl_el);
     fns.free_fn(mo, fns.user);
     *moments = NULL;
 }
@@ -126,11 +130,13 @@ fd_status fd_moments_set_linearization(fd_moments *moments, double tol, unsigned
 /* ---- One frequency ---- */
 
 /* sums[] += weight * (|X_i|^2, w^2 |X_i|^2, |X_a - X_b|^2 observed, and
- * of each cubic spring) at w, with the current spring_k. */
+ * |D|^2, w^2 |D|^2 of each linearised element) at w, with the current
+ * equivalent elements. */
 static fd_status add_frequency(fd_moments *mo, double omega, double weight, double *sums)
 {
     const fd_system *s = mo->sys;
-    if (!fd__system_solve(s, omega, mo->op == FD_MOMENTS_EXACT, mo->spring_k, mo->Z, mo->X))
+    if (!fd__system_solve(s, omega, mo->op == FD_MOMENTS_EXACT, mo->elem_k, mo->elem_c, mo->Z,
+                          mo->X))
         return FD_EDOMAIN;
     const size_t n = mo->n;
     const double complex *X = mo->X;
@@ -144,10 +150,13 @@ static fd_status add_frequency(fd_moments *mo, double omega, double weight, doub
         const double complex d = b == FD_GROUND ? X[a] : X[a] - X[b];
         sums[2 * n + o] += weight * (creal(d) * creal(d) + cimag(d) * cimag(d));
     }
-    for (size_t c = 0; c < mo->cubic; ++c) {
-        const fd_element *el = &s->element[mo->cubic_el[c]];
+    double *nl = sums + 2 * n + mo->m;
+    for (size_t c = 0; c < mo->nonlinear; ++c) {
+        const fd_element *el = &s->element[mo->nl_el[c]];
         const double complex d = el->b == FD_GROUND ? X[el->a] : X[el->a] - X[el->b];
-        sums[2 * n + mo->m + c] += weight * (creal(d) * creal(d) + cimag(d) * cimag(d));
+        const double d2 = creal(d) * creal(d) + cimag(d) * cimag(d);
+        nl[2 * c] += weight * d2;
+        nl[2 * c + 1] += weight * (omega * omega * d2);
     }
     return FD_OK;
 }
@@ -183,7 +192,7 @@ static fd_status psd_point(double u, double *out, void *user)
     return S > 0.0 ? add_frequency(ctx->mo, w, S * jac, out) : FD_OK;
 }
 
-/* The variances with the current spring_k into out[q]. */
+/* The variances with the current equivalent elements into out[q]. */
 static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
 {
     if (sp->lyapunov_S0 > 0.0) {
@@ -205,49 +214,65 @@ static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
     return FD_OK;
 }
 
-/* The fixed point k_eq = k + 3 e3 E[d^2](k_eq) by relaxed iteration on the
- * variances s = E[d^2]: s <- s + r (g(s) - s), r halved while a step would
- * make some k_eq negative or the change grow, and doubled back towards 1
- * when it shrinks. Stops when max |g(s) - s| / g(s) <= lin_tol. */
+/* The linear part of every element: springs their k, user elements their
+ * slopes at rest (the closure at zero variance). */
+static fd_status linear_elements(fd_moments *mo)
+{
+    for (size_t e = 0; e < mo->sys->elements; ++e) {
+        mo->elem_k[e] = mo->sys->element[e].k;
+        mo->elem_c[e] = 0.0;
+    }
+    memset(mo->e2, 0, 3 * mo->nonlinear * sizeof(double));
+    return mo->nonlinear ? fd__closure(mo, mo->e2, 0.0) : FD_OK;
+}
+
+/* The fixed point of the Gaussian closure, by relaxed iteration on the
+ * deformations' variances s = (var d, var d') of the linearised elements:
+ * s <- s + r (g(s) - s), g the equivalent linear system's variances, r
+ * halved while the change grows and doubled back towards 1 while it
+ * shrinks. Stops when max |g(s) - s| / g(s) <= lin_tol (over var d of
+ * every element and var d' of user elements). */
 static fd_status linearize(fd_moments *mo, const spectrum *sp)
 {
     const fd_system *s = mo->sys;
     const size_t base = 2 * mo->n + mo->m;
-    double *g = mo->result, *var = mo->e2; /* e2[c]: the current s */
-    fd_status st = linear_pass(mo, sp, g);
-    for (size_t c = 0; c < mo->cubic && st == FD_OK; ++c)
-        var[c] = g[base + c];
+    double *g = mo->result, *var = mo->e2; /* var: 3 per element, cov = 0 */
+    fd_status st = linear_elements(mo);
+    if (st == FD_OK)
+        st = linear_pass(mo, sp, g);
+    for (size_t c = 0; c < mo->nonlinear && st == FD_OK; ++c) {
+        var[3 * c] = g[base + 2 * c];
+        var[3 * c + 1] = g[base + 2 * c + 1];
+    }
     double relax = 1.0, last_change = INFINITY;
     mo->iterations = 0;
     while (st == FD_OK) {
-        /* g holds the variances for k_eq(var). */
-        for (size_t c = 0; c < mo->cubic; ++c) {
-            const fd_element *el = &s->element[mo->cubic_el[c]];
-            mo->spring_k[mo->cubic_el[c]] = el->k + 3.0 * el->e3 * var[c];
-        }
-        st = linear_pass(mo, sp, g);
+        st = fd__closure(mo, var, 0.0);
+        if (st == FD_OK)
+            st = linear_pass(mo, sp, g);
         if (st != FD_OK)
             break;
         ++mo->iterations;
         double change = 0.0;
-        for (size_t c = 0; c < mo->cubic; ++c)
-            change = fmax(change, fabs(g[base + c] - var[c]) / fabs(g[base + c]));
+        for (size_t c = 0; c < mo->nonlinear; ++c) {
+            const int user = s->element[mo->nl_el[c]].kind == FD_ELEMENT_USER;
+            for (int k = 0; k < (user ? 2 : 1); ++k) {
+                const double now = g[base + 2 * c + k];
+                change = fmax(change, fabs(now - var[3 * c + k]) / fabs(now));
+            }
+        }
         mo->residual = change;
         if (!(change == change))
             return FD_ENOCONVERGE;
         if (change <= mo->lin_tol)
-            return FD_OK;
+            return mo->clamped ? FD_ENOCONVERGE : FD_OK; /* k_eq < 0: no fixed point */
         if (mo->iterations >= mo->lin_max)
             return FD_ENOCONVERGE;
         relax = change < last_change ? fmin(1.0, 2.0 * relax) : 0.5 * relax;
         last_change = change;
-        for (size_t c = 0; c < mo->cubic; ++c) {
-            const fd_element *el = &s->element[mo->cubic_el[c]];
-            double step = relax * (g[base + c] - var[c]);
-            while (el->k + 3.0 * el->e3 * (var[c] + step) < 0.0 && fabs(step) > 0.0)
-                step *= 0.5; /* a softening spring: keep k_eq >= 0 */
-            var[c] += step;
-        }
+        for (size_t c = 0; c < mo->nonlinear; ++c)
+            for (int k = 0; k < 2; ++k)
+                var[3 * c + k] += relax * (g[base + 2 * c + k] - var[3 * c + k]);
     }
     return st;
 }
@@ -257,11 +282,11 @@ static fd_status compute(fd_moments *mo, const spectrum *sp)
     mo->computed = 0;
     mo->iterations = 0;
     mo->residual = 0.0;
-    if (mo->cubic > 0 && mo->lin_max == 0)
+    if (mo->nonlinear > 0 && mo->lin_max == 0)
         return FD_EBACKEND;
-    for (size_t e = 0; e < mo->sys->elements; ++e)
-        mo->spring_k[e] = mo->sys->element[e].k;
-    fd_status st = mo->cubic > 0 ? linearize(mo, sp) : linear_pass(mo, sp, mo->result);
+    fd_status st = mo->nonlinear > 0 ? linearize(mo, sp) : linear_elements(mo);
+    if (st == FD_OK && mo->nonlinear == 0)
+        st = linear_pass(mo, sp, mo->result);
     mo->computed = st == FD_OK;
     return st;
 }

@@ -9,6 +9,9 @@
 #include "../model/system_impl.h"
 #include "fracdamp/moments.h"
 
+/* Nodes of the Gauss-Hermite rule of a user element's Gaussian closure. */
+#define FD_GH_NODES 16
+
 struct fd_moments {
     fd_alloc_fns alloc;
     const fd_system *sys; /* borrowed, or `own` */
@@ -16,12 +19,18 @@ struct fd_moments {
     fd_moments_operator op;
     double lin_tol;
     unsigned lin_max; /* 0: linearisation not allowed */
-    size_t n, m, q;   /* DOFs, observed, quantities 2 n + m + springs */
-    size_t cubic;     /* springs with e3 != 0 */
-    size_t *cubic_el; /* their element indices */
-    /* Work and results, one block. */
+    size_t n, m, q; /* DOFs, observed, quantities 2 n + m + 2 nonlinear */
+    /* Elements linearised: cubic springs and user elements; the results
+     * hold var d and var d' of each after the observed quantities. */
+    size_t nonlinear;
+    size_t *nl_el; /* their element indices */
+    /* Work and results, one block: the equivalent stiffness and damping of
+     * every element (springs: k or k_eq; user elements: k_eq, c_eq), the
+     * linearisation's variances, frequency sums and results. */
     double complex *Z, *X;
-    double *spring_k, *e2, *sums, *result;
+    double *elem_k, *elem_c, *e2, *sums, *result;
+    double gh_x[FD_GH_NODES], gh_w[FD_GH_NODES]; /* Gauss-Hermite rule of N(0, 1) */
+    int clamped; /* the last closure held a softening spring's k_eq at 0 */
     int computed;
     unsigned iterations;
     double residual, rel_err;
@@ -36,5 +45,17 @@ struct fd_moments {
  * Lyapunov equation A P + P A^T + Q = 0 (lyapunov.c). FD_EBACKEND for a GL
  * springpot, FD_EDOMAIN if A is not stable. */
 fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out);
+
+/* The Gauss-Hermite rule of the standard normal (closure.c, LAPACK's
+ * symmetric tridiagonal eigensolver on the Jacobi matrix). */
+fd_status fd__gauss_hermite(size_t n, double *x, double *w);
+
+/* Set elem_k / elem_c of every linearised element from its deformation's
+ * var d, var d' and cov(d, d') (var[3 c], [3 c + 1], [3 c + 2]): cubic
+ * springs k + 3 e3 var d; user elements E[df/dd], E[df/dd'] over the
+ * joint Gaussian (at time t); a softening spring's k_eq is held at 0 (and
+ * `clamped` set: no real fixed point there). FD_ECANCELLED if a callback stopped,
+ * FD_ENOTFINITE if it returned a non-finite slope. */
+fd_status fd__closure(fd_moments *mo, const double *var, double t);
 
 #endif /* FD_MOMENTS_IMPL_H */

@@ -238,6 +238,131 @@ static void linearization_reaches_the_closed_fixed_point(void **state)
     fd_system_free(&s);
 }
 
+typedef struct last_row {
+    double t, vx, vv, at5_x;
+} last_row;
+
+static int keep_last(double t, const double *vx, const double *vv, const double *vo, void *user)
+{
+    (void)vo;
+    last_row *r = user;
+    r->t = t;
+    r->vx = vx[0];
+    r->vv = vv[0];
+    if (fabs(t - 5.0) < 1e-9)
+        r->at5_x = vx[0];
+    return 0;
+}
+
+/* k d + e3 d^3 (user[0] = k, user[1] = e3) as a user element. */
+static int cubic_force(double d, double v, double t, double *f, double *dfdd, double *dfdv,
+                       void *user)
+{
+    (void)v;
+    (void)t;
+    const double *p = user;
+    *f = (p[0] + p[1] * d * d) * d;
+    if (dfdd)
+        *dfdd = p[0] + 3.0 * p[1] * d * d;
+    if (dfdv)
+        *dfdv = 0.0;
+    return 0;
+}
+
+/* c v + c3 v^3 (user[0] = c, user[1] = c3): a cubic damper. */
+static int cubic_damper(double d, double v, double t, double *f, double *dfdd, double *dfdv,
+                        void *user)
+{
+    (void)d;
+    (void)t;
+    const double *p = user;
+    *f = (p[0] + p[1] * v * v) * v;
+    if (dfdd)
+        *dfdd = 0.0;
+    if (dfdv)
+        *dfdv = p[0] + 3.0 * p[1] * v * v;
+    return 0;
+}
+
+static void user_elements_are_linearized_through_their_slopes(void **state)
+{
+    (void)state;
+    /* (1) The cubic spring written as a user element reaches the closed
+     * fixed point of linearization_reaches_the_closed_fixed_point: the
+     * 16-point Gauss-Hermite rule integrates 3 e3 d^2 exactly. (2) A cubic
+     * damper c v + c3 v^3 on a linear spring k: c_eq = c + 3 c3 E[v^2] and
+     * E[v^2] = pi S0 / c_eq, so c_eq = (c + sqrt(c^2 + 12 c3 pi S0)) / 2,
+     * var v = pi S0 / c_eq, var x = var v / k. Measured ~1e-13 for both;
+     * bound 1e-10. (3) With a bank's springpot added, the Lyapunov path
+     * reaches the frequency path's fixed point (measured 1.2e-13; bound
+     * 1e-8), and the linearised transient settles on it. */
+    const double k = 1.0, e3 = 0.5, c = 0.2, S0 = 0.05, S = 2.0 * S0;
+    double spring[2] = {k, e3}, damper[2] = {c, 0.3};
+    fd_system *s = NULL;
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_element(s, 0, FD_GROUND, cubic_force, spring));
+    assert_ok(fd_system_add_dashpot(s, 0, FD_GROUND, c));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    fd_moments *mo = NULL;
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
+    assert_ok(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11));
+    double vx, vv;
+    assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+    const double closed = (-k + sqrt(k * k + 12.0 * e3 * PI * S0 / c)) / (6.0 * e3);
+    print_message("# user cubic spring: var x %+.1e of the closed fixed point\n",
+                  vx / closed - 1.0);
+    assert_close(vx, closed, 0.0, 1e-10);
+    fd_moments_free(&mo);
+    fd_system_free(&s);
+
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, k, 0.0));
+    assert_ok(fd_system_add_element(s, 0, FD_GROUND, cubic_damper, damper));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
+    assert_ok(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11));
+    assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+    const double c_eq = 0.5 * (c + sqrt(c * c + 12.0 * damper[1] * PI * S0));
+    print_message("# user cubic damper: var v %+.1e, var x %+.1e of the closed fixed point\n",
+                  vv / (PI * S0 / c_eq) - 1.0, vx / (PI * S0 / (c_eq * k)) - 1.0);
+    assert_close(vv, PI * S0 / c_eq, 0.0, 1e-10);
+    assert_close(vx, PI * S0 / (c_eq * k), 0.0, 1e-10);
+    fd_moments_free(&mo);
+
+    fd_system_free(&s);
+    /* The same damper beside a tailed bank, whose ODE model is exactly its
+     * frequency response: both paths to one fixed point. */
+    fd_frac *op = NULL;
+    double lx, lv, fx, fv;
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, k, 0.0));
+    assert_ok(fd_system_add_element(s, 0, FD_GROUND, cubic_damper, damper));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_frac_create_maxwell_compact(&op, 0.5, 0.01, 100.0, 1e-6, NULL));
+    assert_ok(fd_system_add_springpot(s, 0, FD_GROUND, 0.3, op));
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
+    assert_ok(fd_moments_stationary_lyapunov(mo, S0));
+    assert_ok(fd_moments_variances(mo, 1, &lx, &lv));
+    assert_ok(fd_moments_set_operator(mo, FD_MOMENTS_BANK));
+    assert_ok(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-12));
+    assert_ok(fd_moments_variances(mo, 1, &fx, &fv));
+    print_message("# user damper + bank: Lyapunov vs frequency domain %+.1e, %+.1e\n",
+                  lx / fx - 1.0, lv / fv - 1.0);
+    assert_close(lx, fx, 0.0, 1e-8);
+    assert_close(lv, fv, 0.0, 1e-8);
+    /* From rest, the linearised user element settles on the same point. */
+    last_row r = {0};
+    assert_ok(fd_moments_set_operator(mo, FD_MOMENTS_EXACT));
+    assert_ok(fd_moments_transient(mo, S0, NULL, NULL, 0.1, 3000, keep_last, &r));
+    assert_close(r.vv, lv, 0.0, 1e-4);
+    fd_moments_free(&mo);
+    fd_frac_free(&op);
+    fd_system_free(&s);
+}
+
 static void paper_sets_linearize(void **state)
 {
     (void)state;
@@ -294,7 +419,13 @@ static void bad_input_gets_a_status(void **state)
     assert_status(fd_moments_create_duffing(&mo, NULL, NULL), FD_ENULL);
     assert_ok(fd_system_create(&s, 1, NULL));
     assert_ok(fd_system_add_element(s, 0, FD_GROUND, user_force, NULL));
-    assert_status(fd_moments_create(&mo, s, NULL), FD_EBACKEND);
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    fd_forcing *sp0 = NULL;
+    assert_ok(fd_forcing_create_spectral(&sp0, 0.1, 0.1, 100, 0, 0, NULL));
+    assert_status(fd_moments_stationary_spectral(mo, sp0), FD_EBACKEND); /* not allowed */
+    fd_forcing_free(&sp0);
+    fd_moments_free(&mo);
     fd_system_free(&s);
 
     /* A mass on a dashpot alone: no stiffness, var x infinite. */
@@ -516,22 +647,6 @@ static void transient_variance_matches_an_ensemble(void **state)
     fd_frac_free(&op);
 }
 
-typedef struct last_row {
-    double t, vx, vv, at5_x;
-} last_row;
-
-static int keep_last(double t, const double *vx, const double *vv, const double *vo, void *user)
-{
-    (void)vo;
-    last_row *r = user;
-    r->t = t;
-    r->vx = vx[0];
-    r->vv = vv[0];
-    if (fabs(t - 5.0) < 1e-9)
-        r->at5_x = vx[0];
-    return 0;
-}
-
 static void linearized_transient_reaches_the_linearized_stationary_state(void **state)
 {
     (void)state;
@@ -635,6 +750,7 @@ int main(void)
         cmocka_unit_test(continuous_white_noise_is_the_limit_of_the_sums),
         cmocka_unit_test(linearization_reaches_the_closed_fixed_point),
         cmocka_unit_test(paper_sets_linearize),
+        cmocka_unit_test(user_elements_are_linearized_through_their_slopes),
         cmocka_unit_test(bad_input_gets_a_status),
         cmocka_unit_test(lyapunov_equals_the_banks_frequency_response),
         cmocka_unit_test(transient_variance_matches_an_ensemble),
