@@ -98,6 +98,12 @@ void cli_run_defaults(cli_run *run);
 /* The options of `fracdamp sample`; `run` receives the values. */
 size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap);
 
+/* A command's options: the run options (`run` holds their defaults) and
+ * `extra`, --help (help(stdout), then -1), --preset, then the parse. An
+ * exit code otherwise. */
+int cli_parse_run(const char *cmd, int argc, char **argv, cli_run *run, const cli_option *extra,
+                  size_t nextra, void (*help)(FILE *));
+
 /* Apply --preset (scanned first, so that explicit options override it). */
 int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run *run);
 

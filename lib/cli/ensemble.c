@@ -95,10 +95,8 @@ static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *e
 /* Parse and check the options; exit code. */
 static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo)
 {
-    cli_option opts[40];
     cli_run_defaults(run);
     *eo = (ensemble_opts){1000, 0, 100, 0, NAN, NULL, NULL};
-    size_t nopts = cli_run_options(run, opts, 40);
     const cli_option extra[] = {
         CLI_OPTION("samples", CLI_COUNT, &eo->samples, NULL),
         {"threads", CLI_COUNT, &eo->threads, NULL, &eo->threads_given},
@@ -107,15 +105,8 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         CLI_OPTION("pdf", CLI_TEXT, &eo->pdf, NULL),
         CLI_OPTION("stats", CLI_TEXT, &eo->stats, NULL),
     };
-    for (size_t k = 0; k < sizeof extra / sizeof extra[0]; ++k)
-        opts[nopts++] = extra[k];
-    if (cli_wants_help(argc, argv, 2, opts, nopts)) {
-        ensemble_help(stdout);
-        return -1;
-    }
-    int rc = cli_apply_preset(CMD, argc, argv, 2, run);
-    if (rc == CLI_EXIT_OK)
-        rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
+    const int rc =
+        cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], ensemble_help);
     if (rc != CLI_EXIT_OK)
         return rc;
     if (eo->samples < 1 || (double)eo->samples > 9007199254740992.0)

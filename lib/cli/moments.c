@@ -59,10 +59,8 @@ static void moments_help(FILE *to)
 /* Parse and check; exit code (-1: help printed). */
 static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo)
 {
-    cli_option opts[40];
     cli_run_defaults(run);
     *mo = (moments_opts){"harmonics", "exact", 0, 0, 0, 1e-10, 200};
-    size_t nopts = cli_run_options(run, opts, 40);
     const cli_option extra[] = {
         {"spectrum", CLI_TEXT, &mo->spectrum, NULL, &mo->spectrum_given},
         CLI_OPTION("operator", CLI_TEXT, &mo->op, NULL),
@@ -71,15 +69,8 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
         CLI_OPTION("max-iter", CLI_COUNT, &mo->max_iter, NULL),
         CLI_OPTION("transient", CLI_FLAG, &mo->transient, NULL),
     };
-    for (size_t k = 0; k < sizeof extra / sizeof extra[0]; ++k)
-        opts[nopts++] = extra[k];
-    if (cli_wants_help(argc, argv, 2, opts, nopts)) {
-        moments_help(stdout);
-        return -1;
-    }
-    int rc = cli_apply_preset(CMD, argc, argv, 2, run);
-    if (rc == CLI_EXIT_OK)
-        rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
+    const int rc =
+        cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], moments_help);
     if (rc != CLI_EXIT_OK)
         return rc;
     const int white = strcmp(run->forcing, "white") == 0;

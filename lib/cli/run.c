@@ -154,6 +154,21 @@ int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run 
     return cli_usage_error(cmd, "preset", "unknown preset '%s' (paper1 | paper2)", p);
 }
 
+int cli_parse_run(const char *cmd, int argc, char **argv, cli_run *run, const cli_option *extra,
+                  size_t nextra, void (*help)(FILE *))
+{
+    cli_option opts[64];
+    size_t nopts = cli_run_options(run, opts, 64);
+    for (size_t k = 0; k < nextra && nopts < 64; ++k)
+        opts[nopts++] = extra[k];
+    if (cli_wants_help(argc, argv, 2, opts, nopts)) {
+        help(stdout);
+        return -1;
+    }
+    int rc = cli_apply_preset(cmd, argc, argv, 2, run);
+    return rc == CLI_EXIT_OK ? cli_parse(cmd, argc, argv, 2, opts, nopts) : rc;
+}
+
 int cli_check(const char *cmd, const cli_run *run, cli_specs *specs)
 {
     memset(specs, 0, sizeof *specs);

@@ -77,18 +77,10 @@ static void sample_help(FILE *to)
 int cli_sample(int argc, char **argv)
 {
     cli_run run;
-    cli_option opts[32];
     cli_run_defaults(&run);
-    const size_t nopts = cli_run_options(&run, opts, 32);
-    if (cli_wants_help(argc, argv, 2, opts, nopts)) {
-        sample_help(stdout);
-        return CLI_EXIT_OK;
-    }
-    int rc = cli_apply_preset(CMD, argc, argv, 2, &run);
-    if (rc == CLI_EXIT_OK)
-        rc = cli_parse(CMD, argc, argv, 2, opts, nopts);
+    int rc = cli_parse_run(CMD, argc, argv, &run, NULL, 0, sample_help);
     if (rc != CLI_EXIT_OK)
-        return rc;
+        return rc < 0 ? CLI_EXIT_OK : rc;
 
     fd_duffing *model = NULL;
     fd_system *sys = NULL;

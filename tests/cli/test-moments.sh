@@ -83,6 +83,60 @@ v2=$(awk -F, 'NR == 2 { printf "%.5f", $2 }' "$tmp/s2.csv")
 [ "$v1" = 0.42180 ] && [ "$v2" = 0.20443 ] && pass "linearised paper sets: $v1, $v2" ||
     fail "linearised paper sets" "$v1 $v2"
 
+# A 3-DOF chain with two alphas (tests/cli/three-storey.model): every row
+# against Python's own sum (complex arithmetic, Cramer's rule), to 1e-10;
+# with --operator bank --grid compact within 2e-4 of it.
+"$bin" moments --model "$src/tests/cli/three-storey.model" --S0 0.05 --dw 0.1 --M 300 --out "$tmp/3.csv" &&
+    "$bin" moments --model "$src/tests/cli/three-storey.model" --S0 0.05 --dw 0.1 --M 300 \
+        --operator bank --grid compact --out "$tmp/3b.csv"
+rc=$?
+check=$(python3 - "$tmp/3.csv" "$tmp/3b.csv" <<'PY'
+import sys
+S0, dw, M = 0.05, 0.1, 300
+m = [1.0, 1.5, 0.8]
+k = [3.0, 2.0, 1.0]; c = [0.8, 0.6, 0.5]; a = [0.4, 0.4, 0.7]
+def det(Z):
+    return (Z[0][0] * (Z[1][1] * Z[2][2] - Z[1][2] * Z[2][1])
+            - Z[0][1] * (Z[1][0] * Z[2][2] - Z[1][2] * Z[2][0])
+            + Z[0][2] * (Z[1][0] * Z[2][1] - Z[1][1] * Z[2][0]))
+vx = [0.0] * 3; vv = [0.0] * 3; vo = [0.0] * 2
+for q in range(1, M + 1):
+    w = q * dw
+    Z = [[0j] * 3 for _ in range(3)]
+    for i in range(3):
+        kk = k[i] + c[i] * (1j * w) ** a[i] + (1j * w * 0.1 if i == 2 else 0)
+        Z[i][i] += kk - (w * w * m[i])
+        if i > 0:
+            Z[i - 1][i - 1] += kk; Z[i][i - 1] -= kk; Z[i - 1][i] -= kk
+    p = [0, 0, 1.0]; D = det(Z); x = []
+    for col in range(3):
+        Mc = [row[:] for row in Z]
+        for r in range(3):
+            Mc[r][col] = p[r]
+        x.append(det(Mc) / D)
+    for i in range(3):
+        vx[i] += 2 * S0 * dw * abs(x[i]) ** 2; vv[i] += 2 * S0 * dw * w * w * abs(x[i]) ** 2
+    vo[0] += 2 * S0 * dw * abs(x[1] - x[0]) ** 2; vo[1] += 2 * S0 * dw * abs(x[2] - x[1]) ** 2
+want = [(vx[i], vv[i]) for i in range(3)] + [(vo[0], None), (vo[1], None)]
+def worst(path):
+    rows = [l.strip().split(",") for l in open(path)][1:]
+    e = 0.0
+    for (wx, wv), r in zip(want, rows):
+        e = max(e, abs(float(r[1]) / wx - 1))
+        if wv is not None:
+            e = max(e, abs(float(r[2]) / wv - 1))
+    return e, len(rows)
+e1, n1 = worst(sys.argv[1]); e2, n2 = worst(sys.argv[2])
+print("%.3g %.3g %d %d" % (e1, e2, n1, n2))
+PY
+)
+set -- $check
+if [ $rc -eq 0 ] && [ "${3:-0}" -eq 5 ] && below "$1" 1e-10 && below "$2" 2e-4; then
+    pass "3-DOF, two alphas: exact within 1e-10 of Python's sum ($1), bank within 2e-4 ($2)"
+else
+    fail "3-DOF, two alphas, against Python's sum" "exit $rc" "check: $check" "$(cat "$tmp/3.csv")"
+fi
+
 # A structure: one row per DOF in order, then the observed drifts.
 "$bin" moments --model "$src/examples/building10.model" --psd kanai-tajimi:15.6,0.6 --out "$tmp/b.csv"
 rc=$?
