@@ -275,13 +275,13 @@ fd_status fd_ensemble_quantity_moments(const fd_ensemble *e, size_t q, size_t ro
     if (rows != e->rows)
         return FD_ESIZE;
     for (size_t r = 0; r < rows; ++r) {
-        const fd_moments *m = &e->row[r * e->quantities + q];
+        const fd_welford *m = &e->row[r * e->quantities + q];
         if (t)
             t[r] = (double)(r * e->every) * e->dt;
         if (mean)
             mean[r] = m->mean;
         if (var)
-            var[r] = fd__moments_var(m);
+            var[r] = fd__welford_var(m);
     }
     return FD_OK;
 }
@@ -309,7 +309,7 @@ fd_status fd_ensemble_quantity_stationary(const fd_ensemble *e, size_t q, double
     if (mean)
         *mean = e->win[q].mean;
     if (var)
-        *var = fd__moments_var(&e->win[q]);
+        *var = fd__welford_var(&e->win[q]);
     return FD_OK;
 }
 

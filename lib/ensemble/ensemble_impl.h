@@ -32,8 +32,8 @@ struct fd_ensemble {
     /* Results. */
     int have_results; /* 1 after a run, -1 after a divergence, 0 none */
     size_t failed_sample;
-    fd_moments *row; /* rows x Q */
-    fd_moments *win; /* Q */
+    fd_welford *row; /* rows x Q */
+    fd_welford *win; /* Q */
     fd_histogram *hist; /* Q, counts in one block of Q x bins */
 };
 

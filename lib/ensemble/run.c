@@ -26,7 +26,7 @@ typedef enum pass_kind {
 typedef struct result {
     double *values; /* rows x Q */
     size_t filled;
-    fd_moments *win; /* Q */
+    fd_welford *win; /* Q */
     fd_histogram *hist; /* Q, counts into the pass's block */
 } result;
 
@@ -67,7 +67,7 @@ static void result_summarise(result *r, const pass *p)
     const fd_ensemble *e = p->e;
     const size_t Q = e->quantities;
     for (size_t q = 0; q < Q; ++q)
-        r->win[q] = (fd_moments){0.0, 0.0, 0.0};
+        r->win[q] = (fd_welford){0.0, 0.0, 0.0};
     if (p->kind == PASS_MAIN) {
         memset(r->hist[0].count, 0, Q * e->bins * sizeof(uint64_t));
         for (size_t q = 0; q < Q; ++q)
@@ -76,7 +76,7 @@ static void result_summarise(result *r, const pass *p)
     for (size_t k = p->first_row; k < r->filled; ++k) {
         const double *row = r->values + k * Q;
         for (size_t q = 0; q < Q; ++q) {
-            fd__moments_add(&r->win[q], row[q]);
+            fd__welford_add(&r->win[q], row[q]);
             if (p->kind == PASS_MAIN)
                 fd__histogram_add(&r->hist[q], e->bins, row[q]);
         }
@@ -113,9 +113,9 @@ static int merge_sample(void *ctx, size_t sample, const void *in)
         return 0;
     }
     for (size_t k = 0; k < e->rows * Q; ++k)
-        fd__moments_add(&e->row[k], r->values[k]);
+        fd__welford_add(&e->row[k], r->values[k]);
     for (size_t q = 0; q < Q; ++q) {
-        fd__moments_merge(&e->win[q], &r->win[q]);
+        fd__welford_merge(&e->win[q], &r->win[q]);
         for (size_t b = 0; b < e->bins; ++b)
             e->hist[q].count[b] += r->hist[q].count[b];
         e->hist[q].outside += r->hist[q].outside;
@@ -164,7 +164,7 @@ typedef struct pass_memory {
     void **worker_state, **results;
     result *slots;
     double *values;
-    fd_moments *win;
+    fd_welford *win;
     fd_histogram *hist;
     uint64_t *counts;
 } pass_memory;
@@ -191,7 +191,7 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
         .results = fd__alloc_array(&e->alloc, slots, sizeof(void *)),
         .slots = fd__alloc_array(&e->alloc, slots, sizeof(result)),
         .values = fd__alloc_array(&e->alloc, slots, e->rows * Q * sizeof(double)),
-        .win = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_moments)),
+        .win = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_welford)),
         .hist = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_histogram)),
         .counts = fd__alloc_array(&e->alloc, slots, (bins ? Q * bins : 1) * sizeof(uint64_t)),
     };
@@ -285,8 +285,8 @@ fd_status fd_ensemble_run(fd_ensemble *e)
 
     fd_status st = set_ranges(e, first_row);
     if (st == FD_OK) {
-        e->row = fd__alloc_array(&e->alloc, e->rows, Q * sizeof(fd_moments));
-        e->win = fd__alloc_array(&e->alloc, Q, sizeof(fd_moments));
+        e->row = fd__alloc_array(&e->alloc, e->rows, Q * sizeof(fd_welford));
+        e->win = fd__alloc_array(&e->alloc, Q, sizeof(fd_welford));
         e->hist = fd__alloc_array(&e->alloc, Q, sizeof(fd_histogram));
         uint64_t *counts = fd__alloc_array(&e->alloc, Q, e->bins * sizeof(uint64_t));
         if (!e->row || !e->win || !e->hist || !counts) {
@@ -295,10 +295,10 @@ fd_status fd_ensemble_run(fd_ensemble *e)
                 e->hist[0].count = NULL;
             st = FD_ENOMEM;
         } else {
-            memset(e->row, 0, e->rows * Q * sizeof(fd_moments));
+            memset(e->row, 0, e->rows * Q * sizeof(fd_welford));
             memset(counts, 0, Q * e->bins * sizeof(uint64_t));
             for (size_t q = 0; q < Q; ++q) {
-                e->win[q] = (fd_moments){0.0, 0.0, 0.0};
+                e->win[q] = (fd_welford){0.0, 0.0, 0.0};
                 e->hist[q] = (fd_histogram){e->lo[q], (e->hi[q] - e->lo[q]) / (double)e->bins,
                                             counts + q * e->bins, 0};
             }

@@ -5,11 +5,11 @@
 
 #include "../core/constants.h"
 
-void fd__histogram_pdf(const fd_histogram *h, const fd_moments *m, size_t bins, double *centre,
+void fd__histogram_pdf(const fd_histogram *h, const fd_welford *m, size_t bins, double *centre,
                        double *pdf, double *gauss)
 {
     const double total = m->n > 0.0 ? m->n : 1.0;
-    const double var = fd__moments_var(m);
+    const double var = fd__welford_var(m);
     for (size_t b = 0; b < bins; ++b) {
         const double c = h->lo + ((double)b + 0.5) * h->width;
         if (centre)

@@ -9,11 +9,11 @@
 #include <stdint.h>
 
 /* Running mean and sum of squared deviations (Welford / Chan). */
-typedef struct fd_moments {
+typedef struct fd_welford {
     double n, mean, m2;
-} fd_moments;
+} fd_welford;
 
-static inline void fd__moments_add(fd_moments *m, double x)
+static inline void fd__welford_add(fd_welford *m, double x)
 {
     m->n += 1.0;
     const double d = x - m->mean;
@@ -23,7 +23,7 @@ static inline void fd__moments_add(fd_moments *m, double x)
 
 /* Chan et al.'s pairwise combination: exact in exact arithmetic, and
  * applied in sample order, so deterministic. */
-static inline void fd__moments_merge(fd_moments *into, const fd_moments *part)
+static inline void fd__welford_merge(fd_welford *into, const fd_welford *part)
 {
     if (part->n == 0.0)
         return;
@@ -35,7 +35,7 @@ static inline void fd__moments_merge(fd_moments *into, const fd_moments *part)
 }
 
 /* Unbiased variance (divisor n - 1; 0 for n <= 1). */
-static inline double fd__moments_var(const fd_moments *m)
+static inline double fd__welford_var(const fd_welford *m)
 {
     return m->n > 1.0 ? m->m2 / (m->n - 1.0) : 0.0;
 }
@@ -58,7 +58,7 @@ static inline void fd__histogram_add(fd_histogram *h, size_t bins, double value)
 
 /* Bin centres, the histogram as a pdf (count / (all values * width)) and the
  * Gaussian pdf of the moments `m`; any output may be NULL. */
-void fd__histogram_pdf(const fd_histogram *h, const fd_moments *m, size_t bins, double *centre,
+void fd__histogram_pdf(const fd_histogram *h, const fd_welford *m, size_t bins, double *centre,
                        double *pdf, double *gauss);
 
 #endif /* FD_ENSEMBLE_STATS_H */
