@@ -36,6 +36,7 @@ numerics_tests = {
   'system_ensemble': 'unit/test_system_ensemble.c',
   'split': 'unit/test_split.c',
   'moments': 'unit/test_moments.c',
+  'reliability': 'unit/test_reliability.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.
@@ -44,7 +45,7 @@ foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep],
     include_directories: include_directories('../examples'))
   test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300,
-    args: name in ['structures', 'system_ensemble', 'split'] ? numerics_quick : [])
+    args: name in ['structures', 'system_ensemble', 'split', 'reliability'] ? numerics_quick : [])
 endforeach
 
 # The public headers, compiled by strict consumers in the build tree.
@@ -141,7 +142,7 @@ test('cli_moments', sh,
   suite: 'cli', protocol: 'tap', timeout: 300)
 
 test('cli_ensemble', sh,
-  args: [files('cli/test-ensemble.sh'), fracdamp_exe],
+  args: [files('cli/test-ensemble.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
 test('paper_pipeline', sh,

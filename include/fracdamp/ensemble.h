@@ -220,6 +220,65 @@ FD_API fd_status fd_ensemble_quantity_pdf(const fd_ensemble *ensemble, size_t q,
 FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_t q,
                                               uint64_t *outside);
 
+/* ---- Reliability (since 1.1): barriers of any quantity q ---- */
+
+/**
+ * Add a barrier b > 0 on quantity q (numbered as above; q = 0 is x of a
+ * Duffing model). Each run then tracks, at the output rows (every K steps:
+ * K = 1 for every step): each sample's first passage, |q| >= b (or q >= b,
+ * one-sided); its peak max |q| (or max q) over the window [t_stat, t_end]
+ * (or [0, t_end], fd_ensemble_set_peak_window); its up-crossings of +b
+ * between consecutive rows of the window. The peaks take one double per
+ * sample and barrier. Barriers number 0, 1, ...
+ * in the order added. Changes the configuration (the results are dropped).
+ * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (b <= 0); FD_ESIZE
+ *         (q >= Q); FD_ENOMEM.
+ */
+FD_API fd_status fd_ensemble_add_barrier(fd_ensemble *ensemble, size_t q, double b);
+
+/** Remove every barrier. @return FD_OK; FD_ENULL. */
+FD_API fd_status fd_ensemble_clear_barriers(fd_ensemble *ensemble);
+
+/** One-sided barriers (q >= b) instead of double ones (|q| >= b). @return FD_OK; FD_ENULL. */
+FD_API fd_status fd_ensemble_set_one_sided(fd_ensemble *ensemble, int one_sided);
+
+/** Peaks over the whole run [0, t_end] (1) or the window (0, default). @return FD_OK; FD_ENULL. */
+FD_API fd_status fd_ensemble_set_peak_window(fd_ensemble *ensemble, int whole_run);
+
+/** @return FD_OK and the number of barriers; FD_ENULL. */
+FD_API fd_status fd_ensemble_barriers(const fd_ensemble *ensemble, size_t *count);
+
+/**
+ * First-passage probability of barrier `barrier` at each output row:
+ * p[r] = the fraction of samples that reached it at a row <= r, with
+ * the 95 % Wilson score interval [lo, hi]; any output may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (no such barrier, rows mismatch);
+ *         FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_passage(const fd_ensemble *ensemble, size_t barrier, size_t rows,
+                                     double *p, double *lo, double *hi);
+
+/**
+ * The samples' peaks for barrier `barrier`, in sample order (`samples` must
+ * equal the run's), and the Gumbel distribution fitted to them by moments
+ * (scale = s sqrt(6) / pi, location = mean - 0.5772 scale: a fit, for
+ * extrapolation); outputs may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_peaks(const fd_ensemble *ensemble, size_t barrier, size_t samples,
+                                   double *peaks, double *gumbel_location, double *gumbel_scale);
+
+/**
+ * Up-crossings of +b in the window [t_stat, t_end], counted between rows:
+ * the mean rate over the samples and its standard error, and Rice's rate
+ * sigma_r / (2 pi sigma) exp(-b^2 / (2 sigma^2)) from the window variances
+ * of the quantity and of its rate (NAN for a velocity quantity, whose rate
+ * is not recorded); outputs may be NULL.
+ * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ */
+FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barrier,
+                                       double *rate, double *stderr_rate, double *rice_rate);
+
 FD_END_DECLS
 
 #endif /* FRACDAMP_ENSEMBLE_H */

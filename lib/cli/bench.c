@@ -247,6 +247,47 @@ static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
 /* Samples per second of an ensemble of paper-grid samples on 1 and on 2
  * threads: the median of 3 runs each, alternating, so that a busy spell of
  * the host does not fall on one thread count only. */
+/* Median time of a 1-thread ensemble of the split compact bank (the
+ * cheapest sample, so the largest share for the barriers) with and
+ * without three barriers on x (passage, peaks, crossings at every step). */
+static fd_status time_barriers(const bench_opts *o, double *plain, double *tracked)
+{
+    fd_duffing *model = NULL;
+    fd_forcing *noise = NULL;
+    fd_ensemble *ens = NULL;
+    double t[2][3];
+    fd_status st = make_model(o, 0.3, BENCH_SPLIT, o->t_end, &model);
+    if (st == FD_OK)
+        st = make_noise(o, &noise);
+    if (st == FD_OK)
+        st = fd_ensemble_create(&ens, model, noise, o->dt, o->t_end, NULL);
+    if (st == FD_OK)
+        st = fd_ensemble_set_samples(ens, o->ens_samples);
+    if (st == FD_OK)
+        st = fd_ensemble_set_threads(ens, 1);
+    if (st == FD_OK)
+        st = fd_ensemble_set_every(ens, 10);
+    /* Alternated, so that a loaded host slows both alike. */
+    for (int rep = 0; rep < 3 && st == FD_OK; ++rep)
+        for (int with = 0; with < 2 && st == FD_OK; ++with) {
+            st = fd_ensemble_clear_barriers(ens);
+            for (int k = 1; k <= 3 && with && st == FD_OK; ++k)
+                st = fd_ensemble_add_barrier(ens, 0, 0.5 * k);
+            const double t0 = now_s();
+            if (st == FD_OK)
+                st = fd_ensemble_run(ens);
+            t[with][rep] = now_s() - t0;
+        }
+    if (st == FD_OK) {
+        *plain = median(t[0], 3);
+        *tracked = median(t[1], 3);
+    }
+    fd_ensemble_free(&ens);
+    fd_forcing_free(&noise);
+    fd_duffing_free(&model);
+    return st;
+}
+
 /* The paper's set 1 by statistical linearisation over its load's M
  * harmonics: median library time of reps calculations, the iterations. */
 static fd_status time_moments(const bench_opts *o, size_t reps, double *seconds,
@@ -525,6 +566,15 @@ int cli_bench(int argc, char **argv)
     printf("2 sets x 1000 such samples (the paper's Monte Carlo at the default settings) at "
            "that rate: %.0f s on 2 threads\n",
            2000.0 / r2);
+    double t_plain = 0.0, t_tracked = 0.0;
+    st = time_barriers(&o, &t_plain, &t_tracked);
+    if (st != FD_OK) {
+        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        return CLI_EXIT_RUNTIME;
+    }
+    printf("barriers: 3 on x (first passage, peaks, crossings at every row) add %.1f %% to a "
+           "1-thread compact-bank ensemble (%.2f -> %.2f s)\n",
+           100.0 * (t_tracked / t_plain - 1.0), t_plain, t_tracked);
     double t_mom = 0.0;
     unsigned iterations = 0;
     st = time_moments(&o, o.reps, &t_mom, &iterations);

@@ -161,14 +161,16 @@ static fd_status build_load(const cli_run *run, cli_psd *psd, fd_forcing **forci
     if (strcmp(run->forcing, "spectral") == 0) {
         *option = psd->kind == CLI_PSD_WHITE ? "S0" : "psd";
         return psd->kind == CLI_PSD_WHITE
-                   ? fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed, 0,
+                   ? fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed,
+                                                 run->sample_index,
                                                 NULL)
                    : fd_forcing_create_spectral_psd(forcing, cli_psd_value, psd, run->dw, run->M,
-                                                    run->seed, 0, NULL);
+                                                    run->seed, run->sample_index, NULL);
     }
     if (strcmp(run->forcing, "white") == 0) {
         *option = "S0";
-        return fd_forcing_create_white(forcing, run->S0, run->dt, run->seed, 0, NULL);
+        return fd_forcing_create_white(forcing, run->S0, run->dt, run->seed, run->sample_index,
+                                       NULL);
     }
     *option = "amp";
     return fd_forcing_create_harmonic(forcing, run->amp, run->omega, NULL);

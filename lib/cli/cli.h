@@ -28,7 +28,15 @@ typedef enum cli_kind {
     CLI_U64,    /* integer >= 0, as uint64_t */
     CLI_TEXT,   /* any string */
     CLI_FLAG,   /* no value: sets an int to 1 */
+    CLI_LIST,   /* repeatable text: appends to a cli_list */
 } cli_kind;
+
+/* The values of a repeatable option, in the order given. */
+#define CLI_LIST_MAX 64
+typedef struct cli_list {
+    const char *item[CLI_LIST_MAX];
+    size_t n;
+} cli_list;
 
 typedef struct cli_option {
     const char *name; /* without the leading "--" */
@@ -86,6 +94,7 @@ typedef struct cli_run {
     double dt, t_end, amp, omega, S0, dw, bound, scale;
     size_t every, M, newton;
     uint64_t seed;
+    uint64_t sample_index; /* sample --sample-index: the ensemble's sample I */
     int base; /* --base: the record is a ground acceleration; load = -a_g */
     struct {  /* options that appeared (those --model excludes) */
         int preset, alpha, c, omega0, eps, x0, v0, base;

@@ -12,16 +12,23 @@
 #include "ensemble_csv.h"
 #include "model.h"
 #include "output.h"
+#include "reliability_csv.h"
 
 #define CMD "ensemble"
 #define MAX_THREADS 4096
 #define MAX_BINS 1000000
+#define MAX_LEVELS 100000
 
 typedef struct ensemble_opts {
     size_t samples, threads, bins;
     int threads_given; /* else: all cores */
     double t_stat;     /* NAN: t_end / 2 */
     const char *pdf, *stats;
+    /* Barriers and the files of their statistics. */
+    cli_list barrier;
+    int one_sided;
+    const char *passage, *peaks, *crossings, *peak_window;
+    size_t levels;
 } ensemble_opts;
 
 /* A progress bar on stderr, redrawn only when the shown percentage changes. */
@@ -64,7 +71,22 @@ static void ensemble_help(FILE *to)
                 "  --pdf      pdf CSV file (default: none)\n"
                 "  --stats    CSV of the window's pooled statistics, one row: mean_x,var_x,\n"
                 "             mean_v,var_v,samples,t_stat,t_end,outside_x,outside_v\n"
-                "  (--out names the moments CSV file.)\n");
+                "  --barrier  B (the oscillator's x) or NAME=B (--model: a DOF's x or an\n"
+                "             observed quantity), B > 0; repeatable. Each run then tracks at\n"
+                "             every output row (--every) first passage |q| >= B, peaks and\n"
+                "             up-crossings of B\n"
+                "  --one-sided  q >= B instead of |q| >= B (passage and peaks)\n"
+                "  --passage  CSV 't,p_NAME_B,lo_NAME_B,hi_NAME_B,...': the fraction of\n"
+                "             samples past each barrier by t, 95 %% Wilson interval\n"
+                "  --peaks    CSV 'quantity,level,cdf,gumbel_cdf': each sample's peak over\n"
+                "             the window, its empirical CDF and a Gumbel fit (moments)\n"
+                "  --peak-window  window (default: [t-stat, t-end]) | run ([0, t-end])\n"
+                "  --levels   peak CDF levels, 2 .. %d (default 50)\n"
+                "  --crossings  CSV 'quantity,barrier,rate,stderr,rice_rate': up-crossings\n"
+                "             of B per unit time over the window, and Rice's rate from the\n"
+                "             window variances\n"
+                "  (--out names the moments CSV file.)\n",
+            MAX_LEVELS);
     cli_run_help(to);
     fprintf(to, "Exit status: 0 success, 1 run-time failure, 2 invalid option or value,\n"
                 "3 a sample diverged; 128 + N after signal N (130 SIGINT, 143 SIGTERM).\n"
@@ -96,7 +118,12 @@ static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *e
 static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo)
 {
     cli_run_defaults(run);
-    *eo = (ensemble_opts){1000, 0, 100, 0, NAN, NULL, NULL};
+    memset(eo, 0, sizeof *eo);
+    eo->samples = 1000;
+    eo->bins = 100;
+    eo->t_stat = NAN;
+    eo->peak_window = "window";
+    eo->levels = 50;
     const cli_option extra[] = {
         CLI_OPTION("samples", CLI_COUNT, &eo->samples, NULL),
         {"threads", CLI_COUNT, &eo->threads, NULL, &eo->threads_given},
@@ -104,6 +131,13 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         CLI_OPTION("bins", CLI_COUNT, &eo->bins, NULL),
         CLI_OPTION("pdf", CLI_TEXT, &eo->pdf, NULL),
         CLI_OPTION("stats", CLI_TEXT, &eo->stats, NULL),
+        CLI_OPTION("barrier", CLI_LIST, &eo->barrier, NULL),
+        CLI_OPTION("one-sided", CLI_FLAG, &eo->one_sided, NULL),
+        CLI_OPTION("passage", CLI_TEXT, &eo->passage, NULL),
+        CLI_OPTION("peaks", CLI_TEXT, &eo->peaks, NULL),
+        CLI_OPTION("peak-window", CLI_TEXT, &eo->peak_window, NULL),
+        CLI_OPTION("levels", CLI_COUNT, &eo->levels, NULL),
+        CLI_OPTION("crossings", CLI_TEXT, &eo->crossings, NULL),
     };
     const int rc =
         cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], ensemble_help);
@@ -118,6 +152,25 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
     if (!isnan(eo->t_stat) && (eo->t_stat < 0.0 || eo->t_stat > run->t_end))
         return cli_usage_error(CMD, "t-stat", "must be in [0, t-end = %g], got %g", run->t_end,
                                eo->t_stat);
+    /* Barriers and their files go together. */
+    const char *files[3] = {eo->passage, eo->peaks, eo->crossings};
+    static const char *const file_option[3] = {"passage", "peaks", "crossings"};
+    int any_file = 0;
+    for (int k = 0; k < 3; ++k) {
+        if (files[k] && eo->barrier.n == 0)
+            return cli_usage_error(CMD, file_option[k], "needs at least one --barrier");
+        any_file |= files[k] != NULL;
+    }
+    if (eo->barrier.n > 0 && !any_file)
+        return cli_usage_error(CMD, "barrier", "needs an output: --passage, --peaks or "
+                                               "--crossings");
+    if (eo->one_sided && eo->barrier.n == 0)
+        return cli_usage_error(CMD, "one-sided", "needs at least one --barrier");
+    if (strcmp(eo->peak_window, "window") != 0 && strcmp(eo->peak_window, "run") != 0)
+        return cli_usage_error(CMD, "peak-window", "unknown window '%s' (window | run)",
+                               eo->peak_window);
+    if (eo->levels < 2 || eo->levels > MAX_LEVELS)
+        return cli_usage_error(CMD, "levels", "must be in 2 .. %d", MAX_LEVELS);
     return CLI_EXIT_OK;
 }
 
@@ -144,6 +197,18 @@ int cli_ensemble(int argc, char **argv)
                          : fd_ensemble_create_system(&ens, sys, load, run.dt, run.t_end, NULL);
     if (st == FD_OK)
         st = configure(&run, &eo, ens);
+    cli_barrier barriers[CLI_LIST_MAX];
+    if (st == FD_OK && eo.barrier.n > 0) {
+        rc = cli_parse_barriers(CMD, &eo.barrier, &desc, sys != NULL, barriers);
+        if (rc != CLI_EXIT_OK)
+            goto done;
+        for (size_t k = 0; k < eo.barrier.n && st == FD_OK; ++k)
+            st = fd_ensemble_add_barrier(ens, barriers[k].q, barriers[k].level);
+        if (st == FD_OK)
+            st = fd_ensemble_set_one_sided(ens, eo.one_sided);
+        if (st == FD_OK)
+            st = fd_ensemble_set_peak_window(ens, strcmp(eo.peak_window, "run") == 0);
+    }
     progress_bar bar = {-1};
     if (st == FD_OK && isatty(STDERR_FILENO))
         st = fd_ensemble_set_progress(ens, show_progress, &bar);
@@ -154,12 +219,18 @@ int cli_ensemble(int argc, char **argv)
     }
 
     /* Every output is opened before the run: a bad name fails at once. */
-    FILE *out = NULL, *pdf = NULL, *stats = NULL;
+    FILE *out = NULL, *pdf = NULL, *stats = NULL, *passage = NULL, *peaks = NULL, *cross = NULL;
     rc = cli_outputs_add(&outputs, "out", run.out, &out);
     if (rc == CLI_EXIT_OK && eo.pdf)
         rc = cli_outputs_add(&outputs, "pdf", eo.pdf, &pdf);
     if (rc == CLI_EXIT_OK && eo.stats)
         rc = cli_outputs_add(&outputs, "stats", eo.stats, &stats);
+    if (rc == CLI_EXIT_OK && eo.passage)
+        rc = cli_outputs_add(&outputs, "passage", eo.passage, &passage);
+    if (rc == CLI_EXIT_OK && eo.peaks)
+        rc = cli_outputs_add(&outputs, "peaks", eo.peaks, &peaks);
+    if (rc == CLI_EXIT_OK && eo.crossings)
+        rc = cli_outputs_add(&outputs, "crossings", eo.crossings, &cross);
     if (rc != CLI_EXIT_OK)
         goto done;
     st = fd_ensemble_run(ens);
@@ -179,6 +250,13 @@ int cli_ensemble(int argc, char **argv)
                                                        run.t_end, stats)
                          ? "stats"
                          : NULL;
+        const size_t nb = eo.barrier.n;
+        if (!failed)
+            failed = passage && cli_write_passage(ens, barriers, nb, passage) != 0 ? "passage"
+                     : peaks && cli_write_peaks(ens, barriers, nb, eo.samples, eo.levels, peaks)
+                         ? "peaks"
+                     : cross && cli_write_crossings(ens, barriers, nb, cross) ? "crossings"
+                                                                               : NULL;
         if (failed) {
             cli_error(CMD, "--%s: writing the output failed: %s", failed, strerror(errno));
             rc = CLI_EXIT_RUNTIME;

@@ -78,6 +78,14 @@ static int assign(const char *cmd, const cli_option *opt, const char *value)
     case CLI_TEXT:
         *(const char **)opt->target = value;
         return CLI_EXIT_OK;
+    case CLI_LIST: {
+        cli_list *list = opt->target;
+        if (list->n == CLI_LIST_MAX)
+            return cli_usage_error(cmd, opt->name, "may be given at most %d times",
+                                   CLI_LIST_MAX);
+        list->item[list->n++] = value;
+        return CLI_EXIT_OK;
+    }
     default:
         return CLI_EXIT_USAGE;
     }

@@ -67,6 +67,8 @@ static void sample_help(FILE *to)
                 "observed quantities O, ... in declaration order (docs/structures.md).\n"
                 "Options:\n");
     cli_run_help(to);
+    fprintf(to, "  --sample-index  I: the random load of `fracdamp ensemble`'s sample I\n"
+                "             (same --seed and settings: the same bits; default 0)\n");
     fprintf(to, "Exit status: 0 success, 1 run-time failure, 2 invalid option or value,\n"
                 "3 the integration diverged; 128 + N after signal N (130 SIGINT, 143 SIGTERM).\n"
                 "A failed run leaves no output file; --out names a file (replaced only\n"
@@ -78,7 +80,10 @@ int cli_sample(int argc, char **argv)
 {
     cli_run run;
     cli_run_defaults(&run);
-    int rc = cli_parse_run(CMD, argc, argv, &run, NULL, 0, sample_help);
+    const cli_option extra[] = {
+        CLI_OPTION("sample-index", CLI_U64, &run.sample_index, NULL),
+    };
+    int rc = cli_parse_run(CMD, argc, argv, &run, extra, 1, sample_help);
     if (rc != CLI_EXIT_OK)
         return rc < 0 ? CLI_EXIT_OK : rc;
 

@@ -97,6 +97,7 @@ void fd__ensemble_release_results(fd_ensemble *e)
     fd__free(&e->alloc, e->hist);
     e->row = e->win = NULL;
     e->hist = NULL;
+    fd__reliability_release(e);
     e->have_results = 0;
 }
 
@@ -112,6 +113,7 @@ void fd_ensemble_free(fd_ensemble **ensemble)
     fd_ensemble *e = *ensemble;
     const fd_alloc_fns fns = e->alloc;
     fd__ensemble_release_results(e);
+    fd__reliability_clear(e);
     fd__free(&fns, e->lo);
     fns.free_fn(e, fns.user);
     *ensemble = NULL;

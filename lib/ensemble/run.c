@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../model/system_impl.h"
 #include "engine.h"
 #include "ensemble_impl.h"
 #include "fracdamp/driver.h"
@@ -22,12 +23,18 @@ typedef enum pass_kind {
     PASS_MAIN,  /* statistics, merged in sample order */
 } pass_kind;
 
-/* One finished sample: its rows and its window summary. */
+/* One finished sample: its rows and its window summary; with barriers, per
+ * barrier its first-passage step (SIZE_MAX: none), its peak, its
+ * up-crossings, the previous step's value and the window moments of the
+ * quantity's rate. */
 typedef struct result {
     double *values; /* rows x Q */
     size_t filled;
     fd_welford *win; /* Q */
     fd_histogram *hist; /* Q, counts into the pass's block */
+    size_t *passed;
+    double *peak, *cross, *prev;
+    fd_welford *dot;
 } result;
 
 typedef struct pass {
@@ -36,6 +43,39 @@ typedef struct pass {
     size_t first_row; /* first row in the window */
     double *min, *max; /* pilot: per quantity */
 } pass;
+
+/* The barriers' work at every output row (the main pass): first passage,
+ * peak, up-crossings of +b between consecutive rows, and in the window
+ * the rate of the barrier's quantity (v for x, the drift's rate for an
+ * observed one). Rows, not steps, so that a sample costs what it did:
+ * every step would add ~40 % to the cheapest bank (measured). */
+static void track_barriers(const fd_ensemble *e, size_t first_row, result *r, const double *x,
+                           const double *v, const double *obs)
+{
+    const size_t n = e->n, row = r->filled;
+    const int in_window = row >= first_row;
+    for (size_t j = 0; j < e->barriers; ++j) {
+        const size_t q = e->barrier_q[j];
+        const double b = e->barrier_b[j];
+        const double val = q < n ? x[q] : q < 2 * n ? v[q - n] : obs[q - 2 * n];
+        const double level = e->one_sided ? val : fabs(val);
+        if (r->passed[j] == SIZE_MAX && level >= b)
+            r->passed[j] = row;
+        if (in_window || e->peaks_whole_run)
+            r->peak[j] = fmax(r->peak[j], level);
+        if (!in_window)
+            continue;
+        if (row > first_row && r->prev[j] < b && val >= b)
+            r->cross[j] += 1.0;
+        r->prev[j] = val;
+        if (q < n) {
+            fd__welford_add(&r->dot[j], v[q]);
+        } else if (q >= 2 * n) {
+            const size_t *pair = e->system->observed + 2 * (q - 2 * n);
+            fd__welford_add(&r->dot[j], fd__system_deformation(v, pair[0], pair[1]));
+        }
+    }
+}
 
 typedef struct worker {
     const pass *p;
@@ -51,6 +91,8 @@ static int worker_output(double t, const double *x, const double *v, const doubl
     const worker *w = user;
     const fd_ensemble *e = w->p->e;
     result *r = w->r;
+    if (e->barriers && w->p->kind == PASS_MAIN)
+        track_barriers(e, w->p->first_row, r, x, v, obs);
     double *row = r->values + r->filled * e->quantities;
     const size_t observed = e->quantities - 2 * e->n;
     memcpy(row, x, e->n * sizeof(double));
@@ -90,6 +132,13 @@ static fd_status compute_sample(void *ctx, void *worker_state, size_t sample, vo
     result *r = out;
     w->r = r;
     r->filled = 0;
+    for (size_t j = 0; j < p->e->barriers; ++j) {
+        r->passed[j] = SIZE_MAX;
+        r->peak[j] = -INFINITY;
+        r->cross[j] = 0.0;
+        r->prev[j] = NAN;
+        r->dot[j] = (fd_welford){0.0, 0.0, 0.0};
+    }
     fd_forcing_reseed(w->load, p->e->seed, sample);
     const fd_status st = fd_driver_run(w->driver, w->load, p->e->t_end);
     if (st == FD_OK)
@@ -119,6 +168,14 @@ static int merge_sample(void *ctx, size_t sample, const void *in)
         for (size_t b = 0; b < e->bins; ++b)
             e->hist[q].count[b] += r->hist[q].count[b];
         e->hist[q].outside += r->hist[q].outside;
+    }
+    for (size_t j = 0; j < e->barriers; ++j) {
+        if (r->passed[j] != SIZE_MAX) /* the row it was first reached at */
+            ++e->passage[j * e->rows + r->passed[j]];
+        e->peaks[j * e->samples + sample] = r->peak[j];
+        fd__welford_add(&e->peak_w[j], r->peak[j]);
+        fd__welford_add(&e->rate_w[j], e->window > 0.0 ? r->cross[j] / e->window : 0.0);
+        fd__welford_merge(&e->dot_w[j], &r->dot[j]);
     }
     return e->progress && e->progress(sample + 1, e->samples, e->progress_user) != 0;
 }
@@ -167,6 +224,9 @@ typedef struct pass_memory {
     fd_welford *win;
     fd_histogram *hist;
     uint64_t *counts;
+    size_t *passed;
+    double *track;
+    fd_welford *dot;
 } pass_memory;
 
 static void pass_memory_free(const fd_alloc_fns *fns, pass_memory *m)
@@ -179,12 +239,15 @@ static void pass_memory_free(const fd_alloc_fns *fns, pass_memory *m)
     fd__free(fns, m->win);
     fd__free(fns, m->hist);
     fd__free(fns, m->counts);
+    fd__free(fns, m->passed);
+    fd__free(fns, m->track);
+    fd__free(fns, m->dot);
 }
 
 static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
 {
     const size_t nthreads = thread_count(e, end), slots = 2 * nthreads;
-    const size_t Q = e->quantities, bins = p->kind == PASS_MAIN ? e->bins : 0;
+    const size_t Q = e->quantities, bins = p->kind == PASS_MAIN ? e->bins : 0, B = e->barriers;
     pass_memory mem = {
         .workers = fd__alloc_array(&e->alloc, nthreads, sizeof(worker)),
         .worker_state = fd__alloc_array(&e->alloc, nthreads, sizeof(void *)),
@@ -194,9 +257,12 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
         .win = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_welford)),
         .hist = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_histogram)),
         .counts = fd__alloc_array(&e->alloc, slots, (bins ? Q * bins : 1) * sizeof(uint64_t)),
+        .passed = fd__alloc_array(&e->alloc, slots, (B ? B : 1) * sizeof(size_t)),
+        .track = fd__alloc_array(&e->alloc, slots, (B ? 3 * B : 1) * sizeof(double)),
+        .dot = fd__alloc_array(&e->alloc, slots, (B ? B : 1) * sizeof(fd_welford)),
     };
     fd_status st = mem.workers && mem.worker_state && mem.results && mem.slots && mem.values &&
-                           mem.win && mem.hist && mem.counts
+                           mem.win && mem.hist && mem.counts && mem.passed && mem.track && mem.dot
                        ? FD_OK
                        : FD_ENOMEM;
     size_t ready = 0; /* workers set up, to be released */
@@ -204,6 +270,11 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
         for (size_t k = 0; k < slots; ++k) {
             result *r = &mem.slots[k];
             r->values = mem.values + e->rows * Q * k;
+            r->passed = mem.passed + B * k;
+            r->peak = mem.track + 3 * B * k;
+            r->cross = r->peak + B;
+            r->prev = r->cross + B;
+            r->dot = mem.dot + B * k;
             r->win = mem.win + Q * k;
             r->hist = mem.hist + Q * k;
             for (size_t q = 0; q < Q; ++q)
@@ -304,6 +375,10 @@ fd_status fd_ensemble_run(fd_ensemble *e)
             }
         }
     }
+    if (st == FD_OK)
+        st = fd__reliability_alloc(e);
+    /* Up-crossings are counted between consecutive rows of the window. */
+    e->window = (double)(e->rows - 1 - first_row) * (double)e->every * e->dt;
     if (st == FD_OK) {
         pass main_pass = {e, PASS_MAIN, first_row, NULL, NULL};
         st = run_pass(e, &main_pass, e->samples);

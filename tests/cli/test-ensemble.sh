@@ -1,9 +1,9 @@
 #!/bin/sh
 # fracdamp ensemble through the built program: byte-identical files for any
 # thread count, headers, bad input, divergence. One TAP line per case.
-# usage: test-ensemble.sh FRACDAMP_PROGRAM
+# usage: test-ensemble.sh FRACDAMP_PROGRAM SOURCE_DIR
 set -u
-bin=$1
+bin=$1 src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 n=0 failed=0
@@ -88,6 +88,56 @@ env="--samples 8 --t-end 60 --every 500 --M 200 --grid compact --envelope trapez
     pass "--envelope through the ensemble: thread-independent, decays after the load" ||
     fail "--envelope through the ensemble: thread-independent, decays after the load"
 expect_usage "bad envelope" "--envelope" $small --envelope trapezoid:1,2
+
+# Barriers: byte-identical passage, peaks and crossings files on 1 and 2
+# threads; the headers; P_f at t-end equals the fraction of the samples
+# whose own `fracdamp sample --sample-index I` output (every step) exceeds
+# b; a barrier without a file, a file without a barrier, bad values.
+rel="--samples 12 --t-end 20 --every 1 --grid compact --barrier 1.2 --barrier 0.9"
+for th in 1 2; do
+    # shellcheck disable=SC2086
+    "$bin" ensemble $rel --threads $th --out "$tmp/rm$th.csv" --passage "$tmp/rp$th.csv" \
+        --peaks "$tmp/rk$th.csv" --crossings "$tmp/rc$th.csv" || fail "barriers on $th thread(s)"
+done
+if cmp -s "$tmp/rp1.csv" "$tmp/rp2.csv" && cmp -s "$tmp/rk1.csv" "$tmp/rk2.csv" &&
+    cmp -s "$tmp/rc1.csv" "$tmp/rc2.csv" &&
+    [ "$(head -1 "$tmp/rp1.csv")" = "t,p_x_1.2,lo_x_1.2,hi_x_1.2,p_x_0.9,lo_x_0.9,hi_x_0.9" ] &&
+    [ "$(head -1 "$tmp/rk1.csv")" = "quantity,level,cdf,gumbel_cdf" ] &&
+    [ "$(head -1 "$tmp/rc1.csv")" = "quantity,barrier,rate,stderr,rice_rate" ] &&
+    [ "$(wc -l <"$tmp/rk1.csv")" -eq 51 ] && [ "$(wc -l <"$tmp/rc1.csv")" -eq 3 ]; then
+    pass "--barrier: passage, peaks and crossings byte-identical on 1 and 2 threads, headers"
+else
+    fail "--barrier files on 1 and 2 threads" "$(head -2 "$tmp/rp1.csv")" "$(cat "$tmp/rc1.csv")"
+fi
+hits=0
+for i in 0 1 2 3 4 5 6 7 8 9 10 11; do
+    h=$("$bin" sample --t-end 20 --grid compact --sample-index $i |
+        awk -F, 'NR > 1 { a = $2 < 0 ? -$2 : $2; if (a >= 1.2) hit = 1 } END { print hit + 0 }')
+    hits=$((hits + h))
+done
+pf=$(tail -1 "$tmp/rp1.csv" | cut -d, -f2)
+awk -v p="$pf" -v h="$hits" 'BEGIN { exit !(p == h / 12) }' &&
+    pass "P_f(t-end) = $pf: $hits of 12 samples' own 'sample --sample-index' output exceed 1.2" ||
+    fail "P_f(t-end) against sample --sample-index" "P_f $pf, samples $hits / 12"
+"$bin" ensemble --samples 3 --t-end 1 --model "$src/examples/building10.model" --psd kanai-tajimi:15.6,0.6 \
+    --grid compact --barrier d1=0.001 --barrier f10=0.01 --passage "$tmp/mp.csv" --out "$tmp/mm.csv" &&
+    [ "$(head -1 "$tmp/mp.csv")" = "t,p_d1_0.001,lo_d1_0.001,hi_d1_0.001,p_f10_0.01,lo_f10_0.01,hi_f10_0.01" ] &&
+    pass "--model --barrier NAME=B: observed and DOF barriers" || fail "--model --barrier NAME=B"
+expect_usage "a barrier without a file" "--barrier" $small --barrier 1
+expect_usage "a passage file without a barrier" "--passage" $small --passage "$tmp/np.csv"
+expect_usage "a peaks file without a barrier" "--peaks" $small --peaks "$tmp/nk.csv"
+expect_usage "a crossings file without a barrier" "--crossings" $small --crossings "$tmp/nc.csv"
+expect_usage "a zero barrier" "--barrier" $small --barrier 0 --passage "$tmp/np.csv"
+expect_usage "a negative barrier" "--barrier" $small --barrier -1 --passage "$tmp/np.csv"
+expect_usage "a barrier that is no number" "--barrier" $small --barrier 1x --passage "$tmp/np.csv"
+expect_usage "a named barrier without a model" "--barrier" $small --barrier x=1 --passage "$tmp/np.csv"
+expect_usage "--one-sided without a barrier" "--one-sided" $small --one-sided
+expect_usage "one peak level" "--levels" $small --barrier 1 --peaks "$tmp/nk.csv" --levels 1
+expect_usage "an unknown peak window" "--peak-window" $small --barrier 1 --peaks "$tmp/nk.csv" --peak-window all
+expect_usage "an unknown barrier name" "--barrier" --samples 2 --t-end 1 --model "$src/examples/building10.model" \
+    --barrier nope=1 --passage "$tmp/np.csv"
+expect_usage "a model barrier without a name" "--barrier" --samples 2 --t-end 1 --model "$src/examples/building10.model" \
+    --barrier 1 --passage "$tmp/np.csv"
 
 echo keep >"$tmp/keep.csv"
 "$bin" ensemble --samples 4 --t-end 60 --eps -1 --c 0.2 --S0 0.5 --dw 0.2 --M 40 --dt 0.005 \

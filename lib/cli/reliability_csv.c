@@ -1,0 +1,145 @@
+/* SPDX-License-Identifier: MIT */
+/* fracdamp ensemble's barriers: --barrier parsed against the model's
+ * names, and the --passage, --peaks and --crossings files. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "number.h"
+#include "reliability_csv.h"
+
+/* The quantity a name stands for: DOF i -> its x (q = i), observed k ->
+ * q = 2 n + k; SIZE_MAX if none. */
+static size_t quantity_of(const cli_model *desc, const char *name, size_t len)
+{
+    for (size_t i = 0; i < desc->dofs; ++i)
+        if (strlen(desc->dof[i].name) == len && strncmp(desc->dof[i].name, name, len) == 0)
+            return i;
+    for (size_t k = 0; k < desc->observed; ++k)
+        if (strlen(desc->obs[k].name) == len && strncmp(desc->obs[k].name, name, len) == 0)
+            return 2 * desc->dofs + k;
+    return SIZE_MAX;
+}
+
+int cli_parse_barriers(const char *cmd, const cli_list *specs, const cli_model *desc,
+                       int system, cli_barrier *out)
+{
+    for (size_t k = 0; k < specs->n; ++k) {
+        const char *spec = specs->item[k], *eq = strchr(spec, '=');
+        cli_barrier *b = &out[k];
+        if (system) {
+            if (!eq)
+                return cli_usage_error(cmd, "barrier", "'%s': with --model write NAME=B, NAME "
+                                                       "a DOF or observed quantity", spec);
+            b->q = quantity_of(desc, spec, (size_t)(eq - spec));
+            if (b->q == SIZE_MAX)
+                return cli_usage_error(cmd, "barrier", "'%s': no DOF or observed quantity "
+                                                       "'%.*s' in the model",
+                                       spec, (int)(eq - spec), spec);
+            b->name = spec;
+            b->name_len = (size_t)(eq - spec);
+            b->text = eq + 1;
+        } else {
+            if (eq)
+                return cli_usage_error(cmd, "barrier", "'%s': the oscillator's barrier is a "
+                                                       "level B of x, without a name", spec);
+            b->q = 0;
+            b->name = "x";
+            b->name_len = 1;
+            b->text = spec;
+        }
+        const cli_num why = cli_real(b->text, strlen(b->text), &b->level);
+        if (why != CLI_NUM_OK)
+            return cli_usage_error(cmd, "barrier", "'%s': '%s' %s", spec, b->text,
+                                   cli_num_reason(why));
+        if (!(b->level > 0.0))
+            return cli_usage_error(cmd, "barrier", "'%s': the level must be > 0", spec);
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_write_passage(const fd_ensemble *ens, const cli_barrier *b, size_t nb, FILE *fp)
+{
+    size_t rows = 0;
+    fd_ensemble_rows(ens, &rows);
+    double *t = malloc(rows * 4 * nb * sizeof *t + rows * sizeof *t);
+    if (!t)
+        return -1;
+    double *p = t + rows;
+    fd_ensemble_moments(ens, rows, t, NULL, NULL, NULL, NULL);
+    for (size_t j = 0; j < nb; ++j)
+        fd_ensemble_passage(ens, j, rows, p + 3 * j * rows, p + (3 * j + 1) * rows,
+                            p + (3 * j + 2) * rows);
+    int bad = fputs("t", fp) < 0;
+    for (size_t j = 0; j < nb && !bad; ++j) {
+        const int nl = (int)b[j].name_len;
+        bad = fprintf(fp, ",p_%.*s_%s,lo_%.*s_%s,hi_%.*s_%s", nl, b[j].name, b[j].text, nl,
+                      b[j].name, b[j].text, nl, b[j].name, b[j].text) < 0;
+    }
+    bad = bad || fputc('\n', fp) == EOF;
+    for (size_t r = 0; r < rows && !bad; ++r) {
+        bad = fprintf(fp, "%.17g", t[r]) < 0;
+        for (size_t j = 0; j < nb && !bad; ++j)
+            bad = fprintf(fp, ",%.17g,%.17g,%.17g", p[3 * j * rows + r],
+                          p[(3 * j + 1) * rows + r], p[(3 * j + 2) * rows + r]) < 0;
+        bad = bad || fputc('\n', fp) == EOF;
+    }
+    free(t);
+    return bad ? -1 : 0;
+}
+
+static int ascending(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int cli_write_peaks(const fd_ensemble *ens, const cli_barrier *b, size_t nb, size_t samples,
+                    size_t levels, FILE *fp)
+{
+    double *peaks = malloc(samples * sizeof *peaks);
+    if (!peaks)
+        return -1;
+    int bad = fputs("quantity,level,cdf,gumbel_cdf\n", fp) < 0;
+    for (size_t j = 0; j < nb && !bad; ++j) {
+        int seen = 0; /* one table per quantity */
+        for (size_t i = 0; i < j; ++i)
+            seen |= b[i].q == b[j].q;
+        if (seen)
+            continue;
+        double loc = 0.0, scale = 0.0;
+        fd_ensemble_peaks(ens, j, samples, peaks, &loc, &scale);
+        qsort(peaks, samples, sizeof *peaks, ascending);
+        const double lo = peaks[0], hi = peaks[samples - 1];
+        size_t below = 0;
+        for (size_t k = 0; k < levels && !bad; ++k) {
+            const double level =
+                levels > 1 ? lo + (hi - lo) * (double)k / (double)(levels - 1) : hi;
+            while (below < samples && peaks[below] <= level)
+                ++below;
+            const double gumbel = scale > 0.0 ? exp(-exp(-(level - loc) / scale)) : NAN;
+            bad = fprintf(fp, "%.*s,%.17g,%.17g,", (int)b[j].name_len, b[j].name, level,
+                          (double)below / (double)samples) < 0;
+            if (!bad)
+                bad = (isnan(gumbel) ? fputs("\n", fp) : fprintf(fp, "%.17g\n", gumbel)) < 0;
+        }
+    }
+    free(peaks);
+    return bad ? -1 : 0;
+}
+
+int cli_write_crossings(const fd_ensemble *ens, const cli_barrier *b, size_t nb, FILE *fp)
+{
+    int bad = fputs("quantity,barrier,rate,stderr,rice_rate\n", fp) < 0;
+    for (size_t j = 0; j < nb && !bad; ++j) {
+        double rate = 0.0, se = 0.0, rice = 0.0;
+        fd_ensemble_crossings(ens, j, &rate, &se, &rice);
+        bad = fprintf(fp, "%.*s,%s,%.17g,", (int)b[j].name_len, b[j].name, b[j].text, rate) < 0;
+        if (!bad)
+            bad = (isnan(se) ? fputs(",", fp) : fprintf(fp, "%.17g,", se)) < 0;
+        if (!bad)
+            bad = (isnan(rice) ? fputs("\n", fp) : fprintf(fp, "%.17g\n", rice)) < 0;
+    }
+    return bad ? -1 : 0;
+}
