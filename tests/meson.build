@@ -123,6 +123,14 @@ if get_option('examples')
 endif
 
 if get_option('examples')
+  # Failure probabilities of the same building, with and without dampers.
+  test('example_reliability', find_program('bash'),
+    args: ['-c', '"$1" "$2" > "$3.now" && diff -u "$4" "$3.now"', 'golden',
+           files('../examples/reliability.sh'), meson.project_build_root(),
+           meson.current_build_dir() / 'reliability',
+           meson.project_source_root() / 'examples' / 'golden' / 'reliability.out'],
+    depends: [fracdamp_exe],
+    suite: 'examples', timeout: 300)
   # The structures tutorial at the command line: a 10-storey building.
   test('example_building', find_program('bash'),
     args: ['-c', '"$1" "$2" > "$3.now" && diff -u "$4" "$3.now"', 'golden',
