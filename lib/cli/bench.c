@@ -244,29 +244,35 @@ static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
     return st;
 }
 
-/* Samples per second of an ensemble of paper-grid samples on 1 and on 2
- * threads: the median of 3 runs each, alternating, so that a busy spell of
- * the host does not fall on one thread count only. */
+/* A bench ensemble of `samples` samples of model `kind` (set 1) under the
+ * bench noise, rows every 10 steps. */
+static fd_status bench_ensemble(const bench_opts *o, int kind, fd_duffing **model,
+                                fd_forcing **noise, fd_ensemble **ens)
+{
+    fd_status st = make_model(o, 0.3, kind, o->t_end, model);
+    if (st == FD_OK)
+        st = make_noise(o, noise);
+    if (st == FD_OK)
+        st = fd_ensemble_create(ens, *model, *noise, o->dt, o->t_end, NULL);
+    if (st == FD_OK)
+        st = fd_ensemble_set_samples(*ens, o->ens_samples);
+    if (st == FD_OK)
+        st = fd_ensemble_set_every(*ens, 10);
+    return st;
+}
+
 /* Median time of a 1-thread ensemble of the split compact bank (the
  * cheapest sample, so the largest share for the barriers) with and
- * without three barriers on x (passage, peaks, crossings at every step). */
+ * without three barriers on x (passage, peaks, crossings at every row). */
 static fd_status time_barriers(const bench_opts *o, double *plain, double *tracked)
 {
     fd_duffing *model = NULL;
     fd_forcing *noise = NULL;
     fd_ensemble *ens = NULL;
     double t[2][3];
-    fd_status st = make_model(o, 0.3, BENCH_SPLIT, o->t_end, &model);
-    if (st == FD_OK)
-        st = make_noise(o, &noise);
-    if (st == FD_OK)
-        st = fd_ensemble_create(&ens, model, noise, o->dt, o->t_end, NULL);
-    if (st == FD_OK)
-        st = fd_ensemble_set_samples(ens, o->ens_samples);
+    fd_status st = bench_ensemble(o, BENCH_SPLIT, &model, &noise, &ens);
     if (st == FD_OK)
         st = fd_ensemble_set_threads(ens, 1);
-    if (st == FD_OK)
-        st = fd_ensemble_set_every(ens, 10);
     /* Alternated, so that a loaded host slows both alike. */
     for (int rep = 0; rep < 3 && st == FD_OK; ++rep)
         for (int with = 0; with < 2 && st == FD_OK; ++with) {
@@ -348,21 +354,16 @@ static double time_moments_process(size_t reps)
     return median(times, reps);
 }
 
+/* Samples per second of an ensemble of paper-grid samples on 1 and on 2
+ * threads: the median of 3 runs each, alternating, so that a busy spell of
+ * the host does not fall on one thread count only. */
 static fd_status time_ensembles(const bench_opts *o, double *rate1, double *rate2)
 {
     fd_duffing *model = NULL;
     fd_forcing *noise = NULL;
     fd_ensemble *ens = NULL;
     double r[2][3];
-    fd_status st = make_model(o, 0.3, BENCH_PAPER, o->t_end, &model);
-    if (st == FD_OK)
-        st = make_noise(o, &noise);
-    if (st == FD_OK)
-        st = fd_ensemble_create(&ens, model, noise, o->dt, o->t_end, NULL);
-    if (st == FD_OK)
-        st = fd_ensemble_set_samples(ens, o->ens_samples);
-    if (st == FD_OK)
-        st = fd_ensemble_set_every(ens, 10);
+    fd_status st = bench_ensemble(o, BENCH_PAPER, &model, &noise, &ens);
     for (int rep = 0; rep < 3 && st == FD_OK; ++rep)
         for (size_t threads = 1; threads <= 2 && st == FD_OK; ++threads) {
             st = fd_ensemble_set_threads(ens, threads);
