@@ -286,6 +286,40 @@ static fd_status run_split_and_moments(const fd_allocator *alloc)
     return st;
 }
 
+/* An ensemble with barriers: their list (grown past its first capacity),
+ * the passage counts, peaks and moments, the workers' tracking arrays. */
+static fd_status run_barriers(const fd_allocator *alloc)
+{
+    fd_frac *op = NULL;
+    fd_duffing *m = NULL;
+    fd_forcing *spec = NULL;
+    fd_ensemble *e = NULL;
+    fd_status st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, NULL);
+    if (st == FD_OK)
+        st = fd_frac_create_maxwell_log(&op, 0.5, 6, 1e-2, 10.0, NULL);
+    if (st == FD_OK)
+        st = fd_duffing_create(&m, 1.0, 1.0, 1.0, op, NULL);
+    if (st == FD_OK)
+        st = fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc);
+    for (int k = 0; k < 10 && st == FD_OK; ++k)
+        st = fd_ensemble_add_barrier(e, (size_t)(k % 2), 0.01 * (k + 1));
+    if (st == FD_OK)
+        st = fd_ensemble_set_samples(e, 2);
+    if (st == FD_OK)
+        st = fd_ensemble_set_threads(e, 1);
+    if (st == FD_OK)
+        st = fd_ensemble_run(e);
+    if (st == FD_OK) {
+        double rate;
+        st = fd_ensemble_crossings(e, 3, &rate, NULL, NULL);
+    }
+    fd_ensemble_free(&e);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+    fd_forcing_free(&spec);
+    return st;
+}
+
 static fd_status run_allocator_itself(const fd_allocator *alloc)
 {
     (void)alloc;
@@ -386,6 +420,14 @@ static void split_banks_and_moments_survive_every_failure(void **state)
     inject(run_split_and_moments, 20);
 }
 
+static void barriers_survive_every_failure(void **state)
+{
+    (void)state;
+    /* hook; ensemble (handle, ranges); the barrier list twice (8, 16);
+     * per pass the engine's arrays and workers; the results' blocks */
+    inject(run_barriers, 20);
+}
+
 static void allocator_creation_survives_failure(void **state)
 {
     (void)state;
@@ -433,6 +475,7 @@ int main(void)
         cmocka_unit_test(modulated_loads_survive_every_failure),
         cmocka_unit_test(allocator_creation_survives_failure),
         cmocka_unit_test(split_banks_and_moments_survive_every_failure),
+        cmocka_unit_test(barriers_survive_every_failure),
         cmocka_unit_test(gl_stream_survives_every_failure),
         cmocka_unit_test(maxwell_grid_and_clone_survive_every_failure),
         cmocka_unit_test(maxwell_apply_survives_every_failure),
