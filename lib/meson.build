@@ -27,6 +27,7 @@ fd_sources = files(
   'frac/compact.c',
   'frac/frac.c',
   'frac/gl.c',
+  'frac/gl_fast.c',
   'frac/gl_kernel.c',
   'frac/maxwell.c',
   'frac/split.c',

@@ -20,6 +20,14 @@ void fd__fft_init(fd_fft *f, size_t n, double *twiddles, fd_simd simd)
     f->tw_im = im;
 }
 
+void fd__fft_attach(fd_fft *f, size_t n, const double *twiddles, fd_simd simd)
+{
+    f->n = n;
+    f->simd = simd;
+    f->tw_re = twiddles;
+    f->tw_im = twiddles + n / 2;
+}
+
 /* One Stockham stage: sub-transforms of length 2l at stride s (l s = n/2):
  *     y[k + 2 j s]     = a + b
  *     y[k + 2 j s + s] = w_j (a - b),   a = x[k + j s], b = x[k + j s + l s],

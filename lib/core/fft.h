@@ -22,6 +22,9 @@ typedef struct fd_fft {
 /* n a power of two >= 2; `twiddles` holds FD_FFT_TWIDDLES(n) doubles. */
 void fd__fft_init(fd_fft *f, size_t n, double *twiddles, fd_simd simd);
 
+/* The same plan on twiddles that fd__fft_init already filled for n. */
+void fd__fft_attach(fd_fft *f, size_t n, const double *twiddles, fd_simd simd);
+
 /* Transform (re, im) in place; (work_re, work_im) are n doubles each. */
 void fd__fft(const fd_fft *f, int inverse, double *re, double *im, double *work_re,
              double *work_im);

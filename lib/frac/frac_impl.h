@@ -39,11 +39,52 @@ typedef struct fd_maxwell {
  * FD_GL_BLOCK - 1 terms since b0. */
 #define FD_GL_BLOCK 8
 
+/* Long histories: the fast convolution of gl_fast.c, for rows from
+ * FD_GL_CROSSOVER on (below it the blocked direct sum is faster: measured
+ * by `fracdamp bench`, docs/performance.md). Leaf blocks of FD_GL_LEAF rows
+ * (a multiple of FD_GL_BLOCK) are summed directly; squares of side
+ * FD_GL_LEAF 2^k, k < FD_GL_LEVELS, by FFT. */
+#define FD_GL_LEAF 256
+#define FD_GL_CROSSOVER 1024
+#define FD_GL_LEVELS 40
+
+typedef struct fd_gl_conv {
+    fd_simd simd;
+    size_t levels;
+    /* level[k], squares of side S = FD_GL_LEAF 2^k: the 2S-point transform
+     * of the lags 1 .. 2S - 1 (re, im) and that FFT's twiddles, 6S doubles. */
+    double *level[FD_GL_LEVELS];
+    double *acc; /* acc[i]: the squares' part of the sum at row i */
+    size_t acc_cap, acc_valid; /* rows < acc_valid are initialised */
+    double *work;
+    size_t work_cap;
+    size_t done; /* last leaf boundary whose square is in acc */
+    size_t near_b0; /* as fd_gl_engine's b0, within the leaf block */
+    double near[FD_GL_BLOCK];
+} fd_gl_conv;
+
 typedef struct fd_gl_engine {
     fd_simd simd;
     size_t b0;                /* block start the far sums are for; SIZE_MAX: none */
     double far[FD_GL_BLOCK];  /* far[q]: history before b0 in the sum at i = b0 + q */
+    fd_gl_conv conv;
 } fd_gl_engine;
+
+void fd__gl_conv_init(fd_gl_conv *c);
+void fd__gl_conv_release(fd_gl_conv *c, const fd_alloc_fns *alloc);
+/* A new history (keeps the prepared transforms). */
+void fd__gl_conv_restart(fd_gl_conv *c);
+/* Before the sum at row n, with hist[0 .. n) known and g[0 .. gcap) the
+ * coefficients: add the square that starts at n, if any, to acc. Called
+ * again for the same n it does nothing. FD_ENOMEM / FD_ESIZE leave the
+ * history as it was. */
+fd_status fd__gl_conv_prepare(fd_gl_conv *c, const fd_alloc_fns *alloc, fd_simd simd,
+                              double alpha, const double *g, size_t gcap, const double *hist,
+                              size_t n);
+/* The memory sum at row i >= FD_GL_CROSSOVER, after prepare(i); rc and cap
+ * as for the blocked sum. */
+double fd__gl_conv_memory(fd_gl_conv *c, const double *g, const double *rc, size_t cap,
+                          const double *hist, size_t i);
 
 typedef struct fd_gl {
     /* hist[i] = x_i - x_0 and coef[k] = g_k grow together (same capacity):

@@ -33,6 +33,8 @@ static double gl_memory_blocked(fd_gl_engine *e, const double *g, const double *
 {
     if (e->simd == FD_SIMD_REFERENCE)
         return gl_memory_sum(g, hist, i);
+    if (i >= FD_GL_CROSSOVER)
+        return fd__gl_conv_memory(&e->conv, g, rc, cap, hist, i);
     const size_t b0 = i - i % FD_GL_BLOCK;
     if (e->b0 != b0) {
         fd__gl_far_sums(e->simd, b0, hist, rc + (cap - 1 - b0), e->far);
@@ -48,6 +50,17 @@ static void gl_engine_reset(fd_gl_engine *e)
 {
     e->simd = fd__simd_select();
     e->b0 = SIZE_MAX;
+    fd__gl_conv_init(&e->conv);
+    fd__gl_conv_restart(&e->conv);
+}
+
+/* Before the sum at row i: the fast convolution's square that starts there. */
+static fd_status gl_engine_prepare(fd_gl_engine *e, const fd_alloc_fns *alloc, double alpha,
+                                   const double *g, size_t gcap, const double *hist, size_t i)
+{
+    if (e->simd == FD_SIMD_REFERENCE)
+        return FD_OK;
+    return fd__gl_conv_prepare(&e->conv, alloc, e->simd, alpha, g, gcap, hist, i);
 }
 
 static void gl_reverse(const double *g, size_t cap, double *rc)
@@ -80,6 +93,7 @@ fd_status fd__gl_init(fd_frac *op)
 
 static void gl_release(fd_frac *op)
 {
+    fd__gl_conv_release(&op->b.gl.engine.conv, &op->alloc);
     fd__free(&op->alloc, op->b.gl.hist);
     fd__free(&op->alloc, op->b.gl.coef);
     fd__free(&op->alloc, op->b.gl.rcoef);
@@ -97,6 +111,7 @@ static void gl_begin(fd_frac *op, double dt, double x0)
     op->b.gl.x0 = x0;
     op->b.gl.hist[0] = 0.0;
     op->b.gl.engine.b0 = SIZE_MAX; /* a new history */
+    fd__gl_conv_restart(&op->b.gl.engine.conv);
 }
 
 /* Double the capacity of both arrays (the coefficients continue the
@@ -128,7 +143,12 @@ static fd_status gl_grow(fd_frac *op)
 
 fd_status fd__gl_reserve(fd_frac *op)
 {
-    return op->stream_len < op->b.gl.cap ? FD_OK : gl_grow(op);
+    fd_gl *gl = &op->b.gl;
+    const fd_status st = op->stream_len < gl->cap ? FD_OK : gl_grow(op);
+    if (st != FD_OK)
+        return st;
+    return gl_engine_prepare(&gl->engine, &op->alloc, op->alpha, gl->coef, gl->cap, gl->hist,
+                             op->stream_len);
 }
 
 double fd__gl_memory(fd_frac *op)
@@ -176,10 +196,15 @@ static fd_status gl_apply(const fd_frac *op, double dt, size_t n, const double *
     fd_gl_engine engine;
     gl_engine_reset(&engine);
     dax[0] = 0.0;
-    for (size_t i = 1; i < n; ++i)
-        dax[i] = dt_pow * (g[0] * hist[i] + gl_memory_blocked(&engine, g, rc, cap, hist, i));
+    fd_status st = FD_OK;
+    for (size_t i = 1; i < n && st == FD_OK; ++i) {
+        st = gl_engine_prepare(&engine, &op->alloc, op->alpha, g, cap, hist, i);
+        if (st == FD_OK)
+            dax[i] = dt_pow * (g[0] * hist[i] + gl_memory_blocked(&engine, g, rc, cap, hist, i));
+    }
+    fd__gl_conv_release(&engine.conv, &op->alloc);
     fd__free(&op->alloc, scratch);
-    return FD_OK;
+    return st;
 }
 
 const fd_frac_ops fd__gl_ops = {

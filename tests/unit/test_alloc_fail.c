@@ -15,7 +15,8 @@ static fd_status run_gl_stream(const fd_allocator *alloc)
     if (st != FD_OK)
         return st;
     st = fd_frac_stream_begin(op, 0.01, 0.0);
-    /* 5000 samples force two history reallocations (1024 -> 2048 -> 4096 -> 8192). */
+    /* 5000 samples force two history reallocations (1024 -> 2048 -> 4096 -> 8192)
+     * and the fast convolution's transforms, rows and work. */
     double d;
     for (int i = 1; i < 5000 && st == FD_OK; ++i)
         st = fd_frac_stream_push(op, 0.01 * i, &d);
@@ -53,13 +54,14 @@ static fd_status run_maxwell_nodes_and_apply(const fd_allocator *alloc)
 
 static fd_status run_gl_apply_and_clone(const fd_allocator *alloc)
 {
-    double x[16], d[16];
-    for (int i = 0; i < 16; ++i)
+    /* 3000 samples: the fast convolution's work, transforms and rows. */
+    static double x[3000], d[3000];
+    for (int i = 0; i < 3000; ++i)
         x[i] = i * 0.1;
     fd_frac *op = NULL, *copy = NULL;
     fd_status st = fd_frac_create_gl(&op, 0.5, alloc);
     if (st == FD_OK)
-        st = fd_frac_apply(op, 0.1, 16, x, d);
+        st = fd_frac_apply(op, 0.1, 3000, x, d);
     if (st == FD_OK)
         st = fd_frac_clone(op, &copy);
     fd_frac_free(&op);
@@ -354,7 +356,8 @@ static void inject(scenario_fn scenario, long min_sites)
 static void gl_stream_survives_every_failure(void **state)
 {
     (void)state;
-    inject(run_gl_stream, 1 + 3 + 6); /* hook, handle + 2 arrays, 3 growths x 2 */
+    /* hook, handle + 2 arrays, 3 growths x 2, and the convolution's */
+    inject(run_gl_stream, 1 + 3 + 6 + 3);
 }
 
 static void maxwell_grid_and_clone_survive_every_failure(void **state)
@@ -372,7 +375,7 @@ static void maxwell_apply_survives_every_failure(void **state)
 static void gl_apply_and_clone_survive_every_failure(void **state)
 {
     (void)state;
-    inject(run_gl_apply_and_clone, 1 + 3 + 1 + 3);
+    inject(run_gl_apply_and_clone, 1 + 3 + 1 + 3 + 3);
 }
 
 static void log_bank_survives_every_failure(void **state)

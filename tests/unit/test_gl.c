@@ -98,7 +98,8 @@ static void converges_at_first_order(void **state)
 static void stream_equals_bulk_bitwise(void **state)
 {
     (void)state;
-    /* 3000 samples cross the history's first two reallocations. */
+    /* 3000 samples cross the history's first two reallocations and the
+     * fast convolution's start (row 1024). */
     const size_t n = 3000;
     const double dt = 0.01;
     double *x = malloc(n * sizeof *x), *d = malloc(n * sizeof *d);
@@ -122,6 +123,87 @@ static void stream_equals_bulk_bitwise(void **state)
     fd_frac_free(&op);
     free(x);
     free(d);
+}
+
+/* The GL sum at row i of x (x_m - x_0 history), in long double (64-bit
+ * mantissa): 2^-11 of double's rounding, a reference for both sums. */
+static long double gl_sum_long(double a, const double *x, size_t i)
+{
+    long double g = 1.0L, acc = 0.0L;
+    for (size_t k = 0; k <= i; ++k) {
+        if (k > 0)
+            g *= ((long double)k - (long double)a - 1.0L) / (long double)k;
+        acc += g * (long double)(x[i - k] - x[0]);
+    }
+    return acc;
+}
+
+static void fast_convolution_matches_the_exact_sum(void **state)
+{
+    (void)state;
+    /* 40 000 rows: the fast convolution (from row 1024) runs squares of
+     * side 256 .. 32 768, each through FFTs of twice that. Checked at every
+     * 97th row and on both sides of each square boundary against the
+     * long-double sum. FFT convolution errors are ~eps log2(2S) times the
+     * sum's size (measured 1.7e-15 of max |D| at 4e4 rows; the
+     * double-precision direct sum itself is 4e-14 off); bound 1e-12,
+     * the issue's agreement figure. */
+    const size_t n = 40000;
+    double *x = malloc(n * sizeof *x), *d = malloc(n * sizeof *d);
+    assert_non_null(x);
+    assert_non_null(d);
+    for (size_t i = 0; i < n; ++i) {
+        const double t = 0.002 * (double)i;
+        x[i] = sin(1.3 * t) + 0.3 * cos(2.1 * t) + 0.01 * sin(50.0 * t) + 0.2;
+    }
+    const double as[] = {0.3, 0.6, 0.9};
+    for (size_t ia = 0; ia < 3; ++ia) {
+        fd_frac *op = NULL;
+        assert_ok(fd_frac_create_gl(&op, as[ia], NULL));
+        assert_ok(fd_frac_apply(op, 1.0, n, x, d));
+        double err = 0.0, big = 0.0;
+        for (size_t i = 1; i < n; ++i) {
+            const int edge = i % 256 == 0 || i % 256 == 255 || i % 256 == 1;
+            if (i % 97 != 0 && !edge)
+                continue;
+            const long double exact = gl_sum_long(as[ia], x, i);
+            err = fmax(err, fabs((double)((long double)d[i] - exact)));
+            big = fmax(big, fabs((double)exact));
+        }
+        print_message("# a = %.1f: max |fast - exact| = %.2e, max |D| = %.3f\n", as[ia], err,
+                      big);
+        assert_close(err, 0.0, 1e-12 * big, 0.0);
+        fd_frac_free(&op);
+    }
+    free(x);
+    free(d);
+}
+
+static void restarted_streams_repeat_bitwise(void **state)
+{
+    (void)state;
+    /* A second stream reuses the first's transforms and arrays: the same
+     * bits, and a shorter third one agrees with its prefix. */
+    const size_t n = 9000;
+    const double dt = 0.002;
+    double *first = malloc(n * sizeof *first);
+    assert_non_null(first);
+    fd_frac *op = NULL;
+    assert_ok(fd_frac_create_gl(&op, 0.35, NULL));
+    for (int run = 0; run < 3; ++run) {
+        const size_t len = run == 2 ? n / 3 : n;
+        assert_ok(fd_frac_stream_begin(op, dt, 0.5));
+        for (size_t i = 1; i < len; ++i) {
+            double v;
+            assert_ok(fd_frac_stream_push(op, 0.5 + sin(0.7 * (double)i * dt), &v));
+            if (run == 0)
+                first[i] = v;
+            else if (v != first[i])
+                fail_msg("run %d, sample %zu: %.17g != %.17g", run, i, v, first[i]);
+        }
+    }
+    fd_frac_free(&op);
+    free(first);
 }
 
 static void caputo_ignores_constant_offset(void **state)
@@ -184,6 +266,8 @@ int main(void)
         cmocka_unit_test(caputo_of_powers_matches_gamma_form),
         cmocka_unit_test(converges_at_first_order),
         cmocka_unit_test(stream_equals_bulk_bitwise),
+        cmocka_unit_test(fast_convolution_matches_the_exact_sum),
+        cmocka_unit_test(restarted_streams_repeat_bitwise),
         cmocka_unit_test(caputo_ignores_constant_offset),
         cmocka_unit_test(clone_and_restart_are_independent),
     };
