@@ -37,6 +37,11 @@ struct fd_driver {
     double newton_tol;
     double t, x, v;  /* where the last run ended (the first DOF) */
     double *obs;     /* the observed quantities of an output */
+    /* GL-Newmark: the springpots' histories, kept between runs (their
+     * arrays and fast-convolution transforms are the costly part of a
+     * stepper's set-up). */
+    fd_frac **gl_pool;
+    size_t gl_pool_len;
 };
 
 /* The largest decay rate of the springpots' classic banks (0 for none, GL
@@ -149,6 +154,9 @@ void fd_driver_free(fd_driver **driver)
     if (!driver || !*driver)
         return;
     const fd_alloc_fns fns = (*driver)->alloc;
+    for (size_t j = 0; j < (*driver)->gl_pool_len; ++j)
+        fd_frac_free(&(*driver)->gl_pool[j]);
+    fd__free(&fns, (*driver)->gl_pool);
     fd__free(&fns, (*driver)->obs);
     fns.free_fn(*driver, fns.user);
     *driver = NULL;
@@ -291,10 +299,21 @@ static fd_status run_bank(fd_driver *d, const fd_system *sys, fd_forcing *forcin
 static fd_status run_newmark(fd_driver *d, const fd_system *sys, fd_forcing *forcing,
                              size_t steps)
 {
-    const fd_allocator hook = {d->alloc};
     fd_newmark *nm = NULL;
+    if (d->gl_pool_len < sys->elements) {
+        fd_frac **pool = fd__alloc_array(&d->alloc, sys->elements, sizeof *pool);
+        if (!pool)
+            return FD_ENOMEM;
+        for (size_t j = 0; j < sys->elements; ++j)
+            pool[j] = j < d->gl_pool_len ? d->gl_pool[j] : NULL;
+        fd__free(&d->alloc, d->gl_pool);
+        d->gl_pool = pool;
+        d->gl_pool_len = sys->elements;
+    }
     double *xv = fd__alloc_array(&d->alloc, d->n, 2 * sizeof(double));
-    fd_status st = xv ? fd_newmark_create_system(&nm, sys, forcing, d->dt, &hook) : FD_ENOMEM;
+    fd_status st = xv ? fd__newmark_create_pooled(&nm, sys, forcing, d->dt, &d->alloc,
+                                                  d->gl_pool, d->gl_pool_len)
+                      : FD_ENOMEM;
     if (st == FD_OK && d->newton_iter > 0)
         st = fd_newmark_set_newton(nm, d->newton_iter, d->newton_tol);
     if (st == FD_OK) {
@@ -308,7 +327,7 @@ static fd_status run_newmark(fd_driver *d, const fd_system *sys, fd_forcing *for
             st = driver_visit(d, sys, i, xv, xv + d->n);
         }
     }
-    fd_newmark_free(&nm);
+    fd__newmark_free_pooled(&nm, d->gl_pool, d->gl_pool_len);
     fd__free(&d->alloc, xv);
     return st;
 }

@@ -262,7 +262,8 @@ static void newmark_release(fd_newmark *s)
 }
 
 static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_forcing *forcing,
-                                    double dt, const fd_alloc_fns *fns)
+                                    double dt, const fd_alloc_fns *fns, fd_frac **pool,
+                                    size_t pool_len)
 {
     const size_t n = sys->n;
     fd_newmark *s = fns->malloc_fn(sizeof *s, fns->user);
@@ -303,6 +304,7 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
     memcpy(s->v0, sys->v0, n * sizeof(double));
     const fd_allocator hook = {*fns};
     fd_status st = FD_OK;
+    size_t springpots = 0;
     for (size_t k = 0; k < 4 * sys->elements && st == FD_OK; ++k) {
         /* In the evaluation order (system_impl.h): pass k / elements. */
         const fd_element *src = &sys->element[k % sys->elements];
@@ -317,10 +319,19 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
         s->tangents |= src->kind == FD_ELEMENT_USER || src->kind == FD_ELEMENT_SPRING;
         if (src->kind != FD_ELEMENT_SPRINGPOT)
             continue;
-        double alpha = 0.0;
+        double alpha = 0.0, pooled_alpha = -1.0;
         fd_frac_alpha(src->op, &alpha);
-        /* The history lives in our own GL operator, made with our allocator. */
-        st = fd_frac_create_gl(&el->gl, alpha, &hook);
+        /* The history lives in our own GL operator, made with our allocator
+         * or lent by the pool. */
+        const size_t j = springpots++;
+        if (j < pool_len && pool[j])
+            fd_frac_alpha(pool[j], &pooled_alpha);
+        if (pooled_alpha == alpha) {
+            el->gl = pool[j];
+            pool[j] = NULL;
+        } else {
+            st = fd_frac_create_gl(&el->gl, alpha, &hook);
+        }
         el->ch = src->c * pow(dt, -alpha);
         el->d0 = fd__system_deformation(sys->x0, src->a, src->b);
     }
@@ -353,7 +364,7 @@ fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model, fd_forcin
     fd_system *sys = NULL;
     fd_status st = fd__system_from_duffing(model, &fns, &sys);
     if (st == FD_OK)
-        st = newmark_for_system(out, sys, forcing, dt, &fns);
+        st = newmark_for_system(out, sys, forcing, dt, &fns, NULL, 0);
     fd_system_free(&sys);
     return st;
 }
@@ -376,7 +387,32 @@ fd_status fd_newmark_create_system(fd_newmark **out, const fd_system *system, fd
             return FD_EBACKEND;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    return newmark_for_system(out, system, forcing, dt, &fns);
+    return newmark_for_system(out, system, forcing, dt, &fns, NULL, 0);
+}
+
+fd_status fd__newmark_create_pooled(fd_newmark **out, const fd_system *system,
+                                    fd_forcing *forcing, double dt, const fd_alloc_fns *fns,
+                                    fd_frac **pool, size_t pool_len)
+{
+    return newmark_for_system(out, system, forcing, dt, fns, pool, pool_len);
+}
+
+void fd__newmark_free_pooled(fd_newmark **stepper, fd_frac **pool, size_t pool_len)
+{
+    if (!stepper || !*stepper)
+        return;
+    fd_newmark *s = *stepper;
+    for (size_t e = 0, j = 0; e < s->elements; ++e) {
+        if (!s->el[e].gl)
+            continue;
+        if (j < pool_len) {
+            fd_frac_free(&pool[j]);
+            pool[j] = s->el[e].gl;
+            s->el[e].gl = NULL;
+        }
+        ++j;
+    }
+    fd_newmark_free(stepper);
 }
 
 void fd_newmark_free(fd_newmark **stepper)

@@ -3,7 +3,12 @@
 #ifndef FD_STEP_INTERNAL_H
 #define FD_STEP_INTERNAL_H
 
+#include <stddef.h>
+
+#include "../core/alloc_internal.h"
+#include "fracdamp/newmark.h"
 #include "fracdamp/status.h"
+#include "fracdamp/system.h"
 
 /* Step counts beyond 2^53 cannot be told apart in double time. */
 #define FD_MAX_STEPS 9007199254740992.0
@@ -13,5 +18,16 @@ fd_status fd__newton_status(unsigned max_iter, double tol);
 
 /* Validity of a divergence bound (finite, > 0): FD_OK, FD_ENOTFINITE, FD_EDOMAIN. */
 fd_status fd__bound_status(double bound);
+
+/* A Newmark stepper that takes its springpots' GL histories from `pool`
+ * (pool[j] for the j-th springpot in evaluation order, where its alpha
+ * matches; made afresh otherwise) and gives them back when freed, so that
+ * a driver's runs reuse the grown history arrays and the fast
+ * convolution's transforms instead of rebuilding them per sample. The
+ * results are those of fd_newmark_create_system, bit for bit. */
+fd_status fd__newmark_create_pooled(fd_newmark **out, const fd_system *system,
+                                    fd_forcing *forcing, double dt, const fd_alloc_fns *fns,
+                                    fd_frac **pool, size_t pool_len);
+void fd__newmark_free_pooled(fd_newmark **stepper, fd_frac **pool, size_t pool_len);
 
 #endif /* FD_STEP_INTERNAL_H */
