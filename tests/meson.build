@@ -21,7 +21,7 @@ unit_tests = {
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
-    dependencies: [fracdamp_dep, cmocka_dep],
+    dependencies: [fracdamp_dep, cmocka_dep, dependency('threads')],
   )
   test(name, exe, suite: 'unit', protocol: 'tap', env: cmocka_env, timeout: 120)
 endforeach

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The ensemble engine: statistics against a direct computation, thread
  * invariance, memory independent of N, progress, cancellation, errors. */
+#include <pthread.h>
 #include <string.h>
 
 #include "fd_test.h"
@@ -133,9 +134,11 @@ static void results_do_not_depend_on_the_thread_count(void **state)
     }
 }
 
-/* Peak of live bytes through the hook: a size header per block. */
+/* Peak of live bytes through the hook: a size header per block. Workers
+ * allocate concurrently, so the counts are kept under a lock. */
 typedef struct tracker {
     size_t live, peak;
+    pthread_mutex_t lock;
 } tracker;
 
 static void *track_malloc(size_t size, void *user)
@@ -145,8 +148,10 @@ static void *track_malloc(size_t size, void *user)
     if (!p)
         return NULL;
     *p = size;
+    pthread_mutex_lock(&t->lock);
     t->live += size;
     t->peak = t->live > t->peak ? t->live : t->peak;
+    pthread_mutex_unlock(&t->lock);
     return (char *)p + sizeof(max_align_t);
 }
 
@@ -156,7 +161,9 @@ static void track_free(void *ptr, void *user)
         return;
     tracker *t = user;
     size_t *p = (size_t *)(void *)((char *)ptr - sizeof(max_align_t));
+    pthread_mutex_lock(&t->lock);
     t->live -= *p;
+    pthread_mutex_unlock(&t->lock);
     free(p);
 }
 
@@ -173,7 +180,7 @@ static void *track_realloc(void *ptr, size_t size, void *user)
 
 static size_t peak_bytes(const rig *r, size_t samples, size_t threads)
 {
-    tracker t = {0, 0};
+    tracker t = {0, 0, PTHREAD_MUTEX_INITIALIZER};
     fd_allocator *hook = NULL;
     assert_ok(fd_allocator_create(&hook, track_malloc, track_realloc, track_free, &t));
     fd_ensemble *e = NULL;
