@@ -30,7 +30,8 @@ typedef enum fd_forcing_kind {
  * - Bluestein's chirp-z transform: with w_k = k dw the block is
  *   y_m = sum_k a_k zeta^(k m), zeta = e^(i dw delta), a polynomial in zeta^m,
  *   and k m = (k^2 + m^2 - (m - k)^2) / 2 turns it into one convolution
- *   done by two FFTs of length P: ~140 flops per point instead of 7 M. */
+ *   done by two FFTs of length P, which give two half-blocks of real values
+ *   at once: ~80 flops per point instead of 7 M. */
 #define FD_SPECTRAL_BLOCK 1024
 #define FD_SPECTRAL_FFT_MIN 64     /* fewer harmonics: the recurrence is cheaper */
 #define FD_SPECTRAL_FFT_MAX 65536  /* more: the FFT's memory (~7 P doubles) grows too big */
@@ -45,7 +46,7 @@ typedef struct fd_spectral {
     double *amp_k; /* per-harmonic amplitudes, or NULL: all equal to amp */
     int use_fft;
     fd_simd simd;
-    size_t block;  /* grid points per block: FD_SPECTRAL_BLOCK or P - M */
+    size_t block;  /* grid points per block: FD_SPECTRAL_BLOCK or 2 (P - 2M) */
     /* Grid cache. */
     double delta;  /* grid step; 0 = no grid yet */
     uint64_t n0;   /* first grid index held in values[] */
@@ -59,10 +60,11 @@ typedef struct fd_spectral {
     fd_fft fft;
     int pre_ready;           /* pre[] matches the phases and delta */
     double *pre_re, *pre_im; /* A_k e^(i phi_k) zeta^(k^2/2), k = 1..M */
+    double *prem_re, *prem_im; /* A_k e^(-i phi_k) zeta^(k^2/2) */
     double *bh_re, *bh_im;   /* FFT of the chirp zeta^(-j^2/2), divided by P */
-    double *ch_re, *ch_im;   /* zeta^(m^2/2), m < block */
+    double *ch_re, *ch_im;   /* zeta^(m^2/2), m < block / 2 */
     double *x_re, *x_im, *y_re, *y_im; /* FFT data and work, P each */
-    double *small_re, *small_im, *big_re, *big_im;
+    double *small_re[2], *small_im[2], *big_re[2], *big_im[2]; /* per half-block */
 } fd_spectral;
 
 /* Allocate the arrays for M harmonics (amp_k too if `coloured`); the caller
@@ -75,8 +77,16 @@ fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_a
 void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample);
 /* The direct sum at any t (reduced modulo the period first). */
 double fd__spectral_direct(const fd_spectral *sp, double t);
-/* The value at the grid point n delta, from the block cache. */
-double fd__spectral_grid(fd_spectral *sp, double delta, uint64_t n);
+/* The value at the grid point n delta, from the block cache: inline, as
+ * steppers read three per step and a call that may refill cost ~30 % of
+ * the noise (measured); the refill is out of line. */
+double fd__spectral_refill(fd_spectral *sp, double delta, uint64_t n);
+static inline double fd__spectral_grid(fd_spectral *sp, double delta, uint64_t n)
+{
+    if (delta == sp->delta && sp->filled && n >= sp->n0 && n - sp->n0 < sp->block)
+        return sp->values[n - sp->n0];
+    return fd__spectral_refill(sp, delta, n);
+}
 
 typedef struct fd_white {
     double sigma; /* sqrt(2 pi S0 / dt) */

@@ -9,12 +9,13 @@
 #include "../core/constants.h"
 #include "forcing_impl.h"
 
-/* Smallest power of two >= 4 (M + 1), at least 1024: blocks of P - M >= 3/4 P
- * points, so the two FFTs cost ~10 log2(P) / 0.75 flops per point. */
+/* Smallest power of two >= 4 (2M + 1), at least 1024: each transform gives
+ * two half-blocks of P - 2M >= 3/4 P points, so the two FFTs cost
+ * ~10 log2(P) / 1.5 flops per point. */
 static size_t chirp_length(size_t M)
 {
     size_t P = 1024;
-    while (P < 4 * (M + 1))
+    while (P < 4 * (2 * M + 1))
         P *= 2;
     return P;
 }
@@ -47,19 +48,23 @@ static size_t spectral_layout(fd_spectral *sp, int coloured, double *block)
     double *twiddles = NULL;
     TAKE(sp->pre_re, M);
     TAKE(sp->pre_im, M);
+    TAKE(sp->prem_re, M);
+    TAKE(sp->prem_im, M);
     TAKE(sp->bh_re, P);
     TAKE(sp->bh_im, P);
-    TAKE(sp->ch_re, sp->block);
-    TAKE(sp->ch_im, sp->block);
+    TAKE(sp->ch_re, sp->block / 2);
+    TAKE(sp->ch_im, sp->block / 2);
     TAKE(sp->x_re, P);
     TAKE(sp->x_im, P);
     TAKE(sp->y_re, P);
     TAKE(sp->y_im, P);
     TAKE(twiddles, FD_FFT_TWIDDLES(P));
-    TAKE(sp->small_re, FD_SPECTRAL_SMALL);
-    TAKE(sp->small_im, FD_SPECTRAL_SMALL);
-    TAKE(sp->big_re, nbig);
-    TAKE(sp->big_im, nbig);
+    for (int h = 0; h < 2; ++h) {
+        TAKE(sp->small_re[h], FD_SPECTRAL_SMALL);
+        TAKE(sp->small_im[h], FD_SPECTRAL_SMALL);
+        TAKE(sp->big_re[h], nbig);
+        TAKE(sp->big_im[h], nbig);
+    }
 #undef TAKE
     if (block)
         fd__fft_init(&sp->fft, P, twiddles, sp->simd);
@@ -77,7 +82,7 @@ fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw,
     sp->use_fft = sp->simd != FD_SIMD_REFERENCE && M >= FD_SPECTRAL_FFT_MIN &&
                   M <= FD_SPECTRAL_FFT_MAX;
     sp->P = sp->use_fft ? chirp_length(M) : 0;
-    sp->block = sp->use_fft ? sp->P - M : FD_SPECTRAL_BLOCK;
+    sp->block = sp->use_fft ? 2 * (sp->P - 2 * M) : FD_SPECTRAL_BLOCK;
     double *block = fd__alloc_array(fns, spectral_layout(sp, coloured, NULL), sizeof(double));
     if (!block)
         return FD_ENOMEM;
@@ -192,13 +197,19 @@ static void recurrence_fill(fd_spectral *sp, uint64_t n0)
 }
 
 /* ---- Bluestein's chirp-z transform ----
- * A block n0 .. n0 + L - 1 (L = P - M) is Re y_m with
- *     y_m = sum_{k=1..M} a_k zeta^(k m),  a_k = A_k e^(i (k dw t0 + phi_k)),
- * and zeta^(k m) = zeta^(k^2/2) zeta^(m^2/2) zeta^(-(m-k)^2/2), so
- *     y_m = zeta^(m^2/2) sum_k [a_k zeta^(k^2/2)] beta_(m-k),  beta_j = zeta^(-j^2/2):
- * a linear convolution with m - k in [-M, L - 1], exact as a cyclic one of
- * length P >= L + M. The chirp's FFT depends on delta only; a_k zeta^(k^2/2)
- * = pre_k e^(i k dw t0) with pre_k fixed per sample. */
+ * A block n0 .. n0 + 2L - 1 (L = P - 2M) is two half-blocks of real values
+ * Re y(n), y(n) = sum_{k=1..M} a_k zeta^(k n), zeta = e^(i dw delta). Both
+ * come from one complex sequence,
+ *     u_m = Re y(n0 + m) + i Re y(n0 + L + m) = sum_{k=-M..M} c_k zeta^(k m),
+ *     c_k = (b_k + i b'_k) / 2,  c_-k = (conj b_k + i conj b'_k) / 2,
+ * b_k = a_k zeta^(k n0), b'_k = a_k zeta^(k (n0 + L)), since Re z =
+ * (z + conj z) / 2: the real-signal packing that halves the transforms per
+ * value. With zeta^(k m) = zeta^(k^2/2) zeta^(m^2/2) zeta^(-(m-k)^2/2),
+ *     u_m = zeta^(m^2/2) sum_k [c_k zeta^(k^2/2)] beta_(m-k),  beta_j = zeta^(-j^2/2):
+ * a linear convolution with m - k in [-M, L - 1 + M], exact as a cyclic one
+ * of length P = L + 2M. The chirp's FFT depends on delta only (kept across
+ * the samples of an ensemble: only the phases differ); a_k zeta^(k^2/2) =
+ * pre_k and conj(a_k) zeta^(k^2/2) = prem_k are fixed per sample. */
 
 /* e^(i theta) for theta = (zeta's angle) j^2 / 2: j^2 is exact in a double
  * for j < 2^26, so the argument carries one rounding. */
@@ -209,15 +220,17 @@ static double chirp_angle(double theta, size_t j)
 
 static void chirp_prepare(fd_spectral *sp)
 {
-    const size_t P = sp->P, M = sp->M, L = sp->block;
+    const size_t P = sp->P, M = sp->M, L = sp->block / 2;
     const double theta = sp->dw * sp->delta;
-    /* beta_j at index j mod P, j in [-M, L - 1]; beta is even in j. */
-    for (size_t j = 0; j < L; ++j) {
+    /* beta_j at index j mod P, j in [-M, L - 1 + M]; beta is even in j. */
+    for (size_t j = 0; j < L + M; ++j) {
         const double arg = chirp_angle(theta, j);
-        sp->ch_re[j] = cos(arg);
-        sp->ch_im[j] = sin(arg);
-        sp->bh_re[j] = sp->ch_re[j];
-        sp->bh_im[j] = -sp->ch_im[j];
+        sp->bh_re[j] = cos(arg);
+        sp->bh_im[j] = -sin(arg);
+        if (j < L) {
+            sp->ch_re[j] = sp->bh_re[j];
+            sp->ch_im[j] = -sp->bh_im[j];
+        }
     }
     for (size_t j = 1; j <= M; ++j) {
         const double arg = chirp_angle(theta, j);
@@ -225,7 +238,8 @@ static void chirp_prepare(fd_spectral *sp)
         sp->bh_im[P - j] = -sin(arg);
     }
     fd__fft(&sp->fft, 0, sp->bh_re, sp->bh_im, sp->y_re, sp->y_im);
-    const double scale = 1.0 / (double)P;
+    /* 1/2 of c_k and 1/P of the inverse transform, folded in once. */
+    const double scale = 0.5 / (double)P;
     for (size_t j = 0; j < P; ++j) {
         sp->bh_re[j] *= scale;
         sp->bh_im[j] *= scale;
@@ -236,55 +250,96 @@ static void chirp_pre(fd_spectral *sp)
 {
     const double theta = sp->dw * sp->delta;
     for (size_t k = 0; k < sp->M; ++k) {
-        const double A = amplitude(sp, k), arg = chirp_angle(theta, k + 1) + sp->phase[k];
-        sp->pre_re[k] = A * cos(arg);
-        sp->pre_im[k] = A * sin(arg);
+        const double A = amplitude(sp, k), chirp = chirp_angle(theta, k + 1);
+        const double plus = chirp + sp->phase[k], minus = chirp - sp->phase[k];
+        sp->pre_re[k] = A * cos(plus);
+        sp->pre_im[k] = A * sin(plus);
+        sp->prem_re[k] = A * cos(minus);
+        sp->prem_im[k] = A * sin(minus);
     }
     sp->pre_ready = 1;
 }
 
-static void chirp_fill(fd_spectral *sp, uint64_t n0)
+/* e^(i k theta0) for k <= M as big[h][k/32] small[h][k%32]: each factor
+ * from its own cos/sin, so one rounding of a product, not k of a power. */
+static void rotation_tables(fd_spectral *sp, int h, double theta0)
 {
-    const size_t P = sp->P, M = sp->M, L = sp->block;
-    if (!sp->pre_ready)
-        chirp_pre(sp);
-    /* e^(i k theta0), theta0 = dw t0, as big_(k/32) small_(k%32): each factor
-     * from its own cos/sin, so one rounding of a product, not k of a power. */
-    const double theta0 = sp->dw * fmod((double)n0 * sp->delta, sp->period);
     for (size_t r = 0; r < FD_SPECTRAL_SMALL; ++r) {
-        sp->small_re[r] = cos((double)r * theta0);
-        sp->small_im[r] = sin((double)r * theta0);
+        sp->small_re[h][r] = cos((double)r * theta0);
+        sp->small_im[h][r] = sin((double)r * theta0);
     }
-    for (size_t q = 0; q <= M / FD_SPECTRAL_SMALL; ++q) {
+    for (size_t q = 0; q <= sp->M / FD_SPECTRAL_SMALL; ++q) {
         const double arg = (double)(q * FD_SPECTRAL_SMALL) * theta0;
-        sp->big_re[q] = cos(arg);
-        sp->big_im[q] = sin(arg);
+        sp->big_re[h][q] = cos(arg);
+        sp->big_im[h][q] = sin(arg);
     }
-    double *xr = sp->x_re, *xi = sp->x_im;
-    xr[0] = xi[0] = 0.0;
-    for (size_t k = 1; k <= M; ++k) {
-        const size_t q = k / FD_SPECTRAL_SMALL, r = k % FD_SPECTRAL_SMALL;
-        const double er = sp->big_re[q] * sp->small_re[r] - sp->big_im[q] * sp->small_im[r];
-        const double ei = sp->big_re[q] * sp->small_im[r] + sp->big_im[q] * sp->small_re[r];
-        const double pr = sp->pre_re[k - 1], pi = sp->pre_im[k - 1];
-        xr[k] = pr * er - pi * ei;
-        xi[k] = pr * ei + pi * er;
-    }
-    memset(xr + M + 1, 0, (P - M - 1) * sizeof(double));
-    memset(xi + M + 1, 0, (P - M - 1) * sizeof(double));
-    fd__fft(&sp->fft, 0, xr, xi, sp->y_re, sp->y_im);
-    for (size_t j = 0; j < P; ++j) {
-        const double re = xr[j] * sp->bh_re[j] - xi[j] * sp->bh_im[j];
-        const double im = xr[j] * sp->bh_im[j] + xi[j] * sp->bh_re[j];
-        xr[j] = re;
-        xi[j] = im;
-    }
-    fd__fft(&sp->fft, 1, xr, xi, sp->y_re, sp->y_im);
-    for (size_t m = 0; m < L; ++m)
-        sp->values[m] = sp->ch_re[m] * xr[m] - sp->ch_im[m] * xi[m];
 }
 
-double fd__spectral_grid(fd_spectral *sp, double delta, uint64_t n)
+/* The two elementwise passes of a block, per instruction set (vector
+ * width does not change their bits; MULADD does, as in the FFT). */
+#define FD_CHIRP_PASSES(SUFFIX, ATTR, MULADD)                                                   \
+    ATTR static void chirp_product_##SUFFIX(size_t P, const double *restrict br,               \
+                                            const double *restrict bi, double *restrict xr,    \
+                                            double *restrict xi)                               \
+    {                                                                                          \
+        for (size_t j = 0; j < P; ++j) {                                                       \
+            const double re = MULADD(xr[j], br[j], -(xi[j] * bi[j]));                          \
+            const double im = MULADD(xr[j], bi[j], xi[j] * br[j]);                             \
+            xr[j] = re;                                                                        \
+            xi[j] = im;                                                                        \
+        }                                                                                      \
+    }                                                                                          \
+    ATTR static void chirp_output_##SUFFIX(size_t L, const double *restrict cr,                \
+                                           const double *restrict ci,                          \
+                                           const double *restrict xr,                          \
+                                           const double *restrict xi, double *restrict lo,     \
+                                           double *restrict hi)                                \
+    {                                                                                          \
+        for (size_t m = 0; m < L; ++m) {                                                       \
+            lo[m] = MULADD(cr[m], xr[m], -(ci[m] * xi[m]));                                    \
+            hi[m] = MULADD(cr[m], xi[m], ci[m] * xr[m]);                                       \
+        }                                                                                      \
+    }
+
+FD_SIMD_KERNELS(FD_CHIRP_PASSES)
+
+static void chirp_fill(fd_spectral *sp, uint64_t n0)
+{
+    const size_t P = sp->P, M = sp->M, L = sp->block / 2;
+    if (!sp->pre_ready)
+        chirp_pre(sp);
+    rotation_tables(sp, 0, sp->dw * fmod((double)n0 * sp->delta, sp->period));
+    rotation_tables(sp, 1, sp->dw * fmod((double)(n0 + L) * sp->delta, sp->period));
+    double *xr = sp->x_re, *xi = sp->x_im;
+    xr[0] = xi[0] = 0.0;
+    memset(xr + M + 1, 0, (P - 2 * M - 1) * sizeof(double));
+    memset(xi + M + 1, 0, (P - 2 * M - 1) * sizeof(double));
+    for (size_t k = 1; k <= M; ++k) {
+        const size_t q = k / FD_SPECTRAL_SMALL, r = k % FD_SPECTRAL_SMALL;
+        /* e = e^(i k theta0) of each half-block. */
+        double er[2], ei[2];
+        for (int h = 0; h < 2; ++h) {
+            er[h] = sp->big_re[h][q] * sp->small_re[h][r] - sp->big_im[h][q] * sp->small_im[h][r];
+            ei[h] = sp->big_re[h][q] * sp->small_im[h][r] + sp->big_im[h][q] * sp->small_re[h][r];
+        }
+        /* x_k = pre_k (e0 + i e1), x_-k = prem_k (conj e0 + i conj e1). */
+        const double pr = sp->pre_re[k - 1], pi = sp->pre_im[k - 1];
+        const double sr = er[0] - ei[1], si = ei[0] + er[1];
+        xr[k] = pr * sr - pi * si;
+        xi[k] = pr * si + pi * sr;
+        const double mr = sp->prem_re[k - 1], mi = sp->prem_im[k - 1];
+        const double tr = er[0] + ei[1], ti = er[1] - ei[0];
+        xr[P - k] = mr * tr - mi * ti;
+        xi[P - k] = mr * ti + mi * tr;
+    }
+    fd__fft(&sp->fft, 0, xr, xi, sp->y_re, sp->y_im);
+    FD_SIMD_CALL(sp->simd, chirp_product, P, sp->bh_re, sp->bh_im, xr, xi);
+    fd__fft(&sp->fft, 1, xr, xi, sp->y_re, sp->y_im);
+    FD_SIMD_CALL(sp->simd, chirp_output, L, sp->ch_re, sp->ch_im, xr, xi, sp->values,
+                 sp->values + L);
+}
+
+double fd__spectral_refill(fd_spectral *sp, double delta, uint64_t n)
 {
     if (delta != sp->delta) {
         sp->delta = delta;

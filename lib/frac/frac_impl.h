@@ -52,7 +52,7 @@ typedef struct fd_gl_conv {
     fd_simd simd;
     size_t levels;
     /* level[k], squares of side S = FD_GL_LEAF 2^k: the 2S-point transform
-     * of the lags 1 .. 2S - 1 (re, im) and that FFT's twiddles, 6S doubles. */
+     * of the lags 1 .. 2S - 1 at k <= S (re, im), W^k, and the S-point FFT's twiddles. */
     double *level[FD_GL_LEVELS];
     double *acc; /* acc[i]: the squares' part of the sum at row i */
     size_t acc_cap, acc_valid; /* rows < acc_valid are initialised */

@@ -76,15 +76,15 @@ static fd_status ensure(const fd_alloc_fns *alloc, double **buf, size_t *cap, si
  * G_(2S-1) = 0) as its 2S-point transform at k = 0 .. Q (the rest is its
  * conjugate: G is real), the factors W^k = e^(-2 pi i k / 2S) that join
  * the Q-point transforms of even and odd samples, and the Q-point FFT's
- * twiddles: 5Q + 4 doubles. The coefficients beyond the caller's continue
+ * twiddles. The coefficients beyond the caller's continue
  * its recursion (eq. 7), with the same bits. */
 static fd_status prepare_level(fd_gl_conv *c, const fd_alloc_fns *alloc, fd_simd simd,
                                double alpha, const double *g, size_t gcap, size_t k)
 {
     const size_t q = (size_t)FD_GL_LEAF << k, len = 2 * q;
-    double *lv = fd__alloc_array(alloc, 5 * q + 4, sizeof(double));
-    /* The one full-length transform: 2S twiddles and 4 arrays of 2S. */
-    double *tmp = fd__alloc_array(alloc, 5 * len, sizeof(double));
+    double *lv = fd__alloc_array(alloc, 4 * (q + 1) + FD_FFT_TWIDDLES(q), sizeof(double));
+    /* The one full-length transform: 4 arrays of 2S and its twiddles. */
+    double *tmp = fd__alloc_array(alloc, 4 * len + FD_FFT_TWIDDLES(len), sizeof(double));
     if (!lv || !tmp) {
         fd__free(alloc, lv);
         fd__free(alloc, tmp);
