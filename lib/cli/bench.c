@@ -17,20 +17,13 @@
 #define BENCH_X86 1
 #endif
 
+#include "bench.h"
 #include "cli.h"
 #include "output.h"
 
 #define CMD "bench"
-#define BENCH_MAX_REPS 1000
 
-typedef struct bench_opts {
-    size_t reps, ens_samples;
-    double t_end, dt, dw;
-    size_t M;
-    int skip_gl;
-} bench_opts;
-
-static double now_s(void)
+double bench_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -43,7 +36,7 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static double median(double *v, size_t n)
+double bench_median(double *v, size_t n)
 {
     qsort(v, n, sizeof *v, cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -108,9 +101,9 @@ static double fma_peak(const char **isa)
     const double lanes = has512 ? 8.0 : 4.0;
     volatile double sink = 0.0;
     for (int r = 0; r < 5; ++r) {
-        const double t0 = now_s();
+        const double t0 = bench_now();
         sink += has512 ? peak_avx512(PEAK_ITERS) : peak_avx2(PEAK_ITERS);
-        const double dt = now_s() - t0;
+        const double dt = bench_now() - t0;
         const double flops = 2.0 * lanes * PEAK_CHAINS * (double)PEAK_ITERS;
         if (flops / dt > best)
             best = flops / dt;
@@ -122,10 +115,8 @@ static double fma_peak(const char **isa)
 
 /* ---- One sample ---- */
 
-enum { BENCH_PAPER, BENCH_GL, BENCH_COMPACT, BENCH_SPLIT };
-
-static fd_status make_model(const bench_opts *o, double alpha, int kind, double t_end,
-                            fd_duffing **model)
+fd_status bench_make_model(const bench_opts *o, double alpha, int kind, double t_end,
+                           fd_duffing **model)
 {
     fd_frac *op = NULL;
     fd_status st = kind == BENCH_GL ? fd_frac_create_gl(&op, alpha, NULL)
@@ -140,34 +131,34 @@ static fd_status make_model(const bench_opts *o, double alpha, int kind, double 
     return st;
 }
 
-static fd_status make_noise(const bench_opts *o, fd_forcing **noise)
+fd_status bench_make_noise(const bench_opts *o, fd_forcing **noise)
 {
     return fd_forcing_create_spectral(noise, 1.0 / (2.0 * 3.14159265358979323846), o->dw, o->M,
                                       1, 0, NULL);
 }
 
 /* Median wall time of `reps` samples of t_end seconds (sample i: seed 1, i). */
-static fd_status time_sample(const bench_opts *o, int kind, double t_end, size_t reps,
-                             double *seconds)
+fd_status bench_time_sample(const bench_opts *o, int kind, double t_end, size_t reps,
+                            double *seconds)
 {
     fd_duffing *model = NULL;
     fd_forcing *noise = NULL;
     fd_driver *drv = NULL;
     double times[BENCH_MAX_REPS];
-    fd_status st = make_model(o, 0.3, kind, t_end, &model);
+    fd_status st = bench_make_model(o, 0.3, kind, t_end, &model);
     if (st == FD_OK)
-        st = make_noise(o, &noise);
+        st = bench_make_noise(o, &noise);
     if (st == FD_OK)
         st = fd_driver_create(&drv, model, o->dt, NULL);
     for (size_t r = 0; r < reps && st == FD_OK; ++r) {
         st = fd_forcing_reseed(noise, 1, r);
-        const double t0 = now_s();
+        const double t0 = bench_now();
         if (st == FD_OK)
             st = fd_driver_run(drv, noise, t_end);
-        times[r] = now_s() - t0;
+        times[r] = bench_now() - t0;
     }
     if (st == FD_OK)
-        *seconds = median(times, reps);
+        *seconds = bench_median(times, reps);
     fd_driver_free(&drv);
     fd_forcing_free(&noise);
     fd_duffing_free(&model);
@@ -201,18 +192,18 @@ static fd_status time_structure(const bench_opts *o, size_t n, size_t reps, doub
     if (st == FD_OK)
         st = fd_system_state_size(sys, states);
     if (st == FD_OK)
-        st = make_noise(o, &noise);
+        st = bench_make_noise(o, &noise);
     if (st == FD_OK)
         st = fd_driver_create_system(&drv, sys, o->dt, NULL);
     for (size_t r = 0; r < reps && st == FD_OK; ++r) {
         st = fd_forcing_reseed(noise, 1, r);
-        const double t0 = now_s();
+        const double t0 = bench_now();
         if (st == FD_OK)
             st = fd_driver_run(drv, noise, o->t_end);
-        times[r] = now_s() - t0;
+        times[r] = bench_now() - t0;
     }
     if (st == FD_OK)
-        *seconds = median(times, reps);
+        *seconds = bench_median(times, reps);
     fd_driver_free(&drv);
     fd_forcing_free(&noise);
     fd_system_free(&sys);
@@ -227,70 +218,20 @@ static fd_status time_noise(const bench_opts *o, size_t reps, double *seconds)
     double *buf = malloc(chunk * sizeof *buf);
     fd_forcing *noise = NULL;
     double times[BENCH_MAX_REPS];
-    fd_status st = buf ? make_noise(o, &noise) : FD_ENOMEM;
+    fd_status st = buf ? bench_make_noise(o, &noise) : FD_ENOMEM;
     for (size_t r = 0; r < reps && st == FD_OK; ++r) {
         st = fd_forcing_reseed(noise, 1, r);
-        const double t0 = now_s();
+        const double t0 = bench_now();
         for (size_t first = 0; first < n && st == FD_OK; first += chunk) {
             const size_t len = n - first < chunk ? n - first : chunk;
             st = fd_forcing_values(noise, 0.5 * o->dt, first, len, buf);
         }
-        times[r] = now_s() - t0;
+        times[r] = bench_now() - t0;
     }
     if (st == FD_OK)
-        *seconds = median(times, reps);
+        *seconds = bench_median(times, reps);
     fd_forcing_free(&noise);
     free(buf);
-    return st;
-}
-
-/* A bench ensemble of `samples` samples of model `kind` (set 1) under the
- * bench noise, rows every 10 steps. */
-static fd_status bench_ensemble(const bench_opts *o, int kind, fd_duffing **model,
-                                fd_forcing **noise, fd_ensemble **ens)
-{
-    fd_status st = make_model(o, 0.3, kind, o->t_end, model);
-    if (st == FD_OK)
-        st = make_noise(o, noise);
-    if (st == FD_OK)
-        st = fd_ensemble_create(ens, *model, *noise, o->dt, o->t_end, NULL);
-    if (st == FD_OK)
-        st = fd_ensemble_set_samples(*ens, o->ens_samples);
-    if (st == FD_OK)
-        st = fd_ensemble_set_every(*ens, 10);
-    return st;
-}
-
-/* Median time of a 1-thread ensemble of the split compact bank (the
- * cheapest sample, so the largest share for the barriers) with and
- * without three barriers on x (passage, peaks, crossings at every row). */
-static fd_status time_barriers(const bench_opts *o, double *plain, double *tracked)
-{
-    fd_duffing *model = NULL;
-    fd_forcing *noise = NULL;
-    fd_ensemble *ens = NULL;
-    double t[2][3];
-    fd_status st = bench_ensemble(o, BENCH_SPLIT, &model, &noise, &ens);
-    if (st == FD_OK)
-        st = fd_ensemble_set_threads(ens, 1);
-    /* Alternated, so that a loaded host slows both alike. */
-    for (int rep = 0; rep < 3 && st == FD_OK; ++rep)
-        for (int with = 0; with < 2 && st == FD_OK; ++with) {
-            st = fd_ensemble_clear_barriers(ens);
-            for (int k = 1; k <= 3 && with && st == FD_OK; ++k)
-                st = fd_ensemble_add_barrier(ens, 0, 0.5 * k);
-            const double t0 = now_s();
-            if (st == FD_OK)
-                st = fd_ensemble_run(ens);
-            t[with][rep] = now_s() - t0;
-        }
-    if (st == FD_OK) {
-        *plain = median(t[0], 3);
-        *tracked = median(t[1], 3);
-    }
-    fd_ensemble_free(&ens);
-    fd_forcing_free(&noise);
-    fd_duffing_free(&model);
     return st;
 }
 
@@ -307,22 +248,22 @@ static fd_status time_moments(const bench_opts *o, size_t reps, double *seconds,
     if (st == FD_OK)
         st = fd_duffing_create(&model, 1.0, 1.0, 2.0, op, NULL);
     if (st == FD_OK)
-        st = make_noise(o, &noise);
+        st = bench_make_noise(o, &noise);
     for (size_t r = 0; r < reps && st == FD_OK; ++r) {
         fd_moments *mo = NULL;
-        const double t0 = now_s();
+        const double t0 = bench_now();
         st = fd_moments_create_duffing(&mo, model, NULL);
         if (st == FD_OK)
             st = fd_moments_set_linearization(mo, 1e-10, 200);
         if (st == FD_OK)
             st = fd_moments_stationary_spectral(mo, noise);
-        times[r] = now_s() - t0;
+        times[r] = bench_now() - t0;
         if (st == FD_OK)
             st = fd_moments_linearization_info(mo, iterations, NULL);
         fd_moments_free(&mo);
     }
     if (st == FD_OK)
-        *seconds = median(times, reps);
+        *seconds = bench_median(times, reps);
     fd_forcing_free(&noise);
     fd_duffing_free(&model);
     fd_frac_free(&op);
@@ -342,44 +283,16 @@ static double time_moments_process(size_t reps)
         posix_spawn_file_actions_init(&fa);
         posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
         pid_t pid;
-        const double t0 = now_s();
+        const double t0 = bench_now();
         const int rc = posix_spawn(&pid, self, &fa, NULL, argv, environ);
         posix_spawn_file_actions_destroy(&fa);
         int status = 0;
         if (rc != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
             WEXITSTATUS(status) != 0)
             return -1.0;
-        times[r] = now_s() - t0;
+        times[r] = bench_now() - t0;
     }
-    return median(times, reps);
-}
-
-/* Samples per second of an ensemble of paper-grid samples on 1 and on 2
- * threads: the median of 3 runs each, alternating, so that a busy spell of
- * the host does not fall on one thread count only. */
-static fd_status time_ensembles(const bench_opts *o, double *rate1, double *rate2)
-{
-    fd_duffing *model = NULL;
-    fd_forcing *noise = NULL;
-    fd_ensemble *ens = NULL;
-    double r[2][3];
-    fd_status st = bench_ensemble(o, BENCH_PAPER, &model, &noise, &ens);
-    for (int rep = 0; rep < 3 && st == FD_OK; ++rep)
-        for (size_t threads = 1; threads <= 2 && st == FD_OK; ++threads) {
-            st = fd_ensemble_set_threads(ens, threads);
-            const double t0 = now_s();
-            if (st == FD_OK)
-                st = fd_ensemble_run(ens);
-            r[threads - 1][rep] = (double)o->ens_samples / (now_s() - t0);
-        }
-    if (st == FD_OK) {
-        *rate1 = median(r[0], 3);
-        *rate2 = median(r[1], 3);
-    }
-    fd_ensemble_free(&ens);
-    fd_forcing_free(&noise);
-    fd_duffing_free(&model);
-    return st;
+    return bench_median(times, reps);
 }
 
 static void bench_help(FILE *to)
@@ -388,9 +301,10 @@ static void bench_help(FILE *to)
             "usage: fracdamp bench [options]\n"
             "Time one sample of the paper's oscillator (a = 0.3, e0 = 2) under its spectral\n"
             "noise with the Maxwell bank on the paper grid (RK4) and with GL-Newmark, the\n"
-            "noise alone, n-storey structures (n = 1, 2, 10, 50), and ensembles on 1 and 2\n"
-            "threads; print ns per step and GFLOP/s\n"
-            "against this core's FMA peak (a synthetic FMA loop). Medians of --reps runs.\n"
+            "noise alone, GL-Newmark at 1, 2 and 4 times t_end, n-storey structures\n"
+            "(n = 1, 2, 10, 50), and ensembles of each method on 1 and 2 threads; print\n"
+            "ns per step, samples per second per core and GFLOP/s against this core's FMA\n"
+            "peak (a synthetic FMA loop). Medians of --reps runs.\n"
             "Options:\n"
             "  --reps N      repetitions per figure, 1 .. %d (default 5)\n"
             "  --t-end T     sample length (default 200)\n"
@@ -467,13 +381,13 @@ int cli_bench(int argc, char **argv)
     double t_mw = 0.0, t_noise = 0.0, t_gl = 0.0;
     double t_compact = 0.0, t_split = 0.0;
     size_t compact_states = 0;
-    fd_status st = time_sample(&o, BENCH_PAPER, o.t_end, o.reps, &t_mw);
+    fd_status st = bench_time_sample(&o, BENCH_PAPER, o.t_end, o.reps, &t_mw);
     if (st == FD_OK)
         st = time_noise(&o, o.reps, &t_noise);
     if (st == FD_OK)
-        st = time_sample(&o, BENCH_COMPACT, o.t_end, o.reps, &t_compact);
+        st = bench_time_sample(&o, BENCH_COMPACT, o.t_end, o.reps, &t_compact);
     if (st == FD_OK)
-        st = time_sample(&o, BENCH_SPLIT, o.t_end, o.reps, &t_split);
+        st = bench_time_sample(&o, BENCH_SPLIT, o.t_end, o.reps, &t_split);
     if (st == FD_OK) {
         fd_frac *op = NULL;
         st = fd_frac_create_maxwell_compact(&op, 0.3, o.dt, o.t_end, 1e-6, NULL);
@@ -508,33 +422,27 @@ int cli_bench(int argc, char **argv)
     fflush(stdout);
     if (!o.skip_gl) {
         const size_t gl_reps = o.reps < 3 ? o.reps : 3;
-        st = time_sample(&o, BENCH_GL, o.t_end, gl_reps, &t_gl);
+        st = bench_time_sample(&o, BENCH_GL, o.t_end, gl_reps, &t_gl);
         if (st != FD_OK) {
             fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
             return CLI_EXIT_RUNTIME;
         }
-        /* The history sum: sum_{i=1..N} i multiply-adds. */
-        const double gl_flops = steps * (steps + 1.0);
-        const double gf_gl = gl_flops / (t_gl - t_noise) * 1e-9;
         printf("(b) GL-Newmark                          %8.1f ms/sample  %7.0f ns/step\n",
                1e3 * t_gl, 1e9 * t_gl / steps);
-        printf("    history sum (N(N+1) flop)         %8.1f GFLOP/s", gf_gl);
-        if (peak > 0.0)
-            printf(" = %.0f %% of peak", 100.0 * gf_gl / peak);
-        printf("\n(b)/(a)                                 %8.1f\n", t_gl / t_mw);
-        printf("(b)/(a) against t_end:");
-        for (int octave = 3; octave >= 0; --octave) { /* t_end / 8, / 4, / 2, / 1 */
-            const double te = ldexp(o.t_end, -octave);
-            double a = 0.0, b = 0.0;
-            st = time_sample(&o, BENCH_PAPER, te, o.reps, &a);
-            if (st == FD_OK)
-                st = time_sample(&o, BENCH_GL, te, gl_reps, &b);
-            if (st != FD_OK)
-                break;
-            printf("  %g s: %.1f", te, b / a);
-            fflush(stdout);
+        printf("(b)/(a)                                 %8.1f\n", t_gl / t_mw);
+        /* The history by fast convolution: O(N log^2 N), where the direct
+         * sum would grow 4x per doubling of t_end. */
+        double t_long[2] = {0.0, 0.0};
+        for (int k = 0; k < 2 && st == FD_OK; ++k)
+            st = bench_time_sample(&o, BENCH_GL, ldexp(o.t_end, k + 1), gl_reps, &t_long[k]);
+        if (st != FD_OK) {
+            fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+            return CLI_EXIT_RUNTIME;
         }
-        printf("\n");
+        printf("GL-Newmark at t_end %g / %g / %g s: %.1f / %.1f / %.1f ms per sample "
+               "(x%.2f for 4x t_end; the direct sum: x16)\n",
+               o.t_end, 2.0 * o.t_end, 4.0 * o.t_end, 1e3 * t_gl, 1e3 * t_long[0],
+               1e3 * t_long[1], t_long[1] / t_gl);
     }
     /* Structures: the cost per DOF against the one-DOF compact sample. */
     printf("structures (n storeys, a split compact bank each), ms/sample:");
@@ -555,27 +463,8 @@ int cli_bench(int argc, char **argv)
     }
     printf("\n10 storeys / one-DOF compact sample          %8.1f (10x the states)\n",
            t_ten / t_split);
-    double r1 = 0.0, r2 = 0.0;
-    st = time_ensembles(&o, &r1, &r2);
-    if (st != FD_OK) {
-        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+    if (report_ensembles(&o) != FD_OK)
         return CLI_EXIT_RUNTIME;
-    }
-    printf("ensemble, %zu paper-grid samples (median of 3): 1 thread %.1f samples/s, "
-           "2 threads %.1f samples/s (%.2fx)\n",
-           o.ens_samples, r1, r2, r2 / r1);
-    printf("2 sets x 1000 such samples (the paper's Monte Carlo at the default settings) at "
-           "that rate: %.0f s on 2 threads\n",
-           2000.0 / r2);
-    double t_plain = 0.0, t_tracked = 0.0;
-    st = time_barriers(&o, &t_plain, &t_tracked);
-    if (st != FD_OK) {
-        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
-        return CLI_EXIT_RUNTIME;
-    }
-    printf("barriers: 3 on x (first passage, peaks, crossings at every row) add %.1f %% to a "
-           "1-thread compact-bank ensemble (%.2f -> %.2f s)\n",
-           100.0 * (t_tracked / t_plain - 1.0), t_plain, t_tracked);
     double t_mom = 0.0;
     unsigned iterations = 0;
     st = time_moments(&o, o.reps, &t_mom, &iterations);

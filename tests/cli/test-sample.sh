@@ -234,8 +234,11 @@ done
 "$bin" bench --reps 1 --t-end 2 --samples 2 >"$tmp/bench.txt" 2>&1 &&
     grep -q '^(a) Maxwell paper grid' "$tmp/bench.txt" && grep -q '^(b)/(a) ' "$tmp/bench.txt" &&
     grep -q '^(c) noise alone' "$tmp/bench.txt" && grep -q '^ensemble, 2 paper-grid samples' "$tmp/bench.txt" &&
-    pass "bench prints (a), (b), (c), (b)/(a) and the ensemble rate" ||
-    fail "bench prints (a), (b), (c), (b)/(a) and the ensemble rate" "$(cat "$tmp/bench.txt")"
+    grep -q '^ensemble, 2 compact (split) samples.*per core$' "$tmp/bench.txt" &&
+    grep -q '^ensemble, 2 GL-Newmark samples.*per core$' "$tmp/bench.txt" &&
+    grep -q '^GL-Newmark at t_end 2 / 4 / 8 s: ' "$tmp/bench.txt" &&
+    pass "bench prints (a), (b), (c), (b)/(a), GL's growth and the ensemble rates" ||
+    fail "bench prints (a), (b), (c), (b)/(a), GL's growth and the ensemble rates" "$(cat "$tmp/bench.txt")"
 for bad in "--reps 0" "--dt 0.01" "--t-end -1" "--M 0" "--samples 0" "--frobnicate 1"; do
     # shellcheck disable=SC2086
     "$bin" bench $bad >/dev/null 2>"$tmp/stderr"
