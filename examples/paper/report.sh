@@ -58,8 +58,10 @@ cat <<MD
 Cost ratio GL-Newmark / Maxwell per sample, measured:
 $(for s in 1 2; do awk -v s="$s" -v wm="$(cat "$data/set${s}_maxwell.time")" -v wg="$(cat "$data/set${s}_gl.time")" -v n="$n" -v g="$ngl" 'BEGIN { printf "set %d: %.1fx. ", s, (wg / g) / (wm / n) }'; done)
 For comparison, the paper reports that the Maxwell bank reduces the
-computational effort "to an extent up to 35 %". GL's cost per sample grows
-as t_end^2, the Maxwell bank's as t_end.
+computational effort "to an extent up to 35 %". GL's history sum done
+directly grows as t_end^2 per sample; ours is a fast convolution
+(O(N log^2 N) for N steps, docs/performance.md), so GL-Newmark now costs
+about what the paper grid does; the Maxwell bank's cost grows as t_end.
 
 ## Stationary second moments (window [t_end / 2, t_end])
 

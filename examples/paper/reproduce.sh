@@ -10,7 +10,7 @@
 #   --samples N     Maxwell-bank samples per parameter set (default 1000), with
 #                   the paper's grid and with the compact bank of ours
 #   --gl-samples N  GL-Newmark samples per set (default: as many as --samples;
-#                   a GL sample costs ~0.26 s against ~0.02 s for the paper
+#                   a GL sample costs ~0.015-0.02 s, as one on the paper
 #                   grid, docs/performance.md; the first N samples have the
 #                   same phases as the Maxwell ones, and the report compares
 #                   the two methods on exactly those)
