@@ -25,6 +25,11 @@ add_project_arguments(
   cc.get_supported_arguments(['-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes',
                               '-Wconversion', '-Wno-sign-conversion', '-Wvla']),
   language: 'c')
+# Every fused multiply-add is written out (fma() in the kernels): the compiler
+# may not fuse others, or the kernels for different instruction sets (and
+# lane widths) would round differently. GCC's ISO mode already does not;
+# Clang fuses within an expression unless told.
+add_project_arguments(cc.get_supported_arguments(['-ffp-contract=off']), language: 'c')
 
 if get_option('fuzz')
   if cc.get_id() != 'clang'

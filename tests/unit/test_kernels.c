@@ -75,7 +75,7 @@ static void compare_kernels(int method)
 {
     assert_true(run_with("reference", method, &ref));
     const char *kernels[] = {"generic", "avx2", "avx512"};
-    int have_avx2 = 0;
+    int have_first = 0;
     for (int k = 0; k < 3; ++k) {
         if (!run_with(kernels[k], method, &fast))
             continue;
@@ -89,12 +89,12 @@ static void compare_kernels(int method)
          * amplify them much over 20 s. Measured <= 1e-13; bound 1e-11 of
          * the response's size. */
         assert_close(diff, 0.0, 1e-11 * scale, 0.0);
-        if (k == 1) {
-            have_avx2 = 1;
+        if (!have_first) { /* the first kernel: the others must match it */
+            have_first = 1;
             memcpy(&other, &fast, sizeof other);
-        }
-        if (k == 2 && have_avx2) {
-            /* Same lanes, same FMAs: the same bits. */
+        } else {
+            /* Same lanes, same FMAs (fma() in the portable kernel too):
+             * the same bits. */
             assert_int_equal(memcmp(other.x, fast.x, sizeof fast.x), 0);
             assert_int_equal(memcmp(other.v, fast.v, sizeof fast.v), 0);
         }
@@ -158,7 +158,7 @@ static void noise_kernels_match_the_reference(void **state)
                 rms += noise_ref[n] * noise_ref[n] / NOISE_N;
             rms = sqrt(rms);
             const char *kernels[] = {"generic", "avx2", "avx512"};
-            int have_avx2 = 0;
+            int have_first = 0;
             for (int k = 0; k < 3; ++k) {
                 if (!noise_with(kernels[k], coloured, M, noise_fast))
                     continue;
@@ -176,12 +176,12 @@ static void noise_kernels_match_the_reference(void **state)
                  * each from the direct sum, 5.7e-11 apart). Bound 1e-13 M
                  * of the RMS: 3e-10 relative at M = 3000. */
                 assert_close(diff, 0.0, 1e-13 * (double)M * rms, 0.0);
-                if (k == 1) {
-                    have_avx2 = 1;
+                if (!have_first) {
+                    have_first = 1;
                     memcpy(noise_other, noise_fast, sizeof noise_other);
-                }
-                if (k == 2 && have_avx2)
+                } else {
                     assert_int_equal(memcmp(noise_other, noise_fast, sizeof noise_fast), 0);
+                }
             }
         }
 }
