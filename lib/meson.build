@@ -43,6 +43,7 @@ fd_sources = files(
   'step/etd4.c',
   'step/newmark.c',
   'step/rk4.c',
+  'step/lanes_kernel.c',
   'step/split_kernel.c',
   'step/system_kernel.c',
 )

@@ -37,6 +37,7 @@ numerics_tests = {
   'split': 'unit/test_split.c',
   'moments': 'unit/test_moments.c',
   'reliability': 'unit/test_reliability.c',
+  'lanes': 'unit/test_lanes.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.

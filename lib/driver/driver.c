@@ -4,10 +4,13 @@
 #include <string.h>
 
 #include "../core/alloc_internal.h"
+#include "../forcing/forcing_impl.h"
 #include "../model/duffing_impl.h"
 #include "../model/system_impl.h"
+#include "../step/lanes_kernel.h"
 #include "../step/step_internal.h"
 #include "../step/system_kernel.h"
+#include "driver_lanes.h"
 #include "fracdamp/driver.h"
 #include "fracdamp/newmark.h"
 
@@ -352,6 +355,113 @@ fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end)
         st = driver->method == FD_METHOD_NEWMARK
                  ? run_newmark(driver, sys, forcing, (size_t)steps)
                  : run_bank(driver, sys, forcing, (size_t)steps);
+    fd_system_free(&own);
+    return st;
+}
+
+/* ---- W samples at once (driver_lanes.h) ---- */
+
+/* The run's system and its compiled kernel, if it can run in lanes. */
+static fd_status lanes_kernel(fd_driver *d, fd_system **own, const fd_system **sys,
+                              fd_syskernel **k)
+{
+    *own = NULL;
+    *k = NULL;
+    fd_status st = d->model ? fd__system_from_duffing(d->model, &d->alloc, own) : FD_OK;
+    *sys = d->model ? *own : d->system;
+    if (st == FD_OK && d->method != FD_METHOD_NEWMARK)
+        st = fd__syskernel_create(k, *sys, d->method == FD_METHOD_RK4 ? FD_SK_RK4 : FD_SK_ETD4,
+                                  NULL, &d->alloc);
+    return st;
+}
+
+size_t fd__driver_lanes(fd_driver *driver, fd_status *st)
+{
+    fd_system *own = NULL;
+    const fd_system *sys = NULL;
+    fd_syskernel *k = NULL;
+    *st = lanes_kernel(driver, &own, &sys, &k);
+    size_t W = 0;
+    if (*st == FD_OK)
+        W = k && k->duffing && k->simd != FD_SIMD_REFERENCE && !driver->output
+                ? fd__lanes_width(k->simd)
+                : 1;
+    fd__syskernel_free(&k);
+    fd_system_free(&own);
+    return W;
+}
+
+/* driver_visit for lane l of a batch. */
+static fd_status lane_visit(fd_driver *d, size_t step, size_t l, size_t W, const double *Z,
+                            void *user)
+{
+    const double x = Z[l], v = Z[W + l], t = (double)step * d->dt;
+    if (!isfinite(x) || !isfinite(v) || fabs(x) > d->bound || fabs(v) > d->bound)
+        return FD_EDIVERGED;
+    if (step % d->every != 0 || !d->system_output)
+        return FD_OK;
+    return d->system_output(t, &x, &v, d->obs, user) != 0 ? FD_ECANCELLED : FD_OK;
+}
+
+fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size_t W,
+                               double t_end, void *const *users, fd_status *lane_status)
+{
+    if (!driver || !loads || !users || !lane_status)
+        return FD_ENULL;
+    if (!isfinite(t_end))
+        return FD_ENOTFINITE;
+    if (t_end < 0.0)
+        return FD_EDOMAIN;
+    const double steps_d = round(t_end / driver->dt);
+    if (!(steps_d <= FD_MAX_STEPS) || steps_d > (double)SIZE_MAX)
+        return FD_ESIZE;
+    const size_t steps = (size_t)steps_d;
+    fd_system *own = NULL;
+    const fd_system *sys = NULL;
+    fd_syskernel *k = NULL;
+    fd_status st = lanes_kernel(driver, &own, &sys, &k);
+    if (st == FD_OK && (W < 1 || W > FD_LANES_MAX || !k || !k->duffing ||
+                        k->simd == FD_SIMD_REFERENCE || driver->output))
+        st = FD_EBACKEND;
+    /* Room for the widest batch whatever W: a run's memory does not
+     * depend on how many samples its last batch has. */
+    double *Z = st == FD_OK
+                    ? fd__alloc_array(&driver->alloc, k->dim, (FD_LANES_MAX + 1) * sizeof *Z)
+                    : NULL;
+    if (st == FD_OK && !Z)
+        st = FD_ENOMEM;
+    if (st == FD_OK) {
+        double *z = Z + k->dim * FD_LANES_MAX;
+        fd_system_initial_state(sys, k->dim, z);
+        fd__lanes_spread(k, W, z, Z);
+        size_t alive = 0;
+        for (size_t l = 0; l < W; ++l) {
+            lane_status[l] = lane_visit(driver, 0, l, W, Z, users[l]);
+            alive += lane_status[l] == FD_OK;
+        }
+        double w[3 * FD_LANES_MAX];
+        for (size_t i = 1; i <= steps && st == FD_OK && alive > 0; ++i) {
+            const double t = (double)(i - 1) * driver->dt;
+            for (size_t l = 0; l < W; ++l) {
+                double wl[3] = {0.0, 0.0, 0.0};
+                if (loads[l])
+                    fd__forcing_step_loads(loads[l], t, driver->dt, wl);
+                for (int s = 0; s < 3; ++s)
+                    w[(size_t)s * W + l] = wl[s];
+            }
+            st = fd__lanes_step(k, W, driver->dt, w, Z);
+            for (size_t l = 0; l < W && st == FD_OK; ++l)
+                if (lane_status[l] == FD_OK) {
+                    lane_status[l] = lane_visit(driver, i, l, W, Z, users[l]);
+                    alive -= lane_status[l] != FD_OK;
+                }
+        }
+        driver->t = (double)steps * driver->dt;
+        driver->x = Z[0];
+        driver->v = Z[W];
+    }
+    fd__free(&driver->alloc, Z);
+    fd__syskernel_free(&k);
     fd_system_free(&own);
     return st;
 }

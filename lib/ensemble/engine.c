@@ -14,6 +14,7 @@ typedef struct loop {
     pthread_cond_t changed;
     size_t next_claim, next_merge;
     size_t fail_at; /* smallest failed sample, or end */
+    size_t fail_index; /* what to report for it */
     fd_status fail_status;
     int cancelled;
     /* Reorder buffer: a finished sample i waits in slot[i % slots] until
@@ -72,6 +73,7 @@ static void *worker_main(void *arg)
         } else {
             if (st != FD_OK && i < l->fail_at) {
                 l->fail_at = i;
+                l->fail_index = job->failed_index ? job->failed_index(job->ctx, i, r) : i;
                 l->fail_status = st;
             }
             l->spare[l->nspare++] = r;
@@ -115,7 +117,7 @@ fd_status fd__engine_run(const fd_engine_job *job, size_t end, size_t *failed)
         pthread_cond_destroy(&l.changed);
         *failed = SIZE_MAX;
         if (l.fail_at < end) {
-            *failed = l.fail_at;
+            *failed = l.fail_index;
             st = l.fail_status;
         } else if (l.cancelled) {
             st = FD_ECANCELLED;

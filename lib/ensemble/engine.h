@@ -28,11 +28,16 @@ typedef struct fd_engine_job {
     /* Merge `result` of `sample`, in sample order, one call at a time.
      * Non-zero cancels the loop. */
     int (*merge)(void *ctx, size_t sample, const void *result);
+    /* Optional: the index to report for a failed `sample` (an item may
+     * stand for several samples, of which one failed first); NULL: the
+     * item's own index. Called under the lock. */
+    size_t (*failed_index)(void *ctx, size_t sample, const void *result);
 } fd_engine_job;
 
 /* Run samples [0, end). FD_OK; FD_ECANCELLED (merge asked); or the status
- * of the smallest sample that failed, whose index goes to *failed (the
- * samples before it are merged, none after; SIZE_MAX when none failed).
+ * of the smallest sample that failed, whose index (or failed_index's) goes
+ * to *failed (the samples before it are merged, none after; SIZE_MAX when
+ * none failed).
  * FD_ENOMEM if the loop's own bookkeeping cannot be allocated. */
 fd_status fd__engine_run(const fd_engine_job *job, size_t end, size_t *failed);
 

@@ -10,7 +10,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../driver/driver_lanes.h"
 #include "../model/system_impl.h"
+#include "../step/lanes_kernel.h"
 #include "engine.h"
 #include "ensemble_impl.h"
 #include "fracdamp/driver.h"
@@ -37,11 +39,21 @@ typedef struct result {
     fd_welford *dot;
 } result;
 
+/* One item of the engine: `count` consecutive samples from `first`, run
+ * together in the lanes of one batch (count 1: on their own); `failed`:
+ * the first of them that failed. */
+typedef struct unit {
+    size_t first, count, failed;
+    result *lane;
+} unit;
+
 typedef struct pass {
     fd_ensemble *e;
     pass_kind kind;
     size_t first_row; /* first row in the window */
     double *min, *max; /* pilot: per quantity */
+    size_t lanes;      /* samples per unit */
+    size_t samples;    /* of this pass */
 } pass;
 
 /* The barriers' work at every output row (the main pass): first passage,
@@ -77,18 +89,24 @@ static void track_barriers(const fd_ensemble *e, size_t first_row, result *r, co
     }
 }
 
+/* A lane's output target: the driver's output callback gets one per lane. */
+typedef struct lane_out {
+    const pass *p;
+    result *r; /* being filled by the driver's output */
+} lane_out;
+
 typedef struct worker {
     const pass *p;
-    fd_forcing *load;
+    fd_forcing *load[FD_LANES_MAX];
     fd_driver *driver;
-    result *r; /* being filled by the driver's output */
+    lane_out out[FD_LANES_MAX];
 } worker;
 
 static int worker_output(double t, const double *x, const double *v, const double *obs,
                          void *user)
 {
     (void)t;
-    const worker *w = user;
+    const lane_out *w = user;
     const fd_ensemble *e = w->p->e;
     result *r = w->r;
     if (e->barriers && w->p->kind == PASS_MAIN)
@@ -125,32 +143,64 @@ static void result_summarise(result *r, const pass *p)
     }
 }
 
-static fd_status compute_sample(void *ctx, void *worker_state, size_t sample, void *out)
+static void result_reset(result *r, size_t barriers)
 {
-    const pass *p = ctx;
-    worker *w = worker_state;
-    result *r = out;
-    w->r = r;
     r->filled = 0;
-    for (size_t j = 0; j < p->e->barriers; ++j) {
+    for (size_t j = 0; j < barriers; ++j) {
         r->passed[j] = SIZE_MAX;
         r->peak[j] = -INFINITY;
         r->cross[j] = 0.0;
         r->prev[j] = NAN;
         r->dot[j] = (fd_welford){0.0, 0.0, 0.0};
     }
-    fd_forcing_reseed(w->load, p->e->seed, sample);
-    const fd_status st = fd_driver_run(w->driver, w->load, p->e->t_end);
-    if (st == FD_OK)
-        result_summarise(r, p);
-    return st;
+}
+
+/* The samples of unit `index`, one by one or in the lanes of one batch;
+ * the status of the first that failed. */
+static fd_status compute_unit(void *ctx, void *worker_state, size_t index, void *out)
+{
+    const pass *p = ctx;
+    worker *w = worker_state;
+    unit *u = out;
+    u->first = index * p->lanes;
+    u->count = p->samples - u->first < p->lanes ? p->samples - u->first : p->lanes;
+    u->failed = SIZE_MAX;
+    fd_status st = FD_OK, lane_st[FD_LANES_MAX];
+    void *users[FD_LANES_MAX];
+    for (size_t l = 0; l < u->count && st == FD_OK; ++l) {
+        w->out[l].r = &u->lane[l];
+        users[l] = &w->out[l];
+        result_reset(&u->lane[l], p->e->barriers);
+        st = fd_forcing_reseed(w->load[l], p->e->seed, u->first + l);
+    }
+    if (st == FD_OK && p->lanes == 1)
+        st = lane_st[0] = fd_driver_run(w->driver, w->load[0], p->e->t_end);
+    else if (st == FD_OK)
+        st = fd__driver_run_lanes(w->driver, w->load, u->count, p->e->t_end, users, lane_st);
+    if (st != FD_OK) {
+        u->failed = u->first;
+        return st;
+    }
+    for (size_t l = 0; l < u->count; ++l) {
+        if (lane_st[l] != FD_OK) {
+            u->failed = u->first + l;
+            return lane_st[l];
+        }
+        result_summarise(&u->lane[l], p);
+    }
+    return FD_OK;
+}
+
+static size_t unit_failed(void *ctx, size_t index, const void *in)
+{
+    (void)ctx;
+    (void)index;
+    return ((const unit *)in)->failed;
 }
 
 /* In sample order. */
-static int merge_sample(void *ctx, size_t sample, const void *in)
+static int merge_sample(const pass *p, size_t sample, const result *r)
 {
-    const pass *p = ctx;
-    const result *r = in;
     fd_ensemble *e = p->e;
     const size_t Q = e->quantities;
     if (p->kind == PASS_PILOT) {
@@ -180,13 +230,27 @@ static int merge_sample(void *ctx, size_t sample, const void *in)
     return e->progress && e->progress(sample + 1, e->samples, e->progress_user) != 0;
 }
 
+static int merge_unit(void *ctx, size_t index, const void *in)
+{
+    (void)index;
+    const unit *u = in;
+    for (size_t l = 0; l < u->count; ++l)
+        if (merge_sample(ctx, u->first + l, &u->lane[l]) != 0)
+            return 1;
+    return 0;
+}
+
 static fd_status worker_setup(worker *w, const pass *p)
 {
     const fd_ensemble *e = p->e;
     const fd_allocator hook = {e->alloc};
     memset(w, 0, sizeof *w);
     w->p = p;
-    fd_status st = fd_forcing_clone(e->load, &w->load);
+    for (size_t l = 0; l < FD_LANES_MAX; ++l)
+        w->out[l].p = p;
+    fd_status st = FD_OK;
+    for (size_t l = 0; l < p->lanes && st == FD_OK; ++l)
+        st = fd_forcing_clone(e->load, &w->load[l]);
     if (st == FD_OK)
         st = e->model ? fd_driver_create(&w->driver, e->model, e->dt, &hook)
                       : fd_driver_create_system(&w->driver, e->system, e->dt, &hook);
@@ -195,14 +259,15 @@ static fd_status worker_setup(worker *w, const pass *p)
     if (st == FD_OK && e->newton_iter > 0)
         st = fd_driver_set_newton(w->driver, e->newton_iter, e->newton_tol);
     if (st == FD_OK)
-        st = fd_driver_set_system_output(w->driver, e->every, worker_output, w);
+        st = fd_driver_set_system_output(w->driver, e->every, worker_output, &w->out[0]);
     return st;
 }
 
 static void worker_release(worker *w)
 {
     fd_driver_free(&w->driver);
-    fd_forcing_free(&w->load);
+    for (size_t l = 0; l < FD_LANES_MAX; ++l)
+        fd_forcing_free(&w->load[l]);
 }
 
 static size_t thread_count(const fd_ensemble *e, size_t work)
@@ -219,6 +284,7 @@ static size_t thread_count(const fd_ensemble *e, size_t work)
 typedef struct pass_memory {
     worker *workers;
     void **worker_state, **results;
+    unit *units;
     result *slots;
     double *values;
     fd_welford *win;
@@ -234,6 +300,7 @@ static void pass_memory_free(const fd_alloc_fns *fns, pass_memory *m)
     fd__free(fns, m->workers);
     fd__free(fns, m->worker_state);
     fd__free(fns, m->results);
+    fd__free(fns, m->units);
     fd__free(fns, m->slots);
     fd__free(fns, m->values);
     fd__free(fns, m->win);
@@ -244,30 +311,52 @@ static void pass_memory_free(const fd_alloc_fns *fns, pass_memory *m)
     fd__free(fns, m->dot);
 }
 
+/* Samples per unit: the lanes a driver of this ensemble steps at once. */
+static fd_status pass_lanes(fd_ensemble *e, size_t *lanes)
+{
+    const fd_allocator hook = {e->alloc};
+    fd_driver *probe = NULL;
+    fd_status st = e->model ? fd_driver_create(&probe, e->model, e->dt, &hook)
+                            : fd_driver_create_system(&probe, e->system, e->dt, &hook);
+    if (st == FD_OK)
+        st = fd_driver_set_system_output(probe, e->every, worker_output, NULL);
+    if (st == FD_OK)
+        *lanes = fd__driver_lanes(probe, &st);
+    fd_driver_free(&probe);
+    return st;
+}
+
 static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
 {
-    const size_t nthreads = thread_count(e, end), slots = 2 * nthreads;
+    p->samples = end;
+    fd_status st = pass_lanes(e, &p->lanes);
+    if (st != FD_OK)
+        return st;
+    const size_t W = p->lanes, units = (end + W - 1) / W;
+    const size_t nthreads = thread_count(e, units), slots = 2 * nthreads, lanes = slots * W;
     const size_t Q = e->quantities, bins = p->kind == PASS_MAIN ? e->bins : 0, B = e->barriers;
     pass_memory mem = {
         .workers = fd__alloc_array(&e->alloc, nthreads, sizeof(worker)),
         .worker_state = fd__alloc_array(&e->alloc, nthreads, sizeof(void *)),
         .results = fd__alloc_array(&e->alloc, slots, sizeof(void *)),
-        .slots = fd__alloc_array(&e->alloc, slots, sizeof(result)),
-        .values = fd__alloc_array(&e->alloc, slots, e->rows * Q * sizeof(double)),
-        .win = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_welford)),
-        .hist = fd__alloc_array(&e->alloc, slots, Q * sizeof(fd_histogram)),
-        .counts = fd__alloc_array(&e->alloc, slots, (bins ? Q * bins : 1) * sizeof(uint64_t)),
-        .passed = fd__alloc_array(&e->alloc, slots, (B ? B : 1) * sizeof(size_t)),
-        .track = fd__alloc_array(&e->alloc, slots, (B ? 3 * B : 1) * sizeof(double)),
-        .dot = fd__alloc_array(&e->alloc, slots, (B ? B : 1) * sizeof(fd_welford)),
+        .units = fd__alloc_array(&e->alloc, slots, sizeof(unit)),
+        .slots = fd__alloc_array(&e->alloc, lanes, sizeof(result)),
+        .values = fd__alloc_array(&e->alloc, lanes, e->rows * Q * sizeof(double)),
+        .win = fd__alloc_array(&e->alloc, lanes, Q * sizeof(fd_welford)),
+        .hist = fd__alloc_array(&e->alloc, lanes, Q * sizeof(fd_histogram)),
+        .counts = fd__alloc_array(&e->alloc, lanes, (bins ? Q * bins : 1) * sizeof(uint64_t)),
+        .passed = fd__alloc_array(&e->alloc, lanes, (B ? B : 1) * sizeof(size_t)),
+        .track = fd__alloc_array(&e->alloc, lanes, (B ? 3 * B : 1) * sizeof(double)),
+        .dot = fd__alloc_array(&e->alloc, lanes, (B ? B : 1) * sizeof(fd_welford)),
     };
-    fd_status st = mem.workers && mem.worker_state && mem.results && mem.slots && mem.values &&
-                           mem.win && mem.hist && mem.counts && mem.passed && mem.track && mem.dot
-                       ? FD_OK
-                       : FD_ENOMEM;
+    st = mem.workers && mem.worker_state && mem.results && mem.units && mem.slots &&
+                 mem.values && mem.win && mem.hist && mem.counts && mem.passed && mem.track &&
+                 mem.dot
+             ? FD_OK
+             : FD_ENOMEM;
     size_t ready = 0; /* workers set up, to be released */
     if (st == FD_OK) {
-        for (size_t k = 0; k < slots; ++k) {
+        for (size_t k = 0; k < lanes; ++k) {
             result *r = &mem.slots[k];
             r->values = mem.values + e->rows * Q * k;
             r->passed = mem.passed + B * k;
@@ -281,7 +370,10 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
                 r->hist[q] = (fd_histogram){e->hist ? e->hist[q].lo : 0.0,
                                             e->hist ? e->hist[q].width : 1.0,
                                             mem.counts + (Q * k + q) * bins, 0};
-            mem.results[k] = r;
+        }
+        for (size_t k = 0; k < slots; ++k) {
+            mem.units[k] = (unit){0, 0, SIZE_MAX, mem.slots + W * k};
+            mem.results[k] = &mem.units[k];
         }
         while (st == FD_OK && ready < nthreads) {
             st = worker_setup(&mem.workers[ready], p);
@@ -294,9 +386,10 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
     }
     if (st == FD_OK) {
         const fd_engine_job job = {&e->alloc, p,     nthreads,       mem.worker_state,
-                                   slots,     mem.results, compute_sample, merge_sample};
+                                   slots,     mem.results, compute_unit, merge_unit,
+                                   unit_failed};
         size_t failed = SIZE_MAX;
-        st = fd__engine_run(&job, end, &failed);
+        st = fd__engine_run(&job, units, &failed);
         if (failed != SIZE_MAX)
             e->failed_sample = failed;
     }
@@ -327,7 +420,7 @@ static fd_status set_ranges(fd_ensemble *e, size_t first_row)
     double *minmax = fd__alloc_array(&e->alloc, Q, 2 * sizeof(double));
     if (!minmax)
         return FD_ENOMEM;
-    pass pilot = {e, PASS_PILOT, first_row, minmax, minmax + Q};
+    pass pilot = {e, PASS_PILOT, first_row, minmax, minmax + Q, 1, 0};
     for (size_t q = 0; q < Q; ++q) {
         pilot.min[q] = INFINITY;
         pilot.max[q] = -INFINITY;
@@ -380,7 +473,7 @@ fd_status fd_ensemble_run(fd_ensemble *e)
     /* Up-crossings are counted between consecutive rows of the window. */
     e->window = (double)(e->rows - 1 - first_row) * (double)e->every * e->dt;
     if (st == FD_OK) {
-        pass main_pass = {e, PASS_MAIN, first_row, NULL, NULL};
+        pass main_pass = {e, PASS_MAIN, first_row, NULL, NULL, 1, 0};
         st = run_pass(e, &main_pass, e->samples);
     }
     if (st != FD_OK) {

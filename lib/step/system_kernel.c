@@ -545,6 +545,18 @@ static fd_status etd4_reference(fd_syskernel *k, double t, double h, const doubl
     return FD_OK;
 }
 
+fd_status fd__syskernel_prepare(fd_syskernel *k, double h, double hp)
+{
+    if (h < k->min_step)
+        return FD_EDOMAIN;
+    if (h != k->h)
+        prepare(k, h);
+    for (size_t b = 0; b < k->banks; ++b)
+        if (k->bank[b].split)
+            fd__split_prepare(&k->bank[b], hp, h);
+    return FD_OK;
+}
+
 fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z)
 {
     if (h < k->min_step)

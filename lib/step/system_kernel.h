@@ -96,6 +96,11 @@ double fd__syskernel_fastest_rate(const fd_syskernel *k);
  * returned non-zero; z unchanged). */
 fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z);
 
+/* The coefficients of a step h, every split bank's after a previous step
+ * of length hp (0: none), as fd__syskernel_step sets them; FD_EDOMAIN if h
+ * is shorter than a split bank's lag. */
+fd_status fd__syskernel_prepare(fd_syskernel *k, double h, double hp);
+
 /* The Duffing shape's scalar steps (duffing_kernel.c): RK4, ETD-RK4, and
  * either on a split bank. */
 void fd__duffing_rk4(fd_syskernel *k, double h, const double w[3], double *z);

@@ -1,0 +1,48 @@
+/* SPDX-License-Identifier: MIT */
+/* Private: W samples of one Duffing-shaped model stepped at once, one per
+ * vector lane (lanes_kernel.c). Samples of an ensemble differ only in
+ * their loads, so one step of W of them is the scalar step's operations on
+ * vectors of W values: the bank's dot products become W-wide FMAs with the
+ * weights broadcast, and the serial stage chain of one sample runs W at a
+ * time.
+ *
+ * Layout (W lanes): x[W], v[W], then the bank's states state-major,
+ * U[j W + w] for state j of lane w, then for a split bank its local block
+ * Q[i W + w], i < FD_SPLIT_LOCAL. Every lane performs exactly the
+ * operations of fd__duffing_rk4 / _etd4 / _split (duffing_kernel.c) in the
+ * same order - the same 8 partial sums (state j into partial j mod 8) and
+ * the same tree - so a lane's results are those of the unbatched step, bit
+ * for bit, whatever W and the instruction set. */
+#ifndef FD_LANES_KERNEL_H
+#define FD_LANES_KERNEL_H
+
+#include <stddef.h>
+
+#include "system_kernel.h"
+
+/* The widest batch: the lanes of an AVX-512 vector. */
+#define FD_LANES_MAX 8
+
+/* Lanes a kernel of instruction set `simd` steps at once (8 for AVX-512, 4
+ * for AVX2, 1 otherwise), or FRACDAMP_LANES (1, 2, 4 or 8) from the
+ * environment where set: a knob for tests and measurements, read when an
+ * ensemble runs. */
+size_t fd__lanes_width(fd_simd simd);
+
+/* Doubles of a batch's state: W times the system's. */
+static inline size_t fd__lanes_dim(const fd_syskernel *k, size_t W)
+{
+    return k->dim * W;
+}
+
+/* The scalar state z (fd_system_initial_state) in every lane of Z. */
+void fd__lanes_spread(const fd_syskernel *k, size_t W, const double *z, double *Z);
+
+/* One step of all W lanes from t to t + h: the coefficients for h (and for
+ * a split bank the previous step's length, the same in every lane) are set
+ * as fd__syskernel_step sets them; w[3 W] holds the three stage loads per
+ * lane, w[s W + lane]. Only for k->duffing and a kernel other than the
+ * reference; FD_EDOMAIN if h is shorter than a split bank's lag. */
+fd_status fd__lanes_step(fd_syskernel *k, size_t W, double h, const double *w, double *Z);
+
+#endif /* FD_LANES_KERNEL_H */
