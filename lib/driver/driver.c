@@ -440,17 +440,22 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
             alive += lane_status[l] == FD_OK;
         }
         double w[3 * FD_LANES_MAX];
+        const double bound = driver->bound;
         for (size_t i = 1; i <= steps && st == FD_OK && alive > 0; ++i) {
-            const double t = (double)(i - 1) * driver->dt;
             for (size_t l = 0; l < W; ++l) {
                 double wl[3] = {0.0, 0.0, 0.0};
-                if (loads[l])
-                    fd__forcing_step_loads(loads[l], t, driver->dt, wl);
+                if (loads[l]) /* t = (i - 1) dt, as fd__syskernel_step reads it */
+                    fd__forcing_step_loads_at(loads[l], i - 1, driver->dt, wl);
                 for (int s = 0; s < 3; ++s)
                     w[(size_t)s * W + l] = wl[s];
             }
             st = fd__lanes_step(k, W, driver->dt, w, Z);
-            for (size_t l = 0; l < W && st == FD_OK; ++l)
+            /* All lanes in bounds (NaN fails the test) and no output due:
+             * nothing to visit. */
+            int quiet = i % driver->every != 0 || !driver->system_output;
+            for (size_t l = 0; l < W; ++l)
+                quiet &= fabs(Z[l]) <= bound && fabs(Z[W + l]) <= bound;
+            for (size_t l = 0; l < W && st == FD_OK && !quiet; ++l)
                 if (lane_status[l] == FD_OK) {
                     lane_status[l] = lane_visit(driver, i, l, W, Z, users[l]);
                     alive -= lane_status[l] != FD_OK;

@@ -152,4 +152,21 @@ void fd__forcing_step_loads(fd_forcing *forcing, double t, double h, double out[
 /* The load at the node t_i = i h (Newmark). White noise: the value of step i. */
 double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h);
 
+/* fd__forcing_step_loads at t = i h, the start of step i, without
+ * recovering i from t: inline for the spectral load, which lane-batched
+ * ensembles read W times per step. round((i h) / h) == i below 2^52, so
+ * the values are those fd__forcing_step_loads reads. */
+static inline void fd__forcing_step_loads_at(fd_forcing *forcing, uint64_t i, double h,
+                                             double out[3])
+{
+    if (forcing->kind == FD_FORCING_SPECTRAL && i < (uint64_t)4e15) {
+        fd_spectral *sp = &forcing->p.spectral;
+        out[0] = fd__spectral_grid(sp, 0.5 * h, 2 * i);
+        out[1] = fd__spectral_grid(sp, 0.5 * h, 2 * i + 1);
+        out[2] = fd__spectral_grid(sp, 0.5 * h, 2 * i + 2);
+        return;
+    }
+    fd__forcing_step_loads(forcing, (double)i * h, h, out);
+}
+
 #endif /* FD_FORCING_IMPL_H */

@@ -176,14 +176,27 @@ static void lanes_update(fd_simd simd, size_t n, size_t W, double *u, const doub
     FD_SIMD_CALL(simd, lanes_update, n, W, u, coef, s1, s2, s3, last);
 }
 
-/* duffing_kernel.c's duffing_accel, the same operations. */
-static inline __attribute__((always_inline)) double accel(const fd_syskernel *k, double w, double x, double v, double S)
+/* duffing_kernel.c's duffing_accel, the same operations, on the model's
+ * constants copied out of the kernel (so that the compiler sees that the
+ * lanes' stores do not change them, and runs the lanes in vectors). */
+typedef struct lanes_model {
+    double load_p, c, k_elastic, d0, k_viscous, spring_k, spring_e3, mass;
+} lanes_model;
+
+static inline lanes_model model_of(const fd_syskernel *k)
 {
     const fd_sk_bank *bk = &k->bank[0];
-    double acc = k->load_p[0] * w;
-    acc -= bk->c * (S + bk->k_elastic * (x - bk->d0) + bk->k_viscous * v);
-    acc -= (k->spring_k + k->spring_e3 * x * x) * x;
-    return acc / k->mass[0];
+    return (lanes_model){k->load_p[0], bk->c,       bk->k_elastic,  bk->d0,
+                         bk->k_viscous, k->spring_k, k->spring_e3, k->mass[0]};
+}
+
+static inline __attribute__((always_inline)) double accel(const lanes_model *m, double w,
+                                                          double x, double v, double S)
+{
+    double acc = m->load_p * w;
+    acc -= m->c * (S + m->k_elastic * (x - m->d0) + m->k_viscous * v);
+    acc -= (m->spring_k + m->spring_e3 * x * x) * x;
+    return acc / m->mass;
 }
 
 /* Per-lane work of a step: the dots (4 W) and the stage values the update
@@ -193,26 +206,31 @@ typedef struct lanes_work {
     double s1[FD_LANES_MAX], s2[FD_LANES_MAX], s3[FD_LANES_MAX], last[FD_LANES_MAX];
 } lanes_work;
 
-static inline __attribute__((always_inline)) void rk4_lanes_body(const fd_syskernel *k, size_t W, double h, const double *w, double *Z)
+static inline __attribute__((always_inline)) void rk4_lanes_body(const fd_syskernel *k,
+                                                                  size_t W, double h,
+                                                                  const double *restrict w,
+                                                                  double *Z)
 {
     const fd_sk_bank *bk = &k->bank[0];
-    double *X = Z, *V = Z + W, *U = Z + 2 * W;
+    double *restrict X = Z, *restrict V = Z + W, *U = Z + 2 * W;
     lanes_work t;
     lanes_dots(k->simd, bk->n, W, U, bk->coef, t.d);
-    const double half = 0.5 * h, sixth = h / 6.0, *sum = bk->sum;
+    const lanes_model m = model_of(k);
+    const double half = 0.5 * h, sixth = h / 6.0, sum0 = bk->sum[0], sum1 = bk->sum[1],
+                 sum2 = bk->sum[2];
+    const double *restrict d = t.d;
     for (size_t l = 0; l < W; ++l) {
-        const double *d = t.d;
         const double x = X[l], v = V[l];
-        const double a1 = accel(k, w[l], x, v, d[l]);
+        const double a1 = accel(&m, w[l], x, v, d[l]);
         const double x2 = x + half * v, v2 = v + half * a1;
-        const double a2 = accel(k, w[W + l], x2, v2, d[W + l] + half * v * sum[0]);
+        const double a2 = accel(&m, w[W + l], x2, v2, d[W + l] + half * v * sum0);
         const double x3 = x + half * v2, v3 = v + half * a2;
-        const double a3 = accel(k, w[W + l], x3, v3,
-                                d[2 * W + l] + half * v2 * sum[0] - 0.25 * h * h * v * sum[1]);
+        const double a3 = accel(&m, w[W + l], x3, v3,
+                                d[2 * W + l] + half * v2 * sum0 - 0.25 * h * h * v * sum1);
         const double x4 = x + h * v3, v4 = v + h * a3;
-        const double s4 = d[3 * W + l] + h * v3 * sum[0] - half * h * v2 * sum[1] +
-                          0.25 * h * h * h * v * sum[2];
-        const double a4 = accel(k, w[2 * W + l], x4, v4, s4);
+        const double s4 = d[3 * W + l] + h * v3 * sum0 - half * h * v2 * sum1 +
+                          0.25 * h * h * h * v * sum2;
+        const double a4 = accel(&m, w[2 * W + l], x4, v4, s4);
         t.s1[l] = v;
         t.s2[l] = v2;
         t.s3[l] = v3;
@@ -223,24 +241,28 @@ static inline __attribute__((always_inline)) void rk4_lanes_body(const fd_sysker
     lanes_update(k->simd, bk->n, W, U, bk->coef, t.s1, t.s2, t.s3, t.last);
 }
 
-static inline __attribute__((always_inline)) void etd4_lanes_body(const fd_syskernel *k, size_t W, double h, const double *w, double *Z)
+static inline __attribute__((always_inline)) void etd4_lanes_body(const fd_syskernel *k,
+                                                                   size_t W, double h,
+                                                                   const double *restrict w,
+                                                                   double *Z)
 {
     const fd_sk_bank *bk = &k->bank[0];
-    double *X = Z, *V = Z + W, *U = Z + 2 * W;
+    double *restrict X = Z, *restrict V = Z + W, *U = Z + 2 * W;
     lanes_work t;
     lanes_dots(k->simd, bk->n, W, U, bk->coef, t.d);
-    const double half = 0.5 * h, sixth = h / 6.0, *sum = bk->sum;
+    const lanes_model m = model_of(k);
+    const double half = 0.5 * h, sixth = h / 6.0, sum0 = bk->sum[0], sum1 = bk->sum[1];
+    const double *restrict d = t.d;
     for (size_t l = 0; l < W; ++l) {
-        const double *d = t.d;
         const double x = X[l], v = V[l];
-        const double acc_u = accel(k, w[l], x, v, d[l]);
+        const double acc_u = accel(&m, w[l], x, v, d[l]);
         const double xa = x + half * v, va = v + half * acc_u;
-        const double acc_a = accel(k, w[W + l], xa, va, d[W + l] + v * sum[0]);
+        const double acc_a = accel(&m, w[W + l], xa, va, d[W + l] + v * sum0);
         const double xb = x + half * va, vb = v + half * acc_a;
-        const double acc_b = accel(k, w[W + l], xb, vb, d[W + l] + va * sum[0]);
+        const double acc_b = accel(&m, w[W + l], xb, vb, d[W + l] + va * sum0);
         const double xc = x + h * vb, vc = v + h * acc_b;
         const double acc_c =
-            accel(k, w[2 * W + l], xc, vc, d[2 * W + l] + v * sum[1] + 2.0 * vb * sum[0]);
+            accel(&m, w[2 * W + l], xc, vc, d[2 * W + l] + v * sum1 + 2.0 * vb * sum0);
         X[l] = x + sixth * (v + 2.0 * (va + vb) + vc);
         V[l] = v + sixth * (acc_u + 2.0 * (acc_a + acc_b) + acc_c);
         t.s1[l] = v;
@@ -251,40 +273,46 @@ static inline __attribute__((always_inline)) void etd4_lanes_body(const fd_syske
     lanes_update(k->simd, bk->n, W, U, bk->coef, t.s1, t.s2, t.s3, t.last);
 }
 
-static inline __attribute__((always_inline)) void split_lanes_body(fd_syskernel *k, size_t W, double h, const double *w, double *Z)
+static inline __attribute__((always_inline)) void split_lanes_body(fd_syskernel *k, size_t W,
+                                                                    double h,
+                                                                    const double *restrict w,
+                                                                    double *Z)
 {
     const fd_sk_bank *bk = &k->bank[0];
-    double *X = Z, *V = Z + W, *U = Z + 2 * W, *Q = U + bk->n * W;
+    double *restrict X = Z, *restrict V = Z + W, *U = Z + 2 * W;
+    double *restrict Q = U + bk->n * W;
     lanes_work t;
+    const lanes_model m = model_of(k);
+    const double m0[3] = {bk->moment[0], bk->moment[3], bk->moment[6]},
+                 m1[3] = {bk->moment[1], bk->moment[4], bk->moment[7]},
+                 m2[3] = {bk->moment[2], bk->moment[5], bk->moment[8]};
     /* fd__split_previous per lane. */
     double prev[3][FD_LANES_MAX];
     for (int c = 0; c < 3; ++c)
         for (size_t l = 0; l < W; ++l)
-            prev[c][l] = bk->moment[3 * c] * Q[l] + bk->moment[3 * c + 1] * Q[W + l] +
-                         bk->moment[3 * c + 2] * Q[2 * W + l];
+            prev[c][l] = m0[c] * Q[l] + m1[c] * Q[W + l] + m2[c] * Q[2 * W + l];
     lanes_dots(k->simd, bk->n, W, U, bk->coef, t.d);
     const double half = 0.5 * h, sixth = h / 6.0, oma = bk->one_minus_a;
-    const double *lam = bk->lambda;
-    double g1[FD_LANES_MAX], dend[FD_LANES_MAX];
+    const double lam1 = bk->lambda[1], lam2 = bk->lambda[2];
+    const double *restrict d = t.d;
+    double g1[FD_LANES_MAX];
     for (size_t l = 0; l < W; ++l) {
-        const double *d = t.d;
         const double x = X[l], v = V[l];
         /* fd__split_force at stages 1 .. 4 (c = 0, 1, 1, 2). */
-        const double a1 = accel(k, w[l], x, v, d[l] + prev[0][l]);
+        const double a1 = accel(&m, w[l], x, v, d[l] + prev[0][l]);
         const double x2 = x + half * v, v2 = v + half * a1;
         const double a2 =
-            accel(k, w[W + l], x2, v2, d[W + l] + prev[1][l] + lam[1] * (oma * v + v2));
+            accel(&m, w[W + l], x2, v2, d[W + l] + prev[1][l] + lam1 * (oma * v + v2));
         const double x3 = x + half * v2, v3 = v + half * a2;
         const double a3 =
-            accel(k, w[W + l], x3, v3, d[W + l] + prev[1][l] + lam[1] * (oma * v + v3));
+            accel(&m, w[W + l], x3, v3, d[W + l] + prev[1][l] + lam1 * (oma * v + v3));
         const double x4 = x + h * v3, v4 = v + h * a3;
-        const double a4 = accel(k, w[2 * W + l], x4, v4,
-                                d[2 * W + l] + prev[2][l] + lam[2] * (oma * v + v4));
+        const double a4 = accel(&m, w[2 * W + l], x4, v4,
+                                d[2 * W + l] + prev[2][l] + lam2 * (oma * v + v4));
         X[l] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
         V[l] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
         t.s1[l] = v; /* the step's rate d1, for the quadratic */
         g1[l] = a1;
-        dend[l] = V[l];
         t.last[l] = 0.0;
     }
     /* fd__split_finish: the previous step into U, this one into Q. */
@@ -293,7 +321,7 @@ static inline __attribute__((always_inline)) void split_lanes_body(fd_syskernel 
         const double d1 = t.s1[l];
         Q[l] = d1;
         Q[W + l] = g1[l];
-        Q[2 * W + l] = (dend[l] - d1 - h * g1[l]) / (h * h);
+        Q[2 * W + l] = (V[l] - d1 - h * g1[l]) / (h * h);
         Q[3 * W + l] = h;
     }
 }
