@@ -332,6 +332,12 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
     fd_status st = pass_lanes(e, &p->lanes);
     if (st != FD_OK)
         return st;
+    /* Narrower batches where the samples would not keep every thread busy
+     * (the 8-sample pilot on 2 threads: two batches of 4): the width changes
+     * only the speed, never the results. */
+    const size_t share = (end + thread_count(e, end) - 1) / thread_count(e, end);
+    while (p->lanes > 1 && p->lanes > share)
+        p->lanes /= 2;
     const size_t W = p->lanes, units = (end + W - 1) / W;
     const size_t nthreads = thread_count(e, units), slots = 2 * nthreads, lanes = slots * W;
     const size_t Q = e->quantities, bins = p->kind == PASS_MAIN ? e->bins : 0, B = e->barriers;
