@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The ensemble engine: statistics against a direct computation, thread
- * invariance, memory independent of N, progress, cancellation, errors. */
+ * invariance, memory independent of N, progress, cancellation, errors
+ * (divergence: test_lanes.c). */
 #include <pthread.h>
 #include <string.h>
 
@@ -254,43 +255,6 @@ static void progress_is_reported_in_order_and_can_cancel(void **state)
     rig_free(&r);
 }
 
-static void divergence_names_the_first_sample(void **state)
-{
-    (void)state;
-    /* A softening spring (eps = -1) under strong noise: some samples
-     * escape. The reported sample is the smallest diverging index for any
-     * thread count. */
-    fd_frac *op = NULL;
-    assert_ok(fd_frac_create_maxwell_log(&op, 0.5, 16, 1e-3, 15.0, NULL));
-    fd_duffing *m = NULL;
-    assert_ok(fd_duffing_create(&m, 0.2, 1.0, -1.0, op, NULL));
-    fd_forcing *load = NULL;
-    assert_ok(fd_forcing_create_spectral(&load, 0.5, 0.2, 40, 0, 0, NULL));
-    size_t first[2];
-    for (size_t th = 1; th <= 2; ++th) {
-        fd_ensemble *e = NULL;
-        assert_ok(fd_ensemble_create(&e, m, load, 0.01, 30.0, NULL));
-        assert_ok(fd_ensemble_set_samples(e, 16));
-        assert_ok(fd_ensemble_set_threads(e, th));
-        assert_ok(fd_ensemble_set_range(e, -5, 5, -5, 5));
-        assert_status(fd_ensemble_run(e), FD_EDIVERGED);
-        assert_ok(fd_ensemble_failed_sample(e, &first[th - 1]));
-        fd_ensemble_free(&e);
-    }
-    assert_int_equal(first[0], first[1]);
-    /* That sample alone diverges under the driver too, and none before it. */
-    fd_driver *d = NULL;
-    assert_ok(fd_driver_create(&d, m, 0.01, NULL));
-    for (size_t i = 0; i <= first[0]; ++i) {
-        assert_ok(fd_forcing_reseed(load, 1, i));
-        assert_status(fd_driver_run(d, load, 30.0), i == first[0] ? FD_EDIVERGED : FD_OK);
-    }
-    fd_driver_free(&d);
-    fd_forcing_free(&load);
-    fd_duffing_free(&m);
-    fd_frac_free(&op);
-}
-
 static void ensemble_rejects_bad_input(void **state)
 {
     (void)state;
@@ -429,7 +393,6 @@ int main(void)
         cmocka_unit_test(results_do_not_depend_on_the_thread_count),
         cmocka_unit_test(memory_does_not_grow_with_the_sample_count),
         cmocka_unit_test(progress_is_reported_in_order_and_can_cancel),
-        cmocka_unit_test(divergence_names_the_first_sample),
         cmocka_unit_test(ensemble_rejects_bad_input),
         cmocka_unit_test(setters_after_a_run_invalidate_its_results),
     };

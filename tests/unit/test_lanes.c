@@ -133,8 +133,9 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
     (void)state;
     /* A softening spring under noise: sample 10 is the first to escape,
      * inside a batch at every width (lane 2 of 8, 2 of 4, 0 of 2). Every
-     * width reports it, and the driver alone diverges on it and on none
-     * before. */
+     * width and thread count (1, 2) reports it, and the driver alone
+     * diverges on it and on none before. (This replaces test_ensemble's
+     * thread-count check, whose first diverging sample was sample 0.) */
     fd_frac *op = NULL;
     assert_ok(fd_frac_create_maxwell_log(&op, 0.5, 16, 1e-3, 15.0, NULL));
     fd_duffing *m = NULL;
@@ -142,21 +143,21 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
     fd_forcing *load = NULL;
     assert_ok(fd_forcing_create_spectral(&load, 0.005, 0.2, 40, 0, 0, NULL));
     static const char *const widths[] = {"1", "2", "4", "8"};
-    size_t first[4];
-    for (int w = 0; w < 4; ++w) {
-        setenv("FRACDAMP_LANES", widths[w], 1);
+    size_t first[8];
+    for (int k = 0; k < 8; ++k) {
+        setenv("FRACDAMP_LANES", widths[k % 4], 1);
         fd_ensemble *e = NULL;
         assert_ok(fd_ensemble_create(&e, m, load, 0.01, 30.0, NULL));
         assert_ok(fd_ensemble_set_samples(e, 16));
-        assert_ok(fd_ensemble_set_threads(e, 2));
+        assert_ok(fd_ensemble_set_threads(e, 1 + (size_t)(k / 4)));
         assert_ok(fd_ensemble_set_range(e, -5, 5, -5, 5));
         assert_status(fd_ensemble_run(e), FD_EDIVERGED);
-        assert_ok(fd_ensemble_failed_sample(e, &first[w]));
+        assert_ok(fd_ensemble_failed_sample(e, &first[k]));
         fd_ensemble_free(&e);
         unsetenv("FRACDAMP_LANES");
-        assert_int_equal(first[w], first[0]);
+        assert_int_equal(first[k], first[0]);
     }
-    print_message("# first diverging sample: %zu at every width\n", first[0]);
+    print_message("# first diverging sample: %zu at every width and thread count\n", first[0]);
     assert_true(first[0] > 0); /* inside a batch, not at its first lane only */
     fd_driver *d = NULL;
     assert_ok(fd_driver_create(&d, m, 0.01, NULL));
