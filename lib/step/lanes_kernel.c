@@ -11,8 +11,6 @@
 #include "bank_kernel.h"
 #include "split_kernel.h"
 
-#define PARTIALS 8 /* bank_kernel.c's lanes: state j goes to partial j % 8 */
-
 size_t fd__lanes_width(fd_simd simd)
 {
     const char *want = getenv("FRACDAMP_LANES");
@@ -24,139 +22,182 @@ size_t fd__lanes_width(fd_simd simd)
 
 void fd__lanes_spread(const fd_syskernel *k, size_t W, const double *z, double *Z)
 {
+    const size_t n = k->bank[0].n;
     for (size_t i = 0; i < k->dim; ++i)
-        for (size_t w = 0; w < W; ++w)
-            Z[i * W + w] = z[i];
+        for (size_t w = 0; w < W; ++w) {
+            const int in_bank = i >= 2 && i < 2 + n;
+            Z[in_bank ? 2 * W + w * n + (i - 2) : i * W + w] = z[i];
+        }
 }
-
-/* The fused passes of bank_kernel.c over W lanes: dots[s W + w] =
- * sum_j coef_s,j U[j W + w] in bank_dots's partials and tree, and
- * U <- R U + B1 s1 + B2 s2 + B3 s3 + last in bank_update's order. */
-#define FD_LANES_PASSES(SUFFIX, ATTR, MULADD)                                                  \
-    ATTR static void lanes_dots_##SUFFIX(size_t n, size_t W, const double *restrict u,        \
-                                         const double *restrict coef, double *restrict dots)   \
-    {                                                                                          \
-        double acc[4][PARTIALS][FD_LANES_MAX];                                                 \
-        for (size_t s = 0; s < 4; ++s)                                                         \
-            for (size_t l = 0; l < PARTIALS; ++l)                                              \
-                for (size_t w = 0; w < FD_LANES_MAX; ++w)                                      \
-                    acc[s][l][w] = 0.0;                                                        \
-        for (size_t j = 0; j < n; ++j) {                                                       \
-            const size_t l = j % PARTIALS;                                                     \
-            const double *restrict uj = u + j * W;                                             \
-            const double c1 = coef[j], c2 = coef[n + j], c3 = coef[2 * n + j],                 \
-                         c4 = coef[3 * n + j];                                                 \
-            for (size_t w = 0; w < W; ++w) {                                                   \
-                acc[0][l][w] = MULADD(c1, uj[w], acc[0][l][w]);                                \
-                acc[1][l][w] = MULADD(c2, uj[w], acc[1][l][w]);                                \
-                acc[2][l][w] = MULADD(c3, uj[w], acc[2][l][w]);                                \
-                acc[3][l][w] = MULADD(c4, uj[w], acc[3][l][w]);                                \
-            }                                                                                  \
-        }                                                                                      \
-        for (size_t s = 0; s < 4; ++s)                                                         \
-            for (size_t w = 0; w < W; ++w) {                                                   \
-                double(*a)[FD_LANES_MAX] = acc[s];                                             \
-                dots[s * W + w] = ((a[0][w] + a[4][w]) + (a[2][w] + a[6][w])) +                \
-                                  ((a[1][w] + a[5][w]) + (a[3][w] + a[7][w]));                 \
-            }                                                                                  \
-    }                                                                                          \
-    ATTR static void lanes_update_##SUFFIX(size_t n, size_t W, double *restrict u,            \
-                                           const double *restrict coef,                        \
-                                           const double *restrict s1,                          \
-                                           const double *restrict s2,                          \
-                                           const double *restrict s3,                          \
-                                           const double *restrict last)                        \
-    {                                                                                          \
-        for (size_t j = 0; j < n; ++j) {                                                       \
-            const double r = coef[4 * n + j], b1 = coef[5 * n + j], b2 = coef[6 * n + j],      \
-                         b3 = coef[7 * n + j];                                                 \
-            double *restrict uj = u + j * W;                                                   \
-            for (size_t w = 0; w < W; ++w) {                                                   \
-                double acc = MULADD(b3, s3[w], last[w]);                                       \
-                acc = MULADD(b2, s2[w], acc);                                                  \
-                acc = MULADD(b1, s1[w], acc);                                                  \
-                uj[w] = MULADD(r, uj[w], acc);                                                 \
-            }                                                                                  \
-        }                                                                                      \
-    }
-
-FD_SIMD_KERNELS(FD_LANES_PASSES)
 
 #ifdef FD_SIMD_X86
 #include <immintrin.h>
 
-/* A full vector of lanes (8 in a 512-bit, 4 in a 256-bit register): the
- * same FMAs as above with the partial sums held in registers - two dot
- * products per pass (16 of AVX-512's 32 registers) or one (8 of AVX2's
- * 16). */
-#define FD_LANES_VECTOR(SUFFIX, ATTR, VEC, SET1, LOAD, STORE, FMADD, ADD, PER_PASS)              \
-    ATTR static void lanes_dots_full_##SUFFIX(size_t n, const double *restrict u,              \
-                                              const double *restrict coef,                     \
-                                              double *restrict dots)                           \
-    {                                                                                          \
-        const size_t W = sizeof(VEC) / sizeof(double);                                         \
-        for (size_t s0 = 0; s0 < 4; s0 += PER_PASS) {                                          \
-            VEC acc[PER_PASS][PARTIALS];                                                       \
-            for (size_t s = 0; s < PER_PASS; ++s)                                              \
-                for (size_t l = 0; l < PARTIALS; ++l)                                          \
-                    acc[s][l] = SET1(0.0);                                                     \
-            size_t j = 0;                                                                      \
-            for (; j + PARTIALS <= n; j += PARTIALS)                                           \
-                for (size_t l = 0; l < PARTIALS; ++l) {                                        \
-                    const VEC uj = LOAD(u + (j + l) * W);                                      \
-                    for (size_t s = 0; s < PER_PASS; ++s)                                      \
-                        acc[s][l] = FMADD(SET1(coef[(s0 + s) * n + j + l]), uj, acc[s][l]);    \
-                }                                                                              \
-            for (size_t l = 0; j + l < n; ++l) {                                               \
-                const VEC uj = LOAD(u + (j + l) * W);                                          \
-                for (size_t s = 0; s < PER_PASS; ++s)                                          \
-                    acc[s][l] = FMADD(SET1(coef[(s0 + s) * n + j + l]), uj, acc[s][l]);        \
-            }                                                                                  \
-            for (size_t s = 0; s < PER_PASS; ++s) {                                            \
-                const VEC *a = acc[s];                                                         \
-                STORE(dots + (s0 + s) * W,                                                     \
-                      ADD(ADD(ADD(a[0], a[4]), ADD(a[2], a[6])),                               \
-                          ADD(ADD(a[1], a[5]), ADD(a[3], a[7]))));                             \
-            }                                                                                  \
-        }                                                                                      \
-    }                                                                                          \
-    ATTR static void lanes_update_full_##SUFFIX(size_t n, double *restrict u,                 \
-                                                const double *restrict coef,                   \
-                                                const double *restrict s1,                     \
-                                                const double *restrict s2,                     \
-                                                const double *restrict s3,                     \
-                                                const double *restrict last)                   \
-    {                                                                                          \
-        const size_t W = sizeof(VEC) / sizeof(double);                                         \
-        const VEC v1 = LOAD(s1), v2 = LOAD(s2), v3 = LOAD(s3), c = LOAD(last);                 \
-        for (size_t j = 0; j < n; ++j) {                                                       \
-            VEC acc = FMADD(SET1(coef[7 * n + j]), v3, c);                                     \
-            acc = FMADD(SET1(coef[6 * n + j]), v2, acc);                                       \
-            acc = FMADD(SET1(coef[5 * n + j]), v1, acc);                                       \
-            STORE(u + j * W, FMADD(SET1(coef[4 * n + j]), LOAD(u + j * W), acc));              \
-        }                                                                                      \
-    }
+/* r[i] = ((a_i[0] + a_i[4]) + (a_i[2] + a_i[6])) + ((a_i[1] + a_i[5]) +
+ * (a_i[3] + a_i[7])) for i < 8: bank_dots's tree over its 8 partials, for
+ * eight accumulators at once (additions commute exactly, so the operand
+ * order within each sum does not matter). */
+FD_TARGET_AVX512 static inline __m512d tree8_avx512(const __m512d a[8])
+{
+    /* Level 1, p_l = a[l] + a[l + 4]: two accumulators per vector. */
+#define FD_HALVES(x, y)                                                                        \
+    _mm512_add_pd(_mm512_shuffle_f64x2(x, y, 0x44), _mm512_shuffle_f64x2(x, y, 0xEE))
+    const __m512d t02 = FD_HALVES(a[0], a[2]), t46 = FD_HALVES(a[4], a[6]),
+                  t13 = FD_HALVES(a[1], a[3]), t57 = FD_HALVES(a[5], a[7]);
+#undef FD_HALVES
+    /* Level 2, (p0 + p2, p1 + p3) per accumulator: X holds a0 a2 a4 a6, Y
+     * a1 a3 a5 a7, so that level 3's interleave puts result i in lane i. */
+    const __m512d X = _mm512_add_pd(_mm512_shuffle_f64x2(t02, t46, 0x88),
+                                    _mm512_shuffle_f64x2(t02, t46, 0xDD));
+    const __m512d Y = _mm512_add_pd(_mm512_shuffle_f64x2(t13, t57, 0x88),
+                                    _mm512_shuffle_f64x2(t13, t57, 0xDD));
+    return _mm512_add_pd(_mm512_unpacklo_pd(X, Y), _mm512_unpackhi_pd(X, Y));
+}
 
-FD_LANES_VECTOR(avx512, FD_TARGET_AVX512, __m512d, _mm512_set1_pd, _mm512_loadu_pd,
-                _mm512_storeu_pd, _mm512_fmadd_pd, _mm512_add_pd, 2)
-FD_LANES_VECTOR(avx2, FD_TARGET_AVX2, __m256d, _mm256_set1_pd, _mm256_loadu_pd,
-                _mm256_storeu_pd, _mm256_fmadd_pd, _mm256_add_pd, 1)
+/* bank_dots for the G <= 4 lanes at u (lane l's bank at u + l n) at once:
+ * each 8-state block of a coefficient row is loaded once for the G lanes,
+ * and a lane's accumulator holds the partials j mod 8 in its elements, as
+ * bank_dots's vector does. The tail is loaded masked (zeros: fma(0, 0,
+ * acc) = acc, acc never being -0). dots[s W + l] for lane l. */
+FD_TARGET_AVX512 static inline __attribute__((always_inline)) void
+dots_group_avx512(size_t n, size_t G, size_t W, const double *restrict u,
+                  const double *restrict coef, double *restrict dots)
+{
+    const size_t body = n - n % 8;
+    const __mmask8 tail = (__mmask8)((1u << (n % 8)) - 1u);
+    __m512d acc[4][4]; /* [dot][lane of the group]; unused lanes stay 0 */
+    for (size_t s = 0; s < 4; ++s)
+        for (size_t l = 0; l < 4; ++l)
+            acc[s][l] = _mm512_setzero_pd();
+    for (size_t j = 0; j < body; j += 8) {
+        __m512d c[4];
+        for (size_t s = 0; s < 4; ++s)
+            c[s] = _mm512_loadu_pd(coef + s * n + j);
+        for (size_t l = 0; l < G; ++l) {
+            const __m512d x = _mm512_loadu_pd(u + l * n + j);
+            for (size_t s = 0; s < 4; ++s)
+                acc[s][l] = _mm512_fmadd_pd(c[s], x, acc[s][l]);
+        }
+    }
+    if (tail) {
+        __m512d c[4];
+        for (size_t s = 0; s < 4; ++s)
+            c[s] = _mm512_maskz_loadu_pd(tail, coef + s * n + body);
+        for (size_t l = 0; l < G; ++l) {
+            const __m512d x = _mm512_maskz_loadu_pd(tail, u + l * n + body);
+            for (size_t s = 0; s < 4; ++s)
+                acc[s][l] = _mm512_fmadd_pd(c[s], x, acc[s][l]);
+        }
+    }
+    for (size_t s = 0; s < 4; s += 2) {
+        const __m512d a[8] = {acc[s][0],     acc[s][1],     acc[s][2],     acc[s][3],
+                              acc[s + 1][0], acc[s + 1][1], acc[s + 1][2], acc[s + 1][3]};
+        double r[8];
+        _mm512_storeu_pd(r, tree8_avx512(a));
+        for (size_t l = 0; l < G; ++l) {
+            dots[s * W + l] = r[l];
+            dots[(s + 1) * W + l] = r[4 + l];
+        }
+    }
+}
+
+/* bank_update, in its order of FMAs, for the G <= 4 lanes at u; the
+ * coefficient blocks are loaded once for the G lanes. */
+FD_TARGET_AVX512 static inline __attribute__((always_inline)) void
+update_group_avx512(size_t n, size_t G, double *restrict u, const double *restrict coef,
+                    const double *restrict s1, const double *restrict s2,
+                    const double *restrict s3, const double *restrict last)
+{
+    const double *restrict r = coef + 4 * n, *restrict b1 = coef + 5 * n,
+                           *restrict b2 = coef + 6 * n, *restrict b3 = coef + 7 * n;
+    const size_t body = n - n % 8;
+    const __mmask8 tail = (__mmask8)((1u << (n % 8)) - 1u);
+    __m512d v1[4], v2[4], v3[4], c[4];
+    for (size_t l = 0; l < G; ++l) {
+        v1[l] = _mm512_set1_pd(s1[l]);
+        v2[l] = _mm512_set1_pd(s2[l]);
+        v3[l] = _mm512_set1_pd(s3[l]);
+        c[l] = _mm512_set1_pd(last[l]);
+    }
+    for (size_t j = 0; j < body; j += 8) {
+        const __m512d R = _mm512_loadu_pd(r + j), B1 = _mm512_loadu_pd(b1 + j),
+                      B2 = _mm512_loadu_pd(b2 + j), B3 = _mm512_loadu_pd(b3 + j);
+        for (size_t l = 0; l < G; ++l) {
+            double *restrict ul = u + l * n + j;
+            __m512d acc = _mm512_fmadd_pd(B3, v3[l], c[l]);
+            acc = _mm512_fmadd_pd(B2, v2[l], acc);
+            acc = _mm512_fmadd_pd(B1, v1[l], acc);
+            _mm512_storeu_pd(ul, _mm512_fmadd_pd(R, _mm512_loadu_pd(ul), acc));
+        }
+    }
+    if (tail) {
+        const __m512d R = _mm512_maskz_loadu_pd(tail, r + body),
+                      B1 = _mm512_maskz_loadu_pd(tail, b1 + body),
+                      B2 = _mm512_maskz_loadu_pd(tail, b2 + body),
+                      B3 = _mm512_maskz_loadu_pd(tail, b3 + body);
+        for (size_t l = 0; l < G; ++l) {
+            double *restrict ul = u + l * n + body;
+            __m512d acc = _mm512_fmadd_pd(B3, v3[l], c[l]);
+            acc = _mm512_fmadd_pd(B2, v2[l], acc);
+            acc = _mm512_fmadd_pd(B1, v1[l], acc);
+            _mm512_mask_storeu_pd(ul, tail,
+                                  _mm512_fmadd_pd(R, _mm512_maskz_loadu_pd(tail, ul), acc));
+        }
+    }
+}
+
+/* The W lanes in groups of 4, each group size a constant of its own copy. */
+FD_TARGET_AVX512 static void lanes_dots_avx512(size_t n, size_t W, const double *u,
+                                               const double *coef, double *dots)
+{
+    for (size_t g = 0; g < W; g += 4) {
+        const double *ug = u + g * n;
+        double *dg = dots + g;
+        switch (W - g < 4 ? W - g : 4) {
+        case 1: dots_group_avx512(n, 1, W, ug, coef, dg); break;
+        case 2: dots_group_avx512(n, 2, W, ug, coef, dg); break;
+        case 3: dots_group_avx512(n, 3, W, ug, coef, dg); break;
+        default: dots_group_avx512(n, 4, W, ug, coef, dg); break;
+        }
+    }
+}
+
+FD_TARGET_AVX512 static void lanes_update_avx512(size_t n, size_t W, double *u,
+                                                 const double *coef, const double *s1,
+                                                 const double *s2, const double *s3,
+                                                 const double *last)
+{
+    for (size_t g = 0; g < W; g += 4) {
+        double *ug = u + g * n;
+        switch (W - g < 4 ? W - g : 4) {
+        case 1: update_group_avx512(n, 1, ug, coef, s1 + g, s2 + g, s3 + g, last + g); break;
+        case 2: update_group_avx512(n, 2, ug, coef, s1 + g, s2 + g, s3 + g, last + g); break;
+        case 3: update_group_avx512(n, 3, ug, coef, s1 + g, s2 + g, s3 + g, last + g); break;
+        default: update_group_avx512(n, 4, ug, coef, s1 + g, s2 + g, s3 + g, last + g); break;
+        }
+    }
+}
 #endif
 
+/* The lanes' dots, dots[s W + l], and updates: on AVX-512 four lanes per
+ * pass, elsewhere lane by lane on the scalar passes (lane l's states are
+ * U + l n; AVX2 has too few registers to hold more than one lane's 4 x 8
+ * partials). */
 static void lanes_dots(fd_simd simd, size_t n, size_t W, const double *u, const double *coef,
                        double *dots)
 {
 #ifdef FD_SIMD_X86
-    if (simd == FD_SIMD_AVX512 && W == 8) {
-        lanes_dots_full_avx512(n, u, coef, dots);
-        return;
-    }
-    if (simd >= FD_SIMD_AVX2 && W == 4) {
-        lanes_dots_full_avx2(n, u, coef, dots);
+    if (simd == FD_SIMD_AVX512) {
+        lanes_dots_avx512(n, W, u, coef, dots);
         return;
     }
 #endif
-    FD_SIMD_CALL(simd, lanes_dots, n, W, u, coef, dots);
+    for (size_t l = 0; l < W; ++l) {
+        double d[4];
+        fd__bank_dots(simd, n, u + l * n, coef, d);
+        for (size_t s = 0; s < 4; ++s)
+            dots[s * W + l] = d[s];
+    }
 }
 
 static void lanes_update(fd_simd simd, size_t n, size_t W, double *u, const double *coef,
@@ -164,16 +205,13 @@ static void lanes_update(fd_simd simd, size_t n, size_t W, double *u, const doub
                          const double *last)
 {
 #ifdef FD_SIMD_X86
-    if (simd == FD_SIMD_AVX512 && W == 8) {
-        lanes_update_full_avx512(n, u, coef, s1, s2, s3, last);
-        return;
-    }
-    if (simd >= FD_SIMD_AVX2 && W == 4) {
-        lanes_update_full_avx2(n, u, coef, s1, s2, s3, last);
+    if (simd == FD_SIMD_AVX512) {
+        lanes_update_avx512(n, W, u, coef, s1, s2, s3, last);
         return;
     }
 #endif
-    FD_SIMD_CALL(simd, lanes_update, n, W, u, coef, s1, s2, s3, last);
+    for (size_t l = 0; l < W; ++l)
+        fd__bank_update(simd, n, u + l * n, coef, s1[l], s2[l], s3[l], last[l]);
 }
 
 /* duffing_kernel.c's duffing_accel, the same operations, on the model's

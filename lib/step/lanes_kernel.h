@@ -2,16 +2,17 @@
 /* Private: W samples of one Duffing-shaped model stepped at once, one per
  * vector lane (lanes_kernel.c). Samples of an ensemble differ only in
  * their loads, so one step of W of them is the scalar step's operations on
- * vectors of W values: the bank's dot products become W-wide FMAs with the
- * weights broadcast, and the serial stage chain of one sample runs W at a
- * time.
+ * vectors of W values: the serial stage chain of one sample runs W at a
+ * time, and the bank's passes share their coefficient loads among lanes.
  *
- * Layout (W lanes): x[W], v[W], then the bank's states state-major,
- * U[j W + w] for state j of lane w, then for a split bank its local block
- * Q[i W + w], i < FD_SPLIT_LOCAL. Every lane performs exactly the
- * operations of fd__duffing_rk4 / _etd4 / _split (duffing_kernel.c) in the
- * same order - the same 8 partial sums (state j into partial j mod 8) and
- * the same tree - so a lane's results are those of the unbatched step, bit
+ * Layout (W lanes): x[W], v[W], then the bank's states lane by lane,
+ * U[w n + j] for state j of lane w (each lane's bank is contiguous, as the
+ * scalar passes want it, and the AVX-512 passes load one coefficient block
+ * for four lanes), then for a split bank its local block Q[i W + w],
+ * i < FD_SPLIT_LOCAL. Every lane performs exactly the operations of
+ * fd__duffing_rk4 / _etd4 / _split (duffing_kernel.c) in the same order -
+ * the same 8 partial sums (state j into partial j mod 8) and the same tree
+ * - so a lane's results are those of the unbatched step, bit
  * for bit, whatever W and the instruction set. */
 #ifndef FD_LANES_KERNEL_H
 #define FD_LANES_KERNEL_H
