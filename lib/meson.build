@@ -22,6 +22,7 @@ fd_sources = files(
   'ensemble/stats.c',
   'forcing/envelope.c',
   'forcing/forcing.c',
+  'forcing/lanes_loads.c',
   'forcing/psd.c',
   'forcing/spectral.c',
   'frac/compact.c',

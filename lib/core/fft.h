@@ -29,4 +29,11 @@ void fd__fft_attach(fd_fft *f, size_t n, const double *twiddles, fd_simd simd);
 void fd__fft(const fd_fft *f, int inverse, double *re, double *im, double *work_re,
              double *work_im);
 
+/* B transforms at once, interleaved: element e of transform b at e B + b
+ * in each array (n B doubles). Each transform gets the bits fd__fft gives
+ * it alone; every stage's inner loop is then at least B long, so the short
+ * strides of the first stages vectorise too. */
+void fd__fft_batch(const fd_fft *f, size_t B, int inverse, double *re, double *im,
+                   double *work_re, double *work_im);
+
 #endif /* FD_FFT_H */

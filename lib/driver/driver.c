@@ -441,14 +441,14 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
         }
         double w[3 * FD_LANES_MAX];
         const double bound = driver->bound;
+        /* Without room for the batched noise each lane makes its own: the
+         * same values, so no error. */
+        const size_t scratch_len = fd__forcing_lanes_scratch(loads, W);
+        double *scratch =
+            scratch_len ? fd__alloc_array(&driver->alloc, scratch_len, sizeof *scratch) : NULL;
         for (size_t i = 1; i <= steps && st == FD_OK && alive > 0; ++i) {
-            for (size_t l = 0; l < W; ++l) {
-                double wl[3] = {0.0, 0.0, 0.0};
-                if (loads[l]) /* t = (i - 1) dt, as fd__syskernel_step reads it */
-                    fd__forcing_step_loads_at(loads[l], i - 1, driver->dt, wl);
-                for (int s = 0; s < 3; ++s)
-                    w[(size_t)s * W + l] = wl[s];
-            }
+            /* t = (i - 1) dt, as fd__syskernel_step reads it */
+            fd__forcing_lanes_loads(loads, W, i - 1, driver->dt, w, scratch);
             st = fd__lanes_step(k, W, driver->dt, w, Z);
             /* All lanes in bounds (NaN fails the test) and no output due:
              * nothing to visit. */
@@ -461,6 +461,7 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
                     alive -= lane_status[l] != FD_OK;
                 }
         }
+        fd__free(&driver->alloc, scratch);
         driver->t = (double)steps * driver->dt;
         driver->x = Z[0];
         driver->v = Z[W];

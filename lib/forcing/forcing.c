@@ -345,7 +345,7 @@ fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner,
     return modulated_new(out, inner, FD_ENVELOPE_TRAPEZOID, prm, NULL, NULL, alloc);
 }
 
-static double envelope_value(const fd_modulated *md, double t)
+double fd__envelope_value(const fd_modulated *md, double t)
 {
     switch (md->envelope) {
     case FD_ENVELOPE_SHINOZUKA_SATO:
@@ -468,7 +468,7 @@ double fd__forcing_value(fd_forcing *forcing, double t)
     case FD_FORCING_TABLE:
         return table_value(&forcing->p.table, t);
     case FD_FORCING_MODULATED:
-        return envelope_value(&forcing->p.modulated, t) *
+        return fd__envelope_value(&forcing->p.modulated, t) *
                fd__forcing_value(forcing->p.modulated.inner, t);
     }
     return NAN; /* unreachable: kinds are set only by the constructors */
@@ -484,9 +484,9 @@ void fd__forcing_step_loads(fd_forcing *forcing, double t, double h, double out[
         /* The inner load on its own fast path, then g at the same times. */
         const fd_modulated *md = &forcing->p.modulated;
         fd__forcing_step_loads(md->inner, t, h, out);
-        out[0] *= envelope_value(md, t);
-        out[1] *= envelope_value(md, t + 0.5 * h);
-        out[2] *= envelope_value(md, t + h);
+        out[0] *= fd__envelope_value(md, t);
+        out[1] *= fd__envelope_value(md, t + 0.5 * h);
+        out[2] *= fd__envelope_value(md, t + h);
         return;
     }
     if (forcing->kind == FD_FORCING_SPECTRAL && t >= 0.0) {
@@ -515,7 +515,7 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
             return white_step(&forcing->p.white, i);
         break;
     case FD_FORCING_MODULATED:
-        return envelope_value(&forcing->p.modulated, (double)i * h) *
+        return fd__envelope_value(&forcing->p.modulated, (double)i * h) *
                fd__forcing_node_load(forcing->p.modulated.inner, i, h);
     case FD_FORCING_CALLBACK:
     case FD_FORCING_HARMONIC:
@@ -542,7 +542,7 @@ static double grid_value(fd_forcing *forcing, double delta, uint64_t n)
     if (forcing->kind == FD_FORCING_SPECTRAL)
         return fd__spectral_grid(&forcing->p.spectral, delta, n);
     if (forcing->kind == FD_FORCING_MODULATED)
-        return envelope_value(&forcing->p.modulated, (double)n * delta) *
+        return fd__envelope_value(&forcing->p.modulated, (double)n * delta) *
                grid_value(forcing->p.modulated.inner, delta, n);
     return fd__forcing_value(forcing, (double)n * delta);
 }

@@ -88,6 +88,21 @@ static inline double fd__spectral_grid(fd_spectral *sp, double delta, uint64_t n
     return fd__spectral_refill(sp, delta, n);
 }
 
+/* Lane batches (fd__spectral_fill_lanes): up to this many sums at once. */
+#define FD_SPECTRAL_LANES_MAX 8
+
+/* Doubles of scratch fd__spectral_fill_lanes needs for W sums like sp; 0
+ * where sp does not use the chirp-z transform (nothing to batch). */
+size_t fd__spectral_lanes_scratch(const fd_spectral *sp, size_t W);
+
+/* For each of the W <= FD_SPECTRAL_LANES_MAX sums sp[] (each using the
+ * chirp-z transform, all with the same M, dw and kernel: the lanes of an
+ * ensemble), the block of grid step delta that holds point n, made in one
+ * batched pair of transforms. Each sum's values are the bits
+ * fd__spectral_refill gives it alone. */
+void fd__spectral_fill_lanes(fd_spectral *const *sp, size_t W, double delta, uint64_t n,
+                             double *scratch);
+
 typedef struct fd_white {
     double sigma; /* sqrt(2 pi S0 / dt) */
     double dt;
@@ -133,6 +148,19 @@ struct fd_forcing {
         fd_modulated modulated;
     } p;
 };
+
+/* A modulated load's envelope g(t). */
+double fd__envelope_value(const fd_modulated *md, double t);
+
+/* The loads of step i of W <= FD_SPECTRAL_LANES_MAX lanes, lane l under
+ * loads[l] (NULL: none), into w[s W + l]: each lane's are those
+ * fd__forcing_step_loads_at gives (bit for bit). `scratch` holds
+ * fd__forcing_lanes_scratch(loads, W) doubles, or is NULL (no batching). */
+void fd__forcing_lanes_loads(fd_forcing *const *loads, size_t W, uint64_t i, double h,
+                             double *w, double *scratch);
+/* The scratch the lanes' loads can use: > 0 where they are all chirp-z
+ * spectral sums (or modulated ones) of one shape, else 0. */
+size_t fd__forcing_lanes_scratch(fd_forcing *const *loads, size_t W);
 
 /* The harmonics of a spectral load, or of the load a modulated one
  * modulates: their number in *M and, where the arrays are not NULL, w_k and

@@ -275,19 +275,21 @@ static void rotation_tables(fd_spectral *sp, int h, double theta0)
     }
 }
 
-/* The two elementwise passes of a block, per instruction set (vector
- * width does not change their bits; MULADD does, as in the FFT). */
+/* The elementwise passes of a block, per instruction set (vector width
+ * does not change their bits; MULADD does, as in the FFT). The data are W
+ * interleaved blocks (element j of block b at j W + b; W = 1: one block),
+ * all under the same chirp. */
 #define FD_CHIRP_PASSES(SUFFIX, ATTR, MULADD)                                                   \
-    ATTR static void chirp_product_##SUFFIX(size_t P, const double *restrict br,               \
+    ATTR static void chirp_product_##SUFFIX(size_t P, size_t W, const double *restrict br,     \
                                             const double *restrict bi, double *restrict xr,    \
                                             double *restrict xi)                               \
     {                                                                                          \
-        for (size_t j = 0; j < P; ++j) {                                                       \
-            const double re = MULADD(xr[j], br[j], -(xi[j] * bi[j]));                          \
-            const double im = MULADD(xr[j], bi[j], xi[j] * br[j]);                             \
-            xr[j] = re;                                                                        \
-            xi[j] = im;                                                                        \
-        }                                                                                      \
+        for (size_t j = 0; j < P; ++j)                                                         \
+            for (size_t b = 0; b < W; ++b) {                                                   \
+                const double yr = xr[j * W + b], yi = xi[j * W + b];                           \
+                xr[j * W + b] = MULADD(yr, br[j], -(yi * bi[j]));                              \
+                xi[j * W + b] = MULADD(yr, bi[j], yi * br[j]);                                 \
+            }                                                                                  \
     }                                                                                          \
     ATTR static void chirp_output_##SUFFIX(size_t L, const double *restrict cr,                \
                                            const double *restrict ci,                          \
@@ -299,21 +301,35 @@ static void rotation_tables(fd_spectral *sp, int h, double theta0)
             lo[m] = MULADD(cr[m], xr[m], -(ci[m] * xi[m]));                                    \
             hi[m] = MULADD(cr[m], xi[m], ci[m] * xr[m]);                                       \
         }                                                                                      \
+    }                                                                                          \
+    ATTR static void chirp_output_lanes_##SUFFIX(size_t L, size_t W,                           \
+                                                 const double *restrict cr,                    \
+                                                 const double *restrict ci,                    \
+                                                 const double *restrict xr,                    \
+                                                 const double *restrict xi,                    \
+                                                 double *const *out)                           \
+    {                                                                                          \
+        for (size_t m = 0; m < L; ++m)                                                         \
+            for (size_t b = 0; b < W; ++b) {                                                   \
+                const double yr = xr[m * W + b], yi = xi[m * W + b];                           \
+                out[b][m] = MULADD(cr[m], yr, -(ci[m] * yi));                                  \
+                out[b][m + L] = MULADD(cr[m], yi, ci[m] * yr);                                 \
+            }                                                                                  \
     }
 
 FD_SIMD_KERNELS(FD_CHIRP_PASSES)
 
-static void chirp_fill(fd_spectral *sp, uint64_t n0)
+/* The transform's input for the block at n0, x_k at xr[k W], xi[k W]. */
+static void chirp_input(fd_spectral *sp, uint64_t n0, size_t W, double *xr, double *xi)
 {
     const size_t P = sp->P, M = sp->M, L = sp->block / 2;
     if (!sp->pre_ready)
         chirp_pre(sp);
     rotation_tables(sp, 0, sp->dw * fmod((double)n0 * sp->delta, sp->period));
     rotation_tables(sp, 1, sp->dw * fmod((double)(n0 + L) * sp->delta, sp->period));
-    double *xr = sp->x_re, *xi = sp->x_im;
     xr[0] = xi[0] = 0.0;
-    memset(xr + M + 1, 0, (P - 2 * M - 1) * sizeof(double));
-    memset(xi + M + 1, 0, (P - 2 * M - 1) * sizeof(double));
+    for (size_t j = M + 1; j < P - M; ++j)
+        xr[j * W] = xi[j * W] = 0.0;
     for (size_t k = 1; k <= M; ++k) {
         const size_t q = k / FD_SPECTRAL_SMALL, r = k % FD_SPECTRAL_SMALL;
         /* e = e^(i k theta0) of each half-block. */
@@ -325,31 +341,89 @@ static void chirp_fill(fd_spectral *sp, uint64_t n0)
         /* x_k = pre_k (e0 + i e1), x_-k = prem_k (conj e0 + i conj e1). */
         const double pr = sp->pre_re[k - 1], pi = sp->pre_im[k - 1];
         const double sr = er[0] - ei[1], si = ei[0] + er[1];
-        xr[k] = pr * sr - pi * si;
-        xi[k] = pr * si + pi * sr;
+        xr[k * W] = pr * sr - pi * si;
+        xi[k * W] = pr * si + pi * sr;
         const double mr = sp->prem_re[k - 1], mi = sp->prem_im[k - 1];
         const double tr = er[0] + ei[1], ti = er[1] - ei[0];
-        xr[P - k] = mr * tr - mi * ti;
-        xi[P - k] = mr * ti + mi * tr;
+        xr[(P - k) * W] = mr * tr - mi * ti;
+        xi[(P - k) * W] = mr * ti + mi * tr;
     }
+}
+
+static void chirp_fill(fd_spectral *sp, uint64_t n0)
+{
+    const size_t P = sp->P, L = sp->block / 2;
+    double *xr = sp->x_re, *xi = sp->x_im;
+    chirp_input(sp, n0, 1, xr, xi);
     fd__fft(&sp->fft, 0, xr, xi, sp->y_re, sp->y_im);
-    FD_SIMD_CALL(sp->simd, chirp_product, P, sp->bh_re, sp->bh_im, xr, xi);
+    FD_SIMD_CALL(sp->simd, chirp_product, P, 1, sp->bh_re, sp->bh_im, xr, xi);
     fd__fft(&sp->fft, 1, xr, xi, sp->y_re, sp->y_im);
     FD_SIMD_CALL(sp->simd, chirp_output, L, sp->ch_re, sp->ch_im, xr, xi, sp->values,
                  sp->values + L);
 }
 
+/* A new grid step: the chirp's transform for it, the caches emptied. */
+static void set_delta(fd_spectral *sp, double delta)
+{
+    sp->delta = delta;
+    sp->filled = 0;
+    sp->pre_ready = 0;
+    if (sp->use_fft)
+        chirp_prepare(sp);
+    else
+        recurrence_prepare(sp);
+}
+
+/* Blocks per batched transform: 4 keep the data and work arrays (4 P
+ * doubles per block, 512 KB for P = 4096) in a core's L2 cache, where 8
+ * spilled to L3 and gained nothing (measured); from the third stage on
+ * the inner loops are 8 long or more. */
+#define CHIRP_BATCH 4
+
+size_t fd__spectral_lanes_scratch(const fd_spectral *sp, size_t W)
+{
+    return sp->use_fft ? 4 * sp->P * (W < CHIRP_BATCH ? W : CHIRP_BATCH) : 0;
+}
+
+/* One batch of W <= CHIRP_BATCH blocks. */
+static void fill_batch(fd_spectral *const *sp, size_t W, uint64_t n0, double *scratch)
+{
+    const fd_spectral *first = sp[0];
+    const size_t P = first->P, L = first->block / 2;
+    double *xr = scratch, *xi = xr + P * W, *yr = xi + P * W, *yi = yr + P * W;
+    double *out[CHIRP_BATCH];
+    for (size_t b = 0; b < W; ++b) {
+        chirp_input(sp[b], n0, W, xr + b, xi + b);
+        out[b] = sp[b]->values;
+    }
+    /* Every lane's chirp transform holds the same bits (the same delta, P
+     * and code): the first one's serves all. */
+    fd__fft_batch(&first->fft, W, 0, xr, xi, yr, yi);
+    FD_SIMD_CALL(first->simd, chirp_product, P, W, first->bh_re, first->bh_im, xr, xi);
+    fd__fft_batch(&first->fft, W, 1, xr, xi, yr, yi);
+    FD_SIMD_CALL(first->simd, chirp_output_lanes, L, W, first->ch_re, first->ch_im, xr, xi,
+                 out);
+    for (size_t b = 0; b < W; ++b) {
+        sp[b]->n0 = n0;
+        sp[b]->filled = 1;
+    }
+}
+
+void fd__spectral_fill_lanes(fd_spectral *const *sp, size_t W, double delta, uint64_t n,
+                             double *scratch)
+{
+    for (size_t b = 0; b < W; ++b)
+        if (delta != sp[b]->delta)
+            set_delta(sp[b], delta);
+    const uint64_t n0 = n - n % sp[0]->block;
+    for (size_t b = 0; b < W; b += CHIRP_BATCH)
+        fill_batch(sp + b, W - b < CHIRP_BATCH ? W - b : CHIRP_BATCH, n0, scratch);
+}
+
 double fd__spectral_refill(fd_spectral *sp, double delta, uint64_t n)
 {
-    if (delta != sp->delta) {
-        sp->delta = delta;
-        sp->filled = 0;
-        sp->pre_ready = 0;
-        if (sp->use_fft)
-            chirp_prepare(sp);
-        else
-            recurrence_prepare(sp);
-    }
+    if (delta != sp->delta)
+        set_delta(sp, delta);
     if (!sp->filled || n < sp->n0 || n - sp->n0 >= sp->block) {
         const uint64_t n0 = n - n % sp->block;
         if (sp->use_fft)

@@ -128,6 +128,36 @@ static void lanes_give_the_bytes_of_single_samples(void **state)
     }
 }
 
+/* A modulated spectral load (the earthquake shape): the lanes' noise blocks
+ * are made in batches and then multiplied by the envelope, as each sample's
+ * own load does - the same bytes at every width, and against the
+ * unbatched samples (width 1). M = 500 as in the paper: batches of 4
+ * transforms of length 4096 over several blocks. */
+static void modulated_loads_give_the_same_bytes(void **state)
+{
+    (void)state;
+    fd_frac *op = make_op(SPLIT);
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 2.0, op, NULL));
+    fd_forcing *noise = NULL, *load = NULL;
+    assert_ok(fd_forcing_create_spectral(&noise, 0.16, 0.05, 500, 5, 0, NULL));
+    assert_ok(fd_forcing_create_shinozuka_sato(&load, noise, 0.5, 2.0, NULL));
+    static const char *const widths[] = {"1", "2", "4", "8"};
+    static report first, other;
+    for (int w = 0; w < 4; ++w) {
+        setenv("FRACDAMP_LANES", widths[w], 1);
+        assert_ok(run(m, load, 1 + (size_t)(w % 2), w ? &other : &first));
+        unsetenv("FRACDAMP_LANES");
+        if (w && memcmp(&first, &other, sizeof first) != 0)
+            fail_msg("modulated load: %s lanes differ from 1 lane", widths[w]);
+    }
+    assert_true(first.mom[2][80] > 0.0);
+    fd_forcing_free(&load);
+    fd_forcing_free(&noise);
+    fd_duffing_free(&m);
+    fd_frac_free(&op);
+}
+
 static void a_diverging_lane_is_reported_as_alone(void **state)
 {
     (void)state;
@@ -175,6 +205,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(lanes_give_the_bytes_of_single_samples),
+        cmocka_unit_test(modulated_loads_give_the_same_bytes),
         cmocka_unit_test(a_diverging_lane_is_reported_as_alone),
     };
     return cmocka_run_group_tests_name("lanes", tests, NULL, NULL);
