@@ -446,9 +446,11 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
         const size_t scratch_len = fd__forcing_lanes_scratch(loads, W);
         double *scratch =
             scratch_len ? fd__alloc_array(&driver->alloc, scratch_len, sizeof *scratch) : NULL;
+        fd_lanes_noise noise;
+        fd__lanes_noise_init(&noise, loads, W, scratch);
         for (size_t i = 1; i <= steps && st == FD_OK && alive > 0; ++i) {
             /* t = (i - 1) dt, as fd__syskernel_step reads it */
-            fd__forcing_lanes_loads(loads, W, i - 1, driver->dt, w, scratch);
+            fd__forcing_lanes_loads(&noise, loads, i - 1, driver->dt, w);
             st = fd__lanes_step(k, W, driver->dt, w, Z);
             /* All lanes in bounds (NaN fails the test) and no output due:
              * nothing to visit. */

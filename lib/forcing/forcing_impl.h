@@ -152,12 +152,27 @@ struct fd_forcing {
 /* A modulated load's envelope g(t). */
 double fd__envelope_value(const fd_modulated *md, double t);
 
-/* The loads of step i of W <= FD_SPECTRAL_LANES_MAX lanes, lane l under
- * loads[l] (NULL: none), into w[s W + l]: each lane's are those
- * fd__forcing_step_loads_at gives (bit for bit). `scratch` holds
- * fd__forcing_lanes_scratch(loads, W) doubles, or is NULL (no batching). */
-void fd__forcing_lanes_loads(fd_forcing *const *loads, size_t W, uint64_t i, double h,
-                             double *w, double *scratch);
+/* A lane batch's loads, for fd__forcing_lanes_loads: the batching scratch
+ * and which block every lane's noise holds (the lanes refill together). */
+typedef struct fd_lanes_noise {
+    size_t W;
+    double *scratch; /* NULL: no batching, each lane reads its own load */
+    const double *values[FD_SPECTRAL_LANES_MAX];
+    uint64_t n0, end; /* grid points [n0, end) of every lane's values; end = 0: none */
+    int modulated;    /* some lane's load is modulated noise */
+} fd_lanes_noise;
+
+/* Start a run of W <= FD_SPECTRAL_LANES_MAX lanes under loads[]; `scratch`
+ * holds fd__forcing_lanes_scratch(loads, W) doubles, or is NULL. */
+void fd__lanes_noise_init(fd_lanes_noise *nz, fd_forcing *const *loads, size_t W,
+                          double *scratch);
+
+/* The loads of step i of the lanes, lane l under loads[l] (NULL: none),
+ * into w[s W + l]: each lane's are those fd__forcing_step_loads_at gives
+ * (bit for bit); spectral blocks are made in batches, and read without a
+ * per-lane cache check while every lane holds the same block. */
+void fd__forcing_lanes_loads(fd_lanes_noise *nz, fd_forcing *const *loads, uint64_t i,
+                             double h, double *w);
 /* The scratch the lanes' loads can use: > 0 where they are all chirp-z
  * spectral sums (or modulated ones) of one shape, else 0. */
 size_t fd__forcing_lanes_scratch(fd_forcing *const *loads, size_t W);

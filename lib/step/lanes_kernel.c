@@ -92,11 +92,17 @@ dots_group_avx512(size_t n, size_t G, size_t W, const double *restrict u,
     for (size_t s = 0; s < 4; s += 2) {
         const __m512d a[8] = {acc[s][0],     acc[s][1],     acc[s][2],     acc[s][3],
                               acc[s + 1][0], acc[s + 1][1], acc[s + 1][2], acc[s + 1][3]};
-        double r[8];
-        _mm512_storeu_pd(r, tree8_avx512(a));
+        const __m512d r = tree8_avx512(a);
+        if (G == 4) { /* vector stores: the stage chain reads them as vectors */
+            _mm256_storeu_pd(dots + s * W, _mm512_castpd512_pd256(r));
+            _mm256_storeu_pd(dots + (s + 1) * W, _mm512_extractf64x4_pd(r, 1));
+            continue;
+        }
+        double lane[8];
+        _mm512_storeu_pd(lane, r);
         for (size_t l = 0; l < G; ++l) {
-            dots[s * W + l] = r[l];
-            dots[(s + 1) * W + l] = r[4 + l];
+            dots[s * W + l] = lane[l];
+            dots[(s + 1) * W + l] = lane[4 + l];
         }
     }
 }
