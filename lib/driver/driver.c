@@ -384,7 +384,7 @@ size_t fd__driver_lanes(fd_driver *driver, fd_status *st)
     size_t W = 0;
     if (*st == FD_OK)
         W = k && k->duffing && k->simd != FD_SIMD_REFERENCE && !driver->output
-                ? fd__lanes_width(k->simd)
+                ? fd__lanes_width(k->simd, k->bank[0].n)
                 : 1;
     fd__syskernel_free(&k);
     fd_system_free(&own);

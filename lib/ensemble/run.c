@@ -19,6 +19,7 @@
 
 #define PILOT_SAMPLES 8
 #define PILOT_MARGIN 0.25
+#define PASS_ROW_BYTES (256.0 * 1024 * 1024)
 
 typedef enum pass_kind {
     PASS_PILOT, /* window min/max only; order does not matter */
@@ -337,6 +338,12 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
      * only the speed, never the results. */
     const size_t share = (end + thread_count(e, end) - 1) / thread_count(e, end);
     while (p->lanes > 1 && p->lanes > share)
+        p->lanes /= 2;
+    /* And narrower where the lanes' stored rows would pass PASS_ROW_BYTES
+     * (long records written at every step): the batch pays in memory. */
+    const double row_bytes = (double)e->rows * (double)e->quantities * sizeof(double);
+    while (p->lanes > 1 && 2.0 * (double)thread_count(e, end) * (double)p->lanes * row_bytes >
+                               PASS_ROW_BYTES)
         p->lanes /= 2;
     const size_t W = p->lanes, units = (end + W - 1) / W;
     const size_t nthreads = thread_count(e, units), slots = 2 * nthreads, lanes = slots * W;

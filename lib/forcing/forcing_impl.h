@@ -88,8 +88,9 @@ static inline double fd__spectral_grid(fd_spectral *sp, double delta, uint64_t n
     return fd__spectral_refill(sp, delta, n);
 }
 
-/* Lane batches (fd__spectral_fill_lanes): up to this many sums at once. */
-#define FD_SPECTRAL_LANES_MAX 8
+/* Lane batches (fd__spectral_fill_lanes): up to this many sums at once
+ * (FD_LANES_MAX). */
+#define FD_SPECTRAL_LANES_MAX 16
 
 /* Doubles of scratch fd__spectral_fill_lanes needs for W sums like sp; 0
  * where sp does not use the chirp-z transform (nothing to batch). */

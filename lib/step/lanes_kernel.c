@@ -11,13 +11,15 @@
 #include "bank_kernel.h"
 #include "split_kernel.h"
 
-size_t fd__lanes_width(fd_simd simd)
+size_t fd__lanes_width(fd_simd simd, size_t states)
 {
     const char *want = getenv("FRACDAMP_LANES");
     if (want && (!strcmp(want, "1") || !strcmp(want, "2") || !strcmp(want, "4") ||
-                 !strcmp(want, "8")))
+                 !strcmp(want, "8") || !strcmp(want, "16")))
         return (size_t)atoi(want);
-    return simd == FD_SIMD_AVX512 ? 8 : simd == FD_SIMD_AVX2 ? 4 : 1;
+    if (simd == FD_SIMD_AVX512)
+        return states <= FD_LANES_SMALL_BANK ? 16 : 8;
+    return simd == FD_SIMD_AVX2 ? 4 : 1;
 }
 
 void fd__lanes_spread(const fd_syskernel *k, size_t W, const double *z, double *Z)
@@ -234,13 +236,16 @@ static inline lanes_model model_of(const fd_syskernel *k)
                          bk->k_viscous, k->spring_k, k->spring_e3, k->mass[0]};
 }
 
-static inline __attribute__((always_inline)) double accel(const lanes_model *m, double w,
+static inline __attribute__((always_inline)) double accel(const lanes_model *m, int unit_mass,
+                                                          double w,
                                                           double x, double v, double S)
 {
     double acc = m->load_p * w;
     acc -= m->c * (S + m->k_elastic * (x - m->d0) + m->k_viscous * v);
     acc -= (m->spring_k + m->spring_e3 * x * x) * x;
-    return acc / m->mass;
+    /* x / 1 is x exactly: the paper's unit mass skips a division on the
+     * stage chain's critical path, the bits unchanged. */
+    return unit_mass ? acc : acc / m->mass;
 }
 
 /* Per-lane work of a step: the dots (4 W) and the stage values the update
@@ -253,7 +258,7 @@ typedef struct lanes_work {
 static inline __attribute__((always_inline)) void rk4_lanes_body(const fd_syskernel *k,
                                                                   size_t W, double h,
                                                                   const double *restrict w,
-                                                                  double *Z)
+                                                                  double *Z, const int unit_mass)
 {
     const fd_sk_bank *bk = &k->bank[0];
     double *restrict X = Z, *restrict V = Z + W, *U = Z + 2 * W;
@@ -265,16 +270,16 @@ static inline __attribute__((always_inline)) void rk4_lanes_body(const fd_sysker
     const double *restrict d = t.d;
     for (size_t l = 0; l < W; ++l) {
         const double x = X[l], v = V[l];
-        const double a1 = accel(&m, w[l], x, v, d[l]);
+        const double a1 = accel(&m, unit_mass, w[l], x, v, d[l]);
         const double x2 = x + half * v, v2 = v + half * a1;
-        const double a2 = accel(&m, w[W + l], x2, v2, d[W + l] + half * v * sum0);
+        const double a2 = accel(&m, unit_mass, w[W + l], x2, v2, d[W + l] + half * v * sum0);
         const double x3 = x + half * v2, v3 = v + half * a2;
-        const double a3 = accel(&m, w[W + l], x3, v3,
+        const double a3 = accel(&m, unit_mass, w[W + l], x3, v3,
                                 d[2 * W + l] + half * v2 * sum0 - 0.25 * h * h * v * sum1);
         const double x4 = x + h * v3, v4 = v + h * a3;
         const double s4 = d[3 * W + l] + h * v3 * sum0 - half * h * v2 * sum1 +
                           0.25 * h * h * h * v * sum2;
-        const double a4 = accel(&m, w[2 * W + l], x4, v4, s4);
+        const double a4 = accel(&m, unit_mass, w[2 * W + l], x4, v4, s4);
         t.s1[l] = v;
         t.s2[l] = v2;
         t.s3[l] = v3;
@@ -288,7 +293,7 @@ static inline __attribute__((always_inline)) void rk4_lanes_body(const fd_sysker
 static inline __attribute__((always_inline)) void etd4_lanes_body(const fd_syskernel *k,
                                                                    size_t W, double h,
                                                                    const double *restrict w,
-                                                                   double *Z)
+                                                                   double *Z, const int unit_mass)
 {
     const fd_sk_bank *bk = &k->bank[0];
     double *restrict X = Z, *restrict V = Z + W, *U = Z + 2 * W;
@@ -299,14 +304,14 @@ static inline __attribute__((always_inline)) void etd4_lanes_body(const fd_syske
     const double *restrict d = t.d;
     for (size_t l = 0; l < W; ++l) {
         const double x = X[l], v = V[l];
-        const double acc_u = accel(&m, w[l], x, v, d[l]);
+        const double acc_u = accel(&m, unit_mass, w[l], x, v, d[l]);
         const double xa = x + half * v, va = v + half * acc_u;
-        const double acc_a = accel(&m, w[W + l], xa, va, d[W + l] + v * sum0);
+        const double acc_a = accel(&m, unit_mass, w[W + l], xa, va, d[W + l] + v * sum0);
         const double xb = x + half * va, vb = v + half * acc_a;
-        const double acc_b = accel(&m, w[W + l], xb, vb, d[W + l] + va * sum0);
+        const double acc_b = accel(&m, unit_mass, w[W + l], xb, vb, d[W + l] + va * sum0);
         const double xc = x + h * vb, vc = v + h * acc_b;
         const double acc_c =
-            accel(&m, w[2 * W + l], xc, vc, d[2 * W + l] + v * sum1 + 2.0 * vb * sum0);
+            accel(&m, unit_mass, w[2 * W + l], xc, vc, d[2 * W + l] + v * sum1 + 2.0 * vb * sum0);
         X[l] = x + sixth * (v + 2.0 * (va + vb) + vc);
         V[l] = v + sixth * (acc_u + 2.0 * (acc_a + acc_b) + acc_c);
         t.s1[l] = v;
@@ -320,7 +325,7 @@ static inline __attribute__((always_inline)) void etd4_lanes_body(const fd_syske
 static inline __attribute__((always_inline)) void split_lanes_body(fd_syskernel *k, size_t W,
                                                                     double h,
                                                                     const double *restrict w,
-                                                                    double *Z)
+                                                                    double *Z, const int unit_mass)
 {
     const fd_sk_bank *bk = &k->bank[0];
     double *restrict X = Z, *restrict V = Z + W, *U = Z + 2 * W;
@@ -343,15 +348,15 @@ static inline __attribute__((always_inline)) void split_lanes_body(fd_syskernel 
     for (size_t l = 0; l < W; ++l) {
         const double x = X[l], v = V[l];
         /* fd__split_force at stages 1 .. 4 (c = 0, 1, 1, 2). */
-        const double a1 = accel(&m, w[l], x, v, d[l] + prev[0][l]);
+        const double a1 = accel(&m, unit_mass, w[l], x, v, d[l] + prev[0][l]);
         const double x2 = x + half * v, v2 = v + half * a1;
         const double a2 =
-            accel(&m, w[W + l], x2, v2, d[W + l] + prev[1][l] + lam1 * (oma * v + v2));
+            accel(&m, unit_mass, w[W + l], x2, v2, d[W + l] + prev[1][l] + lam1 * (oma * v + v2));
         const double x3 = x + half * v2, v3 = v + half * a2;
         const double a3 =
-            accel(&m, w[W + l], x3, v3, d[W + l] + prev[1][l] + lam1 * (oma * v + v3));
+            accel(&m, unit_mass, w[W + l], x3, v3, d[W + l] + prev[1][l] + lam1 * (oma * v + v3));
         const double x4 = x + h * v3, v4 = v + h * a3;
-        const double a4 = accel(&m, w[2 * W + l], x4, v4,
+        const double a4 = accel(&m, unit_mass, w[2 * W + l], x4, v4,
                                 d[2 * W + l] + prev[2][l] + lam2 * (oma * v + v4));
         X[l] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
         V[l] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
@@ -377,17 +382,26 @@ static inline __attribute__((always_inline)) void split_lanes_body(fd_syskernel 
     ATTR static void rk4_lanes_##SUFFIX(const fd_syskernel *k, size_t W, double h,            \
                                         const double *w, double *Z)                            \
     {                                                                                          \
-        rk4_lanes_body(k, W, h, w, Z);                                                         \
+        if (k->mass[0] == 1.0)                                                                 \
+            rk4_lanes_body(k, W, h, w, Z, 1);                                                  \
+        else                                                                                   \
+            rk4_lanes_body(k, W, h, w, Z, 0);                                                  \
     }                                                                                          \
     ATTR static void etd4_lanes_##SUFFIX(const fd_syskernel *k, size_t W, double h,           \
                                          const double *w, double *Z)                           \
     {                                                                                          \
-        etd4_lanes_body(k, W, h, w, Z);                                                        \
+        if (k->mass[0] == 1.0)                                                                 \
+            etd4_lanes_body(k, W, h, w, Z, 1);                                                 \
+        else                                                                                   \
+            etd4_lanes_body(k, W, h, w, Z, 0);                                                 \
     }                                                                                          \
     ATTR static void split_lanes_##SUFFIX(fd_syskernel *k, size_t W, double h,                \
                                           const double *w, double *Z)                          \
     {                                                                                          \
-        split_lanes_body(k, W, h, w, Z);                                                       \
+        if (k->mass[0] == 1.0)                                                                 \
+            split_lanes_body(k, W, h, w, Z, 1);                                                \
+        else                                                                                   \
+            split_lanes_body(k, W, h, w, Z, 0);                                                \
     }
 
 FD_SIMD_KERNELS(FD_LANES_STEPS)

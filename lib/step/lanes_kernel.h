@@ -21,14 +21,19 @@
 
 #include "system_kernel.h"
 
-/* The widest batch: the lanes of an AVX-512 vector. */
-#define FD_LANES_MAX 8
+/* The widest batch: two AVX-512 vectors of lanes. */
+#define FD_LANES_MAX 16
+/* Banks of at most this many states step 16 lanes on AVX-512: the stage
+ * chain is latency-bound, and two independent vectors of it fill the
+ * pipes (-9 % time per compact-bank sample, measured); larger banks keep 8,
+ * whose states stay in L1 (16 lanes of the paper grid's 300 were slower). */
+#define FD_LANES_SMALL_BANK 64
 
-/* Lanes a kernel of instruction set `simd` steps at once (8 for AVX-512, 4
- * for AVX2, 1 otherwise), or FRACDAMP_LANES (1, 2, 4 or 8) from the
- * environment where set: a knob for tests and measurements, read when an
- * ensemble runs. */
-size_t fd__lanes_width(fd_simd simd);
+/* Lanes a kernel of instruction set `simd` steps at once for a bank of
+ * `states` states (16 or 8 for AVX-512, 4 for AVX2, 1 otherwise), or
+ * FRACDAMP_LANES (1, 2, 4, 8 or 16) from the environment where set: a
+ * knob for tests and measurements, read when an ensemble runs. */
+size_t fd__lanes_width(fd_simd simd, size_t states);
 
 /* Doubles of a batch's state: W times the system's. */
 static inline size_t fd__lanes_dim(const fd_syskernel *k, size_t W)

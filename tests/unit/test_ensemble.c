@@ -202,16 +202,17 @@ static void memory_does_not_grow_with_the_sample_count(void **state)
      * the peak is the same to the byte. Two threads: the workers' per-run
      * allocations may or may not overlap in time, which moves the peak by
      * about one run's state (~1.3 kB measured), whatever N; bound 10 %.
-     * N = 16 and 64: both keep two workers busy with batches of up to 8
-     * samples (FD_LANES_MAX). */
+     * N = 32 and 128: both keep two workers busy with batches of up to 16
+     * samples (FD_LANES_MAX; narrower batches for fewer samples would move
+     * the peak). */
     rig r;
     rig_make(&r, 0, 1.0);
-    const size_t one_16 = peak_bytes(&r, 16, 1), one_64 = peak_bytes(&r, 64, 1);
-    const size_t two_16 = peak_bytes(&r, 16, 2), two_64 = peak_bytes(&r, 64, 2);
-    print_message("# peak bytes, 1 thread: %zu (N = 16), %zu (N = 64); 2 threads: %zu, %zu\n",
-                  one_16, one_64, two_16, two_64);
-    assert_int_equal(one_16, one_64);
-    assert_true((double)two_64 <= 1.1 * (double)two_16);
+    const size_t one_32 = peak_bytes(&r, 32, 1), one_128 = peak_bytes(&r, 128, 1);
+    const size_t two_32 = peak_bytes(&r, 32, 2), two_128 = peak_bytes(&r, 128, 2);
+    print_message("# peak bytes, 1 thread: %zu (N = 32), %zu (N = 128); 2 threads: %zu, %zu\n",
+                  one_32, one_128, two_32, two_128);
+    assert_int_equal(one_32, one_128);
+    assert_true((double)two_128 <= 1.1 * (double)two_32);
     rig_free(&r);
 }
 

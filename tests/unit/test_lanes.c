@@ -35,6 +35,8 @@ static fd_frac *make_op(int model)
     return op;
 }
 
+#define RUN_SAMPLES 33
+
 /* Everything an ensemble reports, with barriers, for byte comparison. */
 typedef struct report {
     double mom[5][81];
@@ -42,7 +44,7 @@ typedef struct report {
     double stat[4];
     uint64_t outside[2];
     double passage[3][81];
-    double peaks[13], gumbel[2], crossings[3];
+    double peaks[RUN_SAMPLES], gumbel[2], crossings[3];
 } report;
 
 static int with_env(const char *kernel, const char *lanes)
@@ -58,12 +60,13 @@ static void clear_env(void)
     unsetenv("FRACDAMP_LANES");
 }
 
-/* 13 samples: batches of 8 + 5, 4 x 3 + 1, ... - a partial last batch. */
+/* RUN_SAMPLES samples: batches of 16 + 16 + 1, 8 x 4 + 1, ... - a partial
+ * last batch, and on 2 threads still 16 per batch. */
 static fd_status run(fd_duffing *m, fd_forcing *load, size_t threads, report *out)
 {
     fd_ensemble *e = NULL;
     assert_ok(fd_ensemble_create(&e, m, load, 0.005, 20.0, NULL));
-    assert_ok(fd_ensemble_set_samples(e, 13));
+    assert_ok(fd_ensemble_set_samples(e, RUN_SAMPLES));
     assert_ok(fd_ensemble_set_threads(e, threads));
     assert_ok(fd_ensemble_set_every(e, 50));
     assert_ok(fd_ensemble_set_bins(e, 16));
@@ -80,7 +83,7 @@ static fd_status run(fd_duffing *m, fd_forcing *load, size_t threads, report *ou
         assert_ok(fd_ensemble_outside(e, &out->outside[0], &out->outside[1]));
         assert_ok(fd_ensemble_passage(e, 0, 81, out->passage[0], out->passage[1],
                                       out->passage[2]));
-        assert_ok(fd_ensemble_peaks(e, 0, 13, out->peaks, &out->gumbel[0], &out->gumbel[1]));
+        assert_ok(fd_ensemble_peaks(e, 0, RUN_SAMPLES, out->peaks, &out->gumbel[0], &out->gumbel[1]));
         assert_ok(fd_ensemble_crossings(e, 0, &out->crossings[0], &out->crossings[1],
                                         &out->crossings[2]));
     }
@@ -92,7 +95,7 @@ static void lanes_give_the_bytes_of_single_samples(void **state)
 {
     (void)state;
     static const char *const kernels[] = {"generic", "avx2", "avx512"};
-    static const char *const widths[] = {"1", "2", "4", "8"};
+    static const char *const widths[] = {"1", "2", "4", "8", "16"};
     static report first, other;
     for (int model = 0; model < MODELS; ++model) {
         fd_frac *op = make_op(model);
@@ -102,7 +105,7 @@ static void lanes_give_the_bytes_of_single_samples(void **state)
         assert_ok(fd_forcing_create_spectral(&load, 0.16, 0.05, 200, 5, 0, NULL));
         int have_first = 0, runs = 0;
         for (int k = 0; k < 3; ++k)
-            for (int w = 0; w < 4; ++w)
+            for (int w = 0; w < 5; ++w)
                 for (size_t threads = 1; threads <= 2; ++threads) {
                     if (!with_env(kernels[k], widths[w]))
                         continue;
@@ -120,7 +123,7 @@ static void lanes_give_the_bytes_of_single_samples(void **state)
         print_message("# %s: %d runs (kernels x lanes x threads), the same bytes; var x at "
                       "t_end %.6f\n",
                       model_names[model], runs, first.mom[2][80]);
-        assert_true(runs >= 8); /* at least the portable kernel, 4 widths, 2 thread counts */
+        assert_true(runs >= 10); /* at least the portable kernel, 5 widths, 2 thread counts */
         assert_true(first.mom[2][80] > 0.0);
         fd_forcing_free(&load);
         fd_duffing_free(&m);
@@ -142,9 +145,9 @@ static void modulated_loads_give_the_same_bytes(void **state)
     fd_forcing *noise = NULL, *load = NULL;
     assert_ok(fd_forcing_create_spectral(&noise, 0.16, 0.05, 500, 5, 0, NULL));
     assert_ok(fd_forcing_create_shinozuka_sato(&load, noise, 0.5, 2.0, NULL));
-    static const char *const widths[] = {"1", "2", "4", "8"};
+    static const char *const widths[] = {"1", "2", "4", "8", "16"};
     static report first, other;
-    for (int w = 0; w < 4; ++w) {
+    for (int w = 0; w < 5; ++w) {
         setenv("FRACDAMP_LANES", widths[w], 1);
         assert_ok(run(m, load, 1 + (size_t)(w % 2), w ? &other : &first));
         unsetenv("FRACDAMP_LANES");
@@ -162,7 +165,7 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
 {
     (void)state;
     /* A softening spring under noise: sample 10 is the first to escape,
-     * inside a batch at every width (lane 2 of 8, 2 of 4, 0 of 2). Every
+     * inside a batch at every width (lane 10 of 16, 2 of 8, 2 of 4, 0 of 2). Every
      * width and thread count (1, 2) reports it, and the driver alone
      * diverges on it and on none before. (This replaces test_ensemble's
      * thread-count check, whose first diverging sample was sample 0.) */
@@ -172,14 +175,14 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
     assert_ok(fd_duffing_create(&m, 0.2, 1.0, -1.0, op, NULL));
     fd_forcing *load = NULL;
     assert_ok(fd_forcing_create_spectral(&load, 0.005, 0.2, 40, 0, 0, NULL));
-    static const char *const widths[] = {"1", "2", "4", "8"};
-    size_t first[8];
-    for (int k = 0; k < 8; ++k) {
-        setenv("FRACDAMP_LANES", widths[k % 4], 1);
+    static const char *const widths[] = {"1", "2", "4", "8", "16"};
+    size_t first[10];
+    for (int k = 0; k < 10; ++k) {
+        setenv("FRACDAMP_LANES", widths[k % 5], 1);
         fd_ensemble *e = NULL;
         assert_ok(fd_ensemble_create(&e, m, load, 0.01, 30.0, NULL));
         assert_ok(fd_ensemble_set_samples(e, 16));
-        assert_ok(fd_ensemble_set_threads(e, 1 + (size_t)(k / 4)));
+        assert_ok(fd_ensemble_set_threads(e, 1 + (size_t)(k / 5)));
         assert_ok(fd_ensemble_set_range(e, -5, 5, -5, 5));
         assert_status(fd_ensemble_run(e), FD_EDIVERGED);
         assert_ok(fd_ensemble_failed_sample(e, &first[k]));
