@@ -141,7 +141,7 @@ void fd__fft_batch(const fd_fft *f, size_t B, int inverse, double *re, double *i
     double *xr = re, *xi = im, *yr = work_re, *yi = work_im;
     for (size_t l = f->n / 2, s = 1; l >= 1;) {
         /* Stage pairs where the inner loop is long enough to vectorise. */
-        if (l >= 2 && s * B >= 8) {
+        if (l >= 2 && s * B >= 4) {
             FD_SIMD_CALL(f->simd, fft_stage2, l, s, s * B, sign, f->tw_re, f->tw_im, xr, xi,
                          yr, yi);
             l /= 4;
