@@ -311,7 +311,8 @@ static void bench_help(FILE *to)
             "  --dt H        time step (default 0.002)\n"
             "  --M N         harmonics (default 500; --dw 0.05)\n"
             "  --dw W        frequency step (default 0.05)\n"
-            "  --samples N   ensemble samples (default 64)\n"
+            "  --samples N   ensemble samples (default 512: the 8-sample pilot and the\n"
+            "                set-up amortised, as in a long run; GL: a quarter)\n"
             "  --no-gl       skip GL-Newmark (seconds per sample)\n"
             "FRACDAMP_KERNEL=reference|generic|avx2 in the environment selects another\n"
             "kernel than this CPU's best (reference: the textbook algorithms).\n",
@@ -320,7 +321,7 @@ static void bench_help(FILE *to)
 
 int cli_bench(int argc, char **argv)
 {
-    bench_opts o = {5, 64, 200.0, 0.002, 0.05, 500, 0};
+    bench_opts o = {5, 512, 200.0, 0.002, 0.05, 500, 0};
     const cli_option opts[] = {
         CLI_OPTION("reps", CLI_COUNT, &o.reps, ""),
         CLI_OPTION("t-end", CLI_DOUBLE, &o.t_end, ""),
