@@ -15,6 +15,8 @@ fd_sources = files(
   'core/status.c',
   'core/version.c',
   'driver/driver.c',
+  'ensemble/accum.c',
+  'ensemble/blocks.c',
   'ensemble/engine.c',
   'ensemble/ensemble.c',
   'ensemble/reliability.c',

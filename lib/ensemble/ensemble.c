@@ -62,6 +62,7 @@ static fd_status ensemble_new(fd_ensemble **out, const fd_duffing *model, const 
         .newton_tol = 1e-12,
         .lo = range,
         .hi = range + quantities,
+        .shard_count = 1,
     };
     *out = e;
     return FD_OK;
@@ -98,6 +99,7 @@ void fd__ensemble_release_results(fd_ensemble *e)
     e->row = e->win = NULL;
     e->hist = NULL;
     fd__reliability_release(e);
+    fd__ensemble_tree_free(e);
     e->have_results = 0;
 }
 

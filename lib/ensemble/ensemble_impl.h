@@ -5,6 +5,7 @@
 #define FD_ENSEMBLE_IMPL_H
 
 #include "../core/alloc_internal.h"
+#include "accum.h"
 #include "fracdamp/ensemble.h"
 #include "stats.h"
 
@@ -45,9 +46,12 @@ struct fd_ensemble {
      * moments, the per-sample up-crossing rates' moments, the window
      * moments of the barrier quantity's rate (Rice's sigma_v). */
     uint64_t *passage;
-    double *peaks;
+    double *peaks, *rates; /* barriers x samples each: peak, up-crossing rate */
     fd_welford *peak_w, *rate_w, *dot_w;
     double window; /* length of the crossing window */
+    /* Shards (blocks.c): this run's share of the blocks, and their tree. */
+    size_t shard_index, shard_count;
+    fd_accum_tree *tree;
 };
 
 /* The reliability results' memory for a run (reliability.c); FD_ENOMEM. */
@@ -60,5 +64,20 @@ void fd__ensemble_release_results(fd_ensemble *e);
 
 /* Output rows per sample: every K-th of round(t_end / dt) steps, and t = 0. */
 size_t fd__ensemble_rows(const fd_ensemble *e);
+
+/* Sets e->rows and e->window; returns the window's first row. */
+size_t fd__ensemble_first_row(fd_ensemble *e);
+/* The result arrays for e->rows, e->lo, e->hi, cleared; FD_ENOMEM (the
+ * caller releases them). */
+fd_status fd__ensemble_alloc_results(fd_ensemble *e);
+
+/* Blocks of FD_ENSEMBLE_BLOCK samples (the last one may be shorter). */
+size_t fd__ensemble_blocks(const fd_ensemble *e);
+/* A new, empty tree of this run's shape in e->tree; FD_ENOMEM. */
+fd_status fd__ensemble_tree_new(fd_ensemble *e);
+void fd__ensemble_tree_free(fd_ensemble *e);
+/* After every block: the tree's root into the result arrays, and the
+ * peaks' and rates' moments in sample order. FD_ENOMEM. */
+fd_status fd__ensemble_finish(fd_ensemble *e);
 
 #endif /* FD_ENSEMBLE_IMPL_H */

@@ -97,7 +97,7 @@ fd_status fd__reliability_alloc(fd_ensemble *e)
     if (B == 0)
         return FD_OK;
     e->passage = fd__alloc_array(&e->alloc, B * e->rows, sizeof(uint64_t));
-    e->peaks = fd__alloc_array(&e->alloc, B, e->samples * sizeof(double));
+    e->peaks = fd__alloc_array(&e->alloc, 2 * B, e->samples * sizeof(double));
     e->peak_w = fd__alloc_array(&e->alloc, 3 * B, sizeof(fd_welford));
     if (!e->passage || !e->peaks || !e->peak_w) {
         fd__reliability_release(e);
@@ -105,6 +105,7 @@ fd_status fd__reliability_alloc(fd_ensemble *e)
     }
     memset(e->passage, 0, B * e->rows * sizeof(uint64_t));
     memset(e->peak_w, 0, 3 * B * sizeof(fd_welford));
+    e->rates = e->peaks + B * e->samples;
     e->rate_w = e->peak_w + B;
     e->dot_w = e->rate_w + B;
     return FD_OK;
@@ -116,7 +117,7 @@ void fd__reliability_release(fd_ensemble *e)
     fd__free(&e->alloc, e->peaks);
     fd__free(&e->alloc, e->peak_w);
     e->passage = NULL;
-    e->peaks = NULL;
+    e->peaks = e->rates = NULL;
     e->peak_w = e->rate_w = e->dot_w = NULL;
 }
 

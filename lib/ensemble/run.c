@@ -13,6 +13,7 @@
 #include "../driver/driver_lanes.h"
 #include "../model/system_impl.h"
 #include "../step/lanes_kernel.h"
+#include "accum.h"
 #include "engine.h"
 #include "ensemble_impl.h"
 #include "fracdamp/driver.h"
@@ -55,6 +56,11 @@ typedef struct pass {
     double *min, *max; /* pilot: per quantity */
     size_t lanes;      /* samples per unit */
     size_t samples;    /* of this pass */
+    size_t offset;     /* its first sample */
+    /* Main pass: the block being merged, and the blocks' tree. */
+    fd_accum cur;
+    fd_accum_tree *tree;
+    fd_status tree_status; /* FD_ENOMEM from the tree cancels the pass */
 } pass;
 
 /* The barriers' work at every output row (the main pass): first passage,
@@ -163,8 +169,9 @@ static fd_status compute_unit(void *ctx, void *worker_state, size_t index, void 
     const pass *p = ctx;
     worker *w = worker_state;
     unit *u = out;
-    u->first = index * p->lanes;
-    u->count = p->samples - u->first < p->lanes ? p->samples - u->first : p->lanes;
+    u->first = p->offset + index * p->lanes;
+    const size_t end = p->offset + p->samples;
+    u->count = end - u->first < p->lanes ? end - u->first : p->lanes;
     u->failed = SIZE_MAX;
     fd_status st = FD_OK, lane_st[FD_LANES_MAX];
     void *users[FD_LANES_MAX];
@@ -199,8 +206,9 @@ static size_t unit_failed(void *ctx, size_t index, const void *in)
     return ((const unit *)in)->failed;
 }
 
-/* In sample order. */
-static int merge_sample(const pass *p, size_t sample, const result *r)
+/* In sample order: into the current block's accumulators, which join the
+ * tree when the block is complete (or the pass ends). */
+static int merge_sample(pass *p, size_t sample, const result *r)
 {
     fd_ensemble *e = p->e;
     const size_t Q = e->quantities;
@@ -212,23 +220,32 @@ static int merge_sample(const pass *p, size_t sample, const result *r)
             }
         return 0;
     }
+    fd_accum *a = &p->cur;
     for (size_t k = 0; k < e->rows * Q; ++k)
-        fd__welford_add(&e->row[k], r->values[k]);
+        fd__welford_add(&a->row[k], r->values[k]);
     for (size_t q = 0; q < Q; ++q) {
-        fd__welford_merge(&e->win[q], &r->win[q]);
+        fd__welford_merge(&a->win[q], &r->win[q]);
         for (size_t b = 0; b < e->bins; ++b)
-            e->hist[q].count[b] += r->hist[q].count[b];
-        e->hist[q].outside += r->hist[q].outside;
+            a->count[q * e->bins + b] += r->hist[q].count[b];
+        a->outside[q] += r->hist[q].outside;
     }
     for (size_t j = 0; j < e->barriers; ++j) {
         if (r->passed[j] != SIZE_MAX) /* the row it was first reached at */
-            ++e->passage[j * e->rows + r->passed[j]];
+            ++a->passage[j * e->rows + r->passed[j]];
         e->peaks[j * e->samples + sample] = r->peak[j];
-        fd__welford_add(&e->peak_w[j], r->peak[j]);
-        fd__welford_add(&e->rate_w[j], e->window > 0.0 ? r->cross[j] / e->window : 0.0);
-        fd__welford_merge(&e->dot_w[j], &r->dot[j]);
+        e->rates[j * e->samples + sample] = e->window > 0.0 ? r->cross[j] / e->window : 0.0;
+        fd__welford_merge(&a->dot[j], &r->dot[j]);
     }
-    return e->progress && e->progress(sample + 1, e->samples, e->progress_user) != 0;
+    a->samples += 1.0;
+    if ((sample + 1) % FD_ENSEMBLE_BLOCK == 0 || sample + 1 == p->offset + p->samples) {
+        const fd_status st = fd__accum_tree_push(p->tree, 0, sample / FD_ENSEMBLE_BLOCK, a);
+        fd__accum_clear(a, &p->tree->shape);
+        if (st != FD_OK) {
+            p->tree_status = st;
+            return 1;
+        }
+    }
+    return e->progress && e->progress(sample + 1 - p->offset, p->samples, e->progress_user) != 0;
 }
 
 static int merge_unit(void *ctx, size_t index, const void *in)
@@ -405,6 +422,8 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
         st = fd__engine_run(&job, units, &failed);
         if (failed != SIZE_MAX)
             e->failed_sample = failed;
+        if (st == FD_ECANCELLED && p->tree_status != FD_OK)
+            st = p->tree_status;
     }
     for (size_t k = 0; k < ready; ++k)
         worker_release(&mem.workers[k]);
@@ -433,7 +452,8 @@ static fd_status set_ranges(fd_ensemble *e, size_t first_row)
     double *minmax = fd__alloc_array(&e->alloc, Q, 2 * sizeof(double));
     if (!minmax)
         return FD_ENOMEM;
-    pass pilot = {e, PASS_PILOT, first_row, minmax, minmax + Q, 1, 0};
+    pass pilot = {.e = e, .kind = PASS_PILOT, .first_row = first_row, .min = minmax,
+                  .max = minmax + Q, .lanes = 1};
     for (size_t q = 0; q < Q; ++q) {
         pilot.min[q] = INFINITY;
         pilot.max[q] = -INFINITY;
@@ -450,45 +470,71 @@ static fd_status set_ranges(fd_ensemble *e, size_t first_row)
     return st;
 }
 
+size_t fd__ensemble_first_row(fd_ensemble *e)
+{
+    e->rows = fd__ensemble_rows(e);
+    /* First row r with r K dt >= t_stat (up to rounding of the grid). */
+    const double r_stat = ceil(e->t_stat / (e->dt * (double)e->every) - 1e-9);
+    const size_t first_row = r_stat > 0.0 ? (size_t)r_stat : 0;
+    /* Up-crossings are counted between consecutive rows of the window. */
+    e->window = (double)(e->rows - 1 - first_row) * (double)e->every * e->dt;
+    return first_row;
+}
+
+fd_status fd__ensemble_alloc_results(fd_ensemble *e)
+{
+    const size_t Q = e->quantities;
+    e->row = fd__alloc_array(&e->alloc, e->rows, Q * sizeof(fd_welford));
+    e->win = fd__alloc_array(&e->alloc, Q, sizeof(fd_welford));
+    e->hist = fd__alloc_array(&e->alloc, Q, sizeof(fd_histogram));
+    uint64_t *counts = fd__alloc_array(&e->alloc, Q, e->bins * sizeof(uint64_t));
+    if (!e->row || !e->win || !e->hist || !counts) {
+        fd__free(&e->alloc, counts);
+        if (e->hist)
+            e->hist[0].count = NULL;
+        return FD_ENOMEM;
+    }
+    memset(e->row, 0, e->rows * Q * sizeof(fd_welford));
+    memset(counts, 0, Q * e->bins * sizeof(uint64_t));
+    for (size_t q = 0; q < Q; ++q) {
+        e->win[q] = (fd_welford){0.0, 0.0, 0.0};
+        e->hist[q] = (fd_histogram){e->lo[q], (e->hi[q] - e->lo[q]) / (double)e->bins,
+                                    counts + q * e->bins, 0};
+    }
+    return fd__reliability_alloc(e);
+}
+
 fd_status fd_ensemble_run(fd_ensemble *e)
 {
     if (!e)
         return FD_ENULL;
     fd__ensemble_release_results(e);
-    e->rows = fd__ensemble_rows(e);
-    /* First row r with r K dt >= t_stat (up to rounding of the grid). */
-    const double r_stat = ceil(e->t_stat / (e->dt * (double)e->every) - 1e-9);
-    const size_t first_row = r_stat > 0.0 ? (size_t)r_stat : 0, Q = e->quantities;
-
+    const size_t first_row = fd__ensemble_first_row(e);
     fd_status st = set_ranges(e, first_row);
-    if (st == FD_OK) {
-        e->row = fd__alloc_array(&e->alloc, e->rows, Q * sizeof(fd_welford));
-        e->win = fd__alloc_array(&e->alloc, Q, sizeof(fd_welford));
-        e->hist = fd__alloc_array(&e->alloc, Q, sizeof(fd_histogram));
-        uint64_t *counts = fd__alloc_array(&e->alloc, Q, e->bins * sizeof(uint64_t));
-        if (!e->row || !e->win || !e->hist || !counts) {
-            fd__free(&e->alloc, counts);
-            if (e->hist)
-                e->hist[0].count = NULL;
-            st = FD_ENOMEM;
-        } else {
-            memset(e->row, 0, e->rows * Q * sizeof(fd_welford));
-            memset(counts, 0, Q * e->bins * sizeof(uint64_t));
-            for (size_t q = 0; q < Q; ++q) {
-                e->win[q] = (fd_welford){0.0, 0.0, 0.0};
-                e->hist[q] = (fd_histogram){e->lo[q], (e->hi[q] - e->lo[q]) / (double)e->bins,
-                                            counts + q * e->bins, 0};
-            }
+    if (st == FD_OK)
+        st = fd__ensemble_alloc_results(e);
+    /* This run's samples: every block, or its shard's (fd_ensemble_set_shard). */
+    const size_t blocks = fd__ensemble_blocks(e);
+    const size_t b0 = (size_t)((uint64_t)e->shard_index * blocks / e->shard_count),
+                 b1 = (size_t)((uint64_t)(e->shard_index + 1) * blocks / e->shard_count);
+    const size_t s0 = b0 * FD_ENSEMBLE_BLOCK,
+                 s1 = b1 * FD_ENSEMBLE_BLOCK < e->samples ? b1 * FD_ENSEMBLE_BLOCK : e->samples;
+    if (st == FD_OK)
+        st = fd__ensemble_tree_new(e);
+    void *cur_mem = NULL;
+    if (st == FD_OK && s1 > s0) {
+        pass main_pass = {.e = e, .kind = PASS_MAIN, .first_row = first_row, .lanes = 1,
+                          .offset = s0, .tree = e->tree};
+        cur_mem = fd__alloc_array(&e->alloc, 1, fd__accum_bytes(&e->tree->shape));
+        st = cur_mem ? FD_OK : FD_ENOMEM;
+        if (st == FD_OK) {
+            fd__accum_attach(&main_pass.cur, &e->tree->shape, cur_mem);
+            st = run_pass(e, &main_pass, s1 - s0);
         }
     }
-    if (st == FD_OK)
-        st = fd__reliability_alloc(e);
-    /* Up-crossings are counted between consecutive rows of the window. */
-    e->window = (double)(e->rows - 1 - first_row) * (double)e->every * e->dt;
-    if (st == FD_OK) {
-        pass main_pass = {e, PASS_MAIN, first_row, NULL, NULL, 1, 0};
-        st = run_pass(e, &main_pass, e->samples);
-    }
+    fd__free(&e->alloc, cur_mem);
+    if (st == FD_OK && e->shard_count == 1)
+        st = fd__ensemble_finish(e);
     if (st != FD_OK) {
         const size_t failed = e->failed_sample;
         fd__ensemble_release_results(e);
@@ -496,7 +542,8 @@ fd_status fd_ensemble_run(fd_ensemble *e)
         e->have_results = st == FD_EDIVERGED ? -1 : 0;
         return st;
     }
-    e->have_results = 1;
+    /* A shard's results are its tree (fd_ensemble_partial_size). */
+    e->have_results = e->shard_count == 1 ? 1 : 2;
     return FD_OK;
 }
 

@@ -195,24 +195,30 @@ static size_t peak_bytes(const rig *r, size_t samples, size_t threads)
     return t.peak;
 }
 
-static void memory_does_not_grow_with_the_sample_count(void **state)
+static void memory_grows_only_with_the_log_of_the_sample_count(void **state)
 {
     (void)state;
-    /* One thread: the allocation sequence does not depend on N at all, so
-     * the peak is the same to the byte. Two threads: the workers' per-run
-     * allocations may or may not overlap in time, which moves the peak by
-     * about one run's state (~1.3 kB measured), whatever N; bound 10 %.
-     * N = 32 and 128: both keep two workers busy with batches of up to 16
-     * samples (FD_LANES_MAX; narrower batches for fewer samples would move
-     * the peak). */
+    /* The results are combined in a binary tree of blocks of 64 samples
+     * (lib/ensemble/accum.h), which holds at most log2(blocks) + 1 nodes
+     * of accumulators at once: NODE bytes each for this rig (1001 rows x 2
+     * quantities x a Welford triple, plus 2 x 100 bins, 2 outside counts).
+     * Everything else does not depend on N. One thread: N = 32 and 64 are
+     * one block each, the same bytes; N = 128 (2 blocks) and 1024 (16)
+     * add at most 2 and 5 nodes. Two threads: the workers' allocations
+     * may or may not overlap in time (~1.3 kB), so 10 % on top. */
+    enum { NODE = (1001 * 2 + 2) * 24 + (2 * 100 + 2) * 8 };
     rig r;
     rig_make(&r, 0, 1.0);
-    const size_t one_32 = peak_bytes(&r, 32, 1), one_128 = peak_bytes(&r, 128, 1);
-    const size_t two_32 = peak_bytes(&r, 32, 2), two_128 = peak_bytes(&r, 128, 2);
-    print_message("# peak bytes, 1 thread: %zu (N = 32), %zu (N = 128); 2 threads: %zu, %zu\n",
-                  one_32, one_128, two_32, two_128);
-    assert_int_equal(one_32, one_128);
-    assert_true((double)two_128 <= 1.1 * (double)two_32);
+    const size_t one_32 = peak_bytes(&r, 32, 1), one_64 = peak_bytes(&r, 64, 1);
+    const size_t one_128 = peak_bytes(&r, 128, 1), one_1024 = peak_bytes(&r, 1024, 1);
+    const size_t two_64 = peak_bytes(&r, 64, 2), two_1024 = peak_bytes(&r, 1024, 2);
+    print_message("# peak bytes, 1 thread: %zu, %zu, %zu, %zu (N = 32, 64, 128, 1024); 2 "
+                  "threads: %zu, %zu (N = 64, 1024); a node %d\n",
+                  one_32, one_64, one_128, one_1024, two_64, two_1024, (int)NODE);
+    assert_int_equal(one_32, one_64);
+    assert_true(one_128 <= one_64 + 2 * NODE);
+    assert_true(one_1024 <= one_64 + 5 * NODE);
+    assert_true((double)two_1024 <= 1.1 * (double)(two_64 + 5 * NODE));
     rig_free(&r);
 }
 
@@ -392,7 +398,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(statistics_match_a_direct_computation),
         cmocka_unit_test(results_do_not_depend_on_the_thread_count),
-        cmocka_unit_test(memory_does_not_grow_with_the_sample_count),
+        cmocka_unit_test(memory_grows_only_with_the_log_of_the_sample_count),
         cmocka_unit_test(progress_is_reported_in_order_and_can_cancel),
         cmocka_unit_test(ensemble_rejects_bad_input),
         cmocka_unit_test(setters_after_a_run_invalidate_its_results),
