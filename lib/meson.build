@@ -19,6 +19,7 @@ fd_sources = files(
   'ensemble/blocks.c',
   'ensemble/engine.c',
   'ensemble/ensemble.c',
+  'ensemble/partial.c',
   'ensemble/reliability.c',
   'ensemble/run.c',
   'ensemble/stats.c',

@@ -38,6 +38,7 @@ numerics_tests = {
   'moments': 'unit/test_moments.c',
   'reliability': 'unit/test_reliability.c',
   'lanes': 'unit/test_lanes.c',
+  'shards': 'unit/test_shards.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.

@@ -279,6 +279,70 @@ FD_API fd_status fd_ensemble_peaks(const fd_ensemble *ensemble, size_t barrier, 
 FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barrier,
                                        double *rate, double *stderr_rate, double *rice_rate);
 
+/**
+ * @name Shards and partial results (since 1.1)
+ * The statistics are combined in one fixed binary tree of blocks of 64
+ * consecutive samples, so the results are the same bits however the
+ * samples are split - among threads, processes or shards. A run limited
+ * to a shard leaves its part of the tree as a partial; any complete set
+ * of partials merges into the results of the whole run, byte for byte.
+ * The format (versioned binary, with a checksum) is in docs/distributed.md.
+ * @{
+ */
+
+/**
+ * Limit fd_ensemble_run() to shard `index` of `count`: the blocks
+ * [index B / count, (index + 1) B / count) of the B = ceil(samples / 64)
+ * blocks (a shard may hold none). 0 of 1, the default, runs everything;
+ * after a shard's run the getters return FD_ESTATE and the results are
+ * read with fd_ensemble_partial_write().
+ * @return FD_OK; FD_ENULL; FD_ESIZE (count 0, or index >= count).
+ */
+FD_API fd_status fd_ensemble_set_shard(fd_ensemble *ensemble, size_t index, size_t count);
+
+/**
+ * Bytes fd_ensemble_partial_write() needs after the last run (a shard's or
+ * a whole run's) with a tag of `tag_length` bytes.
+ * @return FD_OK; FD_ENULL; FD_ESTATE (no run, or it failed); FD_ESIZE.
+ */
+FD_API fd_status fd_ensemble_partial_size(const fd_ensemble *ensemble, size_t tag_length,
+                                          size_t *bytes);
+
+/**
+ * Write the last run's partial into buf (`size` bytes, at least
+ * fd_ensemble_partial_size()). `tag` (NUL-terminated, may be "") travels
+ * with it: a caller's description of the configuration (the CLI's
+ * options), which a merge requires to be equal in every partial.
+ * @return FD_OK; FD_ENULL; FD_ESTATE; FD_ESIZE (buf too small).
+ */
+FD_API fd_status fd_ensemble_partial_write(const fd_ensemble *ensemble, const char *tag,
+                                           void *buf, size_t size);
+
+/**
+ * The tag stored in a partial: a pointer into buf and its length (not
+ * NUL-terminated there).
+ * @return FD_OK; FD_ENULL; FD_EFORMAT (not a valid partial).
+ */
+FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag,
+                                         size_t *length);
+
+/**
+ * Merge `count` partials into the results of `ensemble`, configured as
+ * the runs that wrote them (the same samples, seed, grid, bins, window
+ * and barriers; nothing is run): afterwards the getters give the bytes a
+ * whole fd_ensemble_run() gives. Every partial must carry `tag` and
+ * together they must hold every block once. On failure *bad is the index
+ * of the partial at fault, or `count` when blocks are missing.
+ * @return FD_OK; FD_ENULL; FD_ESIZE (count 0); FD_EFORMAT (a partial is
+ *         not valid: magic, version, byte order, size, checksum);
+ *         FD_EMISMATCH (another configuration or tag, a block repeated,
+ *         blocks missing); FD_ENOMEM.
+ */
+FD_API fd_status fd_ensemble_merge_partials(fd_ensemble *ensemble, const char *tag,
+                                            const void *const *parts, const size_t *sizes,
+                                            size_t count, size_t *bad);
+/** @} */
+
 FD_END_DECLS
 
 #endif /* FRACDAMP_ENSEMBLE_H */

@@ -25,7 +25,11 @@ typedef enum fd_status {
     FD_ESTATE = 7,      /**< call not valid in the handle's current state */
     FD_EDIVERGED = 8,   /**< the integrated state stopped being finite or exceeded its bound */
     FD_ECANCELLED = 9,  /**< a user callback asked to stop */
-    FD_ENOCONVERGE = 10 /**< an iteration or quadrature did not reach its tolerance (since 1.1) */
+    FD_ENOCONVERGE = 10, /**< an iteration or quadrature did not reach its tolerance (since 1.1) */
+    FD_EFORMAT = 11,    /**< data is not in the expected format: bad magic, version, byte
+                             order, size or checksum (since 1.1) */
+    FD_EMISMATCH = 12   /**< inputs that must belong together do not: another
+                             configuration, or parts missing or repeated (since 1.1) */
 } fd_status;
 
 /**

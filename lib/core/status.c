@@ -14,7 +14,9 @@
     X(FD_ESTATE, "call not valid in the handle's current state")                \
     X(FD_EDIVERGED, "the integration diverged (state not finite or beyond its bound)") \
     X(FD_ECANCELLED, "a user callback asked to stop")                          \
-    X(FD_ENOCONVERGE, "an iteration or quadrature did not reach its tolerance")
+    X(FD_ENOCONVERGE, "an iteration or quadrature did not reach its tolerance") \
+    X(FD_EFORMAT, "data is not in the expected format (magic, version, size or checksum)") \
+    X(FD_EMISMATCH, "inputs do not belong together (configuration, or parts missing or repeated)")
 
 const char *fd_status_string(fd_status status)
 {

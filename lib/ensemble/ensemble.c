@@ -62,7 +62,6 @@ static fd_status ensemble_new(fd_ensemble **out, const fd_duffing *model, const 
         .newton_tol = 1e-12,
         .lo = range,
         .hi = range + quantities,
-        .shard_count = 1,
     };
     *out = e;
     return FD_OK;

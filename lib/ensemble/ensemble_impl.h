@@ -49,7 +49,8 @@ struct fd_ensemble {
     double *peaks, *rates; /* barriers x samples each: peak, up-crossing rate */
     fd_welford *peak_w, *rate_w, *dot_w;
     double window; /* length of the crossing window */
-    /* Shards (blocks.c): this run's share of the blocks, and their tree. */
+    /* Shards (partial.c): this run's share of the blocks (count 0: the
+     * whole run, finished into the results), and the blocks' tree. */
     size_t shard_index, shard_count;
     fd_accum_tree *tree;
 };

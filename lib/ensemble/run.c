@@ -515,8 +515,9 @@ fd_status fd_ensemble_run(fd_ensemble *e)
         st = fd__ensemble_alloc_results(e);
     /* This run's samples: every block, or its shard's (fd_ensemble_set_shard). */
     const size_t blocks = fd__ensemble_blocks(e);
-    const size_t b0 = (size_t)((uint64_t)e->shard_index * blocks / e->shard_count),
-                 b1 = (size_t)((uint64_t)(e->shard_index + 1) * blocks / e->shard_count);
+    const uint64_t shards = e->shard_count ? e->shard_count : 1; /* 0: not sharded */
+    const size_t b0 = (size_t)((uint64_t)e->shard_index * blocks / shards),
+                 b1 = (size_t)((uint64_t)(e->shard_index + 1) * blocks / shards);
     const size_t s0 = b0 * FD_ENSEMBLE_BLOCK,
                  s1 = b1 * FD_ENSEMBLE_BLOCK < e->samples ? b1 * FD_ENSEMBLE_BLOCK : e->samples;
     if (st == FD_OK)
@@ -533,7 +534,7 @@ fd_status fd_ensemble_run(fd_ensemble *e)
         }
     }
     fd__free(&e->alloc, cur_mem);
-    if (st == FD_OK && e->shard_count == 1)
+    if (st == FD_OK && e->shard_count == 0)
         st = fd__ensemble_finish(e);
     if (st != FD_OK) {
         const size_t failed = e->failed_sample;
@@ -543,7 +544,7 @@ fd_status fd_ensemble_run(fd_ensemble *e)
         return st;
     }
     /* A shard's results are its tree (fd_ensemble_partial_size). */
-    e->have_results = e->shard_count == 1 ? 1 : 2;
+    e->have_results = e->shard_count == 0 ? 1 : 2;
     return FD_OK;
 }
 

@@ -1,0 +1,446 @@
+/* SPDX-License-Identifier: MIT */
+/* Shards and partial results (ensemble.h): a run's tree nodes and
+ * per-sample values in a versioned binary image with a checksum, and the
+ * merge of a complete set of them. Layout (docs/distributed.md): 8-byte
+ * words in the writer's byte order (a marker word says which):
+ *   magic "FDPARTL", version, byte-order marker, block size,
+ *   the configuration (sizes, grid, seed, window, ranges, barriers),
+ *   the shard and its samples [s0, s1), node count, tag length, the tag
+ *   (padded to 8), per node its level, index and accumulators, per
+ *   barrier the peaks and rates of samples s0 .. s1 - 1, and last the
+ *   FNV-1a hash of everything before it. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ensemble_impl.h"
+
+#define PARTIAL_VERSION 1
+#define BYTE_ORDER_MARK 0x0102030405060708ull
+static const char magic[8] = "FDPARTL";
+
+fd_status fd_ensemble_set_shard(fd_ensemble *e, size_t index, size_t count)
+{
+    if (!e)
+        return FD_ENULL;
+    if (count == 0 || index >= count)
+        return FD_ESIZE;
+    fd__ensemble_release_results(e);
+    e->shard_index = index;
+    e->shard_count = count;
+    return FD_OK;
+}
+
+/* ---- The image, word by word ---- */
+
+typedef struct cursor {
+    unsigned char *w;       /* writing, or NULL */
+    const unsigned char *r; /* reading */
+    size_t at, size;
+    int bad;
+} cursor;
+
+static void put(cursor *c, const void *src, size_t bytes)
+{
+    if (c->w && c->at + bytes <= c->size)
+        memcpy(c->w + c->at, src, bytes);
+    c->at += bytes;
+}
+
+static void put_u64(cursor *c, uint64_t v) { put(c, &v, sizeof v); }
+static void put_f64(cursor *c, double v) { put(c, &v, sizeof v); }
+
+static const void *take(cursor *c, size_t bytes)
+{
+    if (c->bad || bytes > c->size - c->at) {
+        c->bad = 1;
+        return NULL;
+    }
+    const void *p = c->r + c->at;
+    c->at += bytes;
+    return p;
+}
+
+static uint64_t take_u64(cursor *c)
+{
+    uint64_t v = 0;
+    const void *p = take(c, sizeof v);
+    if (p)
+        memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static double take_f64(cursor *c)
+{
+    double v = 0.0;
+    const void *p = take(c, sizeof v);
+    if (p)
+        memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static uint64_t fnv1a(const unsigned char *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; ++i) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+/* The configuration words, written and compared alike. */
+typedef struct config {
+    uint64_t samples, rows, quantities, bins, barriers, every, seed, one_sided, whole_run;
+    double dt, t_end, t_stat, window;
+} config;
+
+static config config_of(const fd_ensemble *e)
+{
+    return (config){e->samples, e->rows,      e->quantities, e->bins,     e->barriers,
+                    e->every,   e->seed,      (uint64_t)e->one_sided,      (uint64_t)e->peaks_whole_run,
+                    e->dt,      e->t_end,     e->t_stat,     e->window};
+}
+
+static void put_config(cursor *c, const config *g)
+{
+    const uint64_t u[] = {g->samples, g->rows,  g->quantities, g->bins,     g->barriers,
+                          g->every,   g->seed,  g->one_sided,  g->whole_run};
+    for (size_t k = 0; k < sizeof u / sizeof u[0]; ++k)
+        put_u64(c, u[k]);
+    put_f64(c, g->dt);
+    put_f64(c, g->t_end);
+    put_f64(c, g->t_stat);
+    put_f64(c, g->window);
+}
+
+static config take_config(cursor *c)
+{
+    config g;
+    g.samples = take_u64(c);
+    g.rows = take_u64(c);
+    g.quantities = take_u64(c);
+    g.bins = take_u64(c);
+    g.barriers = take_u64(c);
+    g.every = take_u64(c);
+    g.seed = take_u64(c);
+    g.one_sided = take_u64(c);
+    g.whole_run = take_u64(c);
+    g.dt = take_f64(c);
+    g.t_end = take_f64(c);
+    g.t_stat = take_f64(c);
+    g.window = take_f64(c);
+    return g;
+}
+
+static int same_config(const config *a, const config *b)
+{
+    return a->samples == b->samples && a->rows == b->rows && a->quantities == b->quantities &&
+           a->bins == b->bins && a->barriers == b->barriers && a->every == b->every &&
+           a->seed == b->seed && a->one_sided == b->one_sided && a->whole_run == b->whole_run &&
+           a->dt == b->dt && a->t_end == b->t_end && a->t_stat == b->t_stat &&
+           a->window == b->window;
+}
+
+/* This run's samples [s0, s1): its shard's blocks. */
+static void shard_samples(const fd_ensemble *e, size_t *s0, size_t *s1)
+{
+    const uint64_t blocks = fd__ensemble_blocks(e);
+    const uint64_t n = e->shard_count ? e->shard_count : 1;
+    const uint64_t b0 = (uint64_t)e->shard_index * blocks / n,
+                   b1 = (uint64_t)(e->shard_index + 1) * blocks / n;
+    *s0 = (size_t)(b0 * FD_ENSEMBLE_BLOCK);
+    *s1 = b1 * FD_ENSEMBLE_BLOCK < e->samples ? (size_t)(b1 * FD_ENSEMBLE_BLOCK) : e->samples;
+}
+
+/* The whole image; with c->w NULL only its length. */
+static void write_image(const fd_ensemble *e, const char *tag, size_t tag_len, cursor *c)
+{
+    const fd_accum_tree *t = e->tree;
+    const size_t Q = e->quantities, B = e->barriers;
+    size_t s0, s1;
+    shard_samples(e, &s0, &s1);
+    put(c, magic, sizeof magic);
+    put_u64(c, PARTIAL_VERSION);
+    put_u64(c, BYTE_ORDER_MARK);
+    put_u64(c, FD_ENSEMBLE_BLOCK);
+    const config g = config_of(e);
+    put_config(c, &g);
+    for (size_t q = 0; q < Q; ++q)
+        put_f64(c, e->lo[q]);
+    for (size_t q = 0; q < Q; ++q)
+        put_f64(c, e->hi[q]);
+    for (size_t j = 0; j < B; ++j) {
+        put_u64(c, e->barrier_q[j]);
+        put_f64(c, e->barrier_b[j]);
+    }
+    put_u64(c, e->shard_index);
+    put_u64(c, e->shard_count);
+    put_u64(c, s0);
+    put_u64(c, s1);
+    put_u64(c, t->depth);
+    put_u64(c, tag_len);
+    put(c, tag, tag_len);
+    static const unsigned char zeros[8] = {0};
+    put(c, zeros, (8 - tag_len % 8) % 8);
+    const size_t acc_bytes = fd__accum_bytes(&t->shape);
+    for (size_t k = 0; k < t->depth; ++k) {
+        put_u64(c, t->node[k].level);
+        put_u64(c, t->node[k].index);
+        put_f64(c, t->node[k].acc.samples);
+        put(c, t->node[k].acc.row, acc_bytes);
+    }
+    for (size_t j = 0; j < B; ++j) {
+        put(c, e->peaks + j * e->samples + s0, (s1 - s0) * sizeof(double));
+        put(c, e->rates + j * e->samples + s0, (s1 - s0) * sizeof(double));
+    }
+    /* The checksum of what is written: computed once the bytes exist. */
+    put_u64(c, c->w && c->at <= c->size ? fnv1a(c->w, c->at) : 0);
+}
+
+fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size_t *bytes)
+{
+    if (!e || !bytes)
+        return FD_ENULL;
+    if (e->have_results <= 0 || !e->tree)
+        return FD_ESTATE;
+    if (tag_length > ((size_t)1 << 30))
+        return FD_ESIZE;
+    cursor c = {NULL, NULL, 0, 0, 0};
+    write_image(e, "", 0, &c);
+    *bytes = c.at + tag_length + (8 - tag_length % 8) % 8;
+    return FD_OK;
+}
+
+fd_status fd_ensemble_partial_write(const fd_ensemble *e, const char *tag, void *buf,
+                                    size_t size)
+{
+    if (!e || !tag || !buf)
+        return FD_ENULL;
+    size_t need = 0;
+    const size_t tag_len = strlen(tag);
+    fd_status st = fd_ensemble_partial_size(e, tag_len, &need);
+    if (st != FD_OK)
+        return st;
+    if (size < need)
+        return FD_ESIZE;
+    cursor c = {buf, NULL, 0, size, 0};
+    write_image(e, tag, tag_len, &c);
+    return FD_OK;
+}
+
+/* ---- Reading and merging ---- */
+
+/* A partial's header, checked for format; its nodes and values located. */
+typedef struct partial {
+    config g;
+    const double *lo, *hi;
+    const unsigned char *barriers; /* B x (u64 q, f64 b) */
+    uint64_t shard_index, shard_count, s0, s1, nodes;
+    const char *tag;
+    uint64_t tag_len;
+    const unsigned char *node; /* nodes x (3 words + accumulators) */
+    const double *values;      /* B x 2 x (s1 - s0) */
+} partial;
+
+static fd_status parse(const void *buf, size_t size, partial *p)
+{
+    cursor c = {NULL, buf, 0, size, 0};
+    if (size < sizeof magic + 8 || memcmp(buf, magic, sizeof magic) != 0)
+        return FD_EFORMAT;
+    take(&c, sizeof magic);
+    if (take_u64(&c) != PARTIAL_VERSION || take_u64(&c) != BYTE_ORDER_MARK ||
+        take_u64(&c) != FD_ENSEMBLE_BLOCK)
+        return FD_EFORMAT;
+    /* The checksum first: nothing below trusts an unchecked byte. */
+    uint64_t sum = 0;
+    memcpy(&sum, (const unsigned char *)buf + size - 8, 8);
+    if (size % 8 != 0 || fnv1a(buf, size - 8) != sum)
+        return FD_EFORMAT;
+    c.size = size - 8;
+    p->g = take_config(&c);
+    const uint64_t Q = p->g.quantities, B = p->g.barriers;
+    if (Q == 0 || Q > c.size / 16 || B > c.size / 16)
+        return FD_EFORMAT;
+    p->lo = take(&c, Q * 8);
+    p->hi = take(&c, Q * 8);
+    p->barriers = take(&c, B * 16);
+    p->shard_index = take_u64(&c);
+    p->shard_count = take_u64(&c);
+    p->s0 = take_u64(&c);
+    p->s1 = take_u64(&c);
+    p->nodes = take_u64(&c);
+    p->tag_len = take_u64(&c);
+    if (c.bad || p->tag_len > c.size || p->s0 > p->s1 || p->s1 > p->g.samples ||
+        p->nodes > FD_ACCUM_DEPTH)
+        return FD_EFORMAT;
+    p->tag = take(&c, (size_t)p->tag_len);
+    take(&c, (size_t)((8 - p->tag_len % 8) % 8));
+    const fd_accum_shape shape = {p->g.rows, Q, p->g.bins, B};
+    if (p->g.rows == 0 || p->g.rows > c.size || p->g.bins > c.size)
+        return FD_EFORMAT;
+    const size_t node_bytes = 24 + fd__accum_bytes(&shape);
+    if (p->nodes > (c.size - c.at) / node_bytes)
+        return FD_EFORMAT;
+    p->node = take(&c, (size_t)p->nodes * node_bytes);
+    const uint64_t n = p->s1 - p->s0;
+    if (B && n > (c.size - c.at) / (16 * B))
+        return FD_EFORMAT;
+    p->values = take(&c, (size_t)(2 * B * n) * 8);
+    return c.bad || c.at != c.size ? FD_EFORMAT : FD_OK;
+}
+
+fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag,
+                                  size_t *length)
+{
+    if (!buf || !tag || !length)
+        return FD_ENULL;
+    partial p;
+    const fd_status st = parse(buf, size, &p);
+    if (st != FD_OK)
+        return st;
+    *tag = p.tag;
+    *length = (size_t)p.tag_len;
+    return FD_OK;
+}
+
+typedef struct node_ref {
+    uint64_t start;
+    unsigned level;
+    uint64_t index;
+    size_t part;
+    const unsigned char *at;
+} node_ref;
+
+static int by_start(const void *a, const void *b)
+{
+    const node_ref *x = a, *y = b;
+    return x->start < y->start ? -1 : x->start > y->start ? 1 : x->part < y->part ? -1 : x->part > y->part;
+}
+
+/* Every partial against e and the first one; *bad at fault. */
+static fd_status check_all(fd_ensemble *e, const char *tag, const partial *p, size_t count,
+                           size_t *bad)
+{
+    const config mine = config_of(e);
+    const size_t tag_len = strlen(tag);
+    for (size_t i = 0; i < count; ++i) {
+        *bad = i;
+        if (!same_config(&p[i].g, &mine) || p[i].tag_len != tag_len ||
+            memcmp(p[i].tag, tag, tag_len) != 0 ||
+            memcmp(p[i].lo, p[0].lo, e->quantities * 8) != 0 ||
+            memcmp(p[i].hi, p[0].hi, e->quantities * 8) != 0)
+            return FD_EMISMATCH;
+        for (size_t j = 0; j < e->barriers; ++j) {
+            uint64_t q;
+            double b;
+            memcpy(&q, p[i].barriers + 16 * j, 8);
+            memcpy(&b, p[i].barriers + 16 * j + 8, 8);
+            if (q != e->barrier_q[j] || b != e->barrier_b[j])
+                return FD_EMISMATCH;
+        }
+    }
+    return FD_OK;
+}
+
+fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void *const *parts,
+                                     const size_t *sizes, size_t count, size_t *bad)
+{
+    size_t dummy;
+    if (!bad)
+        bad = &dummy;
+    *bad = 0;
+    if (!e || !tag || !parts || !sizes)
+        return FD_ENULL;
+    if (count == 0)
+        return FD_ESIZE;
+    fd__ensemble_release_results(e);
+    fd__ensemble_first_row(e);
+    partial *p = fd__alloc_array(&e->alloc, count, sizeof *p);
+    if (!p)
+        return FD_ENOMEM;
+    fd_status st = FD_OK;
+    size_t nodes = 0;
+    for (size_t i = 0; i < count && st == FD_OK; ++i) {
+        *bad = i;
+        st = parts[i] ? parse(parts[i], sizes[i], &p[i]) : FD_ENULL;
+        nodes += st == FD_OK ? (size_t)p[i].nodes : 0;
+    }
+    if (st == FD_OK)
+        st = check_all(e, tag, p, count, bad);
+    node_ref *ref = st == FD_OK ? fd__alloc_array(&e->alloc, nodes ? nodes : 1, sizeof *ref) : NULL;
+    if (st == FD_OK && !ref)
+        st = FD_ENOMEM;
+    if (st == FD_OK) {
+        const fd_accum_shape shape = {e->rows, e->quantities, e->bins, e->barriers};
+        const size_t node_bytes = 24 + fd__accum_bytes(&shape);
+        size_t k = 0;
+        for (size_t i = 0; i < count; ++i)
+            for (uint64_t m = 0; m < p[i].nodes; ++m, ++k) {
+                const unsigned char *at = p[i].node + m * node_bytes;
+                uint64_t level, index;
+                memcpy(&level, at, 8);
+                memcpy(&index, at + 8, 8);
+                ref[k] = (node_ref){level < 64 ? index << level : UINT64_MAX, (unsigned)level,
+                                    index, i, at};
+                if (level >= 64)
+                    st = FD_EFORMAT, *bad = i;
+            }
+        if (st == FD_OK)
+            qsort(ref, nodes, sizeof *ref, by_start);
+        /* The nodes must tile the blocks [0, blocks) exactly. */
+        const uint64_t blocks = fd__ensemble_blocks(e);
+        uint64_t next = 0;
+        for (size_t r = 0; r < nodes && st == FD_OK; ++r) {
+            const uint64_t end = (ref[r].index + 1) << ref[r].level;
+            *bad = ref[r].part;
+            if (ref[r].start < next || end > blocks)
+                st = FD_EMISMATCH; /* a block twice, or beyond the run */
+            else if (ref[r].start > next)
+                st = FD_EMISMATCH, *bad = count; /* blocks missing */
+            next = end;
+        }
+        if (st == FD_OK && next != blocks)
+            st = FD_EMISMATCH, *bad = count;
+    }
+    /* The ranges of the run, then its results. */
+    if (st == FD_OK) {
+        memcpy(e->lo, p[0].lo, e->quantities * 8);
+        memcpy(e->hi, p[0].hi, e->quantities * 8);
+        st = fd__ensemble_alloc_results(e);
+    }
+    if (st == FD_OK)
+        st = fd__ensemble_tree_new(e);
+    if (st == FD_OK) {
+        const fd_accum_shape *shape = &e->tree->shape;
+        void *mem = fd__alloc_array(&e->alloc, 1, fd__accum_bytes(shape));
+        st = mem ? FD_OK : FD_ENOMEM;
+        fd_accum acc;
+        if (mem)
+            fd__accum_attach(&acc, shape, mem);
+        for (size_t r = 0; r < nodes && st == FD_OK; ++r) {
+            memcpy(&acc.samples, ref[r].at + 16, 8);
+            memcpy(acc.row, ref[r].at + 24, fd__accum_bytes(shape));
+            st = fd__accum_tree_push(e->tree, ref[r].level, ref[r].index, &acc);
+        }
+        fd__free(&e->alloc, mem);
+    }
+    if (st == FD_OK) {
+        for (size_t i = 0; i < count; ++i) {
+            const size_t n = (size_t)(p[i].s1 - p[i].s0);
+            for (size_t j = 0; j < e->barriers; ++j) {
+                memcpy(e->peaks + j * e->samples + p[i].s0, p[i].values + 2 * j * n, n * 8);
+                memcpy(e->rates + j * e->samples + p[i].s0, p[i].values + (2 * j + 1) * n, n * 8);
+            }
+        }
+        st = fd__ensemble_finish(e);
+    }
+    fd__free(&e->alloc, ref);
+    fd__free(&e->alloc, p);
+    if (st != FD_OK) {
+        fd__ensemble_release_results(e);
+        return st;
+    }
+    e->have_results = 1;
+    return FD_OK;
+}
