@@ -192,3 +192,7 @@ if valgrind.found() and get_option('b_sanitize') == 'none' and cc.get_id() == 'g
     args: [files('cli/test-valgrind.sh'), fracdamp_exe, valgrind.full_path()],
     suite: 'cli', protocol: 'tap', timeout: 600)
 endif
+
+test('cli_shards', sh,
+  args: [files('cli/test-shards.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)

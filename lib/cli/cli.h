@@ -142,6 +142,7 @@ void cli_run_help(FILE *to);
 /* Subcommands. */
 int cli_sample(int argc, char **argv);
 int cli_ensemble(int argc, char **argv);
+int cli_merge(int argc, char **argv);
 int cli_bench(int argc, char **argv);
 int cli_moments(int argc, char **argv);
 

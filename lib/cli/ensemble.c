@@ -29,6 +29,9 @@ typedef struct ensemble_opts {
     int one_sided;
     const char *passage, *peaks, *crossings, *peak_window;
     size_t levels;
+    /* --shard I/N --partial FILE: one shard's partial instead of the files. */
+    const char *shard, *partial;
+    size_t shard_index, shard_count;
 } ensemble_opts;
 
 /* A progress bar on stderr, redrawn only when the shown percentage changes. */
@@ -85,6 +88,10 @@ static void ensemble_help(FILE *to)
                 "  --crossings  CSV 'quantity,barrier,rate,stderr,rice_rate': up-crossings\n"
                 "             of B per unit time over the window, and Rice's rate from the\n"
                 "             window variances\n"
+                "  --shard    I/N, 1 <= I <= N: run only shard I of N (the samples' blocks of\n"
+                "             64 split in N), for job arrays; needs --partial\n"
+                "  --partial  FILE: write the shard's partial results there (no CSV files);\n"
+                "             'fracdamp merge' turns a complete set into the files of one run\n"
                 "  (--out names the moments CSV file.)\n",
             MAX_LEVELS);
     cli_run_help(to);
@@ -115,7 +122,8 @@ static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *e
 }
 
 /* Parse and check the options; exit code. */
-static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo)
+static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo,
+                            int merging)
 {
     cli_run_defaults(run);
     memset(eo, 0, sizeof *eo);
@@ -138,11 +146,36 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         CLI_OPTION("peak-window", CLI_TEXT, &eo->peak_window, NULL),
         CLI_OPTION("levels", CLI_COUNT, &eo->levels, NULL),
         CLI_OPTION("crossings", CLI_TEXT, &eo->crossings, NULL),
+        CLI_OPTION("shard", CLI_TEXT, &eo->shard, NULL),
+        CLI_OPTION("partial", CLI_TEXT, &eo->partial, NULL),
     };
     const int rc =
         cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], ensemble_help);
     if (rc != CLI_EXIT_OK)
         return rc;
+    if (eo->shard && !eo->partial)
+        return cli_usage_error(CMD, "shard", "needs --partial FILE");
+    if (eo->partial && !eo->shard)
+        return cli_usage_error(CMD, "partial", "needs --shard I/N");
+    if (eo->shard) {
+        unsigned long long i = 0, n = 0;
+        char tail = 0;
+        if (sscanf(eo->shard, "%llu/%llu%c", &i, &n, &tail) != 2 || i < 1 || i > n ||
+            n > 1000000)
+            return cli_usage_error(CMD, "shard", "must be I/N with 1 <= I <= N <= 1000000, got "
+                                                 "'%s'",
+                                   eo->shard);
+        eo->shard_index = (size_t)(i - 1);
+        eo->shard_count = (size_t)n;
+        const char *csv[6] = {eo->pdf, eo->stats, eo->passage, eo->peaks, eo->crossings,
+                              run->out};
+        static const char *const names[6] = {"pdf", "stats", "passage", "peaks", "crossings",
+                                             "out"};
+        for (int k = 0; k < 6; ++k)
+            if (csv[k])
+                return cli_usage_error(CMD, names[k], "is written by 'fracdamp merge', not by "
+                                                      "a --shard run");
+    }
     if (eo->samples < 1 || (double)eo->samples > 9007199254740992.0)
         return cli_usage_error(CMD, "samples", "must be in 1 .. 2^53 = 9007199254740992");
     if (eo->threads_given && (eo->threads < 1 || eo->threads > MAX_THREADS))
@@ -161,7 +194,7 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
             return cli_usage_error(CMD, file_option[k], "needs at least one --barrier");
         any_file |= files[k] != NULL;
     }
-    if (eo->barrier.n > 0 && !any_file)
+    if (eo->barrier.n > 0 && !any_file && !eo->partial && !merging)
         return cli_usage_error(CMD, "barrier", "needs an output: --passage, --peaks or "
                                                "--crossings");
     if (eo->one_sided && eo->barrier.n == 0)
@@ -174,13 +207,85 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
     return CLI_EXIT_OK;
 }
 
-int cli_ensemble(int argc, char **argv)
+/* ---- Shards: the tag that identifies a run, and the partial file ---- */
+
+#define TAG_HEAD "fracdamp-ensemble 1\n"
+
+/* Options that name outputs or split the work: not part of what a run
+ * computes, so not in its tag. */
+static int outside_tag(const char *arg)
+{
+    static const char *const names[] = {"shard", "partial", "threads", "out",      "pdf",
+                                        "stats", "passage", "peaks",   "crossings"};
+    const char *name = arg + 2;
+    const size_t len = strcspn(name, "=");
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
+        if (strlen(names[k]) == len && strncmp(names[k], name, len) == 0)
+            return 1;
+    return 0;
+}
+
+/* "fracdamp-ensemble 1" and the run's other options, one word per line
+ * (a word without "--" is the value of the option before it: cli_parse
+ * takes it so). NULL without memory. */
+static char *make_tag(int argc, char **argv)
+{
+    size_t len = strlen(TAG_HEAD) + 1;
+    for (int i = 2; i < argc; ++i)
+        len += strlen(argv[i]) + 1;
+    char *tag = malloc(len);
+    if (!tag)
+        return NULL;
+    strcpy(tag, TAG_HEAD);
+    for (int i = 2; i < argc; ++i) {
+        if (strncmp(argv[i], "--", 2) == 0 && outside_tag(argv[i])) {
+            if (!strchr(argv[i], '=') && i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
+                ++i;
+            continue;
+        }
+        strcat(tag, argv[i]);
+        strcat(tag, "\n");
+    }
+    return tag;
+}
+
+static int write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
+{
+    size_t size = 0;
+    if (fd_ensemble_partial_size(ens, strlen(tag), &size) != FD_OK)
+        return -1;
+    void *buf = malloc(size);
+    int rc = buf && fd_ensemble_partial_write(ens, tag, buf, size) == FD_OK &&
+                     fwrite(buf, 1, size, fp) == size
+                 ? 0
+                 : -1;
+    free(buf);
+    return rc;
+}
+
+/* The partials `fracdamp merge` read: their bytes and names. */
+typedef struct merge_input {
+    size_t count;
+    const void *const *parts;
+    const size_t *sizes;
+    char *const *names;
+    const char *tag;
+} merge_input;
+
+/* fracdamp ensemble, or with `mi` the merge of its partials: the same
+ * model, ensemble and files, from the partials instead of a run. */
+static int ensemble_main(int argc, char **argv, const merge_input *mi)
 {
     cli_run run;
     ensemble_opts eo;
-    int rc = ensemble_options(argc, argv, &run, &eo);
+    int rc = ensemble_options(argc, argv, &run, &eo, mi != NULL);
     if (rc != CLI_EXIT_OK)
         return rc < 0 ? CLI_EXIT_OK : rc;
+    char *tag = eo.partial ? make_tag(argc, argv) : NULL;
+    if (eo.partial && !tag) {
+        cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
+        return CLI_EXIT_RUNTIME;
+    }
 
     fd_duffing *model = NULL;
     fd_system *sys = NULL;
@@ -197,6 +302,8 @@ int cli_ensemble(int argc, char **argv)
                          : fd_ensemble_create_system(&ens, sys, load, run.dt, run.t_end, NULL);
     if (st == FD_OK)
         st = configure(&run, &eo, ens);
+    if (st == FD_OK && eo.partial)
+        st = fd_ensemble_set_shard(ens, eo.shard_index, eo.shard_count);
     cli_barrier barriers[CLI_LIST_MAX];
     if (st == FD_OK && eo.barrier.n > 0) {
         rc = cli_parse_barriers(CMD, &eo.barrier, &desc, sys != NULL, barriers);
@@ -210,7 +317,7 @@ int cli_ensemble(int argc, char **argv)
             st = fd_ensemble_set_peak_window(ens, strcmp(eo.peak_window, "run") == 0);
     }
     progress_bar bar = {-1};
-    if (st == FD_OK && isatty(STDERR_FILENO))
+    if (st == FD_OK && !mi && isatty(STDERR_FILENO))
         st = fd_ensemble_set_progress(ens, show_progress, &bar);
     if (st != FD_OK) {
         cli_error(CMD, "%s", fd_status_string(st));
@@ -220,6 +327,23 @@ int cli_ensemble(int argc, char **argv)
 
     /* Every output is opened before the run: a bad name fails at once. */
     FILE *out = NULL, *pdf = NULL, *stats = NULL, *passage = NULL, *peaks = NULL, *cross = NULL;
+    if (eo.partial) {
+        FILE *part = NULL;
+        rc = cli_outputs_add(&outputs, "partial", eo.partial, &part);
+        if (rc != CLI_EXIT_OK)
+            goto done;
+        st = fd_ensemble_run(ens);
+        if (st == FD_OK && write_partial(ens, tag, part) != 0) {
+            cli_error(CMD, "--partial: writing the output failed: %s", strerror(errno));
+            rc = CLI_EXIT_RUNTIME;
+            goto done;
+        }
+        if (st == FD_OK) {
+            rc = cli_outputs_commit(&outputs);
+            goto done;
+        }
+        goto failed_run;
+    }
     rc = cli_outputs_add(&outputs, "out", run.out, &out);
     if (rc == CLI_EXIT_OK && eo.pdf)
         rc = cli_outputs_add(&outputs, "pdf", eo.pdf, &pdf);
@@ -233,7 +357,26 @@ int cli_ensemble(int argc, char **argv)
         rc = cli_outputs_add(&outputs, "crossings", eo.crossings, &cross);
     if (rc != CLI_EXIT_OK)
         goto done;
-    st = fd_ensemble_run(ens);
+    if (mi) {
+        size_t bad = 0;
+        st = fd_ensemble_merge_partials(ens, mi->tag, mi->parts, mi->sizes, mi->count, &bad);
+        if (st == FD_EFORMAT || st == FD_EMISMATCH) {
+            if (st == FD_EFORMAT)
+                cli_error("merge", "%s: not a fracdamp partial, or damaged (format, size or "
+                                   "checksum)",
+                          mi->names[bad]);
+            else if (bad < mi->count)
+                cli_error("merge", "%s: from another run, or it repeats blocks of another "
+                                   "partial",
+                          mi->names[bad]);
+            else
+                cli_error("merge", "blocks missing: a shard's partial is not among the inputs");
+            rc = CLI_EXIT_USAGE;
+            goto done;
+        }
+    } else {
+        st = fd_ensemble_run(ens);
+    }
     if (st == FD_OK) {
         const double t_stat = isnan(eo.t_stat) ? 0.5 * run.t_end : eo.t_stat;
         const char *failed = NULL;
@@ -263,7 +406,10 @@ int cli_ensemble(int argc, char **argv)
         } else {
             rc = cli_outputs_commit(&outputs);
         }
-    } else if (st == FD_EDIVERGED) {
+        goto done;
+    }
+failed_run:
+    if (st == FD_EDIVERGED) {
         size_t failed = 0;
         fd_ensemble_failed_sample(ens, &failed);
         cli_error(CMD, "sample %zu diverged (|x| or |v| above --bound %g, or not finite)", failed,
@@ -276,11 +422,156 @@ int cli_ensemble(int argc, char **argv)
         rc = CLI_EXIT_RUNTIME;
     }
 done:
+    free(tag);
     cli_outputs_discard(&outputs);
     fd_ensemble_free(&ens);
     fd_forcing_free(&load);
     fd_duffing_free(&model);
     fd_system_free(&sys);
     cli_model_free(&desc);
+    return rc;
+}
+
+int cli_ensemble(int argc, char **argv)
+{
+    return ensemble_main(argc, argv, NULL);
+}
+
+/* ---- fracdamp merge ---- */
+
+static void merge_help(FILE *to)
+{
+    fprintf(to, "usage: fracdamp merge [outputs] PARTIAL...\n"
+                "Combine the partials of 'fracdamp ensemble --shard I/N --partial FILE' - one\n"
+                "per shard, in any order - into the files that one run of the same\n"
+                "ensemble writes, byte for byte. The run's options travel in the partials.\n"
+                "Outputs (as for fracdamp ensemble):\n"
+                "  --out F  --pdf F  --stats F  --passage F  --peaks F  --crossings F\n"
+                "Exit status: 0 success, 1 run-time failure, 2 invalid option, or a partial\n"
+                "that is missing, repeated, damaged or from another run (named).\n");
+}
+
+/* The whole file; NULL (errno set) if it cannot be read. */
+static void *read_file(const char *path, size_t *size)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    size_t cap = 1 << 16, len = 0;
+    unsigned char *buf = malloc(cap);
+    while (buf) {
+        len += fread(buf + len, 1, cap - len, fp);
+        if (len < cap)
+            break;
+        unsigned char *more = cap < ((size_t)1 << 40) ? realloc(buf, 2 * cap) : NULL;
+        if (!more) {
+            free(buf);
+            buf = NULL;
+            errno = ENOMEM;
+            break;
+        }
+        buf = more;
+        cap *= 2;
+    }
+    const int err = ferror(fp);
+    fclose(fp);
+    if (buf && err) {
+        free(buf);
+        errno = EIO;
+        return NULL;
+    }
+    *size = len;
+    return buf;
+}
+
+int cli_merge(int argc, char **argv)
+{
+    static const char *const outputs[] = {"out", "pdf", "stats", "passage", "peaks",
+                                          "crossings"};
+    const size_t nout = sizeof outputs / sizeof outputs[0];
+    for (int i = 2; i < argc; ++i)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            merge_help(stdout);
+            return CLI_EXIT_OK;
+        }
+    /* Output options (with their values) and the partials' names. */
+    char **opt = calloc((size_t)argc + 1, sizeof *opt), **files = calloc((size_t)argc + 1, sizeof *files);
+    void **parts = calloc((size_t)argc + 1, sizeof *parts);
+    size_t *sizes = calloc((size_t)argc + 1, sizeof *sizes);
+    size_t nopt = 0, nfiles = 0;
+    int rc = opt && files && parts && sizes ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    for (int i = 2; i < argc && rc == CLI_EXIT_OK; ++i) {
+        if (strncmp(argv[i], "--", 2) != 0) {
+            files[nfiles++] = argv[i];
+            continue;
+        }
+        const size_t len = strcspn(argv[i] + 2, "=");
+        size_t k = 0;
+        while (k < nout && !(strlen(outputs[k]) == len && !strncmp(outputs[k], argv[i] + 2, len)))
+            ++k;
+        if (k == nout) {
+            cli_error("merge", "unknown option '%s' (see fracdamp merge --help)", argv[i]);
+            rc = CLI_EXIT_USAGE;
+        } else {
+            opt[nopt++] = argv[i];
+            if (!strchr(argv[i], '=')) {
+                if (i + 1 >= argc) {
+                    rc = cli_usage_error("merge", outputs[k], "needs a value");
+                    break;
+                }
+                opt[nopt++] = argv[++i];
+            }
+        }
+    }
+    if (rc == CLI_EXIT_OK && nfiles == 0)
+        rc = cli_usage_error("merge", "", "needs the partial files to merge") ;
+    for (size_t f = 0; f < nfiles && rc == CLI_EXIT_OK; ++f) {
+        parts[f] = read_file(files[f], &sizes[f]);
+        if (!parts[f]) {
+            cli_error("merge", "%s: cannot read it: %s", files[f], strerror(errno));
+            rc = CLI_EXIT_USAGE;
+        }
+    }
+    /* The run's options, from the first partial's tag. */
+    const char *tag = NULL;
+    size_t tag_len = 0;
+    char *tag_text = NULL, **args = NULL;
+    if (rc == CLI_EXIT_OK) {
+        if (fd_ensemble_partial_tag(parts[0], sizes[0], &tag, &tag_len) != FD_OK ||
+            tag_len < strlen(TAG_HEAD) || strncmp(tag, TAG_HEAD, strlen(TAG_HEAD)) != 0) {
+            cli_error("merge", "%s: not a fracdamp ensemble partial, or damaged", files[0]);
+            rc = CLI_EXIT_USAGE;
+        }
+    }
+    if (rc == CLI_EXIT_OK) {
+        tag_text = malloc(tag_len + 1);
+        args = calloc(tag_len + nopt + 3, sizeof *args);
+        rc = tag_text && args ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    }
+    if (rc == CLI_EXIT_OK) {
+        memcpy(tag_text, tag, tag_len);
+        tag_text[tag_len] = '\0';
+        int n = 0;
+        args[n++] = argv[0];
+        args[n++] = (char *)"ensemble";
+        char *copy = strdup(tag_text + strlen(TAG_HEAD));
+        for (char *w = copy ? strtok(copy, "\n") : NULL; w; w = strtok(NULL, "\n"))
+            args[n++] = w;
+        for (size_t k = 0; k < nopt; ++k)
+            args[n++] = opt[k];
+        const merge_input mi = {nfiles, (const void *const *)parts, sizes, files, tag_text};
+        rc = copy ? ensemble_main(n, args, &mi) : CLI_EXIT_RUNTIME;
+        free(copy);
+    }
+    if (rc == CLI_EXIT_RUNTIME && (!opt || !tag_text))
+        cli_error("merge", "%s", fd_status_string(FD_ENOMEM));
+    for (size_t f = 0; f < nfiles; ++f)
+        free(parts[f]);
+    free(args);
+    free(tag_text);
+    free(parts);
+    free(sizes);
+    free(files);
+    free(opt);
     return rc;
 }

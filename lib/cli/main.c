@@ -13,6 +13,7 @@ static void usage(FILE *to)
                 "Commands:\n"
                 "  sample    integrate one response and write it as CSV\n"
                 "  ensemble  Monte Carlo statistics over many random-load samples\n"
+                "  merge     the files of one ensemble from its shards' partials\n"
                 "  moments   exact (linear) or linearised stationary variances, no sampling\n"
                 "  bench     time the methods, the noise and ensembles on this machine\n"
                 "Run 'fracdamp COMMAND --help' for its options; 'fracdamp --version'.\n");
@@ -55,7 +56,7 @@ static int dispatch(int argc, char **argv)
     static const struct {
         const char *name;
         int (*run)(int, char **);
-    } commands[] = {{"sample", cli_sample}, {"ensemble", cli_ensemble}, {"bench", cli_bench},
+    } commands[] = {{"sample", cli_sample}, {"ensemble", cli_ensemble}, {"merge", cli_merge}, {"bench", cli_bench},
                     {"moments", cli_moments}};
     for (size_t k = 0; k < sizeof commands / sizeof commands[0]; ++k)
         if (strcmp(cmd, commands[k].name) == 0) {
