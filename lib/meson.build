@@ -73,7 +73,7 @@ fd_cli_sources = files(
 )
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,
-  files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/main.c', 'cli/moments.c',
+  files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/checkpoint.c', 'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/main.c', 'cli/moments.c',
         'cli/reliability_csv.c', 'cli/sample.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),

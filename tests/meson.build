@@ -196,3 +196,7 @@ endif
 test('cli_shards', sh,
   args: [files('cli/test-shards.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
+
+test('cli_checkpoint', sh,
+  args: [files('cli/test-checkpoint.sh'), fracdamp_exe],
+  suite: 'cli', protocol: 'tap', timeout: 300)

@@ -8,11 +8,17 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <signal.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "checkpoint.h"
 #include "cli.h"
 #include "ensemble_csv.h"
 #include "model.h"
 #include "output.h"
 #include "reliability_csv.h"
+#include "signals.h"
 
 #define CMD "ensemble"
 #define MAX_THREADS 4096
@@ -32,16 +38,26 @@ typedef struct ensemble_opts {
     /* --shard I/N --partial FILE: one shard's partial instead of the files. */
     const char *shard, *partial;
     size_t shard_index, shard_count;
+    /* --checkpoint FILE [--checkpoint-every S] [--resume]. */
+    const char *checkpoint;
+    double checkpoint_every;
+    int resume;
 } ensemble_opts;
 
 /* A progress bar on stderr, redrawn only when the shown percentage changes. */
 typedef struct progress_bar {
     int last_percent;
+    int draw; /* stderr is a terminal */
 } progress_bar;
 
+/* Also the checkpointed run's way to stop at a signal (cli_signals_defer). */
 static int show_progress(size_t done, size_t total, void *user)
 {
     progress_bar *bar = user;
+    if (cli_signals_pending())
+        return 1;
+    if (!bar->draw)
+        return 0;
     const int percent = (int)(100.0 * (double)done / (double)total);
     if (percent != bar->last_percent || done == total) {
         bar->last_percent = percent;
@@ -92,6 +108,12 @@ static void ensemble_help(FILE *to)
                 "             64 split in N), for job arrays; needs --partial\n"
                 "  --partial  FILE: write the shard's partial results there (no CSV files);\n"
                 "             'fracdamp merge' turns a complete set into the files of one run\n"
+                "  --checkpoint  FILE: run the samples' blocks in chunks and keep the done\n"
+                "             ones there (replaced atomically); removed after success\n"
+                "  --checkpoint-every  S: seconds between checkpoints, >= 0 (default 0:\n"
+                "             after every chunk); SIGINT/SIGTERM/SIGHUP write one and exit\n"
+                "  --resume   continue from --checkpoint FILE if it exists (the same\n"
+                "             options; the files are those of an uninterrupted run)\n"
                 "  (--out names the moments CSV file.)\n",
             MAX_LEVELS);
     cli_run_help(to);
@@ -148,11 +170,27 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         CLI_OPTION("crossings", CLI_TEXT, &eo->crossings, NULL),
         CLI_OPTION("shard", CLI_TEXT, &eo->shard, NULL),
         CLI_OPTION("partial", CLI_TEXT, &eo->partial, NULL),
+        CLI_OPTION("checkpoint", CLI_TEXT, &eo->checkpoint, NULL),
+        CLI_OPTION("checkpoint-every", CLI_DOUBLE, &eo->checkpoint_every, NULL),
+        CLI_OPTION("resume", CLI_FLAG, &eo->resume, NULL),
     };
     const int rc =
         cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], ensemble_help);
     if (rc != CLI_EXIT_OK)
         return rc;
+    if (eo->resume && !eo->checkpoint)
+        return cli_usage_error(CMD, "resume", "needs --checkpoint FILE");
+    if (!(eo->checkpoint_every >= 0.0) || !isfinite(eo->checkpoint_every))
+        return cli_usage_error(CMD, "checkpoint-every", "must be a number of seconds >= 0");
+    if (eo->checkpoint_every > 0.0 && !eo->checkpoint)
+        return cli_usage_error(CMD, "checkpoint-every", "needs --checkpoint FILE");
+    if (eo->checkpoint && eo->shard)
+        return cli_usage_error(CMD, "checkpoint", "not with --shard (a shard is one chunk)");
+    struct stat cst;
+    if (eo->checkpoint && (eo->checkpoint[0] == '\0' ||
+                           (lstat(eo->checkpoint, &cst) == 0 && !S_ISREG(cst.st_mode))))
+        return cli_usage_error(CMD, "checkpoint", "'%s' is not a regular file",
+                               eo->checkpoint);
     if (eo->shard && !eo->partial)
         return cli_usage_error(CMD, "shard", "needs --partial FILE");
     if (eo->partial && !eo->shard)
@@ -215,8 +253,9 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
  * computes, so not in its tag. */
 static int outside_tag(const char *arg)
 {
-    static const char *const names[] = {"shard", "partial", "threads", "out",      "pdf",
-                                        "stats", "passage", "peaks",   "crossings"};
+    static const char *const names[] = {
+        "shard",     "partial", "threads", "out",        "pdf",              "stats",
+        "passage",   "peaks",   "crossings", "checkpoint", "checkpoint-every", "resume"};
     const char *name = arg + 2;
     const size_t len = strcspn(name, "=");
     for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
@@ -263,6 +302,75 @@ static int write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
     return rc;
 }
 
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* --checkpoint: the blocks in chunks (shards of the run), the completed
+ * ones saved as they come, resumed from the file with --resume; then the
+ * chunks merged into ens, with *st the status of that (or of the failed
+ * chunk). CLI_EXIT_OK to go on to the files; otherwise the exit code
+ * after one line (a signal: 128 + it, with a final checkpoint). */
+static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag,
+                      cli_chunks *ch, fd_status *st)
+{
+    cli_signals_defer();
+    const size_t blocks = (eo->samples + 63) / 64;
+    int rc = cli_chunks_init(ch, blocks < 32 ? blocks : 32);
+    if (rc == CLI_EXIT_OK && eo->resume)
+        rc = cli_checkpoint_load(CMD, eo->checkpoint, tag, ch);
+    if (rc != CLI_EXIT_OK) {
+        if (rc == CLI_EXIT_RUNTIME && ch->count == 0)
+            cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
+        return rc;
+    }
+    double last = seconds_now();
+    size_t unsaved = 0;
+    *st = FD_OK;
+    for (size_t j = 0; j < ch->count && *st == FD_OK && !cli_signals_pending(); ++j) {
+        if (ch->part[j])
+            continue;
+        *st = fd_ensemble_set_shard(ens, j, ch->count);
+        if (*st == FD_OK)
+            *st = fd_ensemble_run(ens);
+        if (*st != FD_OK)
+            break;
+        *st = fd_ensemble_partial_size(ens, strlen(tag), &ch->size[j]);
+        ch->part[j] = *st == FD_OK ? malloc(ch->size[j]) : NULL;
+        if (*st == FD_OK && !ch->part[j])
+            *st = FD_ENOMEM;
+        if (*st == FD_OK)
+            *st = fd_ensemble_partial_write(ens, tag, ch->part[j], ch->size[j]);
+        ++unsaved;
+        if (*st == FD_OK && (eo->checkpoint_every == 0.0 ||
+                             seconds_now() - last >= eo->checkpoint_every)) {
+            rc = cli_checkpoint_save(CMD, eo->checkpoint, ch);
+            if (rc != CLI_EXIT_OK)
+                return rc;
+            last = seconds_now();
+            unsaved = 0;
+        }
+    }
+    const int sig = cli_signals_pending();
+    if (sig) {
+        /* Always a final one, even with no chunk done: the file says so. */
+        (void)unsaved;
+        cli_checkpoint_save(CMD, eo->checkpoint, ch);
+        cli_error(CMD, "interrupted by %s; '%s' holds %zu of %zu chunks (--resume continues); "
+                       "no output file written",
+                  sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP",
+                  eo->checkpoint, cli_chunks_done(ch), ch->count);
+        return 128 + sig;
+    }
+    if (*st == FD_OK)
+        *st = fd_ensemble_merge_partials(ens, tag, (const void *const *)ch->part, ch->size,
+                                         ch->count, NULL);
+    return CLI_EXIT_OK;
+}
+
 /* The partials `fracdamp merge` read: their bytes and names. */
 typedef struct merge_input {
     size_t count;
@@ -281,8 +389,9 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
     int rc = ensemble_options(argc, argv, &run, &eo, mi != NULL);
     if (rc != CLI_EXIT_OK)
         return rc < 0 ? CLI_EXIT_OK : rc;
-    char *tag = eo.partial ? make_tag(argc, argv) : NULL;
-    if (eo.partial && !tag) {
+    cli_chunks chunks = {0, NULL, NULL}; /* --checkpoint */
+    char *tag = eo.partial || eo.checkpoint ? make_tag(argc, argv) : NULL;
+    if ((eo.partial || eo.checkpoint) && !tag) {
         cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
         return CLI_EXIT_RUNTIME;
     }
@@ -316,8 +425,9 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
         if (st == FD_OK)
             st = fd_ensemble_set_peak_window(ens, strcmp(eo.peak_window, "run") == 0);
     }
-    progress_bar bar = {-1};
-    if (st == FD_OK && !mi && isatty(STDERR_FILENO))
+    progress_bar bar = {-1, 0};
+    bar.draw = isatty(STDERR_FILENO);
+    if (st == FD_OK && !mi && (bar.draw || eo.checkpoint))
         st = fd_ensemble_set_progress(ens, show_progress, &bar);
     if (st != FD_OK) {
         cli_error(CMD, "%s", fd_status_string(st));
@@ -325,6 +435,13 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
         goto done;
     }
 
+    /* A checkpointed run first (its outputs then: a SIGKILL during the
+     * long part leaves no temporary output behind). */
+    if (eo.checkpoint) {
+        rc = run_chunks(&eo, ens, tag, &chunks, &st);
+        if (rc != CLI_EXIT_OK)
+            goto done;
+    }
     /* Every output is opened before the run: a bad name fails at once. */
     FILE *out = NULL, *pdf = NULL, *stats = NULL, *passage = NULL, *peaks = NULL, *cross = NULL;
     if (eo.partial) {
@@ -357,7 +474,9 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
         rc = cli_outputs_add(&outputs, "crossings", eo.crossings, &cross);
     if (rc != CLI_EXIT_OK)
         goto done;
-    if (mi) {
+    if (eo.checkpoint) {
+        /* already run, above */
+    } else if (mi) {
         size_t bad = 0;
         st = fd_ensemble_merge_partials(ens, mi->tag, mi->parts, mi->sizes, mi->count, &bad);
         if (st == FD_EFORMAT || st == FD_EMISMATCH) {
@@ -405,6 +524,8 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
             rc = CLI_EXIT_RUNTIME;
         } else {
             rc = cli_outputs_commit(&outputs);
+            if (rc == CLI_EXIT_OK && eo.checkpoint)
+                unlink(eo.checkpoint); /* done: nothing to resume */
         }
         goto done;
     }
@@ -422,6 +543,7 @@ failed_run:
         rc = CLI_EXIT_RUNTIME;
     }
 done:
+    cli_chunks_free(&chunks);
     free(tag);
     cli_outputs_discard(&outputs);
     fd_ensemble_free(&ens);

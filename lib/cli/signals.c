@@ -18,6 +18,8 @@ typedef struct tracked {
 
 static tracked g_tracked[CLI_MAX_TRACKED];
 static const char *g_cmd = "";
+/* cli_signals_defer: the first signal waits here for the program. */
+static volatile sig_atomic_t g_defer, g_pending;
 
 static const int HANDLED[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
 #define NHANDLED (sizeof HANDLED / sizeof HANDLED[0])
@@ -40,6 +42,11 @@ static const char *signal_name(int sig)
 
 static void on_signal(int sig)
 {
+    if (g_defer && sig != SIGPIPE) {
+        if (!g_pending)
+            g_pending = sig;
+        return;
+    }
     for (size_t k = 0; k < CLI_MAX_TRACKED; ++k)
         if (g_tracked[k].used)
             unlinkat(g_tracked[k].dirfd, g_tracked[k].name, 0);
@@ -102,3 +109,7 @@ void cli_signals_hold(sigset_t *saved)
 }
 
 void cli_signals_release(const sigset_t *saved) { pthread_sigmask(SIG_SETMASK, saved, NULL); }
+
+void cli_signals_defer(void) { g_defer = 1; }
+
+int cli_signals_pending(void) { return g_pending; }

@@ -33,4 +33,10 @@ void cli_signals_untrack(int slot);
 void cli_signals_hold(sigset_t *saved);
 void cli_signals_release(const sigset_t *saved);
 
+/* From now on SIGINT, SIGTERM and SIGHUP only record the first of them
+ * (cli_signals_pending: its number, or 0) for the program to finish its
+ * work - a checkpoint - and exit with 128 + it. SIGPIPE is unchanged. */
+void cli_signals_defer(void);
+int cli_signals_pending(void);
+
 #endif /* FRACDAMP_CLI_SIGNALS_H */
