@@ -105,7 +105,11 @@ void fd__ensemble_release_results(fd_ensemble *e)
 /* A setter that changes what a run computes makes the last run's results
  * describe another configuration: they are dropped (the getters then return
  * FD_ESTATE) rather than handed out reshaped. */
-static void invalidate(fd_ensemble *e) { fd__ensemble_release_results(e); }
+static void invalidate(fd_ensemble *e)
+{
+    fd__ensemble_release_results(e);
+    e->ranges_ready = 0; /* the pilot's ranges too */
+}
 
 void fd_ensemble_free(fd_ensemble **ensemble)
 {

@@ -28,6 +28,8 @@ struct fd_ensemble {
     int fixed_range;
     double x_lo, x_hi, v_lo, v_hi;
     double *lo, *hi; /* per quantity: the histogram range of the run */
+    int ranges_ready; /* lo, hi hold this configuration's (the pilot's: kept
+                         across the shards and chunks of one handle) */
     fd_progress_fn progress;
     void *progress_user;
     /* Barriers (reliability.c): quantity index and level each. */

@@ -438,7 +438,7 @@ size_t fd__ensemble_rows(const fd_ensemble *e)
 
 /* The histogram ranges: fixed, or the pilot's window range widened by 25 %
  * on each side. */
-static fd_status set_ranges(fd_ensemble *e, size_t first_row)
+static fd_status compute_ranges(fd_ensemble *e, size_t first_row)
 {
     const size_t Q = e->quantities, n = e->n;
     if (e->fixed_range) {
@@ -467,6 +467,15 @@ static fd_status set_ranges(fd_ensemble *e, size_t first_row)
             e->hi[q] = pilot.max[q] + PILOT_MARGIN * w;
         }
     fd__free(&e->alloc, minmax);
+    return st;
+}
+
+static fd_status set_ranges(fd_ensemble *e, size_t first_row)
+{
+    if (e->ranges_ready)
+        return FD_OK;
+    const fd_status st = compute_ranges(e, first_row);
+    e->ranges_ready = st == FD_OK;
     return st;
 }
 
