@@ -71,12 +71,26 @@ fd_cli_sources = files(
   'cli/build.c', 'cli/csv.c', 'cli/lines.c', 'cli/model.c', 'cli/number.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
   'cli/signals.c', 'cli/spec.c',
 )
+fd_cli_command_sources = files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/checkpoint.c',
+  'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/moments.c', 'cli/reliability_csv.c', 'cli/sample.c')
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,
-  files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/checkpoint.c', 'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/main.c', 'cli/moments.c',
-        'cli/reliability_csv.c', 'cli/sample.c'),
+  fd_cli_command_sources, files('cli/main.c'),
   include_directories: fd_public_inc,
   link_with: libfracdamp.get_shared_lib(),
   dependencies: [m_dep, threads_dep],
   install: true,
 )
+
+# fracdamp-mpi: the same commands' code with an MPI main; the library gets
+# no MPI dependency.
+mpi_dep = dependency('mpi', language: 'c', required: get_option('mpi'))
+if mpi_dep.found()
+  fracdamp_mpi_exe = executable('fracdamp-mpi',
+    fd_cli_sources, fd_cli_command_sources, files('cli/mpi_main.c'),
+    include_directories: fd_public_inc,
+    link_with: libfracdamp.get_shared_lib(),
+    dependencies: [m_dep, threads_dep, mpi_dep],
+    install: true,
+  )
+endif

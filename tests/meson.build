@@ -200,3 +200,13 @@ test('cli_shards', sh,
 test('cli_checkpoint', sh,
   args: [files('cli/test-checkpoint.sh'), fracdamp_exe],
   suite: 'cli', protocol: 'tap', timeout: 300)
+
+# fracdamp-mpi against fracdamp, where Open MPI is there (not under the
+# sanitizers: Open MPI's own allocations would be reported).
+mpirun = find_program('mpirun', required: false)
+if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize') == 'none'
+  test('cli_mpi', sh,
+    args: [files('cli/test-mpi.sh'), fracdamp_exe, fracdamp_mpi_exe, mpirun.full_path(),
+           meson.project_source_root()],
+    suite: 'cli', protocol: 'tap', timeout: 600, is_parallel: false)
+endif

@@ -143,6 +143,23 @@ void cli_run_help(FILE *to);
 int cli_sample(int argc, char **argv);
 int cli_ensemble(int argc, char **argv);
 int cli_merge(int argc, char **argv);
+
+/* fracdamp ensemble with its chunks (shards of its 64-sample blocks)
+ * computed by `run` - fracdamp-mpi's ranks. run() sets up ch (count chunks
+ * of its choice, cli_chunks_init), computes this process's share with
+ * cli_ensemble_chunk(), and on the one process that writes (*writer = 1)
+ * gathers every chunk into ch; *st: FD_OK or the first failure (a
+ * diverged sample: fd_ensemble_failed_sample of ens). Returns an exit code. */
+struct cli_chunks;
+typedef struct cli_runner {
+    int (*run)(void *user, fd_ensemble *ens, const char *tag, size_t blocks,
+               struct cli_chunks *ch, fd_status *st, int *writer);
+    void *user;
+} cli_runner;
+int cli_ensemble_with(int argc, char **argv, const cli_runner *runner);
+/* Chunk `index` of `count` of ens into a new partial (free() it). */
+int cli_ensemble_chunk(fd_ensemble *ens, const char *tag, size_t index, size_t count,
+                       void **part, size_t *size, fd_status *st);
 int cli_bench(int argc, char **argv);
 int cli_moments(int argc, char **argv);
 

@@ -382,16 +382,22 @@ typedef struct merge_input {
 
 /* fracdamp ensemble, or with `mi` the merge of its partials: the same
  * model, ensemble and files, from the partials instead of a run. */
-static int ensemble_main(int argc, char **argv, const merge_input *mi)
+static int ensemble_main(int argc, char **argv, const merge_input *mi, const cli_runner *runner)
 {
     cli_run run;
     ensemble_opts eo;
     int rc = ensemble_options(argc, argv, &run, &eo, mi != NULL);
     if (rc != CLI_EXIT_OK)
         return rc < 0 ? CLI_EXIT_OK : rc;
+    if (runner && (eo.partial || eo.checkpoint)) {
+        rc = cli_usage_error(CMD, eo.partial ? "partial" : "checkpoint",
+                             "not with fracdamp-mpi (each rank's share is a shard already)");
+        return rc;
+    }
     cli_chunks chunks = {0, NULL, NULL}; /* --checkpoint */
-    char *tag = eo.partial || eo.checkpoint ? make_tag(argc, argv) : NULL;
-    if ((eo.partial || eo.checkpoint) && !tag) {
+    const int chunked = eo.partial || eo.checkpoint || runner;
+    char *tag = chunked ? make_tag(argc, argv) : NULL;
+    if (chunked && !tag) {
         cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
         return CLI_EXIT_RUNTIME;
     }
@@ -441,6 +447,17 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
         rc = run_chunks(&eo, ens, tag, &chunks, &st);
         if (rc != CLI_EXIT_OK)
             goto done;
+    } else if (runner) {
+        /* The chunks computed where the runner puts them, gathered here
+         * on the process that writes (the others are done). */
+        const size_t blocks = (eo.samples + 63) / 64;
+        int writer = 0;
+        rc = runner->run(runner->user, ens, tag, blocks, &chunks, &st, &writer);
+        if (rc != CLI_EXIT_OK || !writer)
+            goto done;
+        if (st == FD_OK)
+            st = fd_ensemble_merge_partials(ens, tag, (const void *const *)chunks.part,
+                                            chunks.size, chunks.count, NULL);
     }
     /* Every output is opened before the run: a bad name fails at once. */
     FILE *out = NULL, *pdf = NULL, *stats = NULL, *passage = NULL, *peaks = NULL, *cross = NULL;
@@ -474,7 +491,7 @@ static int ensemble_main(int argc, char **argv, const merge_input *mi)
         rc = cli_outputs_add(&outputs, "crossings", eo.crossings, &cross);
     if (rc != CLI_EXIT_OK)
         goto done;
-    if (eo.checkpoint) {
+    if (eo.checkpoint || runner) {
         /* already run, above */
     } else if (mi) {
         size_t bad = 0;
@@ -556,7 +573,28 @@ done:
 
 int cli_ensemble(int argc, char **argv)
 {
-    return ensemble_main(argc, argv, NULL);
+    return ensemble_main(argc, argv, NULL, NULL);
+}
+
+int cli_ensemble_with(int argc, char **argv, const cli_runner *runner)
+{
+    return ensemble_main(argc, argv, NULL, runner);
+}
+
+int cli_ensemble_chunk(fd_ensemble *ens, const char *tag, size_t index, size_t count,
+                       void **part, size_t *size, fd_status *st)
+{
+    *part = NULL;
+    *st = fd_ensemble_set_shard(ens, index, count);
+    if (*st == FD_OK)
+        *st = fd_ensemble_run(ens);
+    if (*st == FD_OK)
+        *st = fd_ensemble_partial_size(ens, strlen(tag), size);
+    if (*st == FD_OK) {
+        *part = malloc(*size);
+        *st = *part ? fd_ensemble_partial_write(ens, tag, *part, *size) : FD_ENOMEM;
+    }
+    return *st == FD_OK ? CLI_EXIT_OK : *st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_OK;
 }
 
 /* ---- fracdamp merge ---- */
@@ -682,7 +720,7 @@ int cli_merge(int argc, char **argv)
         for (size_t k = 0; k < nopt; ++k)
             args[n++] = opt[k];
         const merge_input mi = {nfiles, (const void *const *)parts, sizes, files, tag_text};
-        rc = copy ? ensemble_main(n, args, &mi) : CLI_EXIT_RUNTIME;
+        rc = copy ? ensemble_main(n, args, &mi, NULL) : CLI_EXIT_RUNTIME;
         free(copy);
     }
     if (rc == CLI_EXIT_RUNTIME && (!opt || !tag_text))
