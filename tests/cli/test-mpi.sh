@@ -62,5 +62,28 @@ rc=$?
 [ $rc -eq 2 ] && [ ! -e x.part ] && pass "--partial is fracdamp's, not fracdamp-mpi's: exit 2" ||
     fail "--partial is fracdamp's, not fracdamp-mpi's: exit 2" "exit $rc" "$(cat err)"
 
+# A rank killed (SIGKILL) in the middle: the job fails, nothing written.
+long="--preset paper1 --grid compact --samples 4000 --t-end 40 --dt 0.01 --every 10 --seed 424242"
+# shellcheck disable=SC2086
+timeout 300 "$mpirun" --allow-run-as-root --oversubscribe -np 2 "$mpi" ensemble $long --threads 1 \
+    --out killed.csv >mpi.out 2>err &
+job=$!
+victim=""
+waited=0
+while [ -z "$victim" ] && [ $waited -lt 200 ]; do
+    sleep 0.05
+    victim=$(pgrep -f "^$mpi ensemble .*--seed 424242" | tail -n 1)
+    waited=$((waited + 1))
+done
+sleep 0.3
+[ -n "$victim" ] && kill -9 "$victim"
+wait $job
+rc=$?
+if [ -n "$victim" ] && [ $rc -ne 0 ] && [ ! -e killed.csv ] && ! ls -A | grep -q '^\.fracdamp-'; then
+    pass "a rank killed with SIGKILL: the job exits $rc, no output, no temporary file"
+else
+    fail "a rank killed with SIGKILL: non-zero exit, no output" "victim '$victim', exit $rc" "$(ls -A)"
+fi
+
 echo "1..$n"
 [ $failed -eq 0 ]
