@@ -72,7 +72,7 @@ fd_cli_sources = files(
   'cli/signals.c', 'cli/spec.c',
 )
 fd_cli_command_sources = files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/checkpoint.c',
-  'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/moments.c', 'cli/reliability_csv.c', 'cli/sample.c')
+  'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/merge.c', 'cli/moments.c', 'cli/reliability_csv.c', 'cli/sample.c')
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,
   fd_cli_command_sources, files('cli/main.c'),

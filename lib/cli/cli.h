@@ -144,6 +144,20 @@ int cli_sample(int argc, char **argv);
 int cli_ensemble(int argc, char **argv);
 int cli_merge(int argc, char **argv);
 
+/* A shard's tag (fd_ensemble_partial_write) starts with this line; the
+ * run's options follow, one word per line. */
+#define CLI_TAG_HEAD "fracdamp-ensemble 1\n"
+/* The partials `fracdamp merge` read: their bytes, names and tag. */
+typedef struct cli_merge_input {
+    size_t count;
+    const void *const *parts;
+    const size_t *sizes;
+    char *const *names;
+    const char *tag;
+} cli_merge_input;
+/* fracdamp ensemble's options in argv, its files from mi's partials. */
+int cli_ensemble_merge(int argc, char **argv, const cli_merge_input *mi);
+
 /* fracdamp ensemble with its chunks (shards of its 64-sample blocks)
  * computed by `run` - fracdamp-mpi's ranks. run() sets up ch (count chunks
  * of its choice, cli_chunks_init), computes this process's share with

@@ -247,7 +247,6 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
 
 /* ---- Shards: the tag that identifies a run, and the partial file ---- */
 
-#define TAG_HEAD "fracdamp-ensemble 1\n"
 
 /* Options that name outputs or split the work: not part of what a run
  * computes, so not in its tag. */
@@ -269,13 +268,13 @@ static int outside_tag(const char *arg)
  * takes it so). NULL without memory. */
 static char *make_tag(int argc, char **argv)
 {
-    size_t len = strlen(TAG_HEAD) + 1;
+    size_t len = strlen(CLI_TAG_HEAD) + 1;
     for (int i = 2; i < argc; ++i)
         len += strlen(argv[i]) + 1;
     char *tag = malloc(len);
     if (!tag)
         return NULL;
-    strcpy(tag, TAG_HEAD);
+    strcpy(tag, CLI_TAG_HEAD);
     for (int i = 2; i < argc; ++i) {
         if (strncmp(argv[i], "--", 2) == 0 && outside_tag(argv[i])) {
             if (!strchr(argv[i], '=') && i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
@@ -371,18 +370,10 @@ static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag
     return CLI_EXIT_OK;
 }
 
-/* The partials `fracdamp merge` read: their bytes and names. */
-typedef struct merge_input {
-    size_t count;
-    const void *const *parts;
-    const size_t *sizes;
-    char *const *names;
-    const char *tag;
-} merge_input;
 
 /* fracdamp ensemble, or with `mi` the merge of its partials: the same
  * model, ensemble and files, from the partials instead of a run. */
-static int ensemble_main(int argc, char **argv, const merge_input *mi, const cli_runner *runner)
+static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const cli_runner *runner)
 {
     cli_run run;
     ensemble_opts eo;
@@ -597,141 +588,7 @@ int cli_ensemble_chunk(fd_ensemble *ens, const char *tag, size_t index, size_t c
     return *st == FD_OK ? CLI_EXIT_OK : *st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_OK;
 }
 
-/* ---- fracdamp merge ---- */
-
-static void merge_help(FILE *to)
+int cli_ensemble_merge(int argc, char **argv, const cli_merge_input *mi)
 {
-    fprintf(to, "usage: fracdamp merge [outputs] PARTIAL...\n"
-                "Combine the partials of 'fracdamp ensemble --shard I/N --partial FILE' - one\n"
-                "per shard, in any order - into the files that one run of the same\n"
-                "ensemble writes, byte for byte. The run's options travel in the partials.\n"
-                "Outputs (as for fracdamp ensemble):\n"
-                "  --out F  --pdf F  --stats F  --passage F  --peaks F  --crossings F\n"
-                "Exit status: 0 success, 1 run-time failure, 2 invalid option, or a partial\n"
-                "that is missing, repeated, damaged or from another run (named).\n");
-}
-
-/* The whole file; NULL (errno set) if it cannot be read. */
-static void *read_file(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    size_t cap = 1 << 16, len = 0;
-    unsigned char *buf = malloc(cap);
-    while (buf) {
-        len += fread(buf + len, 1, cap - len, fp);
-        if (len < cap)
-            break;
-        unsigned char *more = cap < ((size_t)1 << 40) ? realloc(buf, 2 * cap) : NULL;
-        if (!more) {
-            free(buf);
-            buf = NULL;
-            errno = ENOMEM;
-            break;
-        }
-        buf = more;
-        cap *= 2;
-    }
-    const int err = ferror(fp);
-    fclose(fp);
-    if (buf && err) {
-        free(buf);
-        errno = EIO;
-        return NULL;
-    }
-    *size = len;
-    return buf;
-}
-
-int cli_merge(int argc, char **argv)
-{
-    static const char *const outputs[] = {"out", "pdf", "stats", "passage", "peaks",
-                                          "crossings"};
-    const size_t nout = sizeof outputs / sizeof outputs[0];
-    for (int i = 2; i < argc; ++i)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            merge_help(stdout);
-            return CLI_EXIT_OK;
-        }
-    /* Output options (with their values) and the partials' names. */
-    char **opt = calloc((size_t)argc + 1, sizeof *opt), **files = calloc((size_t)argc + 1, sizeof *files);
-    void **parts = calloc((size_t)argc + 1, sizeof *parts);
-    size_t *sizes = calloc((size_t)argc + 1, sizeof *sizes);
-    size_t nopt = 0, nfiles = 0;
-    int rc = opt && files && parts && sizes ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
-    for (int i = 2; i < argc && rc == CLI_EXIT_OK; ++i) {
-        if (strncmp(argv[i], "--", 2) != 0) {
-            files[nfiles++] = argv[i];
-            continue;
-        }
-        const size_t len = strcspn(argv[i] + 2, "=");
-        size_t k = 0;
-        while (k < nout && !(strlen(outputs[k]) == len && !strncmp(outputs[k], argv[i] + 2, len)))
-            ++k;
-        if (k == nout) {
-            cli_error("merge", "unknown option '%s' (see fracdamp merge --help)", argv[i]);
-            rc = CLI_EXIT_USAGE;
-        } else {
-            opt[nopt++] = argv[i];
-            if (!strchr(argv[i], '=')) {
-                if (i + 1 >= argc) {
-                    rc = cli_usage_error("merge", outputs[k], "needs a value");
-                    break;
-                }
-                opt[nopt++] = argv[++i];
-            }
-        }
-    }
-    if (rc == CLI_EXIT_OK && nfiles == 0)
-        rc = cli_usage_error("merge", "", "needs the partial files to merge") ;
-    for (size_t f = 0; f < nfiles && rc == CLI_EXIT_OK; ++f) {
-        parts[f] = read_file(files[f], &sizes[f]);
-        if (!parts[f]) {
-            cli_error("merge", "%s: cannot read it: %s", files[f], strerror(errno));
-            rc = CLI_EXIT_USAGE;
-        }
-    }
-    /* The run's options, from the first partial's tag. */
-    const char *tag = NULL;
-    size_t tag_len = 0;
-    char *tag_text = NULL, **args = NULL;
-    if (rc == CLI_EXIT_OK) {
-        if (fd_ensemble_partial_tag(parts[0], sizes[0], &tag, &tag_len) != FD_OK ||
-            tag_len < strlen(TAG_HEAD) || strncmp(tag, TAG_HEAD, strlen(TAG_HEAD)) != 0) {
-            cli_error("merge", "%s: not a fracdamp ensemble partial, or damaged", files[0]);
-            rc = CLI_EXIT_USAGE;
-        }
-    }
-    if (rc == CLI_EXIT_OK) {
-        tag_text = malloc(tag_len + 1);
-        args = calloc(tag_len + nopt + 3, sizeof *args);
-        rc = tag_text && args ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
-    }
-    if (rc == CLI_EXIT_OK) {
-        memcpy(tag_text, tag, tag_len);
-        tag_text[tag_len] = '\0';
-        int n = 0;
-        args[n++] = argv[0];
-        args[n++] = (char *)"ensemble";
-        char *copy = strdup(tag_text + strlen(TAG_HEAD));
-        for (char *w = copy ? strtok(copy, "\n") : NULL; w; w = strtok(NULL, "\n"))
-            args[n++] = w;
-        for (size_t k = 0; k < nopt; ++k)
-            args[n++] = opt[k];
-        const merge_input mi = {nfiles, (const void *const *)parts, sizes, files, tag_text};
-        rc = copy ? ensemble_main(n, args, &mi, NULL) : CLI_EXIT_RUNTIME;
-        free(copy);
-    }
-    if (rc == CLI_EXIT_RUNTIME && (!opt || !tag_text))
-        cli_error("merge", "%s", fd_status_string(FD_ENOMEM));
-    for (size_t f = 0; f < nfiles; ++f)
-        free(parts[f]);
-    free(args);
-    free(tag_text);
-    free(parts);
-    free(sizes);
-    free(files);
-    free(opt);
-    return rc;
+    return ensemble_main(argc, argv, mi, NULL);
 }

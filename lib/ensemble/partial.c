@@ -70,12 +70,12 @@ static uint64_t take_u64(cursor *c)
     return v;
 }
 
+/* A double's 8 bytes, as written by put_f64. */
 static double take_f64(cursor *c)
 {
-    double v = 0.0;
-    const void *p = take(c, sizeof v);
-    if (p)
-        memcpy(&v, p, sizeof v);
+    const uint64_t bits = take_u64(c);
+    double v;
+    memcpy(&v, &bits, sizeof v);
     return v;
 }
 
@@ -89,57 +89,51 @@ static uint64_t fnv1a(const unsigned char *p, size_t n)
     return h;
 }
 
-/* The configuration words, written and compared alike. */
+/* The configuration words, written and compared alike: counts, then
+ * reals. */
+enum { C_SAMPLES, C_ROWS, C_QUANTITIES, C_BINS, C_BARRIERS, C_EVERY, C_SEED, C_ONE_SIDED,
+       C_WHOLE_RUN, C_COUNTS };
+enum { C_DT, C_T_END, C_T_STAT, C_WINDOW, C_REALS };
 typedef struct config {
-    uint64_t samples, rows, quantities, bins, barriers, every, seed, one_sided, whole_run;
-    double dt, t_end, t_stat, window;
+    uint64_t u[C_COUNTS];
+    double f[C_REALS];
 } config;
 
 static config config_of(const fd_ensemble *e)
 {
-    return (config){e->samples, e->rows,      e->quantities, e->bins,     e->barriers,
-                    e->every,   e->seed,      (uint64_t)e->one_sided,      (uint64_t)e->peaks_whole_run,
-                    e->dt,      e->t_end,     e->t_stat,     e->window};
+    return (config){{e->samples, e->rows, e->quantities, e->bins, e->barriers, e->every,
+                     e->seed, (uint64_t)e->one_sided, (uint64_t)e->peaks_whole_run},
+                    {e->dt, e->t_end, e->t_stat, e->window}};
 }
 
 static void put_config(cursor *c, const config *g)
 {
-    const uint64_t u[] = {g->samples, g->rows,  g->quantities, g->bins,     g->barriers,
-                          g->every,   g->seed,  g->one_sided,  g->whole_run};
-    for (size_t k = 0; k < sizeof u / sizeof u[0]; ++k)
-        put_u64(c, u[k]);
-    put_f64(c, g->dt);
-    put_f64(c, g->t_end);
-    put_f64(c, g->t_stat);
-    put_f64(c, g->window);
+    for (size_t k = 0; k < C_COUNTS; ++k)
+        put_u64(c, g->u[k]);
+    for (size_t k = 0; k < C_REALS; ++k)
+        put_f64(c, g->f[k]);
 }
 
 static config take_config(cursor *c)
 {
     config g;
-    g.samples = take_u64(c);
-    g.rows = take_u64(c);
-    g.quantities = take_u64(c);
-    g.bins = take_u64(c);
-    g.barriers = take_u64(c);
-    g.every = take_u64(c);
-    g.seed = take_u64(c);
-    g.one_sided = take_u64(c);
-    g.whole_run = take_u64(c);
-    g.dt = take_f64(c);
-    g.t_end = take_f64(c);
-    g.t_stat = take_f64(c);
-    g.window = take_f64(c);
+    for (size_t k = 0; k < C_COUNTS; ++k)
+        g.u[k] = take_u64(c);
+    for (size_t k = 0; k < C_REALS; ++k)
+        g.f[k] = take_f64(c);
     return g;
 }
 
+/* Equal words (the reals compared as numbers: the same bits here). */
 static int same_config(const config *a, const config *b)
 {
-    return a->samples == b->samples && a->rows == b->rows && a->quantities == b->quantities &&
-           a->bins == b->bins && a->barriers == b->barriers && a->every == b->every &&
-           a->seed == b->seed && a->one_sided == b->one_sided && a->whole_run == b->whole_run &&
-           a->dt == b->dt && a->t_end == b->t_end && a->t_stat == b->t_stat &&
-           a->window == b->window;
+    for (size_t k = 0; k < C_COUNTS; ++k)
+        if (a->u[k] != b->u[k])
+            return 0;
+    for (size_t k = 0; k < C_REALS; ++k)
+        if (a->f[k] != b->f[k])
+            return 0;
+    return 1;
 }
 
 /* This run's samples [s0, s1): its shard's blocks. */
@@ -259,7 +253,7 @@ static fd_status parse(const void *buf, size_t size, partial *p)
         return FD_EFORMAT;
     c.size = size - 8;
     p->g = take_config(&c);
-    const uint64_t Q = p->g.quantities, B = p->g.barriers;
+    const uint64_t Q = p->g.u[C_QUANTITIES], B = p->g.u[C_BARRIERS];
     if (Q == 0 || Q > c.size / 16 || B > c.size / 16)
         return FD_EFORMAT;
     p->lo = take(&c, Q * 8);
@@ -271,13 +265,14 @@ static fd_status parse(const void *buf, size_t size, partial *p)
     p->s1 = take_u64(&c);
     p->nodes = take_u64(&c);
     p->tag_len = take_u64(&c);
-    if (c.bad || p->tag_len > c.size || p->s0 > p->s1 || p->s1 > p->g.samples ||
+    if (c.bad || p->tag_len > c.size || p->s0 > p->s1 || p->s1 > p->g.u[C_SAMPLES] ||
         p->nodes > FD_ACCUM_DEPTH)
         return FD_EFORMAT;
     p->tag = take(&c, (size_t)p->tag_len);
     take(&c, (size_t)((8 - p->tag_len % 8) % 8));
-    const fd_accum_shape shape = {p->g.rows, Q, p->g.bins, B};
-    if (p->g.rows == 0 || p->g.rows > c.size || p->g.bins > c.size)
+    const uint64_t rows = p->g.u[C_ROWS], bins = p->g.u[C_BINS];
+    const fd_accum_shape shape = {(size_t)rows, (size_t)Q, (size_t)bins, (size_t)B};
+    if (rows == 0 || rows > c.size || bins > c.size)
         return FD_EFORMAT;
     const size_t node_bytes = 24 + fd__accum_bytes(&shape);
     if (p->nodes > (c.size - c.at) / node_bytes)
