@@ -68,6 +68,27 @@ pkg.generate(libfracdamp,
   libraries_private: [m_dep, threads_dep] + fortran_private,
 )
 
+# The CMake package: find_package(fracdamp 1.1) and fracdamp::fracdamp.
+cmake = import('cmake')
+cmake_dir = get_option('libdir') / 'cmake' / 'fracdamp'
+cmake_conf = configuration_data()
+cmake_conf.set('LIBDIR', get_option('libdir'))
+cmake_conf.set('INCLUDEDIR', get_option('includedir'))
+cmake_conf.set('VERSION', meson.project_version())
+cmake_conf.set('FORTRAN_PRIVATE', ';'.join(fortran_private).replace('-l', ''))
+cmake.configure_package_config_file(
+  name: 'fracdamp',
+  input: 'lib/cmake/fracdampConfig.cmake.in',
+  configuration: cmake_conf,
+  install_dir: cmake_dir,
+)
+cmake.write_basic_package_version_file(
+  name: 'fracdamp',
+  version: meson.project_version(),
+  compatibility: 'SameMajorVersion',
+  install_dir: cmake_dir,
+)
+
 if get_option('examples')
   subdir('examples')
 endif

@@ -94,6 +94,14 @@ test('install', sh,
          get_option('b_sanitize')],
   suite: 'install', timeout: 300, is_parallel: false)
 
+cmake_prog = find_program('cmake', required: false)
+if cmake_prog.found() and get_option('b_sanitize') == 'none'
+  test('install_cmake', sh,
+    args: [files('install/cmake-test.sh'), meson.project_build_root(), meson.project_source_root(),
+           cmake_prog.full_path()],
+    suite: 'install', timeout: 300, is_parallel: false)
+endif
+
 # `meson test --setup valgrind --suite unit` runs the unit tests under
 # memcheck; any error or leak fails the test.
 valgrind = find_program('valgrind', required: false)
