@@ -218,3 +218,7 @@ if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize
            meson.project_source_root()],
     suite: 'cli', protocol: 'tap', timeout: 600, is_parallel: false)
 endif
+
+test('docs_links', sh, args: [files('docs-links.sh'), meson.project_source_root()], suite: 'docs')
+
+test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')

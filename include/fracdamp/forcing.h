@@ -66,10 +66,13 @@ FD_API fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, 
  *     w(t) = sum_{k=1..M} sqrt(4 S0 dw) cos(k dw t + phi_k),
  * phi_k uniform in [0, 2 pi) from the stream (seed, sample). Its variance is
  * 2 S0 dw M, its band [dw, M dw], and it is periodic with period 2 pi / dw.
- * Steppers on a uniform grid get its values from an exact rotation
- * recurrence, re-anchored with direct cos/sin every 1024 grid points
- * (measured agreement with the direct sum: docs/noise.md); fd_forcing_eval
- * sums the M cosines directly.
+ * Steppers on a uniform grid get its values in blocks made by Bluestein's
+ * chirp-z transform over FFTs (for 64 <= M <= 65536 with a vector kernel;
+ * otherwise, and with FRACDAMP_KERNEL=reference, by a rotation recurrence
+ * re-anchored with direct cos/sin every 1024 grid points); their measured
+ * agreement with the direct sum, within 1e-13 M times the RMS, is in
+ * docs/performance.md ("Same results"). fd_forcing_eval sums the M cosines
+ * directly.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (S0 <= 0, dw <= 0);
  *         FD_ESIZE (M == 0 or too large); FD_ENOMEM.
  */
@@ -258,7 +261,7 @@ FD_API fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value);
 /**
  * Bulk values on a uniform grid: values[m] = f((first + m) delta),
  * m = 0..n-1, through the same path as the steppers (for spectral noise, the
- * rotation recurrence). For white noise a grid point t = i dt gets w_i.
+ * chirp-z blocks or the rotation recurrence, as above). For white noise a grid point t = i dt gets w_i.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (delta <= 0); FD_ESIZE
  *         (n == 0 or the indices overflow).
  */

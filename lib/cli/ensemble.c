@@ -77,8 +77,8 @@ static int show_progress(size_t done, size_t total, void *user)
 static void ensemble_help(FILE *to)
 {
     fprintf(to, "usage: fracdamp ensemble [options]\n"
-                "Run --samples random-load samples of the oscillator and write, every K steps\n"
-                "from t = 0, the mean and variance of x and v over the samples (CSV\n"
+                "Run --samples random-load samples of the oscillator and write to --out, every\n"
+                "K steps from t = 0, the mean and variance of x and v over the samples (CSV\n"
                 "'t,mean_x,var_x,mean_v,var_v'), and the pdfs of x and v over the stationary\n"
                 "window [t-stat, t-end] (CSV 'x,pdf_x,gauss_x,v,pdf_v,gauss_v').\n"
                 "Results do not depend on --threads: the files are byte-identical.\n"
@@ -114,7 +114,7 @@ static void ensemble_help(FILE *to)
                 "             after every chunk); SIGINT/SIGTERM/SIGHUP write one and exit\n"
                 "  --resume   continue from --checkpoint FILE if it exists (the same\n"
                 "             options; the files are those of an uninterrupted run)\n"
-                "  (--out names the moments CSV file.)\n",
+                "",
             MAX_LEVELS);
     cli_run_help(to);
     fprintf(to, "Exit status: 0 success, 1 run-time failure, 2 invalid option or value,\n"
