@@ -177,6 +177,36 @@ static int put(int fd, const void *p, size_t n, uint64_t *h)
     return 0;
 }
 
+/* The temporary file's name for `path`: always the same one, so that a save
+ * after a SIGKILL in the middle of a save reuses (and renames away) what
+ * that one left. */
+static void temp_name(const char *path, char name[32])
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    snprintf(name, 32, ".fracdamp-ckpt-%016llx",
+             (unsigned long long)fnv1a((const unsigned char *)base, strlen(base), FNV_START));
+}
+
+void cli_checkpoint_remove(const char *path)
+{
+    unlink(path);
+    char name[32];
+    temp_name(path, name);
+    const char *slash = strrchr(path, '/');
+    if (!slash) {
+        unlink(name);
+        return;
+    }
+    char *temp = malloc((size_t)(slash - path) + 1 + sizeof name);
+    if (!temp)
+        return;
+    memcpy(temp, path, (size_t)(slash - path) + 1);
+    strcpy(temp + (slash - path) + 1, name);
+    unlink(temp);
+    free(temp);
+}
+
 int cli_checkpoint_save(const char *cmd, const char *path, const cli_chunks *c)
 {
     /* The temporary file beside the checkpoint, so that rename() is atomic. */
@@ -193,7 +223,7 @@ int cli_checkpoint_save(const char *cmd, const char *path, const cli_chunks *c)
     strcpy(dir + dir_len, dir_len ? "" : ".");
     const int dirfd = open(dir, O_RDONLY | O_DIRECTORY);
     char name[32];
-    snprintf(name, sizeof name, ".fracdamp-ckpt-%ld", (long)getpid());
+    temp_name(path, name);
     memcpy(temp, path, dir_len);
     strcpy(temp + dir_len, name);
     int rc = CLI_EXIT_RUNTIME;

@@ -33,4 +33,8 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
  * CLI_EXIT_RUNTIME after one line. */
 int cli_checkpoint_save(const char *cmd, const char *path, const cli_chunks *c);
 
+/* The run is done: remove the checkpoint and any temporary file a killed
+ * save left beside it. */
+void cli_checkpoint_remove(const char *path);
+
 #endif /* FRACDAMP_CLI_CHECKPOINT_H */

@@ -42,12 +42,23 @@ typedef struct ensemble_opts {
     const char *checkpoint;
     double checkpoint_every;
     int resume;
+    int progress, quiet; /* force the progress bar on or off */
 } ensemble_opts;
 
-/* A progress bar on stderr, redrawn only when the shown percentage changes. */
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* A progress bar on stderr with the time left, redrawn only when the shown
+ * percentage changes. */
 typedef struct progress_bar {
     int last_percent;
-    int draw; /* stderr is a terminal */
+    int draw;         /* stderr is a terminal, or --progress */
+    double start;     /* of the current run (a chunk restarts the count) */
+    size_t last_done;
 } progress_bar;
 
 /* Also the checkpointed run's way to stop at a signal (cli_signals_defer). */
@@ -58,6 +69,12 @@ static int show_progress(size_t done, size_t total, void *user)
         return 1;
     if (!bar->draw)
         return 0;
+    const double now = seconds_now();
+    if (done <= bar->last_done || bar->start == 0.0) { /* a new run */
+        bar->start = now;
+        bar->last_percent = -1;
+    }
+    bar->last_done = done;
     const int percent = (int)(100.0 * (double)done / (double)total);
     if (percent != bar->last_percent || done == total) {
         bar->last_percent = percent;
@@ -66,7 +83,18 @@ static int show_progress(size_t done, size_t total, void *user)
         memset(fill, '#', (size_t)n);
         memset(fill + n, ' ', (size_t)(40 - n));
         fill[40] = '\0';
-        fprintf(stderr, "\r[%s] %3d%% %zu/%zu samples", fill, percent, done, total);
+        /* The time left at the mean rate so far. */
+        const double left = (now - bar->start) / (double)done * (double)(total - done);
+        const long secs = (long)(left + 0.5);
+        char eta[32];
+        if (secs >= 3600)
+            snprintf(eta, sizeof eta, "%ldh%02ldm", secs / 3600, secs / 60 % 60);
+        else if (secs >= 60)
+            snprintf(eta, sizeof eta, "%ldm%02lds", secs / 60, secs % 60);
+        else
+            snprintf(eta, sizeof eta, "%lds", secs);
+        fprintf(stderr, "\r[%s] %3d%% %zu/%zu samples, ETA %-7s", fill, percent, done, total,
+                eta);
         if (done == total)
             fputc('\n', stderr);
         fflush(stderr);
@@ -114,6 +142,9 @@ static void ensemble_help(FILE *to)
                 "             after every chunk); SIGINT/SIGTERM/SIGHUP write one and exit\n"
                 "  --resume   continue from --checkpoint FILE if it exists (the same\n"
                 "             options; the files are those of an uninterrupted run)\n"
+                "  --progress  the progress bar (samples done, time left) on stderr even\n"
+                "             when it is not a terminal; --quiet: none even when it is\n"
+                "  --quiet    no progress bar\n"
                 "",
             MAX_LEVELS);
     cli_run_help(to);
@@ -173,11 +204,15 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         CLI_OPTION("checkpoint", CLI_TEXT, &eo->checkpoint, NULL),
         CLI_OPTION("checkpoint-every", CLI_DOUBLE, &eo->checkpoint_every, NULL),
         CLI_OPTION("resume", CLI_FLAG, &eo->resume, NULL),
+        CLI_OPTION("progress", CLI_FLAG, &eo->progress, NULL),
+        CLI_OPTION("quiet", CLI_FLAG, &eo->quiet, NULL),
     };
     const int rc =
         cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], ensemble_help);
     if (rc != CLI_EXIT_OK)
         return rc;
+    if (eo->progress && eo->quiet)
+        return cli_usage_error(CMD, "quiet", "contradicts --progress");
     if (eo->resume && !eo->checkpoint)
         return cli_usage_error(CMD, "resume", "needs --checkpoint FILE");
     if (!(eo->checkpoint_every >= 0.0) || !isfinite(eo->checkpoint_every))
@@ -253,8 +288,8 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
 static int outside_tag(const char *arg)
 {
     static const char *const names[] = {
-        "shard",     "partial", "threads", "out",        "pdf",              "stats",
-        "passage",   "peaks",   "crossings", "checkpoint", "checkpoint-every", "resume"};
+        "shard",     "partial", "threads",    "out",              "pdf",    "stats",    "passage",
+        "peaks",     "crossings", "checkpoint", "checkpoint-every", "resume", "progress", "quiet"};
     const char *name = arg + 2;
     const size_t len = strcspn(name, "=");
     for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
@@ -299,13 +334,6 @@ static int write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
                  : -1;
     free(buf);
     return rc;
-}
-
-static double seconds_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* --checkpoint: the blocks in chunks (shards of the run), the completed
@@ -422,8 +450,8 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
         if (st == FD_OK)
             st = fd_ensemble_set_peak_window(ens, strcmp(eo.peak_window, "run") == 0);
     }
-    progress_bar bar = {-1, 0};
-    bar.draw = isatty(STDERR_FILENO);
+    progress_bar bar = {-1, 0, 0.0, 0};
+    bar.draw = eo.progress || (!eo.quiet && isatty(STDERR_FILENO));
     if (st == FD_OK && !mi && (bar.draw || eo.checkpoint))
         st = fd_ensemble_set_progress(ens, show_progress, &bar);
     if (st != FD_OK) {
@@ -533,7 +561,7 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
         } else {
             rc = cli_outputs_commit(&outputs);
             if (rc == CLI_EXIT_OK && eo.checkpoint)
-                unlink(eo.checkpoint); /* done: nothing to resume */
+                cli_checkpoint_remove(eo.checkpoint); /* done: nothing to resume */
         }
         goto done;
     }

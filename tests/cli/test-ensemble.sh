@@ -150,5 +150,25 @@ else
     fail "a diverging sample: exit 3, named, no files written" "exit $rc" "$(cat "$tmp/stderr")"
 fi
 
+# --progress draws the bar (samples done, time left) into a file too;
+# --quiet draws none; both together are exit 2.
+"$bin" ensemble --preset paper1 --grid compact --samples 40 --t-end 10 --dt 0.01 --progress \
+    --out "$tmp/prog.csv" 2>"$tmp/prog.err"
+rc=$?
+if [ $rc -eq 0 ] && tr '\r' '\n' <"$tmp/prog.err" | grep -q '^\[#*\] 100% 40/40 samples, ETA 0s'; then
+    pass "--progress: the bar with the time left on a non-terminal stderr"
+else
+    fail "--progress: the bar with the time left on a non-terminal stderr" "exit $rc" "$(cat "$tmp/prog.err")"
+fi
+"$bin" ensemble --preset paper1 --grid compact --samples 40 --t-end 10 --dt 0.01 --quiet \
+    --out "$tmp/quiet.csv" 2>"$tmp/quiet.err"
+rc=$?
+[ $rc -eq 0 ] && [ ! -s "$tmp/quiet.err" ] && cmp -s "$tmp/prog.csv" "$tmp/quiet.csv" &&
+    pass "--quiet: no bar, the same file" || fail "--quiet: no bar, the same file" "exit $rc"
+"$bin" ensemble --progress --quiet --out "$tmp/both.csv" 2>"$tmp/both.err"
+rc=$?
+[ $rc -eq 2 ] && grep -q -- '--quiet' "$tmp/both.err" && [ ! -e "$tmp/both.csv" ] &&
+    pass "--progress with --quiet: exit 2" || fail "--progress with --quiet: exit 2" "exit $rc"
+
 echo "1..$n"
 [ $failed -eq 0 ]
