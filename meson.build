@@ -89,10 +89,14 @@ cmake.write_basic_package_version_file(
   install_dir: cmake_dir,
 )
 
-if get_option('examples')
+# As a subproject of another project, our tests and examples stay out of
+# its build (and CMocka out of its dependencies) unless asked for.
+build_examples = get_option('examples') == 'true' or (get_option('examples') == 'auto' and not meson.is_subproject())
+build_tests = get_option('tests') == 'true' or (get_option('tests') == 'auto' and not meson.is_subproject())
+if build_examples
   subdir('examples')
 endif
-if get_option('tests')
+if build_tests
   subdir('tests')
 endif
 if get_option('fuzz')
@@ -103,7 +107,7 @@ summary({
   'version': fd_version,
   'soversion': fd_soversion,
   'C++ header test': have_cpp,
-  'tests': get_option('tests'),
-  'examples': get_option('examples'),
+  'tests': build_tests,
+  'examples': build_examples,
   'fuzz targets': get_option('fuzz'),
 }, section: 'libfracdamp')

@@ -112,7 +112,7 @@ if valgrind.found()
     timeout_multiplier: 10)
 endif
 
-if get_option('examples')
+if build_examples
   foreach name, exe : example_exes
     test('example_' + name, sh,
       args: [files('check-golden.sh'), exe, meson.project_source_root() / 'examples' / 'golden' / name + '.out'],
@@ -120,7 +120,7 @@ if get_option('examples')
   endforeach
 endif
 
-if get_option('examples')
+if build_examples
   # The command-line tutorial: a record written, read back, and a road.
   test('example_excitations', find_program('bash'),
     args: ['-c', '"$1" "$2" "$3" > "$4.now" && diff -u "$5" "$4.now"', 'golden',
@@ -132,7 +132,7 @@ if get_option('examples')
     suite: 'examples', timeout: 300)
 endif
 
-if get_option('examples')
+if build_examples
   # Failure probabilities of the same building, with and without dampers.
   test('example_reliability', find_program('bash'),
     args: ['-c', '"$1" "$2" > "$3.now" && diff -u "$4" "$3.now"', 'golden',
@@ -222,3 +222,10 @@ endif
 test('docs_links', sh, args: [files('docs-links.sh'), meson.project_source_root()], suite: 'docs')
 
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')
+
+meson_prog = find_program('meson', required: false)
+if meson_prog.found() and get_option('b_sanitize') == 'none'
+  test('subproject', sh,
+    args: [files('subproject/test-subproject.sh'), meson.project_source_root(), meson_prog.full_path()],
+    suite: 'install', timeout: 600, is_parallel: false)
+endif
