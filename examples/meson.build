@@ -9,6 +9,7 @@ examples = {
   'ground_motion': 'ground_motion.c',
   'frame_response': 'frame_response.c',
   'quarter_car': 'quarter_car.c',
+  'ensemble_api': 'ensemble_api.c',
 }
 example_exes = {}
 foreach name, source : examples
