@@ -10,6 +10,7 @@ examples = {
   'frame_response': 'frame_response.c',
   'quarter_car': 'quarter_car.c',
   'ensemble_api': 'ensemble_api.c',
+  'user_system': 'user_system.c',
 }
 example_exes = {}
 foreach name, source : examples
