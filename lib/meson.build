@@ -10,6 +10,7 @@ blas_dep = dependency('blas')
 fd_sources = files(
   'core/alloc.c',
   'core/caputo.c',
+  'core/error.c',
   'core/fft.c',
   'core/simd.c',
   'core/status.c',

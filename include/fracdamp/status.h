@@ -28,8 +28,10 @@ typedef enum fd_status {
     FD_ENOCONVERGE = 10, /**< an iteration or quadrature did not reach its tolerance (since 1.1) */
     FD_EFORMAT = 11,    /**< data is not in the expected format: bad magic, version, byte
                              order, size or checksum (since 1.1) */
-    FD_EMISMATCH = 12   /**< inputs that must belong together do not: another
+    FD_EMISMATCH = 12,  /**< inputs that must belong together do not: another
                              configuration, or parts missing or repeated (since 1.1) */
+    FD_EUNSTABLE = 13   /**< the step is outside the stepper's stability region for
+                             this model: take a smaller step or another stepper (since 1.1) */
 } fd_status;
 
 /**
@@ -38,6 +40,19 @@ typedef enum fd_status {
  *         give "unknown status".
  */
 FD_API const char *fd_status_string(fd_status status);
+
+/**
+ * What went wrong in the most recent libfracdamp call that failed on the
+ * calling thread (since 1.1): the function, the argument and the rule, e.g.
+ * "fd_frac_create_maxwell_compact: alpha = 0.99 outside [0.02, 0.98]".
+ *
+ * Every function that returns an error status sets it; successful calls
+ * leave it as it was, like errno. It is thread-local, so threads never see
+ * each other's messages; this is the library's only per-thread state.
+ * @return a NUL-terminated string owned by the library, valid on this thread
+ *         until its next failing call; "" before any call has failed.
+ */
+FD_API const char *fd_last_error_message(void);
 
 FD_END_DECLS
 

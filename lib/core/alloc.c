@@ -2,6 +2,7 @@
 #include <stdlib.h>
 
 #include "alloc_internal.h"
+#include "../core/error.h"
 
 static void *libc_malloc(size_t size, void *user)
 {
@@ -56,11 +57,14 @@ void fd__free(const fd_alloc_fns *fns, void *ptr)
 fd_status fd_allocator_create(fd_allocator **out, fd_malloc_fn malloc_fn,
                               fd_realloc_fn realloc_fn, fd_free_fn free_fn, void *user)
 {
-    if (!out || !malloc_fn || !realloc_fn || !free_fn)
-        return FD_ENULL;
+    if (!out)
+        return FD_FAIL_NULLS(out);
+    if (!malloc_fn || !realloc_fn || !free_fn)
+        return FD_FAIL(FD_ENULL, "%s is NULL",
+                       !malloc_fn ? "malloc_fn" : !realloc_fn ? "realloc_fn" : "free_fn");
     fd_allocator *a = malloc_fn(sizeof *a, user);
     if (!a)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     a->fns.malloc_fn = malloc_fn;
     a->fns.realloc_fn = realloc_fn;
     a->fns.free_fn = free_fn;

@@ -16,7 +16,8 @@
     X(FD_ECANCELLED, "a user callback asked to stop")                          \
     X(FD_ENOCONVERGE, "an iteration or quadrature did not reach its tolerance") \
     X(FD_EFORMAT, "data is not in the expected format (magic, version, size or checksum)") \
-    X(FD_EMISMATCH, "inputs do not belong together (configuration, or parts missing or repeated)")
+    X(FD_EMISMATCH, "inputs do not belong together (configuration, or parts missing or repeated)") \
+    X(FD_EUNSTABLE, "the step is outside the stepper's stability region")
 
 const char *fd_status_string(fd_status status)
 {

@@ -13,6 +13,7 @@
 #include "driver_lanes.h"
 #include "fracdamp/driver.h"
 #include "fracdamp/newmark.h"
+#include "../core/error.h"
 
 /* Classic RK4 is stable for a decay rate r only while r dt <= 2.785 (the
  * real-axis end of its stability region); with a faster Maxwell state the
@@ -140,7 +141,7 @@ fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
                            const fd_allocator *alloc)
 {
     if (!out || !model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model);
     return driver_new(out, model, NULL, dt, alloc);
 }
 
@@ -148,7 +149,7 @@ fd_status fd_driver_create_system(fd_driver **out, const fd_system *system, doub
                                   const fd_allocator *alloc)
 {
     if (!out || !system)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system);
     return driver_new(out, NULL, system, dt, alloc);
 }
 
@@ -168,7 +169,7 @@ void fd_driver_free(fd_driver **driver)
 fd_status fd_driver_method(const fd_driver *driver, fd_method *method)
 {
     if (!driver || !method)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver, method);
     *method = driver->method;
     return FD_OK;
 }
@@ -176,7 +177,7 @@ fd_status fd_driver_method(const fd_driver *driver, fd_method *method)
 fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     const fd_frac_backend backend = driver->backend;
     switch (method) {
     case FD_METHOD_NEWMARK:
@@ -203,7 +204,7 @@ fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
 fd_status fd_driver_set_output(fd_driver *driver, size_t every, fd_output_fn fn, void *user)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     if (every == 0)
         return FD_ESIZE;
     driver->every = every;
@@ -215,7 +216,7 @@ fd_status fd_driver_set_output(fd_driver *driver, size_t every, fd_output_fn fn,
 fd_status fd_driver_set_bound(fd_driver *driver, double bound)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     fd_status st = fd__bound_status(bound);
     if (st != FD_OK)
         return st;
@@ -226,7 +227,7 @@ fd_status fd_driver_set_bound(fd_driver *driver, double bound)
 fd_status fd_driver_set_newton(fd_driver *driver, unsigned max_iter, double tol)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     fd_status st = fd__newton_status(max_iter, tol);
     if (st != FD_OK)
         return st;
@@ -241,7 +242,7 @@ fd_status fd_driver_set_system_output(fd_driver *driver, size_t every, fd_system
                                       void *user)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     if (every == 0)
         return FD_ESIZE;
     driver->every = every;
@@ -338,7 +339,7 @@ static fd_status run_newmark(fd_driver *d, const fd_system *sys, fd_forcing *for
 fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     if (!isfinite(t_end))
         return FD_ENOTFINITE;
     if (t_end < 0.0)
@@ -477,7 +478,7 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
 fd_status fd_driver_state(const fd_driver *driver, double *t, double *x, double *v)
 {
     if (!driver)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(driver);
     if (t)
         *t = driver->t;
     if (x)

@@ -20,6 +20,7 @@
 #include "../model/system_impl.h"
 #include "../step/step_internal.h"
 #include "ensemble_impl.h"
+#include "../core/error.h"
 
 
 static fd_status ensemble_new(fd_ensemble **out, const fd_duffing *model, const fd_system *system,
@@ -71,7 +72,7 @@ fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model, const f
                              double dt, double t_end, const fd_allocator *alloc)
 {
     if (!out || !model || !load)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model, load);
     return ensemble_new(out, model, NULL, load, dt, t_end, alloc);
 }
 
@@ -80,7 +81,7 @@ fd_status fd_ensemble_create_system(fd_ensemble **out, const fd_system *system,
                                     const fd_allocator *alloc)
 {
     if (!out || !system || !load)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system, load);
     fd_frac_backend backend;
     const fd_status st = fd_system_backend(system, &backend);
     if (st != FD_OK)
@@ -127,7 +128,7 @@ void fd_ensemble_free(fd_ensemble **ensemble)
 fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (samples == 0 || (double)samples > ENSEMBLE_MAX_SAMPLES)
         return FD_ESIZE;
     invalidate(e);
@@ -138,7 +139,7 @@ fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
 fd_status fd_ensemble_set_seed(fd_ensemble *e, uint64_t seed)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     invalidate(e);
     e->seed = seed;
     return FD_OK;
@@ -147,7 +148,7 @@ fd_status fd_ensemble_set_seed(fd_ensemble *e, uint64_t seed)
 fd_status fd_ensemble_set_threads(fd_ensemble *e, size_t threads)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (threads > ENSEMBLE_MAX_THREADS)
         return FD_ESIZE;
     e->threads = threads;
@@ -157,7 +158,7 @@ fd_status fd_ensemble_set_threads(fd_ensemble *e, size_t threads)
 fd_status fd_ensemble_set_every(fd_ensemble *e, size_t every)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (every == 0)
         return FD_ESIZE;
     invalidate(e);
@@ -168,7 +169,7 @@ fd_status fd_ensemble_set_every(fd_ensemble *e, size_t every)
 fd_status fd_ensemble_set_window(fd_ensemble *e, double t_stat)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (!isfinite(t_stat))
         return FD_ENOTFINITE;
     if (t_stat < 0.0 || t_stat > e->t_end)
@@ -181,7 +182,7 @@ fd_status fd_ensemble_set_window(fd_ensemble *e, double t_stat)
 fd_status fd_ensemble_set_bins(fd_ensemble *e, size_t bins)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (bins == 0 || bins > ENSEMBLE_MAX_BINS)
         return FD_ESIZE;
     invalidate(e);
@@ -193,7 +194,7 @@ fd_status fd_ensemble_set_range(fd_ensemble *e, double x_lo, double x_hi, double
                                 double v_hi)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (!isfinite(x_lo) || !isfinite(x_hi) || !isfinite(v_lo) || !isfinite(v_hi))
         return FD_ENOTFINITE;
     if (!(x_hi > x_lo) || !(v_hi > v_lo) || !isfinite(x_hi - x_lo) || !isfinite(v_hi - v_lo))
@@ -210,7 +211,7 @@ fd_status fd_ensemble_set_range(fd_ensemble *e, double x_lo, double x_hi, double
 fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = fd__bound_status(bound);
     if (st != FD_OK)
         return st;
@@ -222,7 +223,7 @@ fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = fd__newton_status(max_iter, tol);
     if (st != FD_OK)
         return st;
@@ -246,7 +247,7 @@ fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
 fd_status fd_ensemble_set_progress(fd_ensemble *e, fd_progress_fn fn, void *user)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     e->progress = fn;
     e->progress_user = user;
     return FD_OK;
@@ -257,7 +258,7 @@ fd_status fd_ensemble_set_progress(fd_ensemble *e, fd_progress_fn fn, void *user
 fd_status fd_ensemble_rows(const fd_ensemble *e, size_t *rows)
 {
     if (!e || !rows)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, rows);
     *rows = fd__ensemble_rows(e);
     return FD_OK;
 }
@@ -265,7 +266,7 @@ fd_status fd_ensemble_rows(const fd_ensemble *e, size_t *rows)
 fd_status fd_ensemble_quantities(const fd_ensemble *e, size_t *count)
 {
     if (!e || !count)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, count);
     *count = e->quantities;
     return FD_OK;
 }
@@ -274,7 +275,7 @@ fd_status fd_ensemble_quantity_moments(const fd_ensemble *e, size_t q, size_t ro
                                        double *mean, double *var)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (q >= e->quantities)
         return FD_ESIZE;
     if (e->have_results != 1)
@@ -297,7 +298,7 @@ fd_status fd_ensemble_moments(const fd_ensemble *e, size_t rows, double *t, doub
                               double *var_x, double *mean_v, double *var_v)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = fd_ensemble_quantity_moments(e, 0, rows, t, mean_x, var_x);
     if (st == FD_OK)
         st = fd_ensemble_quantity_moments(e, e->n, rows, NULL, mean_v, var_v);
@@ -308,7 +309,7 @@ fd_status fd_ensemble_quantity_stationary(const fd_ensemble *e, size_t q, double
                                           double *var)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (q >= e->quantities)
         return FD_ESIZE;
     if (e->have_results != 1)
@@ -324,7 +325,7 @@ fd_status fd_ensemble_stationary(const fd_ensemble *e, double *mean_x, double *v
                                  double *mean_v, double *var_v)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = fd_ensemble_quantity_stationary(e, 0, mean_x, var_x);
     if (st == FD_OK)
         st = fd_ensemble_quantity_stationary(e, e->n, mean_v, var_v);
@@ -335,7 +336,7 @@ fd_status fd_ensemble_quantity_pdf(const fd_ensemble *e, size_t q, size_t bins, 
                                    double *pdf, double *gauss)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (q >= e->quantities)
         return FD_ESIZE;
     if (e->have_results != 1)
@@ -350,7 +351,7 @@ fd_status fd_ensemble_pdf(const fd_ensemble *e, size_t bins, double *x, double *
                           double *gauss_x, double *v, double *pdf_v, double *gauss_v)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = fd_ensemble_quantity_pdf(e, 0, bins, x, pdf_x, gauss_x);
     if (st == FD_OK)
         st = fd_ensemble_quantity_pdf(e, e->n, bins, v, pdf_v, gauss_v);
@@ -360,7 +361,7 @@ fd_status fd_ensemble_pdf(const fd_ensemble *e, size_t bins, double *x, double *
 fd_status fd_ensemble_quantity_outside(const fd_ensemble *e, size_t q, uint64_t *outside)
 {
     if (!e || !outside)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, outside);
     if (q >= e->quantities)
         return FD_ESIZE;
     if (e->have_results != 1)
@@ -372,7 +373,7 @@ fd_status fd_ensemble_quantity_outside(const fd_ensemble *e, size_t q, uint64_t 
 fd_status fd_ensemble_outside(const fd_ensemble *e, uint64_t *x_outside, uint64_t *v_outside)
 {
     if (!e || !x_outside || !v_outside)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, x_outside, v_outside);
     fd_status st = fd_ensemble_quantity_outside(e, 0, x_outside);
     if (st == FD_OK)
         st = fd_ensemble_quantity_outside(e, e->n, v_outside);
@@ -382,7 +383,7 @@ fd_status fd_ensemble_outside(const fd_ensemble *e, uint64_t *x_outside, uint64_
 fd_status fd_ensemble_failed_sample(const fd_ensemble *e, size_t *sample)
 {
     if (!e || !sample)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, sample);
     if (e->have_results != -1)
         return FD_ESTATE;
     *sample = e->failed_sample;

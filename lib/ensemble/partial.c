@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "ensemble_impl.h"
+#include "../core/error.h"
 
 #define PARTIAL_VERSION 1
 #define BYTE_ORDER_MARK 0x0102030405060708ull
@@ -22,7 +23,7 @@ static const char magic[8] = "FDPARTL";
 fd_status fd_ensemble_set_shard(fd_ensemble *e, size_t index, size_t count)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (count == 0 || index >= count)
         return FD_ESIZE;
     fd__ensemble_release_results(e);
@@ -195,7 +196,7 @@ static void write_image(const fd_ensemble *e, const char *tag, size_t tag_len, c
 fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size_t *bytes)
 {
     if (!e || !bytes)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, bytes);
     if (e->have_results <= 0 || !e->tree)
         return FD_ESTATE;
     if (tag_length > ((size_t)1 << 30))
@@ -210,7 +211,7 @@ fd_status fd_ensemble_partial_write(const fd_ensemble *e, const char *tag, void 
                                     size_t size)
 {
     if (!e || !tag || !buf)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, tag, buf);
     size_t need = 0;
     const size_t tag_len = strlen(tag);
     fd_status st = fd_ensemble_partial_size(e, tag_len, &need);
@@ -289,7 +290,7 @@ fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag
                                   size_t *length)
 {
     if (!buf || !tag || !length)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(buf, tag, length);
     partial p;
     const fd_status st = parse(buf, size, &p);
     if (st != FD_OK)
@@ -346,7 +347,7 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
         bad = &dummy;
     *bad = 0;
     if (!e || !tag || !parts || !sizes)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, tag, parts, sizes);
     if (count == 0)
         return FD_ESIZE;
     fd__ensemble_release_results(e);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ensemble_impl.h"
+#include "../core/error.h"
 
 #define PI 3.14159265358979323846
 #define EULER_GAMMA 0.57721566490153286061
@@ -15,7 +16,7 @@
 fd_status fd_ensemble_add_barrier(fd_ensemble *e, size_t q, double b)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     if (!isfinite(b))
         return FD_ENOTFINITE;
     if (!(b > 0.0))
@@ -59,7 +60,7 @@ void fd__reliability_clear(fd_ensemble *e)
 fd_status fd_ensemble_clear_barriers(fd_ensemble *e)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd__ensemble_release_results(e);
     fd__reliability_clear(e);
     return FD_OK;
@@ -68,7 +69,7 @@ fd_status fd_ensemble_clear_barriers(fd_ensemble *e)
 fd_status fd_ensemble_set_one_sided(fd_ensemble *e, int one_sided)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd__ensemble_release_results(e);
     e->one_sided = one_sided != 0;
     return FD_OK;
@@ -77,7 +78,7 @@ fd_status fd_ensemble_set_one_sided(fd_ensemble *e, int one_sided)
 fd_status fd_ensemble_set_peak_window(fd_ensemble *e, int whole_run)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd__ensemble_release_results(e);
     e->peaks_whole_run = whole_run != 0;
     return FD_OK;
@@ -86,7 +87,7 @@ fd_status fd_ensemble_set_peak_window(fd_ensemble *e, int whole_run)
 fd_status fd_ensemble_barriers(const fd_ensemble *e, size_t *count)
 {
     if (!e || !count)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e, count);
     *count = e->barriers;
     return FD_OK;
 }
@@ -132,7 +133,7 @@ fd_status fd_ensemble_passage(const fd_ensemble *e, size_t barrier, size_t rows,
                               double *lo, double *hi)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = barrier_status(e, barrier);
     if (st != FD_OK)
         return st;
@@ -163,7 +164,7 @@ fd_status fd_ensemble_peaks(const fd_ensemble *e, size_t barrier, size_t samples
                             double *gumbel_location, double *gumbel_scale)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = barrier_status(e, barrier);
     if (st != FD_OK)
         return st;
@@ -184,7 +185,7 @@ fd_status fd_ensemble_crossings(const fd_ensemble *e, size_t barrier, double *ra
                                 double *stderr_rate, double *rice_rate)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd_status st = barrier_status(e, barrier);
     if (st != FD_OK)
         return st;

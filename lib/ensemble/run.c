@@ -17,6 +17,7 @@
 #include "engine.h"
 #include "ensemble_impl.h"
 #include "fracdamp/driver.h"
+#include "../core/error.h"
 
 #define PILOT_SAMPLES 8
 #define PILOT_MARGIN 0.25
@@ -516,7 +517,7 @@ fd_status fd__ensemble_alloc_results(fd_ensemble *e)
 fd_status fd_ensemble_run(fd_ensemble *e)
 {
     if (!e)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(e);
     fd__ensemble_release_results(e);
     const size_t first_row = fd__ensemble_first_row(e);
     fd_status st = set_ranges(e, first_row);

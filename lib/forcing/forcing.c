@@ -4,6 +4,7 @@
 
 #include "../core/constants.h"
 #include "forcing_impl.h"
+#include "../core/error.h"
 
 /* A white-noise step index absorbs the rounding of t = i dt. */
 #define WHITE_INDEX_SLACK 1e-6
@@ -24,7 +25,7 @@ fd_status fd_forcing_create_callback(fd_forcing **out, fd_forcing_fn fn, void *u
                                      const fd_allocator *alloc)
 {
     if (!out || !fn)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, fn);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
@@ -41,7 +42,7 @@ fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, double 
                                      const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     if (!isfinite(amplitude) || !isfinite(omega))
         return FD_ENOTFINITE;
     if (omega < 0.0)
@@ -64,7 +65,7 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
                                      uint64_t seed, uint64_t sample, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     if (!isfinite(S0) || !isfinite(dw))
         return FD_ENOTFINITE;
     if (!(S0 > 0.0) || !(dw > 0.0))
@@ -99,7 +100,7 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
                                          const fd_allocator *alloc)
 {
     if (!out || !psd)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, psd);
     if (!isfinite(dw))
         return FD_ENOTFINITE;
     if (!(dw > 0.0))
@@ -143,7 +144,7 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
                                   uint64_t sample, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     if (!isfinite(S0) || !isfinite(dt))
         return FD_ENOTFINITE;
     if (!(S0 > 0.0) || !(dt > 0.0) || !isfinite(sqrt(2.0 * FD_PI * S0 / dt)))
@@ -208,7 +209,7 @@ fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t, c
                                   fd_interp interp, const fd_allocator *alloc)
 {
     if (!out || !t || !f)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, t, f);
     if (n < 2 || n > FD_FORCING_MAX_SAMPLES)
         return FD_ESIZE;
     for (size_t i = 0; i < n; ++i)
@@ -314,7 +315,7 @@ fd_status fd_forcing_create_modulated(fd_forcing **out, const fd_forcing *inner,
                                       fd_envelope_fn fn, void *user, const fd_allocator *alloc)
 {
     if (!out || !inner || !fn)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, inner, fn);
     const double none[3] = {0.0, 0.0, 0.0};
     return modulated_new(out, inner, FD_ENVELOPE_CALLBACK, none, fn, user, alloc);
 }
@@ -323,7 +324,7 @@ fd_status fd_forcing_create_shinozuka_sato(fd_forcing **out, const fd_forcing *i
                                            double b2, const fd_allocator *alloc)
 {
     if (!out || !inner)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, inner);
     if (!isfinite(b1) || !isfinite(b2))
         return FD_ENOTFINITE;
     if (!(b1 > 0.0) || !(b2 > b1))
@@ -336,7 +337,7 @@ fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner,
                                       double t2, double t3, const fd_allocator *alloc)
 {
     if (!out || !inner)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, inner);
     if (!isfinite(t1) || !isfinite(t2) || !isfinite(t3))
         return FD_ENOTFINITE;
     if (!(t1 >= 0.0) || !(t2 >= t1) || !(t3 > t2))
@@ -435,14 +436,14 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
 fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
 {
     if (!src || !out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(src, out);
     return forcing_clone(src, &src->alloc, out);
 }
 
 fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
 {
     if (!forcing)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(forcing);
     forcing->seed = seed;
     forcing->sample = sample;
     if (forcing->kind == FD_FORCING_SPECTRAL)
@@ -528,7 +529,7 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
 fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value)
 {
     if (!forcing || !value)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(forcing, value);
     if (!isfinite(t))
         return FD_ENOTFINITE;
     *value = fd__forcing_value(forcing, t);
@@ -551,7 +552,7 @@ fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, s
                             double *values)
 {
     if (!forcing || !values)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(forcing, values);
     if (!isfinite(delta))
         return FD_ENOTFINITE;
     if (!(delta > 0.0))

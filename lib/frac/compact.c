@@ -27,6 +27,7 @@
 
 #include "../core/constants.h"
 #include "frac_impl.h"
+#include "../core/error.h"
 
 #define MEASURE_MAX 6000  /* trapezoid nodes merged by the Gauss rule, at most */
 #define GAUSS_MAX 8       /* L */
@@ -347,7 +348,7 @@ fd_status fd_frac_maxwell_kernel_error(const fd_frac *op, double t_min, double t
                                        double *max_rel_err)
 {
     if (!op || !max_rel_err)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, max_rel_err);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     if (!isfinite(t_min) || !isfinite(t_max))

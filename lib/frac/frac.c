@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "frac_impl.h"
+#include "../core/error.h"
 
 static int alpha_status(double alpha)
 {
@@ -108,7 +109,7 @@ fd_status fd_frac_create_maxwell_nodes(fd_frac **out, double alpha, size_t n,
                                        const fd_allocator *alloc)
 {
     if (!out || !y || !dy)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, y, dy);
     fd_status st = alpha_status(alpha);
     if (st != FD_OK)
         return st;
@@ -128,7 +129,7 @@ fd_status fd_frac_create_maxwell_segments(fd_frac **out, double alpha, size_t ns
                                           const size_t *count, const fd_allocator *alloc)
 {
     if (!out || !y_lo || !y_hi || !count)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, y_lo, y_hi, count);
     fd_status st = alpha_status(alpha);
     if (st != FD_OK)
         return st;
@@ -153,7 +154,7 @@ fd_status fd_frac_create_maxwell_log(fd_frac **out, double alpha, size_t n, doub
                                      double y_max, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     fd_status st = alpha_status(alpha);
     if (st != FD_OK)
         return st;
@@ -183,14 +184,14 @@ fd_status fd_frac_create_maxwell_grid(fd_frac **out, double alpha, fd_frac_grid 
     }
     }
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     return FD_EDOMAIN;
 }
 
 fd_status fd_frac_create_gl(fd_frac **out, double alpha, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     fd_status st = alpha_status(alpha);
     if (st != FD_OK)
         return st;
@@ -212,7 +213,7 @@ fd_status fd_frac_create_gl(fd_frac **out, double alpha, const fd_allocator *all
 fd_status fd_frac_clone(const fd_frac *src, fd_frac **out)
 {
     if (!src || !out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(src, out);
     fd_frac *op;
     fd_status st = frac_new(&op, src->ops, src->alpha, &src->alloc);
     if (st != FD_OK)
@@ -240,7 +241,7 @@ void fd_frac_free(fd_frac **op)
 fd_status fd_frac_alpha(const fd_frac *op, double *alpha)
 {
     if (!op || !alpha)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, alpha);
     *alpha = op->alpha;
     return FD_OK;
 }
@@ -248,7 +249,7 @@ fd_status fd_frac_alpha(const fd_frac *op, double *alpha)
 fd_status fd_frac_get_backend(const fd_frac *op, fd_frac_backend *backend)
 {
     if (!op || !backend)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, backend);
     *backend = op->ops->backend;
     return FD_OK;
 }
@@ -256,7 +257,7 @@ fd_status fd_frac_get_backend(const fd_frac *op, fd_frac_backend *backend)
 fd_status fd_frac_states(const fd_frac *op, size_t *n)
 {
     if (!op || !n)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, n);
     *n = op->ops->backend == FD_FRAC_MAXWELL ? op->b.mw.n : 0;
     return FD_OK;
 }
@@ -305,7 +306,7 @@ fd_status fd_frac_maxwell_coefficients(const fd_frac *op, size_t n, double *rate
 fd_status fd_frac_maxwell_set_tails(fd_frac *op, double y_low, double y_high)
 {
     if (!op)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     if (!isfinite(y_low) || !isfinite(y_high))
@@ -321,7 +322,7 @@ fd_status fd_frac_maxwell_set_tails(fd_frac *op, double y_low, double y_high)
 fd_status fd_frac_maxwell_tails(const fd_frac *op, double *k_elastic, double *k_viscous)
 {
     if (!op || !k_elastic || !k_viscous)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, k_elastic, k_viscous);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     *k_elastic = op->b.mw.k_elastic;
@@ -332,7 +333,7 @@ fd_status fd_frac_maxwell_tails(const fd_frac *op, double *k_elastic, double *k_
 fd_status fd_frac_maxwell_split_lag(const fd_frac *op, double *lag)
 {
     if (!op || !lag)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, lag);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     *lag = op->b.mw.split_lag;
@@ -342,7 +343,7 @@ fd_status fd_frac_maxwell_split_lag(const fd_frac *op, double *lag)
 fd_status fd_frac_maxwell_derivs(const fd_frac *op, const double *u, double xdot, double *du)
 {
     if (!op || !u || !du)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, u, du);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     if (!isfinite(xdot))
@@ -356,7 +357,7 @@ fd_status fd_frac_maxwell_derivs(const fd_frac *op, const double *u, double xdot
 fd_status fd_frac_maxwell_eval(const fd_frac *op, const double *u, double *dax)
 {
     if (!op || !u || !dax)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, u, dax);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     const fd_maxwell *mw = &op->b.mw;
@@ -370,7 +371,7 @@ fd_status fd_frac_maxwell_eval(const fd_frac *op, const double *u, double *dax)
 fd_status fd_frac_maxwell_response(const fd_frac *op, double omega, double *re, double *im)
 {
     if (!op || !re || !im)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, re, im);
     if (op->ops->backend != FD_FRAC_MAXWELL)
         return FD_EBACKEND;
     if (!isfinite(omega))
@@ -400,7 +401,7 @@ fd_status fd_frac_maxwell_response(const fd_frac *op, double omega, double *re, 
 fd_status fd_frac_gl_coefficients(const fd_frac *op, size_t n, double *g)
 {
     if (!op || !g)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, g);
     if (op->ops->backend != FD_FRAC_GL)
         return FD_EBACKEND;
     if (n == 0)
@@ -435,7 +436,7 @@ static fd_status split_step_status(const fd_frac *op, double dt)
 fd_status fd_frac_stream_begin(fd_frac *op, double dt, double x0)
 {
     if (!op)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op);
     if (!isfinite(x0))
         return FD_ENOTFINITE;
     fd_status st = step_status(dt);
@@ -452,7 +453,7 @@ fd_status fd_frac_stream_begin(fd_frac *op, double dt, double x0)
 fd_status fd_frac_stream_push(fd_frac *op, double x, double *dax)
 {
     if (!op || !dax)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, dax);
     if (!isfinite(x))
         return FD_ENOTFINITE;
     if (op->stream_len == 0)
@@ -468,7 +469,7 @@ fd_status fd_frac_stream_push(fd_frac *op, double x, double *dax)
 fd_status fd_frac_stream_length(const fd_frac *op, size_t *n)
 {
     if (!op || !n)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, n);
     if (op->stream_len == 0)
         return FD_ESTATE;
     *n = op->stream_len;
@@ -478,7 +479,7 @@ fd_status fd_frac_stream_length(const fd_frac *op, size_t *n)
 fd_status fd_frac_apply(const fd_frac *op, double dt, size_t n, const double *x, double *dax)
 {
     if (!op || !x || !dax)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(op, x, dax);
     fd_status st = step_status(dt);
     if (st == FD_OK)
         st = split_step_status(op, dt);

@@ -5,6 +5,7 @@
 
 #include "duffing_impl.h"
 #include "system_impl.h"
+#include "../core/error.h"
 
 static fd_status duffing_new(fd_duffing **out, double c, double omega0, double eps,
                              double load_scale, const fd_frac *op, const fd_allocator *alloc)
@@ -34,7 +35,7 @@ fd_status fd_duffing_create(fd_duffing **out, double c, double omega0, double ep
                             const fd_frac *op, const fd_allocator *alloc)
 {
     if (!out || !op)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, op);
     if (!isfinite(c) || !isfinite(omega0) || !isfinite(eps))
         return FD_ENOTFINITE;
     if (c < 0.0 || omega0 < 0.0)
@@ -47,7 +48,7 @@ fd_status fd_duffing_create_physical(fd_duffing **out, double m, double C, doubl
                                      const fd_allocator *alloc)
 {
     if (!out || !op)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, op);
     if (!isfinite(m) || !isfinite(C) || !isfinite(k) || !isfinite(eps_phys))
         return FD_ENOTFINITE;
     if (!(m > 0.0) || C < 0.0 || k < 0.0)
@@ -73,7 +74,7 @@ void fd_duffing_free(fd_duffing **model)
 fd_status fd_duffing_set_initial(fd_duffing *model, double x0, double v0)
 {
     if (!model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(model);
     if (!isfinite(x0) || !isfinite(v0))
         return FD_ENOTFINITE;
     model->x0 = x0;
@@ -84,7 +85,7 @@ fd_status fd_duffing_set_initial(fd_duffing *model, double x0, double v0)
 fd_status fd_duffing_initial(const fd_duffing *model, double *x0, double *v0)
 {
     if (!model || !x0 || !v0)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(model, x0, v0);
     *x0 = model->x0;
     *v0 = model->v0;
     return FD_OK;
@@ -94,7 +95,7 @@ fd_status fd_duffing_parameters(const fd_duffing *model, double *c, double *omeg
                                 double *load_scale)
 {
     if (!model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(model);
     if (c)
         *c = model->c;
     if (omega0)
@@ -109,7 +110,7 @@ fd_status fd_duffing_parameters(const fd_duffing *model, double *c, double *omeg
 fd_status fd_duffing_operator(const fd_duffing *model, const fd_frac **op)
 {
     if (!model || !op)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(model, op);
     *op = model->op;
     return FD_OK;
 }
@@ -117,7 +118,7 @@ fd_status fd_duffing_operator(const fd_duffing *model, const fd_frac **op)
 fd_status fd_duffing_state_size(const fd_duffing *model, size_t *dim)
 {
     if (!model || !dim)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(model, dim);
     *dim = 2 + fd__springpot_states(model->op);
     return FD_OK;
 }
@@ -125,7 +126,7 @@ fd_status fd_duffing_state_size(const fd_duffing *model, size_t *dim)
 fd_status fd_duffing_initial_state(const fd_duffing *model, size_t dim, double *z)
 {
     if (!model || !z)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(model, z);
     size_t expect = 0;
     fd_duffing_state_size(model, &expect);
     if (dim != expect)

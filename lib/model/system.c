@@ -8,11 +8,12 @@
 #include "../core/constants.h"
 #include "duffing_impl.h"
 #include "system_impl.h"
+#include "../core/error.h"
 
 fd_status fd_system_create(fd_system **out, size_t dofs, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out);
     if (dofs == 0 || dofs > FD_SYSTEM_MAX_DOFS)
         return FD_ESIZE;
     fd_alloc_fns fns;
@@ -59,7 +60,7 @@ void fd_system_free(fd_system **system)
 fd_status fd_system_set_mass(fd_system *s, size_t dof, double mass)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     if (dof >= s->n)
         return FD_ESIZE;
     if (!isfinite(mass))
@@ -73,7 +74,7 @@ fd_status fd_system_set_mass(fd_system *s, size_t dof, double mass)
 fd_status fd_system_set_initial(fd_system *s, size_t dof, double x0, double v0)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     if (dof >= s->n)
         return FD_ESIZE;
     if (!isfinite(x0) || !isfinite(v0))
@@ -109,7 +110,7 @@ static fd_status add_element(fd_system *s, const fd_element *el)
 fd_status fd_system_add_spring(fd_system *s, size_t a, size_t b, double k, double e3)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     fd_status st = check_ends(s, a, b);
     if (st != FD_OK)
         return st;
@@ -124,7 +125,7 @@ fd_status fd_system_add_spring(fd_system *s, size_t a, size_t b, double k, doubl
 fd_status fd_system_add_dashpot(fd_system *s, size_t a, size_t b, double c)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     fd_status st = check_ends(s, a, b);
     if (st != FD_OK)
         return st;
@@ -139,7 +140,7 @@ fd_status fd_system_add_dashpot(fd_system *s, size_t a, size_t b, double c)
 fd_status fd_system_add_springpot(fd_system *s, size_t a, size_t b, double c, const fd_frac *op)
 {
     if (!s || !op)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, op);
     fd_status st = check_ends(s, a, b);
     if (st != FD_OK)
         return st;
@@ -159,7 +160,7 @@ fd_status fd_system_add_springpot(fd_system *s, size_t a, size_t b, double c, co
 fd_status fd_system_add_element(fd_system *s, size_t a, size_t b, fd_element_fn fn, void *user)
 {
     if (!s || !fn)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, fn);
     fd_status st = check_ends(s, a, b);
     if (st != FD_OK)
         return st;
@@ -170,7 +171,7 @@ fd_status fd_system_add_element(fd_system *s, size_t a, size_t b, fd_element_fn 
 fd_status fd_system_add_load(fd_system *s, size_t dof, double p)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     if (dof >= s->n)
         return FD_ESIZE;
     if (!isfinite(p) || !isfinite(s->load[dof] + p))
@@ -182,7 +183,7 @@ fd_status fd_system_add_load(fd_system *s, size_t dof, double p)
 fd_status fd_system_add_base(fd_system *s)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     for (size_t i = 0; i < s->n; ++i)
         if (!isfinite(s->load[i] - s->mass[i]))
             return FD_ENOTFINITE;
@@ -194,7 +195,7 @@ fd_status fd_system_add_base(fd_system *s)
 fd_status fd_system_add_observed(fd_system *s, size_t a, size_t b)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     fd_status st = check_ends(s, a, b);
     if (st != FD_OK)
         return st;
@@ -215,7 +216,7 @@ fd_status fd_system_add_observed(fd_system *s, size_t a, size_t b)
 fd_status fd_system_dofs(const fd_system *s, size_t *dofs)
 {
     if (!s || !dofs)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, dofs);
     *dofs = s->n;
     return FD_OK;
 }
@@ -223,7 +224,7 @@ fd_status fd_system_dofs(const fd_system *s, size_t *dofs)
 fd_status fd_system_observed(const fd_system *s, size_t *count)
 {
     if (!s || !count)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, count);
     *count = s->observed_count;
     return FD_OK;
 }
@@ -231,7 +232,7 @@ fd_status fd_system_observed(const fd_system *s, size_t *count)
 fd_status fd_system_elements(const fd_system *s, size_t *count)
 {
     if (!s || !count)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, count);
     *count = s->elements;
     return FD_OK;
 }
@@ -239,7 +240,7 @@ fd_status fd_system_elements(const fd_system *s, size_t *count)
 fd_status fd_system_state_size(const fd_system *s, size_t *dim)
 {
     if (!s || !dim)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, dim);
     size_t total = 2 * s->n;
     for (size_t e = 0; e < s->elements; ++e) {
         if (s->element[e].kind == FD_ELEMENT_SPRINGPOT)
@@ -252,7 +253,7 @@ fd_status fd_system_state_size(const fd_system *s, size_t *dim)
 fd_status fd_system_initial_state(const fd_system *s, size_t dim, double *z)
 {
     if (!s || !z)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, z);
     size_t expect = 0;
     fd_system_state_size(s, &expect);
     if (dim != expect)
@@ -269,7 +270,7 @@ fd_status fd_system_initial_state(const fd_system *s, size_t dim, double *z)
 fd_status fd_system_backend(const fd_system *s, fd_frac_backend *backend)
 {
     if (!s || !backend)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, backend);
     int maxwell = 0, gl = 0;
     for (size_t e = 0; e < s->elements; ++e) {
         if (s->element[e].kind != FD_ELEMENT_SPRINGPOT)
@@ -390,7 +391,7 @@ fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t
                              double *re, double *im)
 {
     if (!s || !re || !im)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, re, im);
     if (!isfinite(omega))
         return FD_ENOTFINITE;
     if (omega < 0.0)

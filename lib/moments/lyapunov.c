@@ -11,6 +11,7 @@
 
 #include "../core/constants.h"
 #include "moments_impl.h"
+#include "../core/error.h"
 
 #define AT(M, N, i, j) (M)[(size_t)(i) + (size_t)(N) * (size_t)(j)]
 
@@ -408,7 +409,7 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
                                double step, size_t steps, fd_moments_row_fn fn, void *user)
 {
     if (!moments || !fn)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments, fn);
     if (!isfinite(S0) || !isfinite(step))
         return FD_ENOTFINITE;
     if (!(S0 > 0.0) || !(step > 0.0))

@@ -12,6 +12,7 @@
 #include "fracdamp/moments.h"
 #include "moments_impl.h"
 #include "quadrature.h"
+#include "../core/error.h"
 
 #define QUAD_INTERVALS 4000
 
@@ -68,7 +69,7 @@ static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *
 fd_status fd_moments_create(fd_moments **out, const fd_system *system, const fd_allocator *alloc)
 {
     if (!out || !system)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     return moments_new(out, system, NULL, &fns);
@@ -78,7 +79,7 @@ fd_status fd_moments_create_duffing(fd_moments **out, const fd_duffing *model,
                                     const fd_allocator *alloc)
 {
     if (!out || !model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_system *sys = NULL;
@@ -107,7 +108,7 @@ void fd_moments_free(fd_moments **moments)
 fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operator op)
 {
     if (!moments)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments);
     if (op != FD_MOMENTS_EXACT && op != FD_MOMENTS_BANK)
         return FD_EDOMAIN;
     moments->op = op;
@@ -117,7 +118,7 @@ fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operator op)
 fd_status fd_moments_set_linearization(fd_moments *moments, double tol, unsigned max_iter)
 {
     if (!moments)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments);
     if (!isfinite(tol))
         return FD_ENOTFINITE;
     if (!(tol > 0.0 && tol < 1.0))
@@ -294,7 +295,7 @@ static fd_status compute(fd_moments *mo, const spectrum *sp)
 fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *load)
 {
     if (!moments || !load)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments, load);
     size_t M = 0;
     fd_status st = fd__forcing_spectrum(load, &M, NULL, NULL);
     if (st != FD_OK)
@@ -326,7 +327,7 @@ fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *us
                                     double rel_tol)
 {
     if (!moments || !psd)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments, psd);
     if (!isfinite(rel_tol))
         return FD_ENOTFINITE;
     if (!(rel_tol >= 1e-13 && rel_tol < 0.1))
@@ -339,7 +340,7 @@ fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *us
 fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0)
 {
     if (!moments)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments);
     if (!isfinite(S0))
         return FD_ENOTFINITE;
     if (!(S0 > 0.0))
@@ -352,7 +353,7 @@ fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter filter, d
                                 double zg, double wf, double zf)
 {
     if (!moments)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments);
     if (filter == FD_MOMENTS_WHITE) {
         moments->filter = filter;
         return FD_OK;
@@ -377,7 +378,7 @@ fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *v
                                double *var_v)
 {
     if (!moments)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments);
     if (dofs != moments->n)
         return FD_ESIZE;
     if (!moments->computed)
@@ -408,7 +409,7 @@ fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *ite
                                         double *residual)
 {
     if (!moments)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments);
     if (!moments->computed)
         return FD_ESTATE;
     if (iterations)
@@ -421,7 +422,7 @@ fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *ite
 fd_status fd_moments_error_estimate(const fd_moments *moments, double *rel_err)
 {
     if (!moments || !rel_err)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(moments, rel_err);
     if (!moments->computed)
         return FD_ESTATE;
     *rel_err = moments->rel_err;

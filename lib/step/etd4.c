@@ -27,6 +27,7 @@
 #include "../model/duffing_impl.h"
 #include "fracdamp/etd4.h"
 #include "system_kernel.h"
+#include "../core/error.h"
 
 struct fd_etd4 {
     fd_alloc_fns alloc;
@@ -53,7 +54,7 @@ fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *for
                          const fd_allocator *alloc)
 {
     if (!out || !model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model);
     fd_frac_backend backend = FD_FRAC_GL;
     fd_frac_get_backend(model->op, &backend);
     if (backend != FD_FRAC_MAXWELL)
@@ -72,7 +73,7 @@ fd_status fd_etd4_create_system(fd_etd4 **out, const fd_system *system, fd_forci
                                 const fd_allocator *alloc)
 {
     if (!out || !system)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     return etd4_for_system(out, system, forcing, &fns);
@@ -92,7 +93,7 @@ void fd_etd4_free(fd_etd4 **stepper)
 fd_status fd_etd4_step(fd_etd4 *s, double t, double h, double *z)
 {
     if (!s || !z)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, z);
     if (!isfinite(t) || !isfinite(h))
         return FD_ENOTFINITE;
     if (!(h > 0.0))

@@ -42,6 +42,7 @@
 #include "../model/system_impl.h"
 #include "fracdamp/newmark.h"
 #include "step_internal.h"
+#include "../core/error.h"
 
 typedef struct nm_element {
     fd_element_kind kind;
@@ -350,7 +351,7 @@ fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model, fd_forcin
                             double dt, const fd_allocator *alloc)
 {
     if (!out || !model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model);
     if (!isfinite(dt))
         return FD_ENOTFINITE;
     if (!(dt > 0.0))
@@ -373,7 +374,7 @@ fd_status fd_newmark_create_system(fd_newmark **out, const fd_system *system, fd
                                    double dt, const fd_allocator *alloc)
 {
     if (!out || !system)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system);
     if (!isfinite(dt))
         return FD_ENOTFINITE;
     if (!(dt > 0.0))
@@ -447,7 +448,7 @@ fd_status fd__bound_status(double bound)
 fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double tol)
 {
     if (!stepper)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(stepper);
     fd_status st = fd__newton_status(max_iter, tol);
     if (st != FD_OK)
         return st;
@@ -459,7 +460,7 @@ fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double t
 fd_status fd_newmark_reset(fd_newmark *stepper)
 {
     if (!stepper)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(stepper);
     return newmark_start(stepper);
 }
 
@@ -530,7 +531,7 @@ static int newton(fd_newmark *s, double t_next)
 fd_status fd_newmark_step(fd_newmark *s)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     if (s->cancelled)
         return FD_ECANCELLED;
     for (size_t e = 0; e < s->elements; ++e)
@@ -621,7 +622,7 @@ fd_status fd_newmark_state(const fd_newmark *stepper, double *t, double *x, doub
                            double *a)
 {
     if (!stepper)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(stepper);
     if (t)
         *t = (double)stepper->i * stepper->h;
     if (x)
@@ -637,7 +638,7 @@ fd_status fd_newmark_system_state(const fd_newmark *s, double *t, size_t dofs, d
                                   double *v, double *a)
 {
     if (!s)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s);
     if (dofs != s->n)
         return FD_ESIZE;
     if (t)

@@ -9,6 +9,7 @@
 #include "../model/duffing_impl.h"
 #include "fracdamp/rk4.h"
 #include "system_kernel.h"
+#include "../core/error.h"
 
 struct fd_rk4 {
     fd_alloc_fns alloc;
@@ -52,7 +53,7 @@ fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
                         const fd_allocator *alloc)
 {
     if (!out || !rhs)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, rhs);
     if (dim == 0)
         return FD_ESIZE;
     fd_rk4 *s;
@@ -88,7 +89,7 @@ fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcin
                                 const fd_allocator *alloc)
 {
     if (!out || !model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model);
     fd_frac_backend backend = FD_FRAC_GL;
     fd_frac_get_backend(model->op, &backend);
     if (backend != FD_FRAC_MAXWELL)
@@ -107,7 +108,7 @@ fd_status fd_rk4_create_system(fd_rk4 **out, const fd_system *system, fd_forcing
                                const fd_allocator *alloc)
 {
     if (!out || !system)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     return rk4_for_system(out, system, forcing, &fns);
@@ -128,7 +129,7 @@ void fd_rk4_free(fd_rk4 **stepper)
 fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim)
 {
     if (!stepper || !dim)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(stepper, dim);
     *dim = stepper->dim;
     return FD_OK;
 }
@@ -144,7 +145,7 @@ static void rk4_combine(size_t dim, double h, const double *k1, const double *k2
 fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
 {
     if (!s || !z)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(s, z);
     if (!isfinite(t) || !isfinite(h))
         return FD_ENOTFINITE;
     if (!(h > 0.0))

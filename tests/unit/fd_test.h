@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -31,13 +32,54 @@ static inline void fd_test_assert_close(double a, double b, double abs_tol, doub
     }
 }
 
+/* Where a test expects `call` (a direct call of a public fd_ function) to
+ * fail, it also checks that the failure set fd_last_error_message() afresh:
+ * the message is primed by another function's failure first, and must then
+ * name the called function and say more than its name. */
 #define assert_status(call, expected)                                                     \
     do {                                                                                  \
+        if ((expected) != FD_OK)                                                          \
+            fd_test_prime_error(#call);                                                   \
         fd_status fd_test_st_ = (call);                                                   \
         if (fd_test_st_ != (expected))                                                    \
             fail_msg("%s:%d: %s returned %d (%s), expected %s", __FILE__, __LINE__, #call, \
                      (int)fd_test_st_, fd_status_string(fd_test_st_), #expected);         \
+        if (fd_test_st_ != FD_OK)                                                         \
+            fd_test_check_message(#call, __FILE__, __LINE__);                             \
     } while (0)
+
+/* The public function a call's text names ("fd_x_y(...)" gives fd_x_y), or
+ * 0 when the text is anything else (a variable, a test's own wrapper). */
+static inline size_t fd_test_called_name(const char *call)
+{
+    if (strncmp(call, "fd_", 3) != 0 || strncmp(call, "fd_test_", 8) == 0)
+        return 0;
+    size_t n = 0;
+    while (call[n] == '_' || (call[n] >= 'a' && call[n] <= 'z') || (call[n] >= '0' && call[n] <= '9'))
+        ++n;
+    return call[n] == '(' ? n : 0;
+}
+
+/* Leave a message that no call but fd_rk4_dim (or, for that one,
+ * fd_frac_alpha) could have written. */
+static inline void fd_test_prime_error(const char *call)
+{
+    if (strncmp(call, "fd_rk4_dim(", 11) == 0)
+        (void)fd_frac_alpha(NULL, NULL);
+    else
+        (void)fd_rk4_dim(NULL, NULL);
+}
+
+static inline void fd_test_check_message(const char *call, const char *file, int line)
+{
+    const size_t n = fd_test_called_name(call);
+    if (n == 0)
+        return;
+    const char *msg = fd_last_error_message();
+    if (strncmp(msg, call, n) != 0 || msg[n] != ':' || msg[n + 1] != ' ' || msg[n + 2] == '\0')
+        fail_msg("%s:%d: %s failed, but fd_last_error_message() is \"%s\", not \"%.*s: <why>\"",
+                 file, line, call, msg, (int)n, call);
+}
 
 #define assert_ok(call) assert_status(call, FD_OK)
 

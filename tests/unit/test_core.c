@@ -6,7 +6,8 @@
 
 static const fd_status all_status[] = {FD_OK,      FD_ENULL,    FD_ENOTFINITE, FD_EDOMAIN,
                                        FD_ESIZE,   FD_ENOMEM,   FD_EBACKEND,   FD_ESTATE,
-                                       FD_EDIVERGED, FD_ECANCELLED};
+                                       FD_EDIVERGED, FD_ECANCELLED, FD_ENOCONVERGE,
+                                       FD_EFORMAT,  FD_EMISMATCH, FD_EUNSTABLE};
 #define N_STATUS (sizeof all_status / sizeof all_status[0])
 
 static void status_strings_are_distinct(void **state)
@@ -36,6 +37,10 @@ static void status_values_are_frozen(void **state)
     assert_int_equal(FD_ESTATE, 7);
     assert_int_equal(FD_EDIVERGED, 8);
     assert_int_equal(FD_ECANCELLED, 9);
+    assert_int_equal(FD_ENOCONVERGE, 10);
+    assert_int_equal(FD_EFORMAT, 11);
+    assert_int_equal(FD_EMISMATCH, 12);
+    assert_int_equal(FD_EUNSTABLE, 13);
 }
 
 static void unknown_status_has_a_string(void **state)
