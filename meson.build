@@ -42,6 +42,7 @@ endif
 
 subdir('include')
 subdir('lib')
+subdir('docs')
 
 fracdamp_dep = declare_dependency(
   link_with: libfracdamp,

@@ -219,7 +219,11 @@ if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize
     suite: 'cli', protocol: 'tap', timeout: 600, is_parallel: false)
 endif
 
-test('docs_links', sh, args: [files('docs-links.sh'), meson.project_source_root()], suite: 'docs')
+test('docs_links', sh, args: [files('docs/check-links.sh'), meson.project_source_root()], suite: 'docs')
+if doxygen.found()
+  test('docs_api', sh, args: [files('docs/check-api-docs.sh'), meson.project_source_root(), doxygen.full_path()],
+       suite: 'docs')
+endif
 
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')
 

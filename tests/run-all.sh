@@ -13,7 +13,7 @@ set -u
 cd "$(dirname "$0")/.."
 sh .ci/ensure-packages.sh meson ninja-build pkg-config gcc g++ clang libc6-dev \
     libcmocka-dev abigail-tools valgrind python3 gnuplot-nox libclang-rt-14-dev \
-    liblapacke-dev libblas-dev libopenmpi-dev openmpi-bin cmake || exit 1
+    liblapacke-dev libblas-dev libopenmpi-dev openmpi-bin cmake doxygen man-db python3-numpy || exit 1
 
 status=0
 setup() { # DIR [meson options...]
