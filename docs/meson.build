@@ -10,3 +10,5 @@ if doxygen.found()
   doxyfile = configure_file(input: 'Doxyfile.in', output: 'Doxyfile', configuration: doxy_conf)
   run_target('docs', command: [doxygen, doxyfile])
 endif
+
+subdir('man')

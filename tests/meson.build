@@ -225,6 +225,11 @@ if doxygen.found()
        suite: 'docs')
 endif
 
+if is_variable('fd_man_dir') and find_program('man', required: false).found()
+  test('cli_man', sh, args: [files('cli/test-man.sh'), fracdamp_exe, fd_man_dir],
+       depends: fd_man_pages, suite: 'cli', protocol: 'tap')
+endif
+
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')
 
 meson_prog = find_program('meson', required: false)

@@ -33,6 +33,13 @@ version=$(pkg-config $pc_args --modversion fracdamp)
 [ -f "$libdir/libfracdamp.so.$version" ] && [ -L "$libdir/libfracdamp.so.1" ] &&
     [ -L "$libdir/libfracdamp.so" ] && [ -f "$libdir/libfracdamp.a" ] ||
     { echo "unexpected library layout in $libdir:"; ls -l "$libdir"; exit 1; }
+# The man pages, under share/man/man1 (where the build makes them).
+if command -v python3 >/dev/null 2>&1; then
+    for page in fracdamp fracdamp-sample fracdamp-ensemble fracdamp-merge fracdamp-moments fracdamp-bench; do
+        [ -f "$root$prefix/share/man/man1/$page.1" ] ||
+            { echo "man page $page.1 not installed under share/man/man1"; exit 1; }
+    done
+fi
 incdir=$(dirname "$(find "$root" -path '*/fracdamp/fracdamp.h' | head -n 1)")
 sh "$src/tests/abi/check-headers.sh" "$incdir"/*.h
 sh "$src/tests/abi/check-symbols.sh" "$libdir/libfracdamp.so.1" "$src/lib/fracdamp.map"
