@@ -397,7 +397,7 @@ int cli_bench(int argc, char **argv)
         fd_frac_free(&op);
     }
     if (st != FD_OK) {
-        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        fprintf(stderr, "fracdamp bench: %s\n", cli_status_text(st));
         return CLI_EXIT_RUNTIME;
     }
     /* Flops of the bank kernel (docs/performance.md): 8 FMAs per state and
@@ -425,7 +425,7 @@ int cli_bench(int argc, char **argv)
         const size_t gl_reps = o.reps < 3 ? o.reps : 3;
         st = bench_time_sample(&o, BENCH_GL, o.t_end, gl_reps, &t_gl);
         if (st != FD_OK) {
-            fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+            fprintf(stderr, "fracdamp bench: %s\n", cli_status_text(st));
             return CLI_EXIT_RUNTIME;
         }
         printf("(b) GL-Newmark                          %8.1f ms/sample  %7.0f ns/step\n",
@@ -437,7 +437,7 @@ int cli_bench(int argc, char **argv)
         for (int k = 0; k < 2 && st == FD_OK; ++k)
             st = bench_time_sample(&o, BENCH_GL, ldexp(o.t_end, k + 1), gl_reps, &t_long[k]);
         if (st != FD_OK) {
-            fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+            fprintf(stderr, "fracdamp bench: %s\n", cli_status_text(st));
             return CLI_EXIT_RUNTIME;
         }
         printf("GL-Newmark at t_end %g / %g / %g s: %.1f / %.1f / %.1f ms per sample "
@@ -454,7 +454,7 @@ int cli_bench(int argc, char **argv)
         size_t dim = 0;
         st = time_structure(&o, storeys[k], o.reps < 3 ? o.reps : 3, &t_n, &dim);
         if (st != FD_OK) {
-            fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+            fprintf(stderr, "fracdamp bench: %s\n", cli_status_text(st));
             return CLI_EXIT_RUNTIME;
         }
         if (storeys[k] == 10)
@@ -470,7 +470,7 @@ int cli_bench(int argc, char **argv)
     unsigned iterations = 0;
     st = time_moments(&o, o.reps, &t_mom, &iterations);
     if (st != FD_OK) {
-        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        fprintf(stderr, "fracdamp bench: %s\n", cli_status_text(st));
         return CLI_EXIT_RUNTIME;
     }
     const double t_proc = time_moments_process(o.reps);

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "bench.h"
+#include "cli.h"
 
 /* A bench ensemble of `samples` samples of model `kind` (set 1) under the
  * bench noise, rows every 10 steps. */
@@ -125,7 +126,7 @@ fd_status report_ensembles(const bench_opts *o)
     if (st == FD_OK)
         st = time_barriers(o, &t_plain, &t_tracked);
     if (st != FD_OK) {
-        fprintf(stderr, "fracdamp bench: %s\n", fd_status_string(st));
+        fprintf(stderr, "fracdamp bench: %s\n", cli_status_text(st));
         return st;
     }
     printf("barriers: 3 on x (first passage, peaks, crossings at every row) add %.1f %% to a "

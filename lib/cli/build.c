@@ -21,10 +21,10 @@
 static int failed(const char *cmd, const char *option, const char *what, fd_status st)
 {
     if (st == FD_ENOMEM) {
-        cli_error(cmd, "%s: %s", what, fd_status_string(st));
+        cli_error(cmd, "%s: %s", what, cli_status_text(st));
         return CLI_EXIT_RUNTIME;
     }
-    return cli_usage_error(cmd, option, "%s: %s", what, fd_status_string(st));
+    return cli_usage_error(cmd, option, "%s: %s", what, cli_status_text(st));
 }
 
 /* The operator of order `alpha` that --method and --grid ask for. */

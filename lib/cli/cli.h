@@ -74,6 +74,11 @@ int cli_file_error(const char *cmd, const char *option, const char *path, size_t
 #endif
     ;
 
+/* A library call's failure `st` in words, with the library's detail of it
+ * (fd_last_error_message): "status text (fd_fn: argument and rule)". Call it
+ * right after the failing call; the text lives until the next call. */
+const char *cli_status_text(fd_status st);
+
 /* Print "fracdamp CMD: MESSAGE" as one line, as cli_usage_error. */
 void cli_error(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)

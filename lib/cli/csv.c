@@ -186,7 +186,7 @@ int cli_load_record(const char *cmd, const char *path, double scale, int base, d
         const fd_status st =
             fd_forcing_create_table(forcing, c.n, c.x, c.y, FD_INTERP_LINEAR, NULL);
         if (st != FD_OK) {
-            cli_error(cmd, "--forcing: %s: %s", path, fd_status_string(st));
+            cli_error(cmd, "--forcing: %s: %s", path, cli_status_text(st));
             rc = st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
         }
     }

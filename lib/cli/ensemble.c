@@ -455,7 +455,7 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
     if (st == FD_OK && !mi && (bar.draw || eo.checkpoint))
         st = fd_ensemble_set_progress(ens, show_progress, &bar);
     if (st != FD_OK) {
-        cli_error(CMD, "%s", fd_status_string(st));
+        cli_error(CMD, "%s", cli_status_text(st));
         rc = st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
         goto done;
     }
@@ -573,9 +573,9 @@ failed_run:
                   run.bound);
         rc = CLI_EXIT_DIVERGED;
     } else if (st == FD_EDOMAIN) {
-        rc = cli_usage_error(CMD, "dt", "%s", fd_status_string(st));
+        rc = cli_usage_error(CMD, "dt", "%s", cli_status_text(st));
     } else {
-        cli_error(CMD, "%s", fd_status_string(st));
+        cli_error(CMD, "%s", cli_status_text(st));
         rc = CLI_EXIT_RUNTIME;
     }
 done:

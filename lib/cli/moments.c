@@ -190,7 +190,7 @@ static int set_filter(const cli_specs *specs, fd_moments *mo)
     else if (p->kind != CLI_PSD_WHITE)
         return cli_usage_error(CMD, "psd", "--transient needs white noise or a kanai-tajimi or "
                                            "clough-penzien filter of it");
-    return st == FD_OK ? CLI_EXIT_OK : cli_usage_error(CMD, "psd", "%s", fd_status_string(st));
+    return st == FD_OK ? CLI_EXIT_OK : cli_usage_error(CMD, "psd", "%s", cli_status_text(st));
 }
 
 static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments *mo,
@@ -222,7 +222,7 @@ static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments 
                                "the bank model is not asymptotically stable (no damping?): "
                                "its variance from rest grows without bound");
     if (st != FD_OK) {
-        cli_error(CMD, "%s", fd_status_string(st));
+        cli_error(CMD, "%s", cli_status_text(st));
         return st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
     }
     return CLI_EXIT_OK;
@@ -249,7 +249,7 @@ static int compute_failed(const cli_run *run, const moments_opts *o, fd_status s
     case FD_ENOTFINITE:
         return cli_usage_error(CMD, "psd", "the PSD is not finite somewhere on (0, inf)");
     default:
-        cli_error(CMD, "%s", fd_status_string(st));
+        cli_error(CMD, "%s", cli_status_text(st));
         return CLI_EXIT_RUNTIME;
     }
 }
@@ -290,7 +290,7 @@ int cli_moments(int argc, char **argv)
     if (st == FD_OK && o.linearize)
         st = fd_moments_set_linearization(mo, o.tol, (unsigned)o.max_iter);
     if (st != FD_OK) {
-        cli_error(CMD, "%s", fd_status_string(st));
+        cli_error(CMD, "%s", cli_status_text(st));
         rc = CLI_EXIT_RUNTIME;
         goto done;
     }

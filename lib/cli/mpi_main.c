@@ -90,7 +90,7 @@ static int mpi_run(void *user, fd_ensemble *ens, const char *tag, size_t blocks,
     }
     if (any_error) {
         if (*st != FD_OK)
-            cli_error("ensemble", "rank %d: %s", m->rank, fd_status_string(*st));
+            cli_error("ensemble", "rank %d: %s", m->rank, cli_status_text(*st));
         return CLI_EXIT_RUNTIME;
     }
     /* Rank 0 gathers every chunk: per chunk its index, size and bytes. */

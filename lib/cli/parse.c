@@ -170,3 +170,15 @@ int cli_wants_help(int argc, char **argv, int first, const cli_option *opts, siz
     }
     return 0;
 }
+
+const char *cli_status_text(fd_status st)
+{
+    /* The program reports from one thread; the library's detail is per thread. */
+    static char text[MESSAGE_MAX + 1];
+    const char *detail = fd_last_error_message();
+    if (*detail)
+        snprintf(text, sizeof text, "%s (%s)", fd_status_string(st), detail);
+    else
+        snprintf(text, sizeof text, "%s", fd_status_string(st));
+    return text;
+}

@@ -105,7 +105,7 @@ int cli_sample(int argc, char **argv)
     if (st == FD_OK && run.newton > 0)
         st = fd_driver_set_newton(driver, (unsigned)run.newton, 1e-12);
     if (st != FD_OK) {
-        cli_error(CMD, "%s", fd_status_string(st));
+        cli_error(CMD, "%s", cli_status_text(st));
         rc = st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
         goto done;
     }
@@ -137,7 +137,7 @@ int cli_sample(int argc, char **argv)
         cli_error(CMD, "--out: writing the output failed at t = %g: %s", t, strerror(sink.failed));
         rc = CLI_EXIT_RUNTIME;
     } else {
-        cli_error(CMD, "%s at t = %g", fd_status_string(st), t);
+        cli_error(CMD, "%s at t = %g", cli_status_text(st), t);
         rc = CLI_EXIT_RUNTIME;
     }
 done:
