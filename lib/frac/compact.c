@@ -232,14 +232,14 @@ static double kernel_error(double a, size_t n, const double *rate, const double 
 /* The compact search: the fewest states (rates, weights, viscous tail) for
  * validated arguments. FD_ESIZE if none meets tol. */
 static fd_status compact_fit(double alpha, double dt, double horizon, double tol,
-                             const fd_alloc_fns *fns, compact_bank *out)
+                             const fd_alloc_fns *fns, compact_bank *out, const char *fn)
 {
     double *scratch = fd__alloc_array(fns, 5 * (MEASURE_MAX + 1), sizeof(double));
     compact_bank *trial = fns->malloc_fn(sizeof(compact_bank), fns->user);
     if (!scratch || !trial) {
         fd__free(fns, scratch);
         fd__free(fns, trial);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     compact_problem p = {alpha, dt, horizon, tol, scratch, scratch + MEASURE_MAX + 1,
                          scratch + 2 * (MEASURE_MAX + 1)};
@@ -276,27 +276,40 @@ static fd_status compact_fit(double alpha, double dt, double horizon, double tol
     }
     fd__free(fns, scratch);
     fd__free(fns, trial);
-    return best_n == SIZE_MAX ? FD_ESIZE : FD_OK; /* more states than allowed */
+    if (best_n == SIZE_MAX) /* more states than allowed */
+        return fd__fail(FD_ESIZE, fn, "tol = %g needs more than %d states on [dt, horizon]",
+                        tol, FD_FRAC_COMPACT_MAX_STATES);
+    return FD_OK;
 }
 
-static fd_status compact_status(fd_frac **out, double alpha, double dt, double horizon,
-                                double tol)
+static fd_status compact_status(const char *fn, fd_frac **out, double alpha, double dt,
+                                double horizon, double tol)
 {
     if (!out)
-        return FD_ENULL;
-    if (!isfinite(alpha) || !isfinite(dt) || !isfinite(horizon) || !isfinite(tol))
-        return FD_ENOTFINITE;
-    if (!(alpha >= FD_FRAC_COMPACT_MIN_ALPHA && alpha <= FD_FRAC_COMPACT_MAX_ALPHA) ||
-        !(dt > 0.0) || !(horizon > dt) || !(tol >= FD_FRAC_COMPACT_MIN_TOL && tol < 1.0))
-        return FD_EDOMAIN;
+        return fd__fail(FD_ENULL, fn, "out is NULL");
+    const double value[4] = {alpha, dt, horizon, tol};
+    static const char *const name[4] = {"alpha", "dt", "horizon", "tol"};
+    for (int i = 0; i < 4; ++i)
+        if (!isfinite(value[i]))
+            return fd__fail(FD_ENOTFINITE, fn, "%s is NaN or infinite (%g)", name[i], value[i]);
+    if (!(alpha >= FD_FRAC_COMPACT_MIN_ALPHA && alpha <= FD_FRAC_COMPACT_MAX_ALPHA))
+        return fd__fail(FD_EDOMAIN, fn, "alpha = %g outside [%g, %g]", alpha,
+                        FD_FRAC_COMPACT_MIN_ALPHA, FD_FRAC_COMPACT_MAX_ALPHA);
+    if (!(dt > 0.0))
+        return fd__fail(FD_EDOMAIN, fn, "dt = %g must be > 0", dt);
+    if (!(horizon > dt))
+        return fd__fail(FD_EDOMAIN, fn, "horizon = %g must be > dt = %g", horizon, dt);
+    if (!(tol >= FD_FRAC_COMPACT_MIN_TOL && tol < 1.0))
+        return fd__fail(FD_EDOMAIN, fn, "tol = %g outside [%g, 1)", tol,
+                        FD_FRAC_COMPACT_MIN_TOL);
     if (horizon / dt > 1e9)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "horizon / dt = %g exceeds 1e9", horizon / dt);
     return FD_OK;
 }
 
 /* The handle of a fitted bank: y = sqrt(r), dy from w = mu_a dy y^(2a-1). */
 static fd_status compact_handle(fd_frac **out, double alpha, const compact_bank *bank,
-                                const fd_allocator *alloc)
+                                const fd_allocator *alloc, const char *fn)
 {
     const double mu = 2.0 * sin(alpha * FD_PI) / FD_PI;
     double y[FD_FRAC_COMPACT_MAX_STATES + GAUSS_MAX], dy[FD_FRAC_COMPACT_MAX_STATES + GAUSS_MAX];
@@ -304,24 +317,25 @@ static fd_status compact_handle(fd_frac **out, double alpha, const compact_bank 
         y[j] = sqrt(bank->rate[j]);
         dy[j] = bank->weight[j] / (mu * pow(y[j], 2.0 * alpha - 1.0));
     }
-    return fd_frac_create_maxwell_nodes(out, alpha, bank->n, y, dy, alloc);
+    return fd__fail_as(fd_frac_create_maxwell_nodes(out, alpha, bank->n, y, dy, alloc), fn);
 }
 
 /* Fit and wrap: `split` keeps the kernel's first step exact (no viscous tail). */
 static fd_status compact_create(fd_frac **out, double alpha, double dt, double horizon,
-                                double tol, int split, const fd_allocator *alloc)
+                                double tol, int split, const fd_allocator *alloc,
+                                const char *fn)
 {
-    fd_status st = compact_status(out, alpha, dt, horizon, tol);
+    fd_status st = compact_status(fn, out, alpha, dt, horizon, tol);
     if (st != FD_OK)
         return st;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     compact_bank *best = fns.malloc_fn(sizeof *best, fns.user);
     if (!best)
-        return FD_ENOMEM;
-    st = compact_fit(alpha, dt, horizon, tol, &fns, best);
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
+    st = compact_fit(alpha, dt, horizon, tol, &fns, best, fn);
     if (st == FD_OK)
-        st = compact_handle(out, alpha, best, alloc);
+        st = compact_handle(out, alpha, best, alloc, fn);
     if (st == FD_OK) {
         if (split)
             (*out)->b.mw.split_lag = dt;
@@ -335,13 +349,13 @@ static fd_status compact_create(fd_frac **out, double alpha, double dt, double h
 fd_status fd_frac_create_maxwell_compact(fd_frac **out, double alpha, double dt, double horizon,
                                          double tol, const fd_allocator *alloc)
 {
-    return compact_create(out, alpha, dt, horizon, tol, 0, alloc);
+    return compact_create(out, alpha, dt, horizon, tol, 0, alloc, __func__);
 }
 
 fd_status fd_frac_create_maxwell_split(fd_frac **out, double alpha, double dt, double horizon,
                                        double tol, const fd_allocator *alloc)
 {
-    return compact_create(out, alpha, dt, horizon, tol, 1, alloc);
+    return compact_create(out, alpha, dt, horizon, tol, 1, alloc, __func__);
 }
 
 fd_status fd_frac_maxwell_kernel_error(const fd_frac *op, double t_min, double t_max,
@@ -350,11 +364,15 @@ fd_status fd_frac_maxwell_kernel_error(const fd_frac *op, double t_min, double t
     if (!op || !max_rel_err)
         return FD_FAIL_NULLS(op, max_rel_err);
     if (op->ops->backend != FD_FRAC_MAXWELL)
-        return FD_EBACKEND;
-    if (!isfinite(t_min) || !isfinite(t_max))
-        return FD_ENOTFINITE;
-    if (!(t_min > 0.0) || !(t_max > t_min))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EBACKEND, "not a Maxwell-bank operator (backend is GL)");
+    if (!isfinite(t_min))
+        return FD_FAIL(FD_ENOTFINITE, "t_min is NaN or infinite (%g)", t_min);
+    if (!isfinite(t_max))
+        return FD_FAIL(FD_ENOTFINITE, "t_max is NaN or infinite (%g)", t_max);
+    if (!(t_min > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "t_min = %g must be > 0", t_min);
+    if (!(t_max > t_min))
+        return FD_FAIL(FD_EDOMAIN, "t_max = %g must be > t_min = %g", t_max, t_min);
     const fd_maxwell *mw = &op->b.mw;
     /* The elastic tail is a zero-rate term of the kernel; the viscous tail
      * acts at t = 0 only and does not appear on [t_min, t_max]. */

@@ -80,7 +80,7 @@ void fd__gl_conv_restart(fd_gl_conv *c);
  * history as it was. */
 fd_status fd__gl_conv_prepare(fd_gl_conv *c, const fd_alloc_fns *alloc, fd_simd simd,
                               double alpha, const double *g, size_t gcap, const double *hist,
-                              size_t n);
+                              size_t n, const char *fn);
 /* The memory sum at row i >= FD_GL_CROSSOVER, after prepare(i); rc and cap
  * as for the blocked sum. */
 double fd__gl_conv_memory(fd_gl_conv *c, const double *g, const double *rc, size_t cap,
@@ -98,18 +98,21 @@ typedef struct fd_gl {
     double x0;
 } fd_gl;
 
+/* Members that can fail take `fn`, the public function the user called, for
+ * the message of fd_last_error_message() (lib/core/error.h). */
 typedef struct fd_frac_ops {
     fd_frac_backend backend;
     /* Free backend storage (not the handle). */
     void (*release)(fd_frac *op);
     /* Give `dst` (alloc and alpha already set) its own copy of src's bank. */
-    fd_status (*copy)(const fd_frac *src, fd_frac *dst);
+    fd_status (*copy)(const fd_frac *src, fd_frac *dst, const char *fn);
     /* Reset the stream; arguments are validated. Cannot fail. */
     void (*begin)(fd_frac *op, double dt, double x0);
     /* Advance the stream by one validated sample (and count it). */
-    fd_status (*push)(fd_frac *op, double x, double *dax);
+    fd_status (*push)(fd_frac *op, double x, double *dax, const char *fn);
     /* Bulk evaluation with arguments validated. */
-    fd_status (*apply)(const fd_frac *op, double dt, size_t n, const double *x, double *dax);
+    fd_status (*apply)(const fd_frac *op, double dt, size_t n, const double *x, double *dax,
+                       const char *fn);
 } fd_frac_ops;
 
 struct fd_frac {
@@ -133,11 +136,13 @@ void fd__gl_far_sums(fd_simd simd, size_t len, const double *hist, const double 
                      double far[FD_GL_BLOCK]);
 
 /* Allocate a bank of n states in `op` (alpha set) and fill it from y and dy,
- * both validated; FD_EDOMAIN if a rate or weight is not finite. */
-fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy);
+ * both validated; FD_EDOMAIN if a rate or weight is not finite. Failures
+ * are reported as the public function `fn`'s (also fd__gl_init). */
+fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy,
+                           const char *fn);
 /* Set the tails for validated cut-offs (0 = no tail on that side). */
 void fd__maxwell_set_tails(fd_frac *op, double y_low, double y_high);
-fd_status fd__gl_init(fd_frac *op);
+fd_status fd__gl_init(fd_frac *op, const char *fn);
 /* G(omega) of a split bank's continuous model (split.c). */
 void fd__split_response(const fd_frac *op, double omega, double *re, double *im);
 

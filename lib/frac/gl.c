@@ -2,6 +2,7 @@
 /* Grunwald-Letnikov backend: D^a x(t_i) ~= dt^(-a) sum_k g_k (x_{i-k} - x_0). */
 #include <math.h>
 
+#include "../core/error.h"
 #include "frac_impl.h"
 
 /* A first stream of a few thousand samples needs no reallocation. */
@@ -56,11 +57,12 @@ static void gl_engine_reset(fd_gl_engine *e)
 
 /* Before the sum at row i: the fast convolution's square that starts there. */
 static fd_status gl_engine_prepare(fd_gl_engine *e, const fd_alloc_fns *alloc, double alpha,
-                                   const double *g, size_t gcap, const double *hist, size_t i)
+                                   const double *g, size_t gcap, const double *hist, size_t i,
+                                   const char *fn)
 {
     if (e->simd == FD_SIMD_REFERENCE)
         return FD_OK;
-    return fd__gl_conv_prepare(&e->conv, alloc, e->simd, alpha, g, gcap, hist, i);
+    return fd__gl_conv_prepare(&e->conv, alloc, e->simd, alpha, g, gcap, hist, i, fn);
 }
 
 static void gl_reverse(const double *g, size_t cap, double *rc)
@@ -69,7 +71,7 @@ static void gl_reverse(const double *g, size_t cap, double *rc)
         rc[cap - 1 - k] = g[k];
 }
 
-fd_status fd__gl_init(fd_frac *op)
+fd_status fd__gl_init(fd_frac *op, const char *fn)
 {
     fd_gl *gl = &op->b.gl;
     gl->hist = fd__alloc_array(&op->alloc, GL_INITIAL_CAPACITY, sizeof(double));
@@ -79,7 +81,7 @@ fd_status fd__gl_init(fd_frac *op)
         fd__free(&op->alloc, gl->hist);
         fd__free(&op->alloc, gl->coef);
         fd__free(&op->alloc, gl->rcoef);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     gl->cap = GL_INITIAL_CAPACITY;
     gl->coef[0] = 1.0;
@@ -99,10 +101,10 @@ static void gl_release(fd_frac *op)
     fd__free(&op->alloc, op->b.gl.rcoef);
 }
 
-static fd_status gl_copy(const fd_frac *src, fd_frac *dst)
+static fd_status gl_copy(const fd_frac *src, fd_frac *dst, const char *fn)
 {
     (void)src;
-    return fd__gl_init(dst);
+    return fd__gl_init(dst, fn);
 }
 
 static void gl_begin(fd_frac *op, double dt, double x0)
@@ -117,23 +119,23 @@ static void gl_begin(fd_frac *op, double dt, double x0)
 /* Double the capacity of both arrays (the coefficients continue the
  * recursion). Each realloc that succeeds is kept even
  * if the other fails: the stream's contents are unchanged either way. */
-static fd_status gl_grow(fd_frac *op)
+static fd_status gl_grow(fd_frac *op, const char *fn)
 {
     fd_gl *gl = &op->b.gl;
     if (gl->cap > SIZE_MAX / 2 / sizeof(double))
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "a history of %zu samples cannot grow", gl->cap);
     const size_t cap = 2 * gl->cap;
     double *hist = fd__realloc_array(&op->alloc, gl->hist, cap, sizeof(double));
     if (!hist)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     gl->hist = hist;
     double *coef = fd__realloc_array(&op->alloc, gl->coef, cap, sizeof(double));
     if (!coef)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     gl->coef = coef;
     double *rcoef = fd__realloc_array(&op->alloc, gl->rcoef, cap, sizeof(double));
-    if (!rcoef)
-        return FD_ENOMEM; /* coef's new tail is unused until cap grows */
+    if (!rcoef) /* coef's new tail is unused until cap grows */
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     gl->rcoef = rcoef;
     gl_extend_coefficients(op->alpha, gl->coef, gl->cap, cap);
     gl_reverse(gl->coef, cap, gl->rcoef);
@@ -141,14 +143,21 @@ static fd_status gl_grow(fd_frac *op)
     return FD_OK;
 }
 
-fd_status fd__gl_reserve(fd_frac *op)
+static fd_status gl_reserve(fd_frac *op, const char *fn)
 {
     fd_gl *gl = &op->b.gl;
-    const fd_status st = op->stream_len < gl->cap ? FD_OK : gl_grow(op);
+    const fd_status st = op->stream_len < gl->cap ? FD_OK : gl_grow(op, fn);
     if (st != FD_OK)
         return st;
     return gl_engine_prepare(&gl->engine, &op->alloc, op->alpha, gl->coef, gl->cap, gl->hist,
-                             op->stream_len);
+                             op->stream_len, fn);
+}
+
+/* Its one caller outside lib/frac is fd_newmark_step (gl_history.h), whose
+ * name a failure carries (callers of that relabel it). */
+fd_status fd__gl_reserve(fd_frac *op)
+{
+    return gl_reserve(op, "fd_newmark_step");
 }
 
 double fd__gl_memory(fd_frac *op)
@@ -164,9 +173,9 @@ void fd__gl_append(fd_frac *op, double x)
     ++op->stream_len;
 }
 
-static fd_status gl_push(fd_frac *op, double x, double *dax)
+static fd_status gl_push(fd_frac *op, double x, double *dax, const char *fn)
 {
-    fd_status st = fd__gl_reserve(op);
+    fd_status st = gl_reserve(op, fn);
     if (st != FD_OK)
         return st;
     const fd_gl *gl = &op->b.gl;
@@ -177,15 +186,15 @@ static fd_status gl_push(fd_frac *op, double x, double *dax)
 }
 
 static fd_status gl_apply(const fd_frac *op, double dt, size_t n, const double *x,
-                          double *dax)
+                          double *dax, const char *fn)
 {
     /* Coefficients for one block beyond n: the far sums of the last block. */
     if (n > SIZE_MAX / 3 / sizeof(double) - FD_GL_BLOCK)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "n = %zu is too large", n);
     const size_t cap = n + FD_GL_BLOCK;
     double *scratch = fd__alloc_array(&op->alloc, 3 * cap, sizeof(double));
     if (!scratch)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     double *g = scratch, *rc = scratch + cap, *hist = scratch + 2 * cap;
     g[0] = 1.0;
     gl_extend_coefficients(op->alpha, g, 1, cap);
@@ -198,7 +207,7 @@ static fd_status gl_apply(const fd_frac *op, double dt, size_t n, const double *
     dax[0] = 0.0;
     fd_status st = FD_OK;
     for (size_t i = 1; i < n && st == FD_OK; ++i) {
-        st = gl_engine_prepare(&engine, &op->alloc, op->alpha, g, cap, hist, i);
+        st = gl_engine_prepare(&engine, &op->alloc, op->alpha, g, cap, hist, i, fn);
         if (st == FD_OK)
             dax[i] = dt_pow * (g[0] * hist[i] + gl_memory_blocked(&engine, g, rc, cap, hist, i));
     }

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "../core/constants.h"
+#include "../core/error.h"
 #include "../core/fft.h"
 #include "frac_impl.h"
 
@@ -180,7 +181,7 @@ static void apply_square(fd_gl_conv *c, const double *hist, size_t n, size_t sid
 
 fd_status fd__gl_conv_prepare(fd_gl_conv *c, const fd_alloc_fns *alloc, fd_simd simd,
                               double alpha, const double *g, size_t gcap, const double *hist,
-                              size_t n)
+                              size_t n, const char *fn)
 {
     c->simd = simd;
     if (n == 0 || n % FD_GL_LEAF != 0 || n <= c->done)
@@ -191,24 +192,24 @@ fd_status fd__gl_conv_prepare(fd_gl_conv *c, const fd_alloc_fns *alloc, fd_simd 
         return FD_OK;
     }
     if (side > SIZE_MAX / 8 / sizeof(double) || n > SIZE_MAX / 4 - side)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "a history of %zu samples is too long", n);
     const size_t k = level_of(side);
     if (k >= FD_GL_LEVELS)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "a history of %zu samples is too long", n);
     fd_status st = c->level[k] ? FD_OK : prepare_level(c, alloc, simd, alpha, g, gcap, k);
     if (st == FD_OK && c->acc_cap < n + side) {
         /* Rows up to 2n at least; keep what is accumulated. */
         const size_t want = 2 * (n + side);
         double *acc = fd__realloc_array(alloc, c->acc, want, sizeof(double));
         if (!acc)
-            return FD_ENOMEM;
+            return fd__fail(FD_ENOMEM, fn, "out of memory");
         c->acc = acc;
         c->acc_cap = want;
     }
     if (st == FD_OK)
         st = ensure(alloc, &c->work, &c->work_cap, 6 * side + 2);
-    if (st != FD_OK)
-        return st;
+    if (st != FD_OK) /* prepare_level and ensure fail only for memory */
+        return fd__fail(st, fn, "out of memory");
     apply_square(c, hist, n, side);
     c->done = n;
     return FD_OK;

@@ -5,6 +5,7 @@
 
 #include "../core/caputo.h"
 #include "../core/constants.h"
+#include "../core/error.h"
 #include "frac_impl.h"
 
 static void maxwell_set_block(fd_maxwell *mw, double *block, size_t n)
@@ -21,14 +22,15 @@ static void maxwell_set_block(fd_maxwell *mw, double *block, size_t n)
     mw->gain1 = block + 8 * n;
 }
 
-fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy)
+fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double *dy,
+                           const char *fn)
 {
     const double a = op->alpha;
     const double mu = 2.0 * sin(a * FD_PI) / FD_PI;
     fd_maxwell *mw = &op->b.mw;
     double *block = fd__alloc_array(&op->alloc, n, 9 * sizeof(double));
     if (!block)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     maxwell_set_block(mw, block, n);
     for (size_t j = 0; j < n; ++j) {
         mw->y[j] = y[j];
@@ -40,7 +42,9 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
          * small a. Such a node cannot be represented: reject it. */
         if (!(mw->rate[j] > 0.0) || !isfinite(mw->rate[j]) || !isfinite(mw->weight[j])) {
             fd__free(&op->alloc, block);
-            return FD_EDOMAIN;
+            return fd__fail(FD_EDOMAIN, fn,
+                            "y[%zu] = %g gives rate %g, weight %g: not representable", j,
+                            y[j], y[j] * y[j], mu * dy[j] * pow(y[j], 2.0 * a - 1.0));
         }
     }
     memset(mw->u, 0, 5 * n * sizeof(double));
@@ -55,9 +59,9 @@ fd_status fd__maxwell_init(fd_frac *op, size_t n, const double *y, const double 
 
 static void maxwell_release(fd_frac *op) { fd__free(&op->alloc, op->b.mw.y); }
 
-static fd_status maxwell_copy(const fd_frac *src, fd_frac *dst)
+static fd_status maxwell_copy(const fd_frac *src, fd_frac *dst, const char *fn)
 {
-    fd_status st = fd__maxwell_init(dst, src->b.mw.n, src->b.mw.y, src->b.mw.dy);
+    fd_status st = fd__maxwell_init(dst, src->b.mw.n, src->b.mw.y, src->b.mw.dy, fn);
     if (st == FD_OK) {
         dst->b.mw.k_elastic = src->b.mw.k_elastic;
         dst->b.mw.k_viscous = src->b.mw.k_viscous;
@@ -163,8 +167,9 @@ static double maxwell_tails(const fd_maxwell *mw, double x, double x0, double sl
     return mw->k_elastic * (x - x0) + mw->k_viscous * slope;
 }
 
-static fd_status maxwell_push(fd_frac *op, double x, double *dax)
+static fd_status maxwell_push(fd_frac *op, double x, double *dax, const char *fn)
 {
+    (void)fn; /* cannot fail */
     fd_maxwell *mw = &op->b.mw;
     if (mw->split_lag > 0.0) {
         double q0, q1;
@@ -185,12 +190,12 @@ static fd_status maxwell_push(fd_frac *op, double x, double *dax)
 }
 
 static fd_status split_apply(const fd_frac *op, double dt, size_t n, const double *x,
-                             double *dax)
+                             double *dax, const char *fn)
 {
     fd_maxwell mw = op->b.mw; /* a copy: local[] is the apply's own */
     double *scratch = fd__alloc_array(&op->alloc, mw.n, 5 * sizeof(double));
     if (!scratch)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     mw.u = scratch;
     mw.decay = scratch + mw.n;
     mw.gain = scratch + 2 * mw.n;
@@ -210,14 +215,14 @@ static fd_status split_apply(const fd_frac *op, double dt, size_t n, const doubl
 }
 
 static fd_status maxwell_apply(const fd_frac *op, double dt, size_t n, const double *x,
-                               double *dax)
+                               double *dax, const char *fn)
 {
     const fd_maxwell *mw = &op->b.mw;
     if (mw->split_lag > 0.0)
-        return split_apply(op, dt, n, x, dax);
+        return split_apply(op, dt, n, x, dax, fn);
     double *scratch = fd__alloc_array(&op->alloc, mw->n, 3 * sizeof(double));
     if (!scratch)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     double *u = scratch, *decay = scratch + mw->n, *gain = scratch + 2 * mw->n;
     maxwell_prepare(mw->n, mw->rate, dt, decay, gain);
     memset(u, 0, mw->n * sizeof(double));
