@@ -458,6 +458,7 @@ static void failed_growth_keeps_the_stream(void **state)
     heap.max_bytes = 1; /* every further allocation fails */
     v = 42.0;
     assert_status(fd_frac_stream_push(op, 2.0, &v), FD_ENOMEM);
+    assert_string_equal(fd_last_error_message(), "fd_frac_stream_push: out of memory");
     assert_true(v == 42.0);
     size_t len;
     assert_ok(fd_frac_stream_length(op, &len));

@@ -138,16 +138,24 @@ static void compact_rejects_bad_input(void **state)
                   FD_ENOTFINITE);
     assert_status(fd_frac_create_maxwell_compact(&op, 0.01, DT, HORIZON, 1e-6, NULL), FD_EDOMAIN);
     assert_status(fd_frac_create_maxwell_compact(&op, 0.99, DT, HORIZON, 1e-6, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_create_maxwell_compact: alpha = 0.99 outside [0.02, 0.98]");
     assert_status(fd_frac_create_maxwell_compact(&op, 0.5, 0.0, HORIZON, 1e-6, NULL), FD_EDOMAIN);
     assert_status(fd_frac_create_maxwell_compact(&op, 0.5, DT, DT, 1e-6, NULL), FD_EDOMAIN);
     assert_status(fd_frac_create_maxwell_compact(&op, 0.5, DT, HORIZON, 1e-11, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_create_maxwell_compact: tol = 1e-11 outside [1e-10, 1)");
     assert_status(fd_frac_create_maxwell_compact(&op, 0.5, DT, HORIZON, 1.0, NULL), FD_EDOMAIN);
     assert_status(fd_frac_create_maxwell_compact(&op, 0.5, 1e-9, 10.0, 1e-6, NULL), FD_ESIZE);
+    assert_status(fd_frac_create_maxwell_split(&op, 0.5, 0.0, HORIZON, 1e-6, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_frac_create_maxwell_split: dt = 0 must be > 0");
     assert_ptr_equal(op, (fd_frac *)(uintptr_t)0x1234);
     fd_frac *gl = NULL;
     assert_ok(fd_frac_create_gl(&gl, 0.5, NULL));
     double e = 7.0;
     assert_status(fd_frac_maxwell_kernel_error(gl, DT, HORIZON, &e), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(), "fd_frac_maxwell_kernel_error: not a "
+                                                 "Maxwell-bank operator (backend is GL)");
     assert_ok(fd_frac_create_maxwell_compact(&op, 0.5, DT, HORIZON, 1e-4, NULL));
     assert_status(fd_frac_maxwell_kernel_error(op, 0.0, HORIZON, &e), FD_EDOMAIN);
     assert_status(fd_frac_maxwell_kernel_error(op, DT, DT, &e), FD_EDOMAIN);

@@ -238,6 +238,53 @@ static void log_bank_and_tails_reject_bad_input(void **state)
     fd_frac_free(&gl);
 }
 
+/* The text of fd_last_error_message() for representative failures: the
+ * public function called (a builder that calls another names itself), the
+ * argument, its value and the rule. */
+static void error_messages_name_call_argument_and_rule(void **state)
+{
+    (void)state;
+    fd_frac *op = NULL, *gl = NULL, *mw = NULL;
+    const double y[] = {1.0, -2.0}, dy[] = {0.1, 0.1};
+    assert_status(fd_frac_create_gl(&op, NAN, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_frac_create_gl: alpha is NaN or infinite (nan)");
+    assert_status(fd_frac_create_maxwell_nodes(&op, 0.5, 2, y, dy, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_frac_create_maxwell_nodes: y[1] = -2 must be > 0");
+    assert_status(fd_frac_create_maxwell_grid(&op, 1.5, FD_FRAC_GRID_PAPER, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_create_maxwell_grid: alpha = 1.5 outside (0, 1)");
+    assert_status(fd_frac_create_maxwell_grid(&op, 0.5, (fd_frac_grid)7, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_create_maxwell_grid: grid = 7 is not a known fd_frac_grid");
+    assert_status(fd_frac_create_maxwell_log(&op, 0.5, 10, 1.0, 0.5, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_create_maxwell_log: y_max = 0.5 must be > y_min = 1");
+    assert_status(fd_frac_clone(NULL, &op), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_frac_clone: src is NULL");
+
+    assert_ok(fd_frac_create_gl(&gl, 0.5, NULL));
+    assert_ok(fd_frac_create_maxwell_log(&mw, 0.5, 10, 0.1, 10.0, NULL));
+    double dax = 0.0, r[10];
+    assert_status(fd_frac_stream_push(gl, 1.0, &dax), FD_ESTATE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_stream_push: no stream begun: call fd_frac_stream_begin first");
+    assert_status(fd_frac_stream_begin(gl, -0.01, 0.0), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_frac_stream_begin: dt = -0.01 must be > 0");
+    assert_status(fd_frac_maxwell_tails(gl, &dax, &dax), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_maxwell_tails: not a Maxwell-bank operator (backend is GL)");
+    assert_status(fd_frac_maxwell_coefficients(mw, 9, r, r), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_frac_maxwell_coefficients: n = 9 does not match the bank's 10 states");
+    assert_status(fd_frac_maxwell_nodes(mw, 10, NULL, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_frac_maxwell_nodes: y and dy are both NULL");
+    const double x[] = {0.0, 1.0, INFINITY};
+    assert_status(fd_frac_apply(mw, 0.01, 3, x, r), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_frac_apply: x[2] is NaN or infinite (inf)");
+    fd_frac_free(&mw);
+    fd_frac_free(&gl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -249,6 +296,7 @@ int main(void)
         cmocka_unit_test(stream_rejects_bad_input),
         cmocka_unit_test(apply_rejects_bad_input),
         cmocka_unit_test(log_bank_and_tails_reject_bad_input),
+        cmocka_unit_test(error_messages_name_call_argument_and_rule),
     };
     return cmocka_run_group_tests_name("frac_args", tests, NULL, NULL);
 }
