@@ -227,7 +227,7 @@ endif
 
 if is_variable('fd_man_dir') and find_program('man', required: false).found()
   test('cli_man', sh, args: [files('cli/test-man.sh'), fracdamp_exe, fd_man_dir],
-       depends: fd_man_pages, suite: 'cli', protocol: 'tap')
+       depends: fd_man_pages, suite: 'docs', protocol: 'tap')
 endif
 
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')

@@ -17,11 +17,11 @@ not_ok() { n=$((n + 1)); failed=1; echo "not ok $n - $1"; }
 # Options of a --help text, one per line ("--t-end"), and whether each is
 # on a page (in roff, dashes are written \-).
 options_of() { grep -o -- '--[A-Za-z0-9][A-Za-z0-9-]*' | sort -u; }
-missing_from() { # PAGE < options
-    while read -r opt; do
-        roff=$(printf '%s' "$opt" | sed 's/-/\\\\-/g')
-        grep -q -- "$roff" "$1" || echo "$opt"
-    done
+missing_from() { # PAGE < options: those not on PAGE (one grep for all)
+    sed 's/-/\\-/g' > "$tmp/wanted"
+    # Fonts (\fB..\fR) off, so that -w sees where a name ends.
+    sed 's/\\f[BIRP]/ /g' "$1" | grep -owF -f "$tmp/wanted" | sort -u > "$tmp/found"
+    sort -u "$tmp/wanted" | comm -23 - "$tmp/found" | sed 's/\\-/-/g'
 }
 
 check_page() { # NAME PAGE HELP_TEXT_FILE
