@@ -3,7 +3,9 @@
 # missing, then builds and tests four ways, all with warnings as errors:
 #   build/gcc    gcc, debugoptimized: every suite (unit, abi, install, examples)
 #   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer
-#   build/clang  clang: build and all suites but the gcc-only ABI baseline
+#   build/clang  clang: build and all suites but the gcc-only ABI baseline and
+#                those that test the packaging, not the compiler (install,
+#                docs, python: the gcc build runs them)
 #   valgrind     the unit suite of build/gcc under memcheck
 #   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 20 s from
 #                its seed corpus (tests/fuzz), after replaying its regressions
@@ -38,10 +40,10 @@ run build/gcc
 setup build/asan -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false &&
     ninja -C build/asan >/dev/null || exit 1
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    run build/asan
+    run build/asan --no-suite docs
 
 CC=clang CXX=clang++ setup build/clang -Dwerror=true && ninja -C build/clang >/dev/null || exit 1
-run build/clang
+run build/clang --no-suite install --no-suite docs --no-suite python
 
 # meson logs a test setup's run apart, in testlog-valgrind.json.
 run build/gcc --setup valgrind --suite unit
