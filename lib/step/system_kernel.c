@@ -11,9 +11,14 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "../core/error.h"
 #include "../forcing/forcing_impl.h"
 #include "bank_kernel.h"
 #include "split_kernel.h"
+
+/* The messages below name these internal functions: their public callers
+ * relabel them (fd__fail_as) with their own names. */
+static const char CREATE[] = "fd__syskernel_create", STEP[] = "fd__syskernel_step";
 
 /* ---- Building ---- */
 
@@ -31,10 +36,12 @@ static fd_status count(const fd_system *sys, size_t *banks, size_t *states)
         fd_frac_backend backend = FD_FRAC_GL;
         fd_frac_get_backend(el->op, &backend);
         if (backend != FD_FRAC_MAXWELL)
-            return FD_EBACKEND;
+            return fd__fail(FD_EBACKEND, CREATE, "element %zu is a springpot on a GL operator, "
+                            "not a Maxwell bank: use fd_newmark", e);
         const size_t n = fd__springpot_states(el->op);
         if (n > SIZE_MAX / 32 - *states)
-            return FD_ESIZE;
+            return fd__fail(FD_ESIZE, CREATE, "too many bank states (%zu more at element %zu)",
+                            n, e);
         *states += n;
         ++*banks;
     }
@@ -86,7 +93,7 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
     const size_t n = sys->n, dim = 2 * n + states;
     fd_syskernel *k = fns->malloc_fn(sizeof *k, fns->user);
     if (!k)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, CREATE, "out of memory");
     memset(k, 0, sizeof *k);
     k->alloc = *fns;
     /* One block of doubles: 4 n model arrays, DOF work, bank work, the
@@ -100,7 +107,7 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
         fd__free(fns, block);
         k->mass = NULL;
         fd__syskernel_free(&k);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, CREATE, "out of memory");
     }
     k->scheme = scheme;
     k->simd = fd__simd_select();
@@ -230,11 +237,15 @@ static int accelerations(const fd_syskernel *k, double w, double t, const double
             f = bk->c * dax;
             break;
         }
-        case FD_ELEMENT_USER:
-            if (el->fn(d, fd__system_deformation(v, el->a, el->b), t, &f, NULL, NULL,
-                       el->user) != 0)
+        case FD_ELEMENT_USER: {
+            const int r = el->fn(d, fd__system_deformation(v, el->a, el->b), t, &f, NULL, NULL,
+                                 el->user);
+            if (r != 0) {
+                fd__fail(FD_ECANCELLED, STEP, "a user element returned %d at t = %g", r, t);
                 return 1;
+            }
             break;
+        }
         }
         acc[el->a] -= f;
         if (el->b != FD_GROUND)
@@ -545,10 +556,17 @@ static fd_status etd4_reference(fd_syskernel *k, double t, double h, const doubl
     return FD_OK;
 }
 
+/* FD_EDOMAIN for a step shorter than a split bank's lag. */
+static fd_status too_short(const fd_syskernel *k, double h)
+{
+    return fd__fail(FD_EDOMAIN, STEP, "h = %g must be >= %g (a split Maxwell bank's lag)", h,
+                    k->min_step);
+}
+
 fd_status fd__syskernel_prepare(fd_syskernel *k, double h, double hp)
 {
     if (h < k->min_step)
-        return FD_EDOMAIN;
+        return too_short(k, h);
     if (h != k->h)
         prepare(k, h);
     for (size_t b = 0; b < k->banks; ++b)
@@ -560,7 +578,7 @@ fd_status fd__syskernel_prepare(fd_syskernel *k, double h, double hp)
 fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z)
 {
     if (h < k->min_step)
-        return FD_EDOMAIN;
+        return too_short(k, h);
     if (h != k->h)
         prepare(k, h);
     split_begin(k, h, z);
