@@ -35,16 +35,16 @@ struct fd_etd4 {
 };
 
 static fd_status etd4_for_system(fd_etd4 **out, const fd_system *system, fd_forcing *forcing,
-                                 const fd_alloc_fns *fns)
+                                 const fd_alloc_fns *fns, const char *fn)
 {
     fd_etd4 *s = fns->malloc_fn(sizeof *s, fns->user);
     if (!s)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     s->alloc = *fns;
     fd_status st = fd__syskernel_create(&s->sys, system, FD_SK_ETD4, forcing, fns);
     if (st != FD_OK) {
         fns->free_fn(s, fns->user);
-        return st;
+        return fd__fail_as(st, fn);
     }
     *out = s;
     return FD_OK;
@@ -58,13 +58,16 @@ fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forcing *for
     fd_frac_backend backend = FD_FRAC_GL;
     fd_frac_get_backend(model->op, &backend);
     if (backend != FD_FRAC_MAXWELL)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "model's operator is not a Maxwell bank (backend is GL): "
+                                    "use fd_newmark");
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_system *system = NULL;
     fd_status st = fd__system_from_duffing(model, &fns, &system);
-    if (st == FD_OK)
-        st = etd4_for_system(out, system, forcing, &fns);
+    if (st != FD_OK)
+        st = st == FD_ENOMEM ? FD_FAIL_NOMEM() : fd__fail_as(st, __func__);
+    else
+        st = etd4_for_system(out, system, forcing, &fns, __func__);
     fd_system_free(&system);
     return st;
 }
@@ -76,7 +79,7 @@ fd_status fd_etd4_create_system(fd_etd4 **out, const fd_system *system, fd_forci
         return FD_FAIL_NULLS(out, system);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    return etd4_for_system(out, system, forcing, &fns);
+    return etd4_for_system(out, system, forcing, &fns, __func__);
 }
 
 void fd_etd4_free(fd_etd4 **stepper)
@@ -90,13 +93,15 @@ void fd_etd4_free(fd_etd4 **stepper)
     *stepper = NULL;
 }
 
-fd_status fd_etd4_step(fd_etd4 *s, double t, double h, double *z)
+fd_status fd_etd4_step(fd_etd4 *stepper, double t, double h, double *z)
 {
-    if (!s || !z)
-        return FD_FAIL_NULLS(s, z);
-    if (!isfinite(t) || !isfinite(h))
-        return FD_ENOTFINITE;
+    if (!stepper || !z)
+        return FD_FAIL_NULLS(stepper, z);
+    if (!isfinite(t))
+        return FD_FAIL(FD_ENOTFINITE, "t is NaN or infinite (%g)", t);
+    if (!isfinite(h))
+        return FD_FAIL(FD_ENOTFINITE, "h is NaN or infinite (%g)", h);
     if (!(h > 0.0))
-        return FD_EDOMAIN;
-    return fd__syskernel_step(s->sys, t, h, z);
+        return FD_FAIL(FD_EDOMAIN, "h = %g must be > 0", h);
+    return fd__fail_as(fd__syskernel_step(stepper->sys, t, h, z), __func__);
 }

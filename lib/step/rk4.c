@@ -23,19 +23,20 @@ struct fd_rk4 {
 };
 
 /* Allocate the stepper with its five work arrays. */
-static fd_status rk4_new(fd_rk4 **out, size_t dim, const fd_allocator *alloc)
+static fd_status rk4_new(fd_rk4 **out, size_t dim, const fd_allocator *alloc, const char *fn)
 {
     if (dim > SIZE_MAX / sizeof(double) / 5)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "dim = %zu is too large (> %zu)", dim,
+                        SIZE_MAX / sizeof(double) / 5);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_rk4 *s = fns.malloc_fn(sizeof *s, fns.user);
     if (!s)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     double *block = fd__alloc_array(&fns, 5 * dim, sizeof(double));
     if (!block) {
         fns.free_fn(s, fns.user);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     memset(s, 0, sizeof *s);
     s->alloc = fns;
@@ -55,9 +56,9 @@ fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
     if (!out || !rhs)
         return FD_FAIL_NULLS(out, rhs);
     if (dim == 0)
-        return FD_ESIZE;
-    fd_rk4 *s;
-    fd_status st = rk4_new(&s, dim, alloc);
+        return FD_FAIL(FD_ESIZE, "dim = 0 must be >= 1");
+    fd_rk4 *s = NULL;
+    fd_status st = rk4_new(&s, dim, alloc, __func__);
     if (st != FD_OK)
         return st;
     s->rhs = rhs;
@@ -68,17 +69,17 @@ fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
 
 /* A stepper around a compiled system. */
 static fd_status rk4_for_system(fd_rk4 **out, const fd_system *system, fd_forcing *forcing,
-                                const fd_alloc_fns *fns)
+                                const fd_alloc_fns *fns, const char *fn)
 {
     fd_rk4 *s = fns->malloc_fn(sizeof *s, fns->user);
     if (!s)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     memset(s, 0, sizeof *s);
     s->alloc = *fns;
     fd_status st = fd__syskernel_create(&s->sys, system, FD_SK_RK4, forcing, fns);
     if (st != FD_OK) {
         fns->free_fn(s, fns->user);
-        return st;
+        return fd__fail_as(st, fn);
     }
     s->dim = s->sys->dim;
     *out = s;
@@ -93,13 +94,16 @@ fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model, fd_forcin
     fd_frac_backend backend = FD_FRAC_GL;
     fd_frac_get_backend(model->op, &backend);
     if (backend != FD_FRAC_MAXWELL)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "model's operator is not a Maxwell bank (backend is GL): "
+                                    "use fd_newmark");
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_system *system = NULL;
     fd_status st = fd__system_from_duffing(model, &fns, &system);
-    if (st == FD_OK)
-        st = rk4_for_system(out, system, forcing, &fns);
+    if (st != FD_OK)
+        st = st == FD_ENOMEM ? FD_FAIL_NOMEM() : fd__fail_as(st, __func__);
+    else
+        st = rk4_for_system(out, system, forcing, &fns, __func__);
     fd_system_free(&system);
     return st;
 }
@@ -111,7 +115,7 @@ fd_status fd_rk4_create_system(fd_rk4 **out, const fd_system *system, fd_forcing
         return FD_FAIL_NULLS(out, system);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    return rk4_for_system(out, system, forcing, &fns);
+    return rk4_for_system(out, system, forcing, &fns, __func__);
 }
 
 void fd_rk4_free(fd_rk4 **stepper)
@@ -142,32 +146,43 @@ static void rk4_combine(size_t dim, double h, const double *k1, const double *k2
         z[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
 }
 
-fd_status fd_rk4_step(fd_rk4 *s, double t, double h, double *z)
+/* A stage whose right-hand side returned `r` != 0 at time t. */
+static fd_status rhs_stopped(int r, double t)
 {
-    if (!s || !z)
-        return FD_FAIL_NULLS(s, z);
-    if (!isfinite(t) || !isfinite(h))
-        return FD_ENOTFINITE;
+    return fd__fail(FD_ECANCELLED, "fd_rk4_step", "the right-hand side returned %d at t = %g",
+                    r, t);
+}
+
+fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z)
+{
+    if (!stepper || !z)
+        return FD_FAIL_NULLS(stepper, z);
+    if (!isfinite(t))
+        return FD_FAIL(FD_ENOTFINITE, "t is NaN or infinite (%g)", t);
+    if (!isfinite(h))
+        return FD_FAIL(FD_ENOTFINITE, "h is NaN or infinite (%g)", h);
     if (!(h > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "h = %g must be > 0", h);
+    fd_rk4 *s = stepper;
     if (s->sys)
-        return fd__syskernel_step(s->sys, t, h, z);
+        return fd__fail_as(fd__syskernel_step(s->sys, t, h, z), __func__);
     const size_t dim = s->dim;
     const double half = 0.5 * h;
-    if (s->rhs(t, z, s->k1, s->user))
-        return FD_ECANCELLED;
+    int r;
+    if ((r = s->rhs(t, z, s->k1, s->user)) != 0)
+        return rhs_stopped(r, t);
     for (size_t j = 0; j < dim; ++j)
         s->stage[j] = z[j] + half * s->k1[j];
-    if (s->rhs(t + half, s->stage, s->k2, s->user))
-        return FD_ECANCELLED;
+    if ((r = s->rhs(t + half, s->stage, s->k2, s->user)) != 0)
+        return rhs_stopped(r, t + half);
     for (size_t j = 0; j < dim; ++j)
         s->stage[j] = z[j] + half * s->k2[j];
-    if (s->rhs(t + half, s->stage, s->k3, s->user))
-        return FD_ECANCELLED;
+    if ((r = s->rhs(t + half, s->stage, s->k3, s->user)) != 0)
+        return rhs_stopped(r, t + half);
     for (size_t j = 0; j < dim; ++j)
         s->stage[j] = z[j] + h * s->k3[j];
-    if (s->rhs(t + h, s->stage, s->k4, s->user))
-        return FD_ECANCELLED;
+    if ((r = s->rhs(t + h, s->stage, s->k4, s->user)) != 0)
+        return rhs_stopped(r, t + h);
     /* z is written only once every stage has succeeded. */
     rk4_combine(dim, h, s->k1, s->k2, s->k3, s->k4, z);
     return FD_OK;

@@ -186,15 +186,21 @@ static void etd4_rejects_bad_input(void **state)
     assert_ok(fd_duffing_create(&mm, 1, 1, 1, mw, NULL));
     fd_etd4 *s = (fd_etd4 *)(uintptr_t)0x1234;
     assert_status(fd_etd4_create(&s, mg, NULL, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_etd4_create: model's operator is not a Maxwell bank (backend is GL): "
+                        "use fd_newmark");
     assert_status(fd_etd4_create(NULL, mm, NULL, NULL), FD_ENULL);
     assert_status(fd_etd4_create(&s, NULL, NULL, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_etd4_create: model is NULL");
     assert_ptr_equal(s, (fd_etd4 *)(uintptr_t)0x1234);
     assert_ok(fd_etd4_create(&s, mm, NULL, NULL));
     double z[10] = {0.5, 0.0};
     assert_status(fd_etd4_step(NULL, 0, 0.1, z), FD_ENULL);
     assert_status(fd_etd4_step(s, 0, 0.1, NULL), FD_ENULL);
     assert_status(fd_etd4_step(s, NAN, 0.1, z), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_etd4_step: t is NaN or infinite (nan)");
     assert_status(fd_etd4_step(s, 0, 0.0, z), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_etd4_step: h = 0 must be > 0");
     assert_true(z[0] == 0.5);
     assert_ok(fd_etd4_step(s, 0, 0.1, z));
     fd_etd4_free(&s);

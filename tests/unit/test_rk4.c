@@ -146,6 +146,7 @@ static void rk4_rejects_bad_input(void **state)
     assert_status(fd_rk4_create(NULL, 2, oscillator, &w, NULL), FD_ENULL);
     assert_status(fd_rk4_create(&s, 2, NULL, &w, NULL), FD_ENULL);
     assert_status(fd_rk4_create(&s, 0, oscillator, &w, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_create: dim = 0 must be >= 1");
     assert_status(fd_rk4_create(&s, SIZE_MAX, oscillator, &w, NULL), FD_ESIZE);
     assert_ptr_equal(s, (fd_rk4 *)(uintptr_t)0x1234);
     assert_ok(fd_rk4_create(&s, 2, oscillator, &w, NULL));
@@ -154,11 +155,16 @@ static void rk4_rejects_bad_input(void **state)
     assert_int_equal(dim, 2);
     assert_status(fd_rk4_dim(NULL, &dim), FD_ENULL);
     assert_status(fd_rk4_step(NULL, 0.0, 0.1, z), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_step: stepper is NULL");
     assert_status(fd_rk4_step(s, 0.0, 0.1, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_step: z is NULL");
     assert_status(fd_rk4_step(s, NAN, 0.1, z), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_step: t is NaN or infinite (nan)");
     assert_status(fd_rk4_step(s, 0.0, INFINITY, z), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_step: h is NaN or infinite (inf)");
     assert_status(fd_rk4_step(s, 0.0, 0.0, z), FD_EDOMAIN);
     assert_status(fd_rk4_step(s, 0.0, -0.1, z), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_step: h = -0.1 must be > 0");
     assert_true(z[0] == 1.0 && z[1] == 2.0);
     fd_rk4_free(&s);
     assert_null(s);
@@ -166,6 +172,8 @@ static void rk4_rejects_bad_input(void **state)
     /* A refusing rhs cancels the step and leaves z as it was. */
     assert_ok(fd_rk4_create(&s, 2, refuse, NULL, NULL));
     assert_status(fd_rk4_step(s, 0.0, 2.0, z), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_rk4_step: the right-hand side returned 1 at t = 1");
     assert_true(z[0] == 1.0 && z[1] == 2.0);
     fd_rk4_free(&s);
 
@@ -175,9 +183,68 @@ static void rk4_rejects_bad_input(void **state)
     fd_duffing *m = NULL;
     assert_ok(fd_duffing_create(&m, 1.0, 1.0, 1.0, gl, NULL));
     assert_status(fd_rk4_create_duffing(&s, m, NULL, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_rk4_create_duffing: model's operator is not a Maxwell bank "
+                        "(backend is GL): use fd_newmark");
     assert_status(fd_rk4_create_duffing(&s, NULL, NULL, NULL), FD_ENULL);
     assert_status(fd_rk4_create_duffing(NULL, m, NULL, NULL), FD_ENULL);
     fd_duffing_free(&m);
+    fd_frac_free(&gl);
+}
+
+static int stop_at_one(double d, double ddot, double t, double *force, double *dforce_dd,
+                       double *dforce_dddot, void *user)
+{
+    (void)d;
+    (void)ddot;
+    (void)dforce_dd;
+    (void)dforce_dddot;
+    (void)user;
+    *force = 0.0;
+    return t >= 1.0 ? 7 : 0;
+}
+
+/* The system steppers' messages: the kernel's, under the public name. */
+static void rk4_system_messages(void **state)
+{
+    (void)state;
+    fd_frac *gl = NULL, *split = NULL;
+    assert_ok(fd_frac_create_gl(&gl, 0.5, NULL));
+    assert_ok(fd_frac_create_maxwell_split(&split, 0.5, 0.002, 50.0, 1e-8, NULL));
+    fd_system *sys = NULL;
+    fd_rk4 *s = NULL;
+    assert_ok(fd_system_create(&sys, 1, NULL));
+    assert_ok(fd_system_add_spring(sys, 0, FD_GROUND, 1.0, 0.0));
+    assert_ok(fd_system_add_springpot(sys, 0, FD_GROUND, 1.0, gl));
+    assert_status(fd_rk4_create_system(&s, sys, NULL, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_rk4_create_system: element 1 is a springpot on a GL operator, "
+                        "not a Maxwell bank: use fd_newmark");
+    fd_system_free(&sys);
+
+    assert_ok(fd_system_create(&sys, 1, NULL));
+    assert_ok(fd_system_add_element(sys, 0, FD_GROUND, stop_at_one, NULL));
+    assert_ok(fd_rk4_create_system(&s, sys, NULL, NULL));
+    double z[2] = {1.0, 0.0};
+    assert_ok(fd_rk4_step(s, 0.0, 0.5, z));
+    assert_status(fd_rk4_step(s, 0.5, 0.5, z), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(), "fd_rk4_step: a user element returned 7 at t = 1");
+    fd_rk4_free(&s);
+    fd_system_free(&sys);
+
+    fd_duffing *m = NULL;
+    assert_ok(fd_duffing_create(&m, 1.0, 1.0, 0.0, split, NULL));
+    assert_ok(fd_rk4_create_duffing(&s, m, NULL, NULL));
+    size_t dim = 0;
+    assert_ok(fd_rk4_dim(s, &dim));
+    assert_true(dim <= 80);
+    double zs[80] = {1.0};
+    assert_status(fd_rk4_step(s, 0.0, 0.001, zs), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_rk4_step: h = 0.001 must be >= 0.002 (a split Maxwell bank's lag)");
+    fd_rk4_free(&s);
+    fd_duffing_free(&m);
+    fd_frac_free(&split);
     fd_frac_free(&gl);
 }
 
@@ -188,6 +255,7 @@ int main(void)
         cmocka_unit_test(duffing_system_is_fourth_order),
         cmocka_unit_test(duffing_matches_the_banks_own_transfer_function),
         cmocka_unit_test(rk4_rejects_bad_input),
+        cmocka_unit_test(rk4_system_messages),
     };
     return cmocka_run_group_tests_name("rk4", tests, NULL, NULL);
 }
