@@ -160,9 +160,14 @@ static int element_force(const nm_element *el, double d, double dd, double t, do
         *kf = 0.0;
         *cf = el->c;
         return 0;
-    default:
+    default: {
         *kf = *cf = 0.0;
-        return el->fn(d, dd, t, f, kf, cf, el->user);
+        const int r = el->fn(d, dd, t, f, kf, cf, el->user);
+        if (r != 0) /* as fd_newmark_step's: newmark_start relabels it */
+            fd__fail(FD_ECANCELLED, "fd_newmark_step", "a user element returned %d at t = %g", r,
+                     t);
+        return r;
+    }
     }
 }
 
@@ -228,7 +233,7 @@ static int add_tangents(fd_newmark *s, const double *x, const double *v, double 
 
 /* ---- Life cycle ---- */
 
-static fd_status newmark_start(fd_newmark *s)
+static fd_status newmark_start(fd_newmark *s, const char *fn)
 {
     s->i = 0;
     s->factored = 0;
@@ -248,7 +253,7 @@ static fd_status newmark_start(fd_newmark *s)
     /* The equations at t = 0, where every S_0 = g_0 (d_0 - d_0) = 0. */
     if (accelerations(s, s->load, s->x, s->v, 0.0, 0, s->a) != 0) {
         s->cancelled = 1;
-        return FD_ECANCELLED;
+        return fd__fail_as(FD_ECANCELLED, fn);
     }
     return FD_OK;
 }
@@ -264,12 +269,12 @@ static void newmark_release(fd_newmark *s)
 
 static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_forcing *forcing,
                                     double dt, const fd_alloc_fns *fns, fd_frac **pool,
-                                    size_t pool_len)
+                                    size_t pool_len, const char *fn)
 {
     const size_t n = sys->n;
     fd_newmark *s = fns->malloc_fn(sizeof *s, fns->user);
     if (!s)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     memset(s, 0, sizeof *s);
     s->alloc = *fns;
     s->forcing = forcing;
@@ -288,7 +293,7 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
         s->mass = NULL;
         newmark_release(s);
         fns->free_fn(s, fns->user);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     double *q = block;
     double **arrays[] = {&s->mass, &s->p,         &s->x0, &s->v0, &s->x, &s->v,
@@ -332,12 +337,14 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
             pool[j] = NULL;
         } else {
             st = fd_frac_create_gl(&el->gl, alpha, &hook);
+            if (st != FD_OK)
+                st = st == FD_ENOMEM ? fd__fail(st, fn, "out of memory") : fd__fail_as(st, fn);
         }
         el->ch = src->c * pow(dt, -alpha);
         el->d0 = fd__system_deformation(sys->x0, src->a, src->b);
     }
     if (st == FD_OK)
-        st = newmark_start(s);
+        st = newmark_start(s, fn);
     if (st != FD_OK) {
         newmark_release(s);
         fns->free_fn(s, fns->user);
@@ -353,19 +360,21 @@ fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model, fd_forcin
     if (!out || !model)
         return FD_FAIL_NULLS(out, model);
     if (!isfinite(dt))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "dt is NaN or infinite (%g)", dt);
     if (!(dt > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "dt = %g must be > 0", dt);
     fd_frac_backend backend = FD_FRAC_MAXWELL;
     fd_frac_get_backend(model->op, &backend);
     if (backend != FD_FRAC_GL)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "model's operator is not GL (backend is Maxwell): use fd_rk4");
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_system *sys = NULL;
     fd_status st = fd__system_from_duffing(model, &fns, &sys);
-    if (st == FD_OK)
-        st = newmark_for_system(out, sys, forcing, dt, &fns, NULL, 0);
+    if (st != FD_OK)
+        st = st == FD_ENOMEM ? FD_FAIL_NOMEM() : fd__fail_as(st, __func__);
+    else
+        st = newmark_for_system(out, sys, forcing, dt, &fns, NULL, 0, __func__);
     fd_system_free(&sys);
     return st;
 }
@@ -376,26 +385,27 @@ fd_status fd_newmark_create_system(fd_newmark **out, const fd_system *system, fd
     if (!out || !system)
         return FD_FAIL_NULLS(out, system);
     if (!isfinite(dt))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "dt is NaN or infinite (%g)", dt);
     if (!(dt > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "dt = %g must be > 0", dt);
     fd_frac_backend backend = FD_FRAC_MAXWELL;
     fd_status st = fd_system_backend(system, &backend);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "system mixes GL and Maxwell-bank springpots");
     for (size_t e = 0; e < system->elements; ++e)
         if (system->element[e].kind == FD_ELEMENT_SPRINGPOT && backend != FD_FRAC_GL)
-            return FD_EBACKEND;
+            return FD_FAIL(FD_EBACKEND, "element %zu is a Maxwell-bank springpot: use fd_rk4", e);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    return newmark_for_system(out, system, forcing, dt, &fns, NULL, 0);
+    return newmark_for_system(out, system, forcing, dt, &fns, NULL, 0, __func__);
 }
 
 fd_status fd__newmark_create_pooled(fd_newmark **out, const fd_system *system,
                                     fd_forcing *forcing, double dt, const fd_alloc_fns *fns,
                                     fd_frac **pool, size_t pool_len)
 {
-    return newmark_for_system(out, system, forcing, dt, fns, pool, pool_len);
+    /* Named after this function: the driver relabels (fd__fail_as). */
+    return newmark_for_system(out, system, forcing, dt, fns, pool, pool_len, __func__);
 }
 
 void fd__newmark_free_pooled(fd_newmark **stepper, fd_frac **pool, size_t pool_len)
@@ -427,21 +437,22 @@ void fd_newmark_free(fd_newmark **stepper)
     *stepper = NULL;
 }
 
+/* These two name themselves: their public callers relabel (fd__fail_as). */
 fd_status fd__newton_status(unsigned max_iter, double tol)
 {
     if (!isfinite(tol))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "tol is NaN or infinite (%g)", tol);
     if (max_iter > 0 && !(tol > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "tol = %g must be > 0 (max_iter = %u)", tol, max_iter);
     return FD_OK;
 }
 
 fd_status fd__bound_status(double bound)
 {
     if (!isfinite(bound))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "bound is NaN or infinite (%g)", bound);
     if (!(bound > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "bound = %g must be > 0", bound);
     return FD_OK;
 }
 
@@ -451,7 +462,7 @@ fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double t
         return FD_FAIL_NULLS(stepper);
     fd_status st = fd__newton_status(max_iter, tol);
     if (st != FD_OK)
-        return st;
+        return fd__fail_as(st, __func__);
     stepper->newton_iter = max_iter;
     stepper->newton_tol = tol;
     return FD_OK;
@@ -461,7 +472,7 @@ fd_status fd_newmark_reset(fd_newmark *stepper)
 {
     if (!stepper)
         return FD_FAIL_NULLS(stepper);
-    return newmark_start(stepper);
+    return newmark_start(stepper, __func__);
 }
 
 /* ---- One step ---- */
@@ -528,17 +539,18 @@ static int newton(fd_newmark *s, double t_next)
     return 0;
 }
 
-fd_status fd_newmark_step(fd_newmark *s)
+fd_status fd_newmark_step(fd_newmark *stepper)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
+    if (!stepper)
+        return FD_FAIL_NULLS(stepper);
+    fd_newmark *s = stepper;
     if (s->cancelled)
-        return FD_ECANCELLED;
+        return FD_FAIL(FD_ECANCELLED, "a user element stopped the stepper: call fd_newmark_reset");
     for (size_t e = 0; e < s->elements; ++e)
         if (s->el[e].gl) {
             const fd_status st = fd__gl_reserve(s->el[e].gl);
             if (st != FD_OK)
-                return st;
+                return st == FD_ENOMEM ? FD_FAIL_NOMEM() : FD_FAIL(st, "the history is full");
         }
     const size_t n = s->n;
     const double h = s->h, t = (double)s->i * h, t_next = (double)(s->i + 1) * h;
@@ -581,8 +593,8 @@ fd_status fd_newmark_step(fd_newmark *s)
         linear_stiffness(s, s->J);
         if (add_tangents(s, s->x, s->v, t, s->J)) /* constant without e3 and users */
             return FD_ECANCELLED;
-        if (!lu_factor(s->J, s->piv, n))
-            return FD_EDIVERGED; /* a singular tangent: the motion cannot go on */
+        if (!lu_factor(s->J, s->piv, n)) /* a singular tangent: the motion cannot go on */
+            return FD_FAIL(FD_EDIVERGED, "singular effective stiffness at t = %g", t);
         s->factored = !s->nonlinear;
     }
     memcpy(s->dx, s->dp, n * sizeof(double));
@@ -634,13 +646,14 @@ fd_status fd_newmark_state(const fd_newmark *stepper, double *t, double *x, doub
     return FD_OK;
 }
 
-fd_status fd_newmark_system_state(const fd_newmark *s, double *t, size_t dofs, double *x,
+fd_status fd_newmark_system_state(const fd_newmark *stepper, double *t, size_t dofs, double *x,
                                   double *v, double *a)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
+    if (!stepper)
+        return FD_FAIL_NULLS(stepper);
+    const fd_newmark *s = stepper;
     if (dofs != s->n)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dofs = %zu, the system has %zu", dofs, s->n);
     if (t)
         *t = (double)s->i * s->h;
     if (x)

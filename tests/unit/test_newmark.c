@@ -200,6 +200,7 @@ static void failed_history_growth_changes_nothing(void **state)
     }
     heap.max_bytes = 1;
     assert_status(fd_newmark_step(s), FD_ENOMEM);
+    assert_string_equal(fd_last_error_message(), "fd_newmark_step: out of memory");
     heap.max_bytes = 0;
     assert_ok(fd_newmark_step(s));
     assert_ok(fd_newmark_step(ref));
@@ -226,17 +227,25 @@ static void newmark_rejects_bad_input(void **state)
     rig_make(&r, 0.5, 1.0, 1.0, 1.0, 1.0, 1.0);
     fd_newmark *s = (fd_newmark *)(uintptr_t)0x1234;
     assert_status(fd_newmark_create(&s, wrong, NULL, 0.01, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_create: model's operator is not GL (backend is Maxwell): "
+                        "use fd_rk4");
     assert_status(fd_newmark_create(NULL, r.model, NULL, 0.01, NULL), FD_ENULL);
     assert_status(fd_newmark_create(&s, NULL, NULL, 0.01, NULL), FD_ENULL);
     assert_status(fd_newmark_create(&s, r.model, NULL, 0.0, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_newmark_create: dt = 0 must be > 0");
     assert_status(fd_newmark_create(&s, r.model, NULL, NAN, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_newmark_create: dt is NaN or infinite (nan)");
     assert_ptr_equal(s, (fd_newmark *)(uintptr_t)0x1234);
     assert_ok(fd_newmark_create(&s, r.model, NULL, 0.01, NULL));
     assert_status(fd_newmark_set_newton(s, 5, 0.0), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_set_newton: tol = 0 must be > 0 (max_iter = 5)");
     assert_status(fd_newmark_set_newton(s, 5, NAN), FD_ENOTFINITE);
     assert_status(fd_newmark_set_newton(NULL, 5, 1e-10), FD_ENULL);
     assert_ok(fd_newmark_set_newton(s, 0, 0.0)); /* off needs no tolerance */
     assert_status(fd_newmark_step(NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_newmark_step: stepper is NULL");
     assert_status(fd_newmark_reset(NULL), FD_ENULL);
     assert_status(fd_newmark_state(NULL, NULL, NULL, NULL, NULL), FD_ENULL);
     /* Free vibration from rest stays at rest. */
@@ -252,6 +261,65 @@ static void newmark_rejects_bad_input(void **state)
     fd_frac_free(&mw);
 }
 
+/* Returns *(int *)user from t >= 1 on (and from the start when negative). */
+static int stop_late(double d, double ddot, double t, double *force, double *dforce_dd,
+                     double *dforce_dddot, void *user)
+{
+    (void)ddot;
+    (void)dforce_dddot;
+    const int code = *(const int *)user;
+    *force = d;
+    *dforce_dd = 1.0;
+    return t >= 1.0 || code < 0 ? code : 0;
+}
+
+/* The messages of a system's stepper: its user elements, its backends. */
+static void newmark_system_messages(void **state)
+{
+    (void)state;
+    int code = 7;
+    fd_system *sys = NULL;
+    fd_newmark *s = NULL;
+    assert_ok(fd_system_create(&sys, 1, NULL));
+    assert_ok(fd_system_add_element(sys, 0, FD_GROUND, stop_late, &code));
+    assert_ok(fd_newmark_create_system(&s, sys, NULL, 0.5, NULL));
+    assert_ok(fd_newmark_step(s));
+    assert_status(fd_newmark_step(s), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_step: a user element returned 7 at t = 1");
+    double x[2];
+    assert_status(fd_newmark_system_state(s, NULL, 2, x, NULL, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_system_state: dofs = 2, the system has 1");
+    code = -2;
+    assert_status(fd_newmark_reset(s), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_reset: a user element returned -2 at t = 0");
+    assert_status(fd_newmark_step(s), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_step: a user element stopped the stepper: call "
+                        "fd_newmark_reset");
+    fd_newmark_free(&s);
+    assert_status(fd_newmark_create_system(&s, sys, NULL, 0.5, NULL), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_create_system: a user element returned -2 at t = 0");
+    fd_system_free(&sys);
+
+    fd_frac *bank = NULL;
+    assert_ok(fd_frac_create_maxwell_log(&bank, 0.5, 8, 1e-2, 10.0, NULL));
+    assert_ok(fd_system_create(&sys, 1, NULL));
+    assert_ok(fd_system_add_springpot(sys, 0, FD_GROUND, 1.0, bank));
+    assert_status(fd_newmark_create_system(&s, sys, NULL, 0.01, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_create_system: element 0 is a Maxwell-bank springpot: "
+                        "use fd_rk4");
+    assert_status(fd_newmark_create_system(&s, sys, NULL, -1.0, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_create_system: dt = -1 must be > 0");
+    fd_system_free(&sys);
+    fd_frac_free(&bank);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -262,6 +330,7 @@ int main(void)
         cmocka_unit_test(reset_reproduces_the_run),
         cmocka_unit_test(failed_history_growth_changes_nothing),
         cmocka_unit_test(newmark_rejects_bad_input),
+        cmocka_unit_test(newmark_system_messages),
     };
     return cmocka_run_group_tests_name("newmark", tests, NULL, NULL);
 }
