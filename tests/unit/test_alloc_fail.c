@@ -119,6 +119,20 @@ static double step_load(double t, void *user)
     return t > 1.0 ? 1.0 : 0.0;
 }
 
+/* A stepper's call (a direct fd_ call) whose FD_ENOMEM must leave the
+ * message "<its name>: out of memory", written afresh. */
+#define NOMEM_NAMED(call) nomem_named((fd_test_prime_error(#call), (call)), #call)
+
+static fd_status nomem_named(fd_status st, const char *call)
+{
+    if (st == FD_ENOMEM) {
+        char want[80];
+        snprintf(want, sizeof want, "%.*s: out of memory", (int)fd_test_called_name(call), call);
+        assert_string_equal(fd_last_error_message(), want);
+    }
+    return st;
+}
+
 static fd_status run_steppers(const fd_allocator *alloc)
 {
     fd_rk4 *rk = NULL;
@@ -127,7 +141,7 @@ static fd_status run_steppers(const fd_allocator *alloc)
     fd_duffing *m = NULL;
     fd_forcing *f = NULL;
     double z[2] = {1.0, 0.0};
-    fd_status st = fd_rk4_create(&rk, 2, unit_oscillator, NULL, alloc);
+    fd_status st = NOMEM_NAMED(fd_rk4_create(&rk, 2, unit_oscillator, NULL, alloc));
     if (st == FD_OK)
         st = fd_rk4_step(rk, 0.0, 0.1, z);
     if (st == FD_OK)
@@ -137,9 +151,9 @@ static fd_status run_steppers(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_duffing_create_physical(&m, 2.0, 1.0, 2.0, 0.5, gl, alloc);
     if (st == FD_OK)
-        st = fd_newmark_create(&nm, m, f, 0.01, alloc);
+        st = NOMEM_NAMED(fd_newmark_create(&nm, m, f, 0.01, alloc));
     for (int i = 0; i < 1100 && st == FD_OK; ++i)
-        st = fd_newmark_step(nm);
+        st = NOMEM_NAMED(fd_newmark_step(nm));
     fd_frac *bank = NULL;
     fd_duffing *mb = NULL;
     fd_etd4 *etd = NULL;
@@ -149,7 +163,7 @@ static fd_status run_steppers(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_duffing_create(&mb, 1.0, 1.0, 1.0, bank, alloc);
     if (st == FD_OK)
-        st = fd_etd4_create(&etd, mb, f, alloc);
+        st = NOMEM_NAMED(fd_etd4_create(&etd, mb, f, alloc));
     if (st == FD_OK)
         st = fd_etd4_step(etd, 0.0, 0.01, zb);
     fd_etd4_free(&etd);
