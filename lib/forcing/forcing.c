@@ -1,4 +1,5 @@
 /* SPDX-License-Identifier: MIT */
+#include <inttypes.h>
 #include <math.h>
 #include <string.h>
 
@@ -9,11 +10,13 @@
 /* A white-noise step index absorbs the rounding of t = i dt. */
 #define WHITE_INDEX_SLACK 1e-6
 
-static fd_status forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns)
+/* fn: the public function, for the failure's message. */
+static fd_status forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns,
+                             const char *fn)
 {
     fd_forcing *f = fns->malloc_fn(sizeof *f, fns->user);
     if (!f)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     memset(f, 0, sizeof *f);
     f->kind = kind;
     f->alloc = *fns;
@@ -29,7 +32,7 @@ fd_status fd_forcing_create_callback(fd_forcing **out, fd_forcing_fn fn, void *u
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_CALLBACK, &fns);
+    fd_status st = forcing_new(&f, FD_FORCING_CALLBACK, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.callback.fn = fn;
@@ -43,14 +46,16 @@ fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, double 
 {
     if (!out)
         return FD_FAIL_NULLS(out);
-    if (!isfinite(amplitude) || !isfinite(omega))
-        return FD_ENOTFINITE;
+    if (!isfinite(amplitude))
+        return FD_FAIL(FD_ENOTFINITE, "amplitude is NaN or infinite (%g)", amplitude);
+    if (!isfinite(omega))
+        return FD_FAIL(FD_ENOTFINITE, "omega is NaN or infinite (%g)", omega);
     if (omega < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "omega = %g must be >= 0", omega);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_HARMONIC, &fns);
+    fd_status st = forcing_new(&f, FD_FORCING_HARMONIC, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.harmonic.amplitude = amplitude;
@@ -66,22 +71,29 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
 {
     if (!out)
         return FD_FAIL_NULLS(out);
-    if (!isfinite(S0) || !isfinite(dw))
-        return FD_ENOTFINITE;
-    if (!(S0 > 0.0) || !(dw > 0.0))
-        return FD_EDOMAIN;
+    if (!isfinite(S0))
+        return FD_FAIL(FD_ENOTFINITE, "S0 is NaN or infinite (%g)", S0);
+    if (!isfinite(dw))
+        return FD_FAIL(FD_ENOTFINITE, "dw is NaN or infinite (%g)", dw);
+    if (!(S0 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g must be > 0", S0);
+    if (!(dw > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "dw = %g must be > 0", dw);
     if (M == 0 || M > FD_FORCING_MAX_HARMONICS)
-        return FD_ESIZE;
-    if (!isfinite(sqrt(4.0 * S0 * dw)) || !isfinite((double)M * dw))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_ESIZE, "M = %zu outside [1, %zu]", M, FD_FORCING_MAX_HARMONICS);
+    if (!isfinite(sqrt(4.0 * S0 * dw)))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g with dw = %g overflows the amplitude sqrt(4 S0 dw)",
+                       S0, dw);
+    if (!isfinite((double)M * dw))
+        return FD_FAIL(FD_EDOMAIN, "M dw = %zu * %g overflows", M, dw);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_spectral sp;
     fd_status st = fd__spectral_init(&sp, &fns, dw, M, 0);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "out of memory"); /* its only failure */
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -102,29 +114,29 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
     if (!out || !psd)
         return FD_FAIL_NULLS(out, psd);
     if (!isfinite(dw))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "dw is NaN or infinite (%g)", dw);
     if (!(dw > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "dw = %g must be > 0", dw);
     if (M == 0 || M > FD_FORCING_MAX_HARMONICS)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "M = %zu outside [1, %zu]", M, FD_FORCING_MAX_HARMONICS);
     if (!isfinite((double)M * dw))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "M dw = %zu * %g overflows", M, dw);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_spectral sp;
     fd_status st = fd__spectral_init(&sp, &fns, dw, M, 1);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "out of memory"); /* its only failure */
     for (size_t k = 0; k < M; ++k) {
-        const double S = psd((double)(k + 1) * dw, user);
+        const double w = (double)(k + 1) * dw, S = psd(w, user);
         sp.amp_k[k] = sqrt(2.0 * S * dw);
         if (!(S >= 0.0) || !isfinite(sp.amp_k[k])) {
             fd__spectral_release(&sp, &fns);
-            return FD_EDOMAIN;
+            return FD_FAIL(FD_EDOMAIN, "psd(%g) = %g must be finite and >= 0", w, S);
         }
     }
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -145,14 +157,21 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
 {
     if (!out)
         return FD_FAIL_NULLS(out);
-    if (!isfinite(S0) || !isfinite(dt))
-        return FD_ENOTFINITE;
-    if (!(S0 > 0.0) || !(dt > 0.0) || !isfinite(sqrt(2.0 * FD_PI * S0 / dt)))
-        return FD_EDOMAIN;
+    if (!isfinite(S0))
+        return FD_FAIL(FD_ENOTFINITE, "S0 is NaN or infinite (%g)", S0);
+    if (!isfinite(dt))
+        return FD_FAIL(FD_ENOTFINITE, "dt is NaN or infinite (%g)", dt);
+    if (!(S0 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g must be > 0", S0);
+    if (!(dt > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "dt = %g must be > 0", dt);
+    if (!isfinite(sqrt(2.0 * FD_PI * S0 / dt)))
+        return FD_FAIL(FD_EDOMAIN, "S0 / dt = %g / %g overflows sigma = sqrt(2 pi S0 / dt)", S0,
+                       dt);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_WHITE, &fns);
+    fd_status st = forcing_new(&f, FD_FORCING_WHITE, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.white.sigma = sqrt(2.0 * FD_PI * S0 / dt);
@@ -211,22 +230,27 @@ fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t, c
     if (!out || !t || !f)
         return FD_FAIL_NULLS(out, t, f);
     if (n < 2 || n > FD_FORCING_MAX_SAMPLES)
-        return FD_ESIZE;
-    for (size_t i = 0; i < n; ++i)
-        if (!isfinite(t[i]) || !isfinite(f[i]))
-            return FD_ENOTFINITE;
+        return FD_FAIL(FD_ESIZE, "n = %zu outside [2, %zu]", n, FD_FORCING_MAX_SAMPLES);
+    for (size_t i = 0; i < n; ++i) {
+        if (!isfinite(t[i]))
+            return FD_FAIL(FD_ENOTFINITE, "t[%zu] is NaN or infinite (%g)", i, t[i]);
+        if (!isfinite(f[i]))
+            return FD_FAIL(FD_ENOTFINITE, "f[%zu] is NaN or infinite (%g)", i, f[i]);
+    }
     for (size_t i = 1; i < n; ++i)
         if (!(t[i] > t[i - 1]))
-            return FD_EDOMAIN;
+            return FD_FAIL(FD_EDOMAIN, "t[%zu] = %g must be > t[%zu] = %g (times increase)", i,
+                           t[i], i - 1, t[i - 1]);
     if (interp != FD_INTERP_LINEAR && interp != FD_INTERP_CUBIC)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "interp = %d is not FD_INTERP_LINEAR or FD_INTERP_CUBIC",
+                       (int)interp);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     double *block = fd__alloc_array(&fns, n, 4 * sizeof(double));
     if (!block)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     fd_forcing *fc;
-    fd_status st = forcing_new(&fc, FD_FORCING_TABLE, &fns);
+    fd_status st = forcing_new(&fc, FD_FORCING_TABLE, &fns, __func__);
     if (st != FD_OK) {
         fd__free(&fns, block);
         return st;
@@ -281,20 +305,21 @@ static double table_value(fd_table *tb, double t)
 /* ---- Uniformly modulated loads ---- */
 
 static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns,
-                               fd_forcing **out);
+                               fd_forcing **out, const char *api);
 
+/* api: the public function, for a failure's message. */
 static fd_status modulated_new(fd_forcing **out, const fd_forcing *inner,
                                fd_envelope_kind envelope, const double prm[3], fd_envelope_fn fn,
-                               void *user, const fd_allocator *alloc)
+                               void *user, const fd_allocator *alloc, const char *api)
 {
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *copy;
-    fd_status st = forcing_clone(inner, &fns, &copy);
+    fd_status st = forcing_clone(inner, &fns, &copy, api);
     if (st != FD_OK)
         return st;
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_MODULATED, &fns);
+    st = forcing_new(&f, FD_FORCING_MODULATED, &fns, api);
     if (st != FD_OK) {
         fd_forcing_free(&copy);
         return st;
@@ -317,7 +342,7 @@ fd_status fd_forcing_create_modulated(fd_forcing **out, const fd_forcing *inner,
     if (!out || !inner || !fn)
         return FD_FAIL_NULLS(out, inner, fn);
     const double none[3] = {0.0, 0.0, 0.0};
-    return modulated_new(out, inner, FD_ENVELOPE_CALLBACK, none, fn, user, alloc);
+    return modulated_new(out, inner, FD_ENVELOPE_CALLBACK, none, fn, user, alloc, __func__);
 }
 
 fd_status fd_forcing_create_shinozuka_sato(fd_forcing **out, const fd_forcing *inner, double b1,
@@ -325,12 +350,17 @@ fd_status fd_forcing_create_shinozuka_sato(fd_forcing **out, const fd_forcing *i
 {
     if (!out || !inner)
         return FD_FAIL_NULLS(out, inner);
-    if (!isfinite(b1) || !isfinite(b2))
-        return FD_ENOTFINITE;
-    if (!(b1 > 0.0) || !(b2 > b1))
-        return FD_EDOMAIN;
+    if (!isfinite(b1))
+        return FD_FAIL(FD_ENOTFINITE, "b1 is NaN or infinite (%g)", b1);
+    if (!isfinite(b2))
+        return FD_FAIL(FD_ENOTFINITE, "b2 is NaN or infinite (%g)", b2);
+    if (!(b1 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "b1 = %g must be > 0", b1);
+    if (!(b2 > b1))
+        return FD_FAIL(FD_EDOMAIN, "b2 = %g must be > b1 = %g", b2, b1);
     const double prm[3] = {b1, b2, 0.0};
-    return modulated_new(out, inner, FD_ENVELOPE_SHINOZUKA_SATO, prm, NULL, NULL, alloc);
+    return modulated_new(out, inner, FD_ENVELOPE_SHINOZUKA_SATO, prm, NULL, NULL, alloc,
+                         __func__);
 }
 
 fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner, double t1,
@@ -338,12 +368,20 @@ fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner,
 {
     if (!out || !inner)
         return FD_FAIL_NULLS(out, inner);
-    if (!isfinite(t1) || !isfinite(t2) || !isfinite(t3))
-        return FD_ENOTFINITE;
-    if (!(t1 >= 0.0) || !(t2 >= t1) || !(t3 > t2))
-        return FD_EDOMAIN;
+    if (!isfinite(t1))
+        return FD_FAIL(FD_ENOTFINITE, "t1 is NaN or infinite (%g)", t1);
+    if (!isfinite(t2))
+        return FD_FAIL(FD_ENOTFINITE, "t2 is NaN or infinite (%g)", t2);
+    if (!isfinite(t3))
+        return FD_FAIL(FD_ENOTFINITE, "t3 is NaN or infinite (%g)", t3);
+    if (!(t1 >= 0.0))
+        return FD_FAIL(FD_EDOMAIN, "t1 = %g must be >= 0", t1);
+    if (!(t2 >= t1))
+        return FD_FAIL(FD_EDOMAIN, "t2 = %g must be >= t1 = %g", t2, t1);
+    if (!(t3 > t2))
+        return FD_FAIL(FD_EDOMAIN, "t3 = %g must be > t2 = %g", t3, t2);
     const double prm[3] = {t1, t2, t3};
-    return modulated_new(out, inner, FD_ENVELOPE_TRAPEZOID, prm, NULL, NULL, alloc);
+    return modulated_new(out, inner, FD_ENVELOPE_TRAPEZOID, prm, NULL, NULL, alloc, __func__);
 }
 
 double fd__envelope_value(const fd_modulated *md, double t)
@@ -377,15 +415,17 @@ void fd_forcing_free(fd_forcing **forcing)
     *forcing = NULL;
 }
 
-/* A copy of src whose memory comes from `fns`. */
-static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, fd_forcing **out)
+/* A copy of src whose memory comes from `fns`; api names the public
+ * function in a failure's message. */
+static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, fd_forcing **out,
+                               const char *api)
 {
     if (src->kind == FD_FORCING_MODULATED) {
         const fd_modulated *md = &src->p.modulated;
         fd_forcing *f;
         const fd_allocator hook = {*fns};
         fd_status st = modulated_new(&f, md->inner, md->envelope, md->prm, md->fn, md->user,
-                                     &hook);
+                                     &hook, api);
         if (st == FD_OK)
             *out = f;
         return st;
@@ -394,9 +434,9 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
         fd_spectral sp;
         fd_status st = fd__spectral_copy(&sp, &src->p.spectral, fns);
         if (st != FD_OK)
-            return st;
+            return fd__fail(st, api, "out of memory"); /* its only failure */
         fd_forcing *f;
-        st = forcing_new(&f, src->kind, fns);
+        st = forcing_new(&f, src->kind, fns, api);
         if (st != FD_OK) {
             fd__spectral_release(&sp, fns);
             return st;
@@ -411,10 +451,10 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
     if (src->kind == FD_FORCING_TABLE) {
         block = fd__alloc_array(fns, src->p.table.n, 4 * sizeof(double));
         if (!block)
-            return FD_ENOMEM;
+            return fd__fail(FD_ENOMEM, api, "out of memory");
     }
     fd_forcing *f;
-    fd_status st = forcing_new(&f, src->kind, fns);
+    fd_status st = forcing_new(&f, src->kind, fns, api);
     if (st != FD_OK) {
         fd__free(fns, block);
         return st;
@@ -437,7 +477,7 @@ fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
 {
     if (!src || !out)
         return FD_FAIL_NULLS(src, out);
-    return forcing_clone(src, &src->alloc, out);
+    return forcing_clone(src, &src->alloc, out, __func__);
 }
 
 fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
@@ -531,7 +571,7 @@ fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value)
     if (!forcing || !value)
         return FD_FAIL_NULLS(forcing, value);
     if (!isfinite(t))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "t is NaN or infinite (%g)", t);
     *value = fd__forcing_value(forcing, t);
     return FD_OK;
 }
@@ -554,11 +594,13 @@ fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, s
     if (!forcing || !values)
         return FD_FAIL_NULLS(forcing, values);
     if (!isfinite(delta))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "delta is NaN or infinite (%g)", delta);
     if (!(delta > 0.0))
-        return FD_EDOMAIN;
-    if (n == 0 || first > UINT64_MAX - n)
-        return FD_ESIZE;
+        return FD_FAIL(FD_EDOMAIN, "delta = %g must be > 0", delta);
+    if (n == 0)
+        return FD_FAIL(FD_ESIZE, "n = 0 must be >= 1");
+    if (first > UINT64_MAX - n)
+        return FD_FAIL(FD_ESIZE, "first + n = %" PRIu64 " + %zu overflows uint64_t", first, n);
     for (size_t m = 0; m < n; ++m)
         values[m] = grid_value(forcing, delta, first + m);
     return FD_OK;

@@ -179,9 +179,12 @@ static void modulated_rejects_bad_input(void **state)
     assert_status(fd_forcing_create_modulated(NULL, noise, ramp, (void *)&slope, NULL), FD_ENULL);
     assert_status(fd_forcing_create_modulated(&f, NULL, ramp, (void *)&slope, NULL), FD_ENULL);
     assert_status(fd_forcing_create_modulated(&f, noise, NULL, NULL, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_forcing_create_modulated: fn is NULL");
     assert_status(fd_forcing_create_shinozuka_sato(NULL, noise, 0.1, 0.2, NULL), FD_ENULL);
     assert_status(fd_forcing_create_shinozuka_sato(&f, NULL, 0.1, 0.2, NULL), FD_ENULL);
     assert_status(fd_forcing_create_shinozuka_sato(&f, noise, 0.2, 0.1, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_shinozuka_sato: b2 = 0.1 must be > b1 = 0.2");
     assert_status(fd_forcing_create_shinozuka_sato(&f, noise, 0.0, 0.1, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_shinozuka_sato(&f, noise, NAN, 0.1, NULL), FD_ENOTFINITE);
     assert_status(fd_forcing_create_trapezoid(NULL, noise, 1, 2, 3, NULL), FD_ENULL);
@@ -189,6 +192,8 @@ static void modulated_rejects_bad_input(void **state)
     assert_status(fd_forcing_create_trapezoid(&f, noise, 3, 2, 4, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_trapezoid(&f, noise, 1, 2, 2, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_trapezoid(&f, noise, 1, 2, INFINITY, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_trapezoid: t3 is NaN or infinite (inf)");
     assert_ptr_equal(f, (fd_forcing *)(uintptr_t)0x1234);
     fd_forcing_free(&noise);
 }

@@ -330,9 +330,13 @@ static void psd_presets_follow_their_formulas(void **state)
     assert_status(fd_forcing_create_spectral_psd(NULL, psd_of, &p, 0.1, 10, 0, 0, NULL), FD_ENULL);
     assert_status(fd_forcing_create_spectral_psd(&f, NULL, &p, 0.1, 10, 0, 0, NULL), FD_ENULL);
     assert_status(fd_forcing_create_spectral_psd(&f, psd_of, &p, 0.0, 10, 0, 0, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_spectral_psd: dw = 0 must be > 0");
     assert_status(fd_forcing_create_spectral_psd(&f, psd_of, &p, 0.1, 0, 0, 0, NULL), FD_ESIZE);
     assert_status(fd_forcing_create_spectral_psd(&f, negative_psd, NULL, 0.1, 20, 0, 0, NULL),
                   FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_spectral_psd: psd(1.1) = -1 must be finite and >= 0");
     assert_ptr_equal(f, (fd_forcing *)(uintptr_t)0x1234);
 }
 
@@ -341,16 +345,22 @@ static void noise_rejects_bad_input(void **state)
     (void)state;
     fd_forcing *f = (fd_forcing *)(uintptr_t)0x1234;
     assert_status(fd_forcing_create_spectral(NULL, 1, 1, 1, 0, 0, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_forcing_create_spectral: out is NULL");
     assert_status(fd_forcing_create_spectral(&f, 0, 1, 1, 0, 0, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_spectral(&f, 1, -1, 1, 0, 0, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_spectral(&f, NAN, 1, 1, 0, 0, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_spectral: S0 is NaN or infinite (nan)");
     assert_status(fd_forcing_create_spectral(&f, 1, INFINITY, 1, 0, 0, NULL), FD_ENOTFINITE);
     assert_status(fd_forcing_create_spectral(&f, 1, 1, 0, 0, 0, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_spectral: M = 0 outside [1, 16777216]");
     assert_status(fd_forcing_create_spectral(&f, 1, 1, SIZE_MAX, 0, 0, NULL), FD_ESIZE);
     assert_status(fd_forcing_create_spectral(&f, 1e308, 1e308, 1, 0, 0, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_white(NULL, 1, 0.1, 0, 0, NULL), FD_ENULL);
     assert_status(fd_forcing_create_white(&f, -1, 0.1, 0, 0, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_white(&f, 1, 0, 0, 0, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_forcing_create_white: dt = 0 must be > 0");
     assert_status(fd_forcing_create_white(&f, 1, NAN, 0, 0, NULL), FD_ENOTFINITE);
     assert_status(fd_forcing_create_white(&f, 1, 1e-320, 0, 0, NULL), FD_EDOMAIN);
     assert_ptr_equal(f, (fd_forcing *)(uintptr_t)0x1234);
@@ -362,6 +372,9 @@ static void noise_rejects_bad_input(void **state)
     assert_status(fd_forcing_values(g, NAN, 0, 2, v), FD_ENOTFINITE);
     assert_status(fd_forcing_values(g, 0.1, 0, 0, v), FD_ESIZE);
     assert_status(fd_forcing_values(g, 0.1, UINT64_MAX, 2, v), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_values: first + n = 18446744073709551615 + 2 overflows "
+                        "uint64_t");
     assert_true(v[0] == 7.0 && v[1] == 7.0);
     assert_status(fd_forcing_reseed(NULL, 0, 0), FD_ENULL);
     fd_forcing *c = NULL;

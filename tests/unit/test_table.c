@@ -129,10 +129,17 @@ static void table_rejects_bad_input(void **state)
     assert_status(fd_forcing_create_table(&fc, 1, t, f, FD_INTERP_LINEAR, NULL), FD_ESIZE);
     assert_status(fd_forcing_create_table(&fc, SIZE_MAX, t, f, FD_INTERP_LINEAR, NULL), FD_ESIZE);
     assert_status(fd_forcing_create_table(&fc, 3, t_flat, f, FD_INTERP_LINEAR, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_table: t[2] = 1 must be > t[1] = 1 (times increase)");
     assert_status(fd_forcing_create_table(&fc, 3, t_back, f, FD_INTERP_CUBIC, NULL), FD_EDOMAIN);
     assert_status(fd_forcing_create_table(&fc, 3, t_nan, f, FD_INTERP_LINEAR, NULL), FD_ENOTFINITE);
     assert_status(fd_forcing_create_table(&fc, 3, t, f_inf, FD_INTERP_LINEAR, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_table: f[1] is NaN or infinite (inf)");
     assert_status(fd_forcing_create_table(&fc, 3, t, f, (fd_interp)9, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_forcing_create_table: interp = 9 is not FD_INTERP_LINEAR or "
+                        "FD_INTERP_CUBIC");
     assert_ptr_equal(fc, (fd_forcing *)(uintptr_t)0x1234);
 }
 
