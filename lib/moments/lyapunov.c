@@ -28,8 +28,9 @@ static size_t filter_states(fd_moments_filter f)
     return f == FD_MOMENTS_WHITE ? 0 : f == FD_MOMENTS_KANAI_TAJIMI ? 2 : 4;
 }
 
-/* States of the model: x, v, every springpot's bank, the filter. */
-static fd_status model_size(const fd_moments *mo, size_t *N)
+/* States of the model: x, v, every springpot's bank, the filter. Here and
+ * below, fn is the public function, for a failure's message. */
+static fd_status model_size(const fd_moments *mo, size_t *N, const char *fn)
 {
     const fd_system *s = mo->sys;
     size_t total = 2 * s->n;
@@ -39,13 +40,16 @@ static fd_status model_size(const fd_moments *mo, size_t *N)
         fd_frac_backend backend = FD_FRAC_GL;
         fd_frac_get_backend(s->element[e].op, &backend);
         if (backend != FD_FRAC_MAXWELL)
-            return FD_EBACKEND;
+            return fd__fail(FD_EBACKEND, fn, "element %zu: not a Maxwell-bank operator "
+                            "(backend is GL); the Lyapunov equations need banks", e);
         size_t n = 0;
         fd_frac_states(s->element[e].op, &n);
         total += n;
     }
     *N = total + filter_states(mo->filter);
-    return total > 46340 ? FD_ESIZE : FD_OK; /* N^2 must fit a lapack_int */
+    if (total > 46340) /* N^2 must fit a lapack_int */
+        return fd__fail(FD_ESIZE, fn, "the bank model's %zu states exceed 46340", total);
+    return FD_OK;
 }
 
 /* acc[a] -= coef z_j, acc[b] += coef z_j: an element force's column j. */
@@ -83,7 +87,7 @@ static double viscous_term(const fd_frac *op, size_t n, const double *rate, cons
     return pow(lag, 1.0 - a) / tgamma(2.0 - a) - carried;
 }
 
-static fd_status build_model(fd_moments *mo, bank_model *m)
+static fd_status build_model(fd_moments *mo, bank_model *m, const char *fn)
 {
     const fd_system *s = mo->sys;
     const size_t n = s->n, N = m->N;
@@ -110,7 +114,7 @@ static fd_status build_model(fd_moments *mo, bank_model *m)
             fd_frac_states(el->op, &nb);
             double *rate = fd__alloc_array(&mo->alloc, nb ? nb : 1, 2 * sizeof(double));
             if (!rate)
-                return FD_ENOMEM;
+                return fd__fail(FD_ENOMEM, fn, "out of memory");
             double *w = rate + nb, ke = 0.0, kv = 0.0;
             if (nb)
                 fd_frac_maxwell_coefficients(el->op, nb, rate, w);
@@ -220,7 +224,8 @@ static void gemm(size_t N, int tx, int ty, double alpha, const double *X, const 
 /* P from A P + P A^T + 2 pi S0 b b^T = 0 for the built model m, into P
  * (N x N); work: STATIONARY_WORK(N) doubles. FD_EDOMAIN unless A is
  * asymptotically stable. */
-static fd_status stationary_covariance(const bank_model *m, double S0, double *P, double *work)
+static fd_status stationary_covariance(const bank_model *m, double S0, double *P, double *work,
+                                       const char *fn)
 {
     const size_t N = m->N;
     const lapack_int n = (lapack_int)N;
@@ -228,22 +233,25 @@ static fd_status stationary_covariance(const bank_model *m, double S0, double *P
     double *wr = lwork + N * N, *wi = wr + N, *ub = wi + N;
     lapack_int sdim = 0;
     memcpy(T, m->A, N * N * sizeof(double));
-    if (LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, n, T, n, &sdim, wr, wi, U, n, lwork,
-                           (lapack_int)(N * N), NULL) != 0)
-        return FD_EDOMAIN;
+    lapack_int info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, n, T, n, &sdim, wr, wi,
+                                         U, n, lwork, (lapack_int)(N * N), NULL);
+    if (info != 0)
+        return fd__fail(FD_EDOMAIN, fn, "the Schur form of A (LAPACK dgees) failed (info %d)",
+                        (int)info);
     for (size_t i = 0; i < N; ++i)
-        if (!(wr[i] < 0.0))
-            return FD_EDOMAIN; /* not asymptotically stable: no stationary state */
+        if (!(wr[i] < 0.0)) /* not asymptotically stable: no stationary state */
+            return fd__fail(FD_EDOMAIN, fn, "the model is not asymptotically stable (an "
+                            "eigenvalue of A has real part %g >= 0): no stationary state", wr[i]);
     /* C = U^T (-Q) U with Q = 2 pi S0 b b^T: -2 pi S0 (U^T b)(U^T b)^T. */
     cblas_dgemv(CblasColMajor, CblasTrans, n, n, 1.0, U, n, m->b, 1, 0.0, ub, 1);
     for (size_t j = 0; j < N; ++j)
         for (size_t i = 0; i < N; ++i)
             AT(C, N, i, j) = -2.0 * FD_PI * S0 * ub[i] * ub[j];
     double scale = 1.0;
-    const lapack_int info =
-        LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'T', 1, n, n, T, n, T, n, C, n, &scale);
+    info = LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'T', 1, n, n, T, n, T, n, C, n, &scale);
     if (info < 0 || !(scale > 0.0))
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, fn, "the Lyapunov solve (LAPACK dtrsyl) failed (info %d, "
+                        "scale %g)", (int)info, scale);
     if (scale != 1.0)
         for (size_t i = 0; i < N * N; ++i)
             C[i] /= scale;
@@ -253,21 +261,21 @@ static fd_status stationary_covariance(const bank_model *m, double S0, double *P
     return FD_OK;
 }
 
-fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out)
+fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out, const char *fn)
 {
     size_t N = 0;
-    fd_status st = model_size(mo, &N);
+    fd_status st = model_size(mo, &N, fn);
     if (st != FD_OK)
         return st;
     double *block = fd__alloc_array(&mo->alloc, 3 * N * N + N + STATIONARY_WORK(N),
                                     sizeof(double));
     if (!block)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     bank_model m = {N, 0, block, block + N * N};
     double *P = m.b + N;
-    st = build_model(mo, &m);
+    st = build_model(mo, &m, fn);
     if (st == FD_OK)
-        st = stationary_covariance(&m, S0, P, P + N * N);
+        st = stationary_covariance(&m, S0, P, P + N * N, fn);
     if (st == FD_OK)
         read_variances(mo, P, N, out, NULL);
     fd__free(&mo->alloc, block);
@@ -279,7 +287,7 @@ fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out)
 /* e^X in place for an n x n X (column-major), scaling and squaring with
  * the degree-13 Pade approximant (Higham, SIAM J. Matrix Anal. Appl. 26,
  * 2005). work: 6 n^2 doubles, ipiv n. */
-static fd_status expm(size_t n, double *X, double *work, lapack_int *ipiv)
+static fd_status expm(size_t n, double *X, double *work, lapack_int *ipiv, const char *fn)
 {
     static const double c[14] = {64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
                                  1187353796428800.0,  129060195264000.0,   10559470521600.0,
@@ -295,7 +303,8 @@ static fd_status expm(size_t n, double *X, double *work, lapack_int *ipiv)
         norm = fmax(norm, col);
     }
     if (!isfinite(norm))
-        return FD_ENOTFINITE;
+        return fd__fail(FD_ENOTFINITE, fn, "e^(A step): A step is NaN or infinite (1-norm %g)",
+                        norm);
     int squarings = 0;
     if (norm > 5.371920351148152)
         squarings = (int)ceil(log2(norm / 5.371920351148152));
@@ -333,7 +342,8 @@ static fd_status expm(size_t n, double *X, double *work, lapack_int *ipiv)
         LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, tmp, (lapack_int)n,
                            ipiv, X, (lapack_int)n);
     if (info != 0)
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, fn, "e^(A step): the Pade solve (LAPACK dgesv) failed "
+                        "(info %d)", (int)info);
     for (int k = 0; k < squarings; ++k) {
         gemm(n, 0, 0, 1.0, X, X, 0.0, tmp);
         memcpy(X, tmp, nn * sizeof(double));
@@ -354,15 +364,16 @@ typedef struct transient_work {
  * states; with the stationary X of A X + X A^T + Q = 0 instead,
  * Qh = X - Phi X Phi^T exactly, since d/ds e^(As) X e^(A^T s) =
  * -e^(As) Q e^(A^T s).) */
-static fd_status step_matrices(const bank_model *m, double S0, double h, transient_work *w)
+static fd_status step_matrices(const bank_model *m, double S0, double h, transient_work *w,
+                               const char *fn)
 {
     const size_t N = m->N, NN = N * N;
-    fd_status st = stationary_covariance(m, S0, w->X, w->ework);
+    fd_status st = stationary_covariance(m, S0, w->X, w->ework, fn);
     if (st != FD_OK)
         return st;
     for (size_t i = 0; i < NN; ++i)
         w->Phi[i] = h * m->A[i];
-    st = expm(N, w->Phi, w->ework, w->ipiv);
+    st = expm(N, w->Phi, w->ework, w->ipiv, fn);
     if (st != FD_OK)
         return st;
     gemm(N, 0, 0, 1.0, w->Phi, w->X, 0.0, w->tmp);
@@ -373,26 +384,29 @@ static fd_status step_matrices(const bank_model *m, double S0, double h, transie
 }
 
 static fd_status emit(fd_moments *mo, transient_work *w, double t, fd_moments_row_fn fn,
-                      void *user)
+                      void *user, const char *api)
 {
     read_variances(mo, w->P, w->N, w->vars, NULL);
     const size_t n = mo->n;
-    return fn(t, w->vars, w->vars + n, w->vars + 2 * n, user) ? FD_ECANCELLED : FD_OK;
+    if (fn(t, w->vars, w->vars + n, w->vars + 2 * n, user))
+        return fd__fail(FD_ECANCELLED, api, "fn returned non-zero at t = %g", t);
+    return FD_OK;
 }
 
 /* The equivalent elements for the covariance P at time t. */
 static fd_status equivalent_elements(fd_moments *mo, const double *P, size_t N, double t,
-                                     double *vars)
+                                     double *vars, const char *fn)
 {
     read_variances(mo, P, N, vars, mo->e2);
-    return fd__closure(mo, mo->e2, t);
+    return fd__closure(mo, mo->e2, t, fn);
 }
 
 /* Phi and Qh for the springs as they are now. */
-static fd_status rebuild(fd_moments *mo, bank_model *m, double S0, double h, transient_work *w)
+static fd_status rebuild(fd_moments *mo, bank_model *m, double S0, double h, transient_work *w,
+                         const char *fn)
 {
-    fd_status st = build_model(mo, m);
-    return st == FD_OK ? step_matrices(m, S0, h, w) : st;
+    fd_status st = build_model(mo, m, fn);
+    return st == FD_OK ? step_matrices(m, S0, h, w, fn) : st;
 }
 
 /* P_out = Phi P Phi^T + g^2 Qh. */
@@ -410,18 +424,22 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
 {
     if (!moments || !fn)
         return FD_FAIL_NULLS(moments, fn);
-    if (!isfinite(S0) || !isfinite(step))
-        return FD_ENOTFINITE;
-    if (!(S0 > 0.0) || !(step > 0.0))
-        return FD_EDOMAIN;
+    if (!isfinite(S0))
+        return FD_FAIL(FD_ENOTFINITE, "S0 is NaN or infinite (%g)", S0);
+    if (!isfinite(step))
+        return FD_FAIL(FD_ENOTFINITE, "step is NaN or infinite (%g)", step);
+    if (!(S0 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g must be > 0", S0);
+    if (!(step > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "step = %g must be > 0", step);
     if (steps == 0)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "steps = 0 must be >= 1");
     fd_moments *mo = moments;
     mo->computed = 0;
     if (mo->nonlinear > 0 && mo->lin_max == 0)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, FD__MOMENTS_NO_LINEARIZATION, mo->nonlinear);
     size_t N = 0;
-    fd_status st = model_size(mo, &N);
+    fd_status st = model_size(mo, &N, __func__);
     if (st != FD_OK)
         return st;
     const size_t NN = N * N, ework = 6 * NN + STATIONARY_WORK(N);
@@ -430,7 +448,7 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
     if (!block || !ipiv) {
         fd__free(&mo->alloc, block);
         fd__free(&mo->alloc, ipiv);
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     }
     bank_model m = {N, 0, block, block + NN};
     transient_work w = {N, m.b + N, NULL, NULL, NULL, NULL, NULL, NULL, ipiv};
@@ -446,39 +464,41 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
         mo->elem_k[e] = mo->sys->element[e].k;
         mo->elem_c[e] = 0.0;
     }
-    st = equivalent_elements(mo, w.P, N, 0.0, w.vars); /* the slopes at rest */
+    const char *api = __func__;
+    st = equivalent_elements(mo, w.P, N, 0.0, w.vars, api); /* the slopes at rest */
     /* Linearised elements follow the covariance. Each step is taken with k_eq
      * at its start (predictor), then again with k_eq at the mean of the
      * start and the prediction (corrector): second order in h. */
     if (st == FD_OK)
-        st = rebuild(mo, &m, S0, step, &w);
+        st = rebuild(mo, &m, S0, step, &w, api);
     if (st == FD_OK)
-        st = emit(mo, &w, 0.0, fn, user);
+        st = emit(mo, &w, 0.0, fn, user, api);
     for (size_t k = 0; k < steps && st == FD_OK; ++k) {
         const double gm = g ? g(((double)k + 0.5) * step, g_user) : 1.0;
         if (!isfinite(gm)) {
-            st = FD_ENOTFINITE;
+            st = FD_FAIL(FD_ENOTFINITE, "g(%g) is NaN or infinite (%g)", ((double)k + 0.5) * step,
+                         gm);
             break;
         }
         if (mo->nonlinear > 0) {
             const double t0 = (double)k * step;
-            st = equivalent_elements(mo, w.P, N, t0, w.vars);
+            st = equivalent_elements(mo, w.P, N, t0, w.vars, api);
             if (st == FD_OK)
-                st = rebuild(mo, &m, S0, step, &w);
+                st = rebuild(mo, &m, S0, step, &w, api);
             if (st != FD_OK)
                 break;
             advance(&w, gm, w.P, predicted);
             for (size_t i = 0; i < NN; ++i)
                 predicted[i] = 0.5 * (predicted[i] + w.P[i]);
-            st = equivalent_elements(mo, predicted, N, t0 + 0.5 * step, w.vars);
+            st = equivalent_elements(mo, predicted, N, t0 + 0.5 * step, w.vars, api);
             if (st == FD_OK)
-                st = rebuild(mo, &m, S0, step, &w);
+                st = rebuild(mo, &m, S0, step, &w, api);
             if (st != FD_OK)
                 break;
         }
         advance(&w, gm, w.P, predicted);
         memcpy(w.P, predicted, NN * sizeof(double));
-        st = emit(mo, &w, (double)(k + 1) * step, fn, user);
+        st = emit(mo, &w, (double)(k + 1) * step, fn, user, api);
     }
     if (st == FD_OK) {
         memcpy(mo->result, w.vars, mo->q * sizeof(double));

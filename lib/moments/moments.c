@@ -22,12 +22,13 @@ static int is_nonlinear(const fd_element *el)
     return (el->kind == FD_ELEMENT_SPRING && el->e3 != 0.0) || el->kind == FD_ELEMENT_USER;
 }
 
+/* fn: the public function, for a failure's message. */
 static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *own,
-                             const fd_alloc_fns *fns)
+                             const fd_alloc_fns *fns, const char *fn)
 {
     fd_moments *mo = fns->malloc_fn(sizeof *mo, fns->user);
     if (!mo)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     memset(mo, 0, sizeof *mo);
     mo->alloc = *fns;
     mo->sys = sys;
@@ -43,9 +44,10 @@ static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *
     mo->Z = n <= SIZE_MAX / 4 / n ? fd__alloc_array(fns, n * n + n, sizeof *mo->Z) : NULL;
     double *block = fd__alloc_array(fns, 5 * E + 3 * mo->q, sizeof(double));
     mo->nl_el = fd__alloc_array(fns, mo->nonlinear ? mo->nonlinear : 1, sizeof(size_t));
-    fd_status st = !mo->Z || !block || !mo->nl_el ? FD_ENOMEM : FD_OK;
+    fd_status st = !mo->Z || !block || !mo->nl_el ? fd__fail(FD_ENOMEM, fn, "out of memory")
+                                                  : FD_OK;
     if (st == FD_OK)
-        st = fd__gauss_hermite(FD_GH_NODES, mo->gh_x, mo->gh_w);
+        st = fd__gauss_hermite(FD_GH_NODES, mo->gh_x, mo->gh_w, fn);
     if (st != FD_OK) {
         fd__free(fns, mo->Z);
         fd__free(fns, block);
@@ -72,7 +74,7 @@ fd_status fd_moments_create(fd_moments **out, const fd_system *system, const fd_
         return FD_FAIL_NULLS(out, system);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    return moments_new(out, system, NULL, &fns);
+    return moments_new(out, system, NULL, &fns, __func__);
 }
 
 fd_status fd_moments_create_duffing(fd_moments **out, const fd_duffing *model,
@@ -84,8 +86,9 @@ fd_status fd_moments_create_duffing(fd_moments **out, const fd_duffing *model,
     fd__alloc_init(&fns, alloc);
     fd_system *sys = NULL;
     fd_status st = fd__system_from_duffing(model, &fns, &sys);
-    if (st == FD_OK)
-        st = moments_new(out, sys, sys, &fns);
+    if (st != FD_OK) /* sys is NULL; other messages would name fd_system_* */
+        return st == FD_ENOMEM ? FD_FAIL_NOMEM() : fd__fail_as(st, __func__);
+    st = moments_new(out, sys, sys, &fns, __func__);
     if (st != FD_OK)
         fd_system_free(&sys);
     return st;
@@ -110,7 +113,7 @@ fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operator op)
     if (!moments)
         return FD_FAIL_NULLS(moments);
     if (op != FD_MOMENTS_EXACT && op != FD_MOMENTS_BANK)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "op = %d is not FD_MOMENTS_EXACT or FD_MOMENTS_BANK", (int)op);
     moments->op = op;
     return FD_OK;
 }
@@ -120,9 +123,9 @@ fd_status fd_moments_set_linearization(fd_moments *moments, double tol, unsigned
     if (!moments)
         return FD_FAIL_NULLS(moments);
     if (!isfinite(tol))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "tol is NaN or infinite (%g)", tol);
     if (!(tol > 0.0 && tol < 1.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "tol = %g outside (0, 1)", tol);
     moments->lin_tol = tol;
     moments->lin_max = max_iter;
     return FD_OK;
@@ -133,12 +136,13 @@ fd_status fd_moments_set_linearization(fd_moments *moments, double tol, unsigned
 /* sums[] += weight * (|X_i|^2, w^2 |X_i|^2, |X_a - X_b|^2 observed, and
  * |D|^2, w^2 |D|^2 of each linearised element) at w, with the current
  * equivalent elements. */
-static fd_status add_frequency(fd_moments *mo, double omega, double weight, double *sums)
+static fd_status add_frequency(fd_moments *mo, double omega, double weight, double *sums,
+                               const char *fn)
 {
     const fd_system *s = mo->sys;
     if (!fd__system_solve(s, omega, mo->op == FD_MOMENTS_EXACT, mo->elem_k, mo->elem_c, mo->Z,
                           mo->X))
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, fn, "the system is singular at omega = %g", omega);
     const size_t n = mo->n;
     const double complex *X = mo->X;
     for (size_t i = 0; i < n; ++i) {
@@ -172,6 +176,7 @@ typedef struct spectrum {
     void *user;
     double scale, rel_tol;
     double lyapunov_S0; /* > 0: the stationary Lyapunov equation instead */
+    const char *fn;     /* the public function, for a failure's message */
 } spectrum;
 
 typedef struct quad_ctx {
@@ -187,10 +192,10 @@ static fd_status psd_point(double u, double *out, void *user)
     memset(out, 0, ctx->mo->q * sizeof(double));
     const double S = ctx->sp->psd(w, ctx->sp->user);
     if (!isfinite(S))
-        return FD_ENOTFINITE;
+        return fd__fail(FD_ENOTFINITE, ctx->sp->fn, "psd(%g) is NaN or infinite (%g)", w, S);
     if (S < 0.0)
-        return FD_EDOMAIN;
-    return S > 0.0 ? add_frequency(ctx->mo, w, S * jac, out) : FD_OK;
+        return fd__fail(FD_EDOMAIN, ctx->sp->fn, "psd(%g) = %g must be >= 0", w, S);
+    return S > 0.0 ? add_frequency(ctx->mo, w, S * jac, out, ctx->sp->fn) : FD_OK;
 }
 
 /* The variances with the current equivalent elements into out[q]. */
@@ -198,16 +203,16 @@ static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
 {
     if (sp->lyapunov_S0 > 0.0) {
         mo->rel_err = 0.0;
-        return fd__lyapunov_stationary(mo, sp->lyapunov_S0, out);
+        return fd__lyapunov_stationary(mo, sp->lyapunov_S0, out, sp->fn);
     }
     if (sp->M == 0) {
         quad_ctx ctx = {mo, sp};
         return fd__quad_adaptive(psd_point, &ctx, mo->q, sp->rel_tol, QUAD_INTERVALS,
-                                 &mo->alloc, out, &mo->rel_err);
+                                 &mo->alloc, out, &mo->rel_err, sp->fn);
     }
     memset(out, 0, mo->q * sizeof(double));
     for (size_t k = 0; k < sp->M; ++k) {
-        fd_status st = add_frequency(mo, sp->omega[k], sp->power[k], out);
+        fd_status st = add_frequency(mo, sp->omega[k], sp->power[k], out, sp->fn);
         if (st != FD_OK)
             return st;
     }
@@ -217,14 +222,14 @@ static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
 
 /* The linear part of every element: springs their k, user elements their
  * slopes at rest (the closure at zero variance). */
-static fd_status linear_elements(fd_moments *mo)
+static fd_status linear_elements(fd_moments *mo, const char *fn)
 {
     for (size_t e = 0; e < mo->sys->elements; ++e) {
         mo->elem_k[e] = mo->sys->element[e].k;
         mo->elem_c[e] = 0.0;
     }
     memset(mo->e2, 0, 3 * mo->nonlinear * sizeof(double));
-    return mo->nonlinear ? fd__closure(mo, mo->e2, 0.0) : FD_OK;
+    return mo->nonlinear ? fd__closure(mo, mo->e2, 0.0, fn) : FD_OK;
 }
 
 /* The fixed point of the Gaussian closure, by relaxed iteration on the
@@ -238,7 +243,7 @@ static fd_status linearize(fd_moments *mo, const spectrum *sp)
     const fd_system *s = mo->sys;
     const size_t base = 2 * mo->n + mo->m;
     double *g = mo->result, *var = mo->e2; /* var: 3 per element, cov = 0 */
-    fd_status st = linear_elements(mo);
+    fd_status st = linear_elements(mo, sp->fn);
     if (st == FD_OK)
         st = linear_pass(mo, sp, g);
     for (size_t c = 0; c < mo->nonlinear && st == FD_OK; ++c) {
@@ -248,7 +253,7 @@ static fd_status linearize(fd_moments *mo, const spectrum *sp)
     double relax = 1.0, last_change = INFINITY;
     mo->iterations = 0;
     while (st == FD_OK) {
-        st = fd__closure(mo, var, 0.0);
+        st = fd__closure(mo, var, 0.0, sp->fn);
         if (st == FD_OK)
             st = linear_pass(mo, sp, g);
         if (st != FD_OK)
@@ -264,11 +269,20 @@ static fd_status linearize(fd_moments *mo, const spectrum *sp)
         }
         mo->residual = change;
         if (!(change == change))
-            return FD_ENOCONVERGE;
-        if (change <= mo->lin_tol)
-            return mo->clamped ? FD_ENOCONVERGE : FD_OK; /* k_eq < 0: no fixed point */
+            return fd__fail(FD_ENOCONVERGE, sp->fn,
+                            "statistical linearisation diverged: residual NaN at iteration %u",
+                            mo->iterations);
+        if (change <= mo->lin_tol) /* k_eq < 0: no fixed point */
+            return mo->clamped ? fd__fail(FD_ENOCONVERGE, sp->fn,
+                                          "statistical linearisation: no fixed point (a softening "
+                                          "spring's k_eq < 0, held at 0; residual %g)",
+                                          change)
+                               : FD_OK;
         if (mo->iterations >= mo->lin_max)
-            return FD_ENOCONVERGE;
+            return fd__fail(FD_ENOCONVERGE, sp->fn,
+                            "statistical linearisation did not converge: residual %g > tol = %g "
+                            "after max_iter = %u iterations",
+                            change, mo->lin_tol, mo->lin_max);
         relax = change < last_change ? fmin(1.0, 2.0 * relax) : 0.5 * relax;
         last_change = change;
         for (size_t c = 0; c < mo->nonlinear; ++c)
@@ -284,8 +298,8 @@ static fd_status compute(fd_moments *mo, const spectrum *sp)
     mo->iterations = 0;
     mo->residual = 0.0;
     if (mo->nonlinear > 0 && mo->lin_max == 0)
-        return FD_EBACKEND;
-    fd_status st = mo->nonlinear > 0 ? linearize(mo, sp) : linear_elements(mo);
+        return fd__fail(FD_EBACKEND, sp->fn, FD__MOMENTS_NO_LINEARIZATION, mo->nonlinear);
+    fd_status st = mo->nonlinear > 0 ? linearize(mo, sp) : linear_elements(mo, sp->fn);
     if (st == FD_OK && mo->nonlinear == 0)
         st = linear_pass(mo, sp, mo->result);
     mo->computed = st == FD_OK;
@@ -298,13 +312,14 @@ fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *
         return FD_FAIL_NULLS(moments, load);
     size_t M = 0;
     fd_status st = fd__forcing_spectrum(load, &M, NULL, NULL);
-    if (st != FD_OK)
-        return st;
+    if (st != FD_OK) /* FD_EBACKEND, its only failure */
+        return FD_FAIL(st, "load is not a spectral representation (fd_forcing_create_spectral"
+                           " or fd_forcing_create_spectral_psd, modulated or not)");
     double *w = fd__alloc_array(&moments->alloc, M, 2 * sizeof(double));
     if (!w)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     fd__forcing_spectrum(load, &M, w, w + M);
-    const spectrum sp = {.M = M, .omega = w, .power = w + M};
+    const spectrum sp = {.M = M, .omega = w, .power = w + M, .fn = __func__};
     st = compute(moments, &sp);
     fd__free(&moments->alloc, w);
     return st;
@@ -329,11 +344,11 @@ fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *us
     if (!moments || !psd)
         return FD_FAIL_NULLS(moments, psd);
     if (!isfinite(rel_tol))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "rel_tol is NaN or infinite (%g)", rel_tol);
     if (!(rel_tol >= 1e-13 && rel_tol < 0.1))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "rel_tol = %g outside [1e-13, 0.1)", rel_tol);
     const spectrum sp = {.psd = psd, .user = user, .scale = frequency_scale(moments->sys),
-                         .rel_tol = rel_tol};
+                         .rel_tol = rel_tol, .fn = __func__};
     return compute(moments, &sp);
 }
 
@@ -342,10 +357,10 @@ fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0)
     if (!moments)
         return FD_FAIL_NULLS(moments);
     if (!isfinite(S0))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "S0 is NaN or infinite (%g)", S0);
     if (!(S0 > 0.0))
-        return FD_EDOMAIN;
-    const spectrum sp = {.lyapunov_S0 = S0};
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g must be > 0", S0);
+    const spectrum sp = {.lyapunov_S0 = S0, .fn = __func__};
     return compute(moments, &sp);
 }
 
@@ -358,12 +373,17 @@ fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter filter, d
         moments->filter = filter;
         return FD_OK;
     }
-    if (!isfinite(wg) || !isfinite(zg) || !isfinite(wf) || !isfinite(zf))
-        return FD_ENOTFINITE;
+    const double prm[4] = {wg, zg, wf, zf};
+    static const char *const name[4] = {"wg", "zg", "wf", "zf"};
+    for (int i = 0; i < 4; ++i)
+        if (!isfinite(prm[i]))
+            return FD_FAIL(FD_ENOTFINITE, "%s is NaN or infinite (%g)", name[i], prm[i]);
     const int cp = filter == FD_MOMENTS_CLOUGH_PENZIEN;
-    if ((filter != FD_MOMENTS_KANAI_TAJIMI && !cp) || !(wg > 0.0) || !(zg > 0.0) ||
-        (cp && (!(wf > 0.0) || !(zf > 0.0))))
-        return FD_EDOMAIN;
+    if (filter != FD_MOMENTS_KANAI_TAJIMI && !cp)
+        return FD_FAIL(FD_EDOMAIN, "filter = %d is not a fd_moments_filter", (int)filter);
+    for (int i = 0; i < (cp ? 4 : 2); ++i)
+        if (!(prm[i] > 0.0))
+            return FD_FAIL(FD_EDOMAIN, "%s = %g must be > 0", name[i], prm[i]);
     moments->filter = filter;
     moments->filter_prm[0] = wg;
     moments->filter_prm[1] = zg;
@@ -380,9 +400,9 @@ fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *v
     if (!moments)
         return FD_FAIL_NULLS(moments);
     if (dofs != moments->n)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dofs = %zu must be the system's %zu DOFs", dofs, moments->n);
     if (!moments->computed)
-        return FD_ESTATE;
+        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
     for (size_t i = 0; i < dofs; ++i) {
         if (var_x)
             var_x[i] = moments->result[i];
@@ -394,12 +414,15 @@ fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *v
 
 fd_status fd_moments_observed_variances(const fd_moments *moments, size_t count, double *var)
 {
-    if (!moments || (!var && count > 0))
-        return FD_ENULL;
+    if (!moments)
+        return FD_FAIL_NULLS(moments);
+    if (!var && count > 0)
+        return FD_FAIL(FD_ENULL, "var is NULL with count = %zu", count);
     if (count != moments->m)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "count = %zu must be the system's %zu observed quantities", count,
+                       moments->m);
     if (!moments->computed)
-        return FD_ESTATE;
+        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
     for (size_t o = 0; o < count; ++o)
         var[o] = moments->result[2 * moments->n + o];
     return FD_OK;
@@ -411,7 +434,7 @@ fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *ite
     if (!moments)
         return FD_FAIL_NULLS(moments);
     if (!moments->computed)
-        return FD_ESTATE;
+        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
     if (iterations)
         *iterations = moments->iterations;
     if (residual)
@@ -424,7 +447,7 @@ fd_status fd_moments_error_estimate(const fd_moments *moments, double *rel_err)
     if (!moments || !rel_err)
         return FD_FAIL_NULLS(moments, rel_err);
     if (!moments->computed)
-        return FD_ESTATE;
+        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
     *rel_err = moments->rel_err;
     return FD_OK;
 }

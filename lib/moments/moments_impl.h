@@ -39,23 +39,32 @@ struct fd_moments {
     double filter_prm[4]; /* wg, zg, wf, zf */
 };
 
+/* Messages shared by moments.c and lyapunov.c (printf formats). */
+#define FD__MOMENTS_NOTHING_COMPUTED                                                      \
+    "no results: call fd_moments_stationary_spectral, _psd, _lyapunov or fd_moments_transient " \
+    "first (none was made, or the last one failed)"
+#define FD__MOMENTS_NO_LINEARIZATION                                                      \
+    "%zu cubic spring(s) or user element(s) need fd_moments_set_linearization with "      \
+    "max_iter >= 1 first"
+
 /* The variances (the layout of result[]: x, v, observed, cubic springs'
  * deformations) of the bank model with the current spring_k under white
  * noise of two-sided density S0 through the filter, from the stationary
  * Lyapunov equation A P + P A^T + Q = 0 (lyapunov.c). FD_EBACKEND for a GL
  * springpot, FD_EDOMAIN if A is not stable. */
-fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out);
+fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out, const char *fn);
 
 /* The Gauss-Hermite rule of the standard normal (closure.c, LAPACK's
  * symmetric tridiagonal eigensolver on the Jacobi matrix). */
-fd_status fd__gauss_hermite(size_t n, double *x, double *w);
+fd_status fd__gauss_hermite(size_t n, double *x, double *w, const char *fn);
 
 /* Set elem_k / elem_c of every linearised element from its deformation's
  * var d, var d' and cov(d, d') (var[3 c], [3 c + 1], [3 c + 2]): cubic
  * springs k + 3 e3 var d; user elements E[df/dd], E[df/dd'] over the
  * joint Gaussian (at time t); a softening spring's k_eq is held at 0 (and
  * `clamped` set: no real fixed point there). FD_ECANCELLED if a callback stopped,
- * FD_ENOTFINITE if it returned a non-finite slope. */
-fd_status fd__closure(fd_moments *mo, const double *var, double t);
+ * FD_ENOTFINITE if it returned a non-finite slope. Failures are reported
+ * under `fn`, the public function (as in the other helpers here). */
+fd_status fd__closure(fd_moments *mo, const double *var, double t, const char *fn);
 
 #endif /* FD_MOMENTS_IMPL_H */

@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "../core/error.h"
+
 /* Kronrod nodes on [-1, 1] (positive half, the last is 0) and weights; the
  * Gauss weights belong to the odd-indexed nodes (QUADPACK's qk15 rule). */
 static const double XK[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
@@ -60,15 +62,16 @@ static double worst(size_t dim, const double *total, const double *err)
 
 fd_status fd__quad_adaptive(fd_quad_fn f, void *user, size_t dim, double rel_tol,
                             size_t max_intervals, const fd_alloc_fns *fns, double *result,
-                            double *rel_err)
+                            double *rel_err, const char *fn)
 {
     /* Per interval: [a, b], then dim sums and dim errors. */
     const size_t stride = 2 + 2 * dim, start = 16;
     if (max_intervals < start || dim > SIZE_MAX / 8 / max_intervals)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "quadrature sizes out of range (%zu quantities, %zu "
+                        "intervals)", dim, max_intervals);
     double *store = fd__alloc_array(fns, max_intervals * stride + 2 * dim, sizeof(double));
     if (!store)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     double *work = store + max_intervals * stride, *err_total = work + dim;
     size_t count = 0;
     fd_status st = FD_OK;
@@ -93,7 +96,12 @@ fd_status fd__quad_adaptive(fd_quad_fn f, void *user, size_t dim, double rel_tol
         if (*rel_err <= rel_tol)
             break;
         if (count == max_intervals) {
-            st = FD_ENOCONVERGE;
+            st = *rel_err == *rel_err
+                     ? fd__fail(FD_ENOCONVERGE, fn, "the adaptive quadrature did not converge: "
+                                "relative error %.3g > rel_tol = %g with %zu intervals",
+                                *rel_err, rel_tol, count)
+                     : fd__fail(FD_ENOCONVERGE, fn, "the adaptive quadrature did not converge: "
+                                "the integral is not finite (%zu intervals)", count);
             break;
         }
         /* Split the interval whose error weighs most on some component. */

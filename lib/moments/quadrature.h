@@ -16,9 +16,11 @@ typedef fd_status (*fd_quad_fn)(double u, double *out, void *user);
  * error (|K15 - G7| per component, relative to the component's integral)
  * is largest until every component's summed error is <= rel_tol of it, at
  * most max_intervals intervals. *rel_err: the largest relative error
- * estimate reached. FD_ENOCONVERGE if the tolerance was not reached. */
+ * estimate reached. FD_ENOCONVERGE if the tolerance was not reached. Its
+ * own failures are reported under `fn` (the public function); f reports
+ * its own. */
 fd_status fd__quad_adaptive(fd_quad_fn f, void *user, size_t dim, double rel_tol,
                             size_t max_intervals, const fd_alloc_fns *fns, double *result,
-                            double *rel_err);
+                            double *rel_err, const char *fn);
 
 #endif /* FD_QUADRATURE_H */

@@ -222,6 +222,16 @@ static void linearization_reaches_the_closed_fixed_point(void **state)
     fd_moments *mo = NULL;
     assert_ok(fd_moments_create(&mo, s, NULL));
     assert_status(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_stationary_psd: 1 cubic spring(s) or user element(s) need "
+                        "fd_moments_set_linearization with max_iter >= 1 first");
+    /* Too few iterations: the residual reached and the tolerance missed. */
+    assert_ok(fd_moments_set_linearization(mo, 1e-12, 2));
+    assert_status(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11), FD_ENOCONVERGE);
+    const char *msg = fd_last_error_message(), *pre =
+        "fd_moments_stationary_psd: statistical linearisation did not converge: residual ";
+    assert_true(strncmp(msg, pre, strlen(pre)) == 0);
+    assert_non_null(strstr(msg, " > tol = 1e-12 after max_iter = 2 iterations"));
     assert_ok(fd_moments_set_linearization(mo, 1e-12, 200));
     assert_ok(fd_moments_stationary_psd(mo, white_psd, (void *)&S, 1e-11));
     double vx, vv, residual;
@@ -436,27 +446,47 @@ static void bad_input_gets_a_status(void **state)
     assert_ok(fd_moments_create(&mo, s, NULL));
     double v[2], S = 1.0, nan_value = NAN, negative = -1.0;
     assert_status(fd_moments_variances(mo, 1, v, v + 1), FD_ESTATE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_variances: no results: call fd_moments_stationary_spectral, "
+                        "_psd, _lyapunov or fd_moments_transient first (none was made, or the "
+                        "last one failed)");
     assert_status(fd_moments_error_estimate(mo, v), FD_ESTATE);
     assert_status(fd_moments_set_operator(mo, (fd_moments_operator)7), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_set_operator: op = 7 is not FD_MOMENTS_EXACT or "
+                        "FD_MOMENTS_BANK");
     assert_status(fd_moments_set_operator(NULL, FD_MOMENTS_BANK), FD_ENULL);
     assert_status(fd_moments_set_linearization(mo, 0.0, 10), FD_EDOMAIN);
     assert_status(fd_moments_set_linearization(mo, 1.0, 10), FD_EDOMAIN);
     assert_status(fd_moments_set_linearization(mo, NAN, 10), FD_ENOTFINITE);
     assert_status(fd_moments_stationary_psd(mo, white_psd, &S, 0.5), FD_EDOMAIN);
     assert_status(fd_moments_stationary_psd(mo, white_psd, &S, NAN), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_stationary_psd: rel_tol is NaN or infinite (nan)");
     assert_status(fd_moments_stationary_psd(mo, NULL, &S, 1e-6), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_moments_stationary_psd: psd is NULL");
     assert_status(fd_moments_stationary_psd(mo, bad_psd, &nan_value, 1e-6), FD_ENOTFINITE);
     assert_status(fd_moments_stationary_psd(mo, bad_psd, &negative, 1e-6), FD_EDOMAIN);
     /* Singular at w -> 0: the quadrature cannot converge. */
     assert_status(fd_moments_stationary_psd(mo, white_psd, &S, 1e-6), FD_ENOCONVERGE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_stationary_psd: the adaptive quadrature did not converge: "
+                        "the integral is not finite (4000 intervals)");
     fd_forcing *h = NULL, *sp = NULL;
     assert_ok(fd_forcing_create_harmonic(&h, 1.0, 1.0, NULL));
     assert_status(fd_moments_stationary_spectral(mo, h), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_stationary_spectral: load is not a spectral representation "
+                        "(fd_forcing_create_spectral or fd_forcing_create_spectral_psd, "
+                        "modulated or not)");
     assert_status(fd_moments_stationary_spectral(mo, NULL), FD_ENULL);
     assert_ok(fd_forcing_create_spectral(&sp, 0.1, 0.1, 100, 0, 0, NULL));
     assert_ok(fd_moments_stationary_spectral(mo, sp)); /* fine at w >= dw */
     assert_status(fd_moments_variances(mo, 2, v, v + 1), FD_ESIZE);
     assert_status(fd_moments_observed_variances(mo, 1, v), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_observed_variances: count = 1 must be the system's 0 "
+                        "observed quantities");
     assert_ok(fd_moments_observed_variances(mo, 0, NULL));
     fd_moments_free(&mo);
     fd_system_free(&s);
@@ -708,11 +738,17 @@ static void lyapunov_bad_input_gets_a_status(void **state)
     fd_moments *mo = NULL;
     assert_ok(fd_moments_create_duffing(&mo, m, NULL));
     assert_status(fd_moments_stationary_lyapunov(mo, 0.1), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_stationary_lyapunov: element 0: not a Maxwell-bank operator "
+                        "(backend is GL); the Lyapunov equations need banks");
     assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.1, 10, no_rows, NULL), FD_EBACKEND);
     fd_moments_free(&mo);
     assert_ok(fd_duffing_create(&undamped, 0.0, 1.0, 0.0, bank, NULL));
     assert_ok(fd_moments_create_duffing(&mo, undamped, NULL));
     assert_status(fd_moments_stationary_lyapunov(mo, 0.1), FD_EDOMAIN); /* c = 0: no stationary state */
+    const char *unstable = "fd_moments_stationary_lyapunov: the model is not asymptotically "
+                           "stable (an eigenvalue of A has real part ";
+    assert_true(strncmp(fd_last_error_message(), unstable, strlen(unstable)) == 0);
     assert_status(fd_moments_stationary_lyapunov(mo, 0.0), FD_EDOMAIN);
     assert_status(fd_moments_stationary_lyapunov(mo, NAN), FD_ENOTFINITE);
     assert_status(fd_moments_stationary_lyapunov(NULL, 0.1), FD_ENULL);
@@ -720,8 +756,11 @@ static void lyapunov_bad_input_gets_a_status(void **state)
                   FD_EDOMAIN);
     assert_status(fd_moments_set_filter(mo, FD_MOMENTS_CLOUGH_PENZIEN, 1.0, 0.5, 1.0, 0.0),
                   FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_moments_set_filter: zf = 0 must be > 0");
     assert_status(fd_moments_set_filter(mo, (fd_moments_filter)9, 1.0, 0.5, 1.0, 0.5),
                   FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_set_filter: filter = 9 is not a fd_moments_filter");
     assert_status(fd_moments_set_filter(mo, FD_MOMENTS_KANAI_TAJIMI, NAN, 0.5, 0.0, 0.0),
                   FD_ENOTFINITE);
     assert_status(fd_moments_set_filter(NULL, FD_MOMENTS_WHITE, 0, 0, 0, 0), FD_ENULL);
@@ -734,6 +773,8 @@ static void lyapunov_bad_input_gets_a_status(void **state)
     assert_ok(fd_moments_create_duffing(&mo, ok, NULL));
     assert_status(fd_moments_transient(mo, 0.1, NULL, NULL, 0.1, 10, no_rows, NULL),
                   FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_moments_transient: fn returned non-zero at t = 0");
     fd_moments_free(&mo);
     fd_duffing_free(&ok);
     fd_duffing_free(&undamped);
