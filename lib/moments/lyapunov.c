@@ -218,8 +218,10 @@ static void gemm(size_t N, int tx, int ty, double alpha, const double *X, const 
 
 /* ---- Stationary ---- */
 
-/* Scratch doubles stationary_covariance() needs beyond the model. */
-#define STATIONARY_WORK(N) (4 * (N) * (N) + 3 * (N))
+/* Scratch doubles stationary_covariance() needs beyond the model: U, T, C
+ * (N x N each), dgees's workspace (at least 3 N: N^2 + 3 N), wr, wi, U^T b. */
+#define SCHUR_WORK(N) ((N) * (N) + 3 * (N))
+#define STATIONARY_WORK(N) (3 * (N) * (N) + SCHUR_WORK(N) + 3 * (N))
 
 /* P from A P + P A^T + 2 pi S0 b b^T = 0 for the built model m, into P
  * (N x N); work: STATIONARY_WORK(N) doubles. FD_EDOMAIN unless A is
@@ -230,11 +232,11 @@ static fd_status stationary_covariance(const bank_model *m, double S0, double *P
     const size_t N = m->N;
     const lapack_int n = (lapack_int)N;
     double *U = work, *T = U + N * N, *C = T + N * N, *lwork = C + N * N;
-    double *wr = lwork + N * N, *wi = wr + N, *ub = wi + N;
+    double *wr = lwork + SCHUR_WORK(N), *wi = wr + N, *ub = wi + N;
     lapack_int sdim = 0;
     memcpy(T, m->A, N * N * sizeof(double));
     lapack_int info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, n, T, n, &sdim, wr, wi,
-                                         U, n, lwork, (lapack_int)(N * N), NULL);
+                                         U, n, lwork, (lapack_int)SCHUR_WORK(N), NULL);
     if (info != 0)
         return fd__fail(FD_EDOMAIN, fn, "the Schur form of A (LAPACK dgees) failed (info %d)",
                         (int)info);

@@ -178,7 +178,7 @@ static fd_status run_steppers(const fd_allocator *alloc)
 }
 
 /* A failed allocation in `fn` says so under fn's name. */
-static fd_status nomem_named(fd_status st, const char *fn)
+static fd_status nomem_as(fd_status st, const char *fn)
 {
     if (st == FD_ENOMEM) {
         char want[128];
@@ -198,20 +198,20 @@ static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
     fd_ensemble *e = NULL;
     fd_forcing *table = NULL, *table_copy = NULL;
     const double tt[] = {0.0, 1.0, 2.0, 3.0}, ff[] = {0.0, 1.0, 0.0, -1.0};
-    fd_status st = nomem_named(fd_forcing_create_table(&table, 4, tt, ff, FD_INTERP_CUBIC, alloc),
+    fd_status st = nomem_as(fd_forcing_create_table(&table, 4, tt, ff, FD_INTERP_CUBIC, alloc),
                                "fd_forcing_create_table");
     if (st == FD_OK)
-        st = nomem_named(fd_forcing_clone(table, &table_copy), "fd_forcing_clone");
+        st = nomem_as(fd_forcing_clone(table, &table_copy), "fd_forcing_clone");
     fd_forcing_free(&table_copy);
     fd_forcing_free(&table);
     if (st == FD_OK)
-        st = nomem_named(fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc),
+        st = nomem_as(fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc),
                          "fd_forcing_create_spectral");
     if (st == FD_OK)
-        st = nomem_named(fd_forcing_create_white(&white, 0.2, 0.01, 1, 0, alloc),
+        st = nomem_as(fd_forcing_create_white(&white, 0.2, 0.01, 1, 0, alloc),
                          "fd_forcing_create_white");
     if (st == FD_OK)
-        st = nomem_named(fd_forcing_clone(spec, &copy), "fd_forcing_clone");
+        st = nomem_as(fd_forcing_clone(spec, &copy), "fd_forcing_clone");
     if (st == FD_OK)
         st = fd_frac_create_maxwell_log(&op, 0.5, 6, 1e-2, 10.0, alloc);
     if (st == FD_OK)
@@ -244,10 +244,10 @@ static fd_status run_modulated(const fd_allocator *alloc)
     fd_forcing *spec = NULL, *mod = NULL, *copy = NULL;
     fd_status st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, NULL);
     if (st == FD_OK)
-        st = nomem_named(fd_forcing_create_shinozuka_sato(&mod, spec, 0.1, 0.3, alloc),
+        st = nomem_as(fd_forcing_create_shinozuka_sato(&mod, spec, 0.1, 0.3, alloc),
                          "fd_forcing_create_shinozuka_sato");
     if (st == FD_OK)
-        st = nomem_named(fd_forcing_clone(mod, &copy), "fd_forcing_clone");
+        st = nomem_as(fd_forcing_clone(mod, &copy), "fd_forcing_clone");
     double v[4];
     if (st == FD_OK)
         st = fd_forcing_values(copy, 0.1, 0, 4, v);
@@ -289,14 +289,14 @@ static fd_status run_split_and_moments(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc);
     if (st == FD_OK)
-        st = nomem_named(fd_moments_create_duffing(&mo, m, alloc), "fd_moments_create_duffing");
+        st = nomem_as(fd_moments_create_duffing(&mo, m, alloc), "fd_moments_create_duffing");
     if (st == FD_OK)
         st = fd_moments_set_linearization(mo, 1e-6, 50);
     if (st == FD_OK)
-        st = nomem_named(fd_moments_stationary_spectral(mo, spec),
+        st = nomem_as(fd_moments_stationary_spectral(mo, spec),
                          "fd_moments_stationary_spectral");
     if (st == FD_OK)
-        st = nomem_named(fd_moments_stationary_psd(mo, flat_psd, NULL, 1e-6),
+        st = nomem_as(fd_moments_stationary_psd(mo, flat_psd, NULL, 1e-6),
                          "fd_moments_stationary_psd");
     fd_moments_free(&mo);
     if (st == FD_OK)
@@ -306,9 +306,9 @@ static fd_status run_split_and_moments(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_system_add_springpot(s, 0, FD_GROUND, 0.5, op);
     if (st == FD_OK)
-        st = nomem_named(fd_moments_create(&mo, s, alloc), "fd_moments_create");
+        st = nomem_as(fd_moments_create(&mo, s, alloc), "fd_moments_create");
     if (st == FD_OK)
-        st = nomem_named(fd_moments_stationary_spectral(mo, spec),
+        st = nomem_as(fd_moments_stationary_spectral(mo, spec),
                          "fd_moments_stationary_spectral");
     fd_moments_free(&mo);
     fd_system_free(&s);

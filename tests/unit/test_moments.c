@@ -727,6 +727,31 @@ static int no_rows(double t, const double *vx, const double *vv, const double *v
     return 1;
 }
 
+/* The smallest model, a spring and a dashpot (N = 2 states, no bank): the
+ * Lyapunov path once gave LAPACK's dgees fewer than the 3 N doubles of
+ * workspace it needs and failed (FD_EDOMAIN, info -14). Exact: x'' + c x' +
+ * k x = w with E[w(t) w(s)] = 2 pi S0 delta has var v = pi S0 / c, var x =
+ * pi S0 / (c k); the solve is direct, so 1e-12 is rounding. */
+static void lyapunov_solves_a_bankless_oscillator(void **state)
+{
+    (void)state;
+    const double k = 4.0, c = 0.3, S0 = 0.05;
+    fd_system *s = NULL;
+    fd_moments *mo = NULL;
+    double vx, vv;
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, k, 0.0));
+    assert_ok(fd_system_add_dashpot(s, 0, FD_GROUND, c));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    assert_ok(fd_moments_create(&mo, s, NULL));
+    assert_ok(fd_moments_stationary_lyapunov(mo, S0));
+    assert_ok(fd_moments_variances(mo, 1, &vx, &vv));
+    assert_close(vv, PI * S0 / c, 0.0, 1e-12);
+    assert_close(vx, PI * S0 / (c * k), 0.0, 1e-12);
+    fd_moments_free(&mo);
+    fd_system_free(&s);
+}
+
 static void lyapunov_bad_input_gets_a_status(void **state)
 {
     (void)state;
@@ -795,6 +820,7 @@ int main(void)
         cmocka_unit_test(bad_input_gets_a_status),
         cmocka_unit_test(lyapunov_equals_the_banks_frequency_response),
         cmocka_unit_test(transient_variance_matches_an_ensemble),
+        cmocka_unit_test(lyapunov_solves_a_bankless_oscillator),
         cmocka_unit_test(lyapunov_bad_input_gets_a_status),
         cmocka_unit_test(linearized_transient_reaches_the_linearized_stationary_state),
     };
