@@ -8,17 +8,18 @@
 #include "../core/error.h"
 
 static fd_status duffing_new(fd_duffing **out, double c, double omega0, double eps,
-                             double load_scale, const fd_frac *op, const fd_allocator *alloc)
+                             double load_scale, const fd_frac *op, const fd_allocator *alloc,
+                             const char *fn)
 {
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_duffing *m = fns.malloc_fn(sizeof *m, fns.user);
     if (!m)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     fd_status st = fd_frac_clone(op, &m->op);
     if (st != FD_OK) {
         fns.free_fn(m, fns.user);
-        return st;
+        return fd__fail_as(st, fn);
     }
     m->alloc = fns;
     m->c = c;
@@ -36,11 +37,17 @@ fd_status fd_duffing_create(fd_duffing **out, double c, double omega0, double ep
 {
     if (!out || !op)
         return FD_FAIL_NULLS(out, op);
-    if (!isfinite(c) || !isfinite(omega0) || !isfinite(eps))
-        return FD_ENOTFINITE;
-    if (c < 0.0 || omega0 < 0.0)
-        return FD_EDOMAIN;
-    return duffing_new(out, c, omega0, eps, 1.0, op, alloc);
+    if (!isfinite(c))
+        return FD_FAIL(FD_ENOTFINITE, "c is NaN or infinite (%g)", c);
+    if (!isfinite(omega0))
+        return FD_FAIL(FD_ENOTFINITE, "omega0 is NaN or infinite (%g)", omega0);
+    if (!isfinite(eps))
+        return FD_FAIL(FD_ENOTFINITE, "eps is NaN or infinite (%g)", eps);
+    if (c < 0.0)
+        return FD_FAIL(FD_EDOMAIN, "c = %g must be >= 0", c);
+    if (omega0 < 0.0)
+        return FD_FAIL(FD_EDOMAIN, "omega0 = %g must be >= 0", omega0);
+    return duffing_new(out, c, omega0, eps, 1.0, op, alloc, __func__);
 }
 
 fd_status fd_duffing_create_physical(fd_duffing **out, double m, double C, double k,
@@ -49,15 +56,26 @@ fd_status fd_duffing_create_physical(fd_duffing **out, double m, double C, doubl
 {
     if (!out || !op)
         return FD_FAIL_NULLS(out, op);
-    if (!isfinite(m) || !isfinite(C) || !isfinite(k) || !isfinite(eps_phys))
-        return FD_ENOTFINITE;
-    if (!(m > 0.0) || C < 0.0 || k < 0.0)
-        return FD_EDOMAIN;
+    if (!isfinite(m))
+        return FD_FAIL(FD_ENOTFINITE, "m is NaN or infinite (%g)", m);
+    if (!isfinite(C))
+        return FD_FAIL(FD_ENOTFINITE, "C is NaN or infinite (%g)", C);
+    if (!isfinite(k))
+        return FD_FAIL(FD_ENOTFINITE, "k is NaN or infinite (%g)", k);
+    if (!isfinite(eps_phys))
+        return FD_FAIL(FD_ENOTFINITE, "eps_phys is NaN or infinite (%g)", eps_phys);
+    if (!(m > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "m = %g must be > 0", m);
+    if (C < 0.0)
+        return FD_FAIL(FD_EDOMAIN, "C = %g must be >= 0", C);
+    if (k < 0.0)
+        return FD_FAIL(FD_EDOMAIN, "k = %g must be >= 0", k);
     /* Dividing by a tiny mass can overflow; such a model is not usable. */
     const double c = C / m, omega0 = sqrt(k / m), eps = eps_phys / m;
     if (!isfinite(c) || !isfinite(omega0) || !isfinite(eps) || !isfinite(1.0 / m))
-        return FD_EDOMAIN;
-    return duffing_new(out, c, omega0, eps, 1.0 / m, op, alloc);
+        return FD_FAIL(FD_EDOMAIN, "m = %g is too small: C/m, sqrt(k/m), eps_phys/m or 1/m "
+                                   "overflows", m);
+    return duffing_new(out, c, omega0, eps, 1.0 / m, op, alloc, __func__);
 }
 
 void fd_duffing_free(fd_duffing **model)
@@ -75,8 +93,10 @@ fd_status fd_duffing_set_initial(fd_duffing *model, double x0, double v0)
 {
     if (!model)
         return FD_FAIL_NULLS(model);
-    if (!isfinite(x0) || !isfinite(v0))
-        return FD_ENOTFINITE;
+    if (!isfinite(x0))
+        return FD_FAIL(FD_ENOTFINITE, "x0 is NaN or infinite (%g)", x0);
+    if (!isfinite(v0))
+        return FD_FAIL(FD_ENOTFINITE, "v0 is NaN or infinite (%g)", v0);
     model->x0 = x0;
     model->v0 = v0;
     return FD_OK;
@@ -130,7 +150,7 @@ fd_status fd_duffing_initial_state(const fd_duffing *model, size_t dim, double *
     size_t expect = 0;
     fd_duffing_state_size(model, &expect);
     if (dim != expect)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dim = %zu must be %zu (fd_duffing_state_size)", dim, expect);
     z[0] = model->x0;
     z[1] = model->v0;
     for (size_t j = 2; j < dim; ++j)

@@ -15,16 +15,16 @@ fd_status fd_system_create(fd_system **out, size_t dofs, const fd_allocator *all
     if (!out)
         return FD_FAIL_NULLS(out);
     if (dofs == 0 || dofs > FD_SYSTEM_MAX_DOFS)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dofs = %zu outside [1, %d]", dofs, FD_SYSTEM_MAX_DOFS);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_system *s = fns.malloc_fn(sizeof *s, fns.user);
     if (!s)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     double *block = fd__alloc_array(&fns, dofs, 4 * sizeof(double));
     if (!block) {
         fns.free_fn(s, fns.user);
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     }
     *s = (fd_system){
         .alloc = fns,
@@ -57,49 +57,68 @@ void fd_system_free(fd_system **system)
     *system = NULL;
 }
 
-fd_status fd_system_set_mass(fd_system *s, size_t dof, double mass)
+/* FD_ESIZE unless `dof` is one of the system's DOFs. */
+static fd_status check_dof(const fd_system *s, size_t dof, const char *fn)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
     if (dof >= s->n)
+        return fd__fail(FD_ESIZE, fn, "dof = %zu must be < %zu (the DOF count)", dof, s->n);
+    return FD_OK;
+}
+
+fd_status fd_system_set_mass(fd_system *system, size_t dof, double mass)
+{
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
+    if (check_dof(s, dof, __func__) != FD_OK)
         return FD_ESIZE;
     if (!isfinite(mass))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "mass is NaN or infinite (%g)", mass);
     if (!(mass > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "mass = %g must be > 0", mass);
     s->mass[dof] = mass;
     return FD_OK;
 }
 
-fd_status fd_system_set_initial(fd_system *s, size_t dof, double x0, double v0)
+fd_status fd_system_set_initial(fd_system *system, size_t dof, double x0, double v0)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
-    if (dof >= s->n)
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
+    if (check_dof(s, dof, __func__) != FD_OK)
         return FD_ESIZE;
-    if (!isfinite(x0) || !isfinite(v0))
-        return FD_ENOTFINITE;
+    if (!isfinite(x0))
+        return FD_FAIL(FD_ENOTFINITE, "x0 is NaN or infinite (%g)", x0);
+    if (!isfinite(v0))
+        return FD_FAIL(FD_ENOTFINITE, "v0 is NaN or infinite (%g)", v0);
     s->x0[dof] = x0;
     s->v0[dof] = v0;
     return FD_OK;
 }
 
 /* The two ends of an element or observed quantity: distinct, b may be ground. */
-static fd_status check_ends(const fd_system *s, size_t a, size_t b)
+static fd_status check_ends(const fd_system *s, size_t a, size_t b, const char *fn)
 {
-    if (a >= s->n || (b != FD_GROUND && b >= s->n) || a == b)
-        return FD_ESIZE;
+    if (a == FD_GROUND)
+        return fd__fail(FD_ESIZE, fn, "a = FD_GROUND: a must be a DOF (< %zu)", s->n);
+    if (a >= s->n)
+        return fd__fail(FD_ESIZE, fn, "a = %zu must be < %zu (the DOF count)", a, s->n);
+    if (b != FD_GROUND && b >= s->n)
+        return fd__fail(FD_ESIZE, fn, "b = %zu must be < %zu (the DOF count) or FD_GROUND", b,
+                        s->n);
+    if (a == b)
+        return fd__fail(FD_ESIZE, fn, "a = b = %zu: the two ends must differ", a);
     return FD_OK;
 }
 
 /* Append `el` (its operator already owned by the caller's copy). */
-static fd_status add_element(fd_system *s, const fd_element *el)
+static fd_status add_element(fd_system *s, const fd_element *el, const char *fn)
 {
     if (s->elements == s->element_cap) {
         const size_t cap = s->element_cap ? 2 * s->element_cap : 8;
         fd_element *grown = fd__realloc_array(&s->alloc, s->element, cap, sizeof *grown);
         if (!grown)
-            return FD_ENOMEM;
+            return fd__fail(FD_ENOMEM, fn, "out of memory");
         s->element = grown;
         s->element_cap = cap;
     }
@@ -107,103 +126,118 @@ static fd_status add_element(fd_system *s, const fd_element *el)
     return FD_OK;
 }
 
-fd_status fd_system_add_spring(fd_system *s, size_t a, size_t b, double k, double e3)
+fd_status fd_system_add_spring(fd_system *system, size_t a, size_t b, double k, double e3)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
-    fd_status st = check_ends(s, a, b);
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
+    fd_status st = check_ends(s, a, b, __func__);
     if (st != FD_OK)
         return st;
-    if (!isfinite(k) || !isfinite(e3))
-        return FD_ENOTFINITE;
+    if (!isfinite(k))
+        return FD_FAIL(FD_ENOTFINITE, "k is NaN or infinite (%g)", k);
+    if (!isfinite(e3))
+        return FD_FAIL(FD_ENOTFINITE, "e3 is NaN or infinite (%g)", e3);
     if (k < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "k = %g must be >= 0", k);
     const fd_element el = {.kind = FD_ELEMENT_SPRING, .a = a, .b = b, .k = k, .e3 = e3};
-    return add_element(s, &el);
+    return add_element(s, &el, __func__);
 }
 
-fd_status fd_system_add_dashpot(fd_system *s, size_t a, size_t b, double c)
+fd_status fd_system_add_dashpot(fd_system *system, size_t a, size_t b, double c)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
-    fd_status st = check_ends(s, a, b);
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
+    fd_status st = check_ends(s, a, b, __func__);
     if (st != FD_OK)
         return st;
     if (!isfinite(c))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "c is NaN or infinite (%g)", c);
     if (c < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "c = %g must be >= 0", c);
     const fd_element el = {.kind = FD_ELEMENT_DASHPOT, .a = a, .b = b, .c = c};
-    return add_element(s, &el);
+    return add_element(s, &el, __func__);
 }
 
-fd_status fd_system_add_springpot(fd_system *s, size_t a, size_t b, double c, const fd_frac *op)
+fd_status fd_system_add_springpot(fd_system *system, size_t a, size_t b, double c,
+                                  const fd_frac *op)
 {
-    if (!s || !op)
-        return FD_FAIL_NULLS(s, op);
-    fd_status st = check_ends(s, a, b);
+    if (!system || !op)
+        return FD_FAIL_NULLS(system, op);
+    fd_system *s = system;
+    fd_status st = check_ends(s, a, b, __func__);
     if (st != FD_OK)
         return st;
     if (!isfinite(c))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "c is NaN or infinite (%g)", c);
     if (c < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "c = %g must be >= 0", c);
     fd_element el = {.kind = FD_ELEMENT_SPRINGPOT, .a = a, .b = b, .c = c};
-    st = fd_frac_clone(op, &el.op);
+    st = fd__fail_as(fd_frac_clone(op, &el.op), __func__);
     if (st == FD_OK)
-        st = add_element(s, &el);
+        st = add_element(s, &el, __func__);
     if (st != FD_OK)
         fd_frac_free(&el.op);
     return st;
 }
 
-fd_status fd_system_add_element(fd_system *s, size_t a, size_t b, fd_element_fn fn, void *user)
+fd_status fd_system_add_element(fd_system *system, size_t a, size_t b, fd_element_fn fn,
+                                void *user)
 {
-    if (!s || !fn)
-        return FD_FAIL_NULLS(s, fn);
-    fd_status st = check_ends(s, a, b);
+    if (!system || !fn)
+        return FD_FAIL_NULLS(system, fn);
+    fd_system *s = system;
+    fd_status st = check_ends(s, a, b, __func__);
     if (st != FD_OK)
         return st;
     const fd_element el = {.kind = FD_ELEMENT_USER, .a = a, .b = b, .fn = fn, .user = user};
-    return add_element(s, &el);
+    return add_element(s, &el, __func__);
 }
 
-fd_status fd_system_add_load(fd_system *s, size_t dof, double p)
+fd_status fd_system_add_load(fd_system *system, size_t dof, double p)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
-    if (dof >= s->n)
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
+    if (check_dof(s, dof, __func__) != FD_OK)
         return FD_ESIZE;
-    if (!isfinite(p) || !isfinite(s->load[dof] + p))
-        return FD_ENOTFINITE;
+    if (!isfinite(p))
+        return FD_FAIL(FD_ENOTFINITE, "p is NaN or infinite (%g)", p);
+    if (!isfinite(s->load[dof] + p))
+        return FD_FAIL(FD_ENOTFINITE, "p = %g makes the load on DOF %zu infinite (%g + p)", p,
+                       dof, s->load[dof]);
     s->load[dof] += p;
     return FD_OK;
 }
 
-fd_status fd_system_add_base(fd_system *s)
+fd_status fd_system_add_base(fd_system *system)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
     for (size_t i = 0; i < s->n; ++i)
         if (!isfinite(s->load[i] - s->mass[i]))
-            return FD_ENOTFINITE;
+            return FD_FAIL(FD_ENOTFINITE, "the load on DOF %zu less its mass is infinite (%g - %g)",
+                           i, s->load[i], s->mass[i]);
     for (size_t i = 0; i < s->n; ++i)
         s->load[i] -= s->mass[i];
     return FD_OK;
 }
 
-fd_status fd_system_add_observed(fd_system *s, size_t a, size_t b)
+fd_status fd_system_add_observed(fd_system *system, size_t a, size_t b)
 {
-    if (!s)
-        return FD_FAIL_NULLS(s);
-    fd_status st = check_ends(s, a, b);
+    if (!system)
+        return FD_FAIL_NULLS(system);
+    fd_system *s = system;
+    fd_status st = check_ends(s, a, b, __func__);
     if (st != FD_OK)
         return st;
     if (s->observed_count == s->observed_cap) {
         const size_t cap = s->observed_cap ? 2 * s->observed_cap : 8;
         size_t *grown = fd__realloc_array(&s->alloc, s->observed, cap, 2 * sizeof *grown);
         if (!grown)
-            return FD_ENOMEM;
+            return FD_FAIL_NOMEM();
         s->observed = grown;
         s->observed_cap = cap;
     }
@@ -213,34 +247,35 @@ fd_status fd_system_add_observed(fd_system *s, size_t a, size_t b)
     return FD_OK;
 }
 
-fd_status fd_system_dofs(const fd_system *s, size_t *dofs)
+fd_status fd_system_dofs(const fd_system *system, size_t *dofs)
 {
-    if (!s || !dofs)
-        return FD_FAIL_NULLS(s, dofs);
-    *dofs = s->n;
+    if (!system || !dofs)
+        return FD_FAIL_NULLS(system, dofs);
+    *dofs = system->n;
     return FD_OK;
 }
 
-fd_status fd_system_observed(const fd_system *s, size_t *count)
+fd_status fd_system_observed(const fd_system *system, size_t *count)
 {
-    if (!s || !count)
-        return FD_FAIL_NULLS(s, count);
-    *count = s->observed_count;
+    if (!system || !count)
+        return FD_FAIL_NULLS(system, count);
+    *count = system->observed_count;
     return FD_OK;
 }
 
-fd_status fd_system_elements(const fd_system *s, size_t *count)
+fd_status fd_system_elements(const fd_system *system, size_t *count)
 {
-    if (!s || !count)
-        return FD_FAIL_NULLS(s, count);
-    *count = s->elements;
+    if (!system || !count)
+        return FD_FAIL_NULLS(system, count);
+    *count = system->elements;
     return FD_OK;
 }
 
-fd_status fd_system_state_size(const fd_system *s, size_t *dim)
+fd_status fd_system_state_size(const fd_system *system, size_t *dim)
 {
-    if (!s || !dim)
-        return FD_FAIL_NULLS(s, dim);
+    if (!system || !dim)
+        return FD_FAIL_NULLS(system, dim);
+    const fd_system *s = system;
     size_t total = 2 * s->n;
     for (size_t e = 0; e < s->elements; ++e) {
         if (s->element[e].kind == FD_ELEMENT_SPRINGPOT)
@@ -250,14 +285,15 @@ fd_status fd_system_state_size(const fd_system *s, size_t *dim)
     return FD_OK;
 }
 
-fd_status fd_system_initial_state(const fd_system *s, size_t dim, double *z)
+fd_status fd_system_initial_state(const fd_system *system, size_t dim, double *z)
 {
-    if (!s || !z)
-        return FD_FAIL_NULLS(s, z);
+    if (!system || !z)
+        return FD_FAIL_NULLS(system, z);
+    const fd_system *s = system;
     size_t expect = 0;
     fd_system_state_size(s, &expect);
     if (dim != expect)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dim = %zu must be %zu (fd_system_state_size)", dim, expect);
     for (size_t i = 0; i < s->n; ++i) {
         z[i] = s->x0[i];
         z[s->n + i] = s->v0[i];
@@ -267,10 +303,11 @@ fd_status fd_system_initial_state(const fd_system *s, size_t dim, double *z)
     return FD_OK;
 }
 
-fd_status fd_system_backend(const fd_system *s, fd_frac_backend *backend)
+fd_status fd_system_backend(const fd_system *system, fd_frac_backend *backend)
 {
-    if (!s || !backend)
-        return FD_FAIL_NULLS(s, backend);
+    if (!system || !backend)
+        return FD_FAIL_NULLS(system, backend);
+    const fd_system *s = system;
     int maxwell = 0, gl = 0;
     for (size_t e = 0; e < s->elements; ++e) {
         if (s->element[e].kind != FD_ELEMENT_SPRINGPOT)
@@ -281,7 +318,7 @@ fd_status fd_system_backend(const fd_system *s, fd_frac_backend *backend)
         gl |= b == FD_FRAC_GL;
     }
     if (maxwell && gl)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "springpots on both Maxwell banks and GL: one kind only");
     *backend = gl ? FD_FRAC_GL : FD_FRAC_MAXWELL;
     return FD_OK;
 }
@@ -387,26 +424,27 @@ int fd__system_solve(const fd_system *s, double omega, int exact, const double *
     return 1;
 }
 
-fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t dofs,
+fd_status fd_system_response(const fd_system *system, double omega, int exact, size_t dofs,
                              double *re, double *im)
 {
-    if (!s || !re || !im)
-        return FD_FAIL_NULLS(s, re, im);
+    if (!system || !re || !im)
+        return FD_FAIL_NULLS(system, re, im);
+    const fd_system *s = system;
     if (!isfinite(omega))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "omega is NaN or infinite (%g)", omega);
     if (omega < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "omega = %g must be >= 0", omega);
     if (dofs != s->n)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dofs = %zu must be %zu (the DOF count)", dofs, s->n);
     for (size_t e = 0; e < s->elements; ++e)
         if (s->element[e].kind == FD_ELEMENT_USER)
-            return FD_EBACKEND;
+            return FD_FAIL(FD_EBACKEND, "element %zu is a user element: not linear", e);
     const size_t n = s->n;
     if (n > SIZE_MAX / n)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     double complex *Z = fd__alloc_array(&s->alloc, n * n + n, sizeof *Z);
     if (!Z)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     double complex *x = Z + n * n;
     const int ok = fd__system_solve(s, omega, exact, NULL, NULL, Z, x);
     if (ok)
@@ -415,11 +453,17 @@ fd_status fd_system_response(const fd_system *s, double omega, int exact, size_t
             im[i] = cimag(x[i]);
         }
     fd__free(&s->alloc, Z);
-    return ok ? FD_OK : FD_EDOMAIN;
+    if (!ok)
+        return FD_FAIL(FD_EDOMAIN, "Z(omega) is singular at omega = %g (or X is not finite)",
+                       omega);
+    return FD_OK;
 }
 
 /* ---- Duffing as a one-DOF system ---- */
 
+/* Its only failure is FD_ENOMEM, its message naming the public function
+ * that ran out (fd_system_create, fd_system_add_springpot, ...): callers
+ * relabel it, fd__fail_as(st, __func__). */
 fd_status fd__system_from_duffing(const fd_duffing *model, const fd_alloc_fns *fns,
                                   fd_system **out)
 {
@@ -440,7 +484,7 @@ fd_status fd__system_from_duffing(const fd_duffing *model, const fd_alloc_fns *f
                                    .b = FD_GROUND,
                                    .k = model->omega0 * model->omega0,
                                    .e3 = model->eps};
-        st = add_element(s, &spring);
+        st = add_element(s, &spring, "fd_system_add_spring");
     }
     if (st != FD_OK) {
         fd_system_free(&s);

@@ -73,6 +73,8 @@ static void duffing_parameters_and_state(void **state)
     assert_ok(fd_duffing_initial_state(m, dim, z));
     assert_true(z[0] == 0.25 && z[1] == -1.5 && z[2] == 0.0 && z[301] == 0.0);
     assert_status(fd_duffing_initial_state(m, 301, z), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_duffing_initial_state: dim = 301 must be 302 (fd_duffing_state_size)");
     const fd_frac *own = NULL;
     assert_ok(fd_duffing_operator(m, &own));
     size_t n = 0;
@@ -109,13 +111,17 @@ static void duffing_rejects_bad_input(void **state)
     fd_duffing *m = (fd_duffing *)(uintptr_t)0x1234;
     assert_status(fd_duffing_create(NULL, 1, 1, 1, op, NULL), FD_ENULL);
     assert_status(fd_duffing_create(&m, 1, 1, 1, NULL, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_duffing_create: op is NULL");
     assert_status(fd_duffing_create(&m, NAN, 1, 1, op, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_duffing_create: c is NaN or infinite (nan)");
     assert_status(fd_duffing_create(&m, 1, INFINITY, 1, op, NULL), FD_ENOTFINITE);
     assert_status(fd_duffing_create(&m, 1, 1, NAN, op, NULL), FD_ENOTFINITE);
     assert_status(fd_duffing_create(&m, -1, 1, 1, op, NULL), FD_EDOMAIN);
     assert_status(fd_duffing_create(&m, 1, -1, 1, op, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_duffing_create: omega0 = -1 must be >= 0");
     assert_status(fd_duffing_create_physical(&m, 0, 1, 1, 1, op, NULL), FD_EDOMAIN);
     assert_status(fd_duffing_create_physical(&m, -2, 1, 1, 1, op, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_duffing_create_physical: m = -2 must be > 0");
     assert_status(fd_duffing_create_physical(&m, 1, -1, 1, 1, op, NULL), FD_EDOMAIN);
     assert_status(fd_duffing_create_physical(&m, 1, 1, -1, 1, op, NULL), FD_EDOMAIN);
     assert_status(fd_duffing_create_physical(&m, 1e-310, 1, 1e10, 1, op, NULL), FD_EDOMAIN);
