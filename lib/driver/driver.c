@@ -50,7 +50,8 @@ struct fd_driver {
 
 /* The largest decay rate of the springpots' classic banks (0 for none, GL
  * or split banks). */
-static fd_status fastest_rate(const fd_system *sys, double *rate, double *min_step)
+static fd_status fastest_rate(const fd_system *sys, double *rate, double *min_step,
+                              const char *fn)
 {
     *rate = 0.0;
     *min_step = 0.0;
@@ -70,7 +71,7 @@ static fd_status fastest_rate(const fd_system *sys, double *rate, double *min_st
             continue;
         double *r = fd__alloc_array(&sys->alloc, n, sizeof *r);
         if (!r)
-            return FD_ENOMEM;
+            return fd__fail(FD_ENOMEM, fn, "out of memory");
         fd_frac_maxwell_coefficients(el->op, n, r, NULL);
         for (size_t j = 0; j < n; ++j)
             *rate = fmax(*rate, r[j]);
@@ -80,12 +81,12 @@ static fd_status fastest_rate(const fd_system *sys, double *rate, double *min_st
 }
 
 static fd_status driver_new(fd_driver **out, const fd_duffing *model, const fd_system *system,
-                            double dt, const fd_allocator *alloc)
+                            double dt, const fd_allocator *alloc, const char *fn)
 {
     if (!isfinite(dt))
-        return FD_ENOTFINITE;
+        return fd__fail(FD_ENOTFINITE, fn, "dt is NaN or infinite (%g)", dt);
     if (!(dt > 0.0))
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, fn, "dt = %g must be > 0", dt);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     /* What the model is made of: the backend and the fastest bank state. */
@@ -96,21 +97,23 @@ static fd_status driver_new(fd_driver **out, const fd_duffing *model, const fd_s
     double fastest = 0.0, min_step = 0.0;
     if (st == FD_OK)
         st = fd_system_backend(sys, &backend);
+    st = fd__fail_as(st, fn); /* fd_system_create's, fd_system_backend's */
     if (st == FD_OK)
-        st = fastest_rate(sys, &fastest, &min_step);
-    if (st == FD_OK && dt < min_step)
-        st = FD_EDOMAIN; /* a split bank's history is fitted for longer steps */
+        st = fastest_rate(sys, &fastest, &min_step, fn);
+    if (st == FD_OK && dt < min_step) /* a split bank's history is fitted for longer steps */
+        st = fd__fail(FD_EDOMAIN, fn, "dt = %g is below a split bank's lag %g "
+                                      "(fd_frac_maxwell_split_lag)", dt, min_step);
     const size_t n = st == FD_OK ? sys->n : 0, observed = st == FD_OK ? sys->observed_count : 0;
     fd_system_free(&own);
     if (st != FD_OK)
         return st;
     fd_driver *d = fns.malloc_fn(sizeof *d, fns.user);
     if (!d)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     double *obs = observed ? fd__alloc_array(&fns, observed, sizeof *obs) : NULL;
     if (observed && !obs) {
         fns.free_fn(d, fns.user);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     *d = (fd_driver){
         .alloc = fns,
@@ -142,7 +145,7 @@ fd_status fd_driver_create(fd_driver **out, const fd_duffing *model, double dt,
 {
     if (!out || !model)
         return FD_FAIL_NULLS(out, model);
-    return driver_new(out, model, NULL, dt, alloc);
+    return driver_new(out, model, NULL, dt, alloc, __func__);
 }
 
 fd_status fd_driver_create_system(fd_driver **out, const fd_system *system, double dt,
@@ -150,7 +153,7 @@ fd_status fd_driver_create_system(fd_driver **out, const fd_system *system, doub
 {
     if (!out || !system)
         return FD_FAIL_NULLS(out, system);
-    return driver_new(out, NULL, system, dt, alloc);
+    return driver_new(out, NULL, system, dt, alloc, __func__);
 }
 
 void fd_driver_free(fd_driver **driver)
@@ -179,23 +182,26 @@ fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
     if (!driver)
         return FD_FAIL_NULLS(driver);
     const fd_frac_backend backend = driver->backend;
+    const double rdt = driver->fastest * driver->dt;
     switch (method) {
     case FD_METHOD_NEWMARK:
         if (backend != FD_FRAC_GL)
-            return FD_EBACKEND;
+            return FD_FAIL(FD_EBACKEND, "Newmark needs GL springpots (the model's are "
+                                        "Maxwell banks: use RK4 or ETD-RK4)");
         break;
     case FD_METHOD_RK4:
-        if (backend != FD_FRAC_MAXWELL)
-            return FD_EBACKEND;
-        if (driver->fastest * driver->dt > RK4_STABILITY_LIMIT)
-            return FD_EDOMAIN;
-        break;
     case FD_METHOD_ETDRK4:
         if (backend != FD_FRAC_MAXWELL)
-            return FD_EBACKEND;
+            return FD_FAIL(FD_EBACKEND, "%s needs Maxwell banks (the model's springpots are "
+                                        "GL: use Newmark)",
+                           method == FD_METHOD_RK4 ? "RK4" : "ETD-RK4");
+        if (method == FD_METHOD_RK4 && rdt > RK4_STABILITY_LIMIT)
+            return FD_FAIL(FD_EDOMAIN, "RK4 is unstable here: r_max dt = %g > %g (use ETD-RK4 "
+                                       "or dt <= %g)",
+                           rdt, RK4_STABILITY_LIMIT, RK4_STABILITY_LIMIT / driver->fastest);
         break;
     default:
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "method = %d is not an fd_method", (int)method);
     }
     driver->method = method;
     return FD_OK;
@@ -206,7 +212,7 @@ fd_status fd_driver_set_output(fd_driver *driver, size_t every, fd_output_fn fn,
     if (!driver)
         return FD_FAIL_NULLS(driver);
     if (every == 0)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "every = 0 must be >= 1");
     driver->every = every;
     driver->output = fn;
     driver->user = user;
@@ -218,8 +224,10 @@ fd_status fd_driver_set_bound(fd_driver *driver, double bound)
     if (!driver)
         return FD_FAIL_NULLS(driver);
     fd_status st = fd__bound_status(bound);
+    if (st == FD_ENOTFINITE)
+        return FD_FAIL(st, "bound is NaN or infinite (%g)", bound);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "bound = %g must be > 0", bound);
     driver->bound = bound;
     return FD_OK;
 }
@@ -229,10 +237,13 @@ fd_status fd_driver_set_newton(fd_driver *driver, unsigned max_iter, double tol)
     if (!driver)
         return FD_FAIL_NULLS(driver);
     fd_status st = fd__newton_status(max_iter, tol);
+    if (st == FD_ENOTFINITE)
+        return FD_FAIL(st, "tol is NaN or infinite (%g)", tol);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "tol = %g must be > 0 (max_iter = %u)", tol, max_iter);
     if (driver->method != FD_METHOD_NEWMARK)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "the method is %s: Newton needs Newmark",
+                       driver->method == FD_METHOD_RK4 ? "RK4" : "ETD-RK4");
     driver->newton_iter = max_iter;
     driver->newton_tol = tol;
     return FD_OK;
@@ -244,7 +255,7 @@ fd_status fd_driver_set_system_output(fd_driver *driver, size_t every, fd_system
     if (!driver)
         return FD_FAIL_NULLS(driver);
     if (every == 0)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "every = 0 must be >= 1");
     driver->every = every;
     driver->system_output = fn;
     driver->system_user = user;
@@ -253,7 +264,7 @@ fd_status fd_driver_set_system_output(fd_driver *driver, size_t every, fd_system
 
 /* One state after a step: record it, check it, maybe output it. */
 static fd_status driver_visit(fd_driver *d, const fd_system *sys, size_t step, const double *x,
-                              const double *v)
+                              const double *v, const char *fn)
 {
     d->t = (double)step * d->dt;
     d->x = x[0];
@@ -261,38 +272,66 @@ static fd_status driver_visit(fd_driver *d, const fd_system *sys, size_t step, c
     for (size_t i = 0; i < d->n; ++i)
         if (!isfinite(x[i]) || !isfinite(v[i]) || fabs(x[i]) > d->bound ||
             fabs(v[i]) > d->bound)
-            return FD_EDIVERGED;
+            return fd__fail(FD_EDIVERGED, fn,
+                            "the state diverged at t = %g (DOF %zu: x = %g, v = %g, bound %g)",
+                            d->t, i, x[i], v[i], d->bound);
     if (step % d->every != 0)
         return FD_OK;
     if (d->output && d->output(d->t, x[0], v[0], d->user) != 0)
-        return FD_ECANCELLED;
+        return fd__fail(FD_ECANCELLED, fn, "the output callback stopped the run at t = %g",
+                        d->t);
     if (d->system_output) {
         for (size_t k = 0; k < d->observed; ++k)
             d->obs[k] =
                 fd__system_deformation(x, sys->observed[2 * k], sys->observed[2 * k + 1]);
         if (d->system_output(d->t, x, v, d->obs, d->system_user) != 0)
-            return FD_ECANCELLED;
+            return fd__fail(FD_ECANCELLED, fn,
+                            "the system output callback stopped the run at t = %g", d->t);
     }
     return FD_OK;
 }
 
+/* The message of a failed fd__syskernel_create (which names no function). */
+static fd_status kernel_failed(fd_status st, const char *fn)
+{
+    if (st == FD_EBACKEND)
+        return fd__fail(st, fn, "the system's springpots are no longer all Maxwell banks");
+    if (st == FD_ESIZE)
+        return fd__fail(st, fn, "the system's Maxwell banks have too many states");
+    return fd__fail(st, fn, "out of memory");
+}
+
+/* The message of a failed fd__syskernel_step from t. */
+static fd_status step_failed(const fd_driver *d, fd_status st, double t, const char *fn)
+{
+    if (st == FD_ECANCELLED)
+        return fd__fail(st, fn, "a user element stopped the run in the step from t = %g", t);
+    return fd__fail(st, fn, "dt = %g is below a split bank's lag (fd_frac_maxwell_split_lag)",
+                    d->dt);
+}
+
 /* RK4 or ETD-RK4 on the state z = [x, v, the banks' states]. */
-static fd_status run_bank(fd_driver *d, const fd_system *sys, fd_forcing *forcing, size_t steps)
+static fd_status run_bank(fd_driver *d, const fd_system *sys, fd_forcing *forcing, size_t steps,
+                          const char *fn)
 {
     fd_syskernel *k = NULL;
     fd_status st = fd__syskernel_create(&k, sys, d->method == FD_METHOD_RK4 ? FD_SK_RK4
                                                                            : FD_SK_ETD4,
                                         forcing, &d->alloc);
+    if (st != FD_OK)
+        kernel_failed(st, fn);
     double *z = st == FD_OK ? fd__alloc_array(&d->alloc, k->dim, sizeof(double)) : NULL;
     if (st == FD_OK && !z)
-        st = FD_ENOMEM;
+        st = fd__fail(FD_ENOMEM, fn, "out of memory");
     if (st == FD_OK) {
         fd_system_initial_state(sys, k->dim, z);
-        st = driver_visit(d, sys, 0, z, z + d->n);
+        st = driver_visit(d, sys, 0, z, z + d->n, fn);
         for (size_t i = 1; i <= steps && st == FD_OK; ++i) {
             st = fd__syskernel_step(k, (double)(i - 1) * d->dt, d->dt, z);
-            if (st == FD_OK)
-                st = driver_visit(d, sys, i, z, z + d->n);
+            if (st != FD_OK)
+                step_failed(d, st, (double)(i - 1) * d->dt, fn);
+            else
+                st = driver_visit(d, sys, i, z, z + d->n, fn);
         }
     }
     fd__syskernel_free(&k);
@@ -300,14 +339,29 @@ static fd_status run_bank(fd_driver *d, const fd_system *sys, fd_forcing *forcin
     return st;
 }
 
+/* The message of a failed Newmark set-up (`when` "at") or step (`when` "in
+ * the step from") at t. */
+static fd_status newmark_failed(fd_status st, const char *when, double t, const char *fn)
+{
+    if (st == FD_ECANCELLED)
+        return fd__fail(st, fn, "a user element stopped the run %s t = %g", when, t);
+    if (st == FD_EDIVERGED)
+        return fd__fail(st, fn, "the tangent stiffness is singular %s t = %g", when, t);
+    if (st == FD_ENOMEM)
+        return fd__fail(st, fn, "out of memory");
+    if (st == FD_ESIZE)
+        return fd__fail(st, fn, "a GL history cannot grow %s t = %g", when, t);
+    return fd__fail_as(st, fn); /* fd_newmark_set_newton's, fd_newmark_step's */
+}
+
 static fd_status run_newmark(fd_driver *d, const fd_system *sys, fd_forcing *forcing,
-                             size_t steps)
+                             size_t steps, const char *fn)
 {
     fd_newmark *nm = NULL;
     if (d->gl_pool_len < sys->elements) {
         fd_frac **pool = fd__alloc_array(&d->alloc, sys->elements, sizeof *pool);
         if (!pool)
-            return FD_ENOMEM;
+            return fd__fail(FD_ENOMEM, fn, "out of memory");
         for (size_t j = 0; j < sys->elements; ++j)
             pool[j] = j < d->gl_pool_len ? d->gl_pool[j] : NULL;
         fd__free(&d->alloc, d->gl_pool);
@@ -320,15 +374,19 @@ static fd_status run_newmark(fd_driver *d, const fd_system *sys, fd_forcing *for
                       : FD_ENOMEM;
     if (st == FD_OK && d->newton_iter > 0)
         st = fd_newmark_set_newton(nm, d->newton_iter, d->newton_tol);
+    if (st != FD_OK)
+        newmark_failed(st, "at", 0.0, fn);
     if (st == FD_OK) {
         fd_newmark_system_state(nm, NULL, d->n, xv, xv + d->n, NULL);
-        st = driver_visit(d, sys, 0, xv, xv + d->n);
+        st = driver_visit(d, sys, 0, xv, xv + d->n, fn);
     }
     for (size_t i = 1; i <= steps && st == FD_OK; ++i) {
         st = fd_newmark_step(nm);
-        if (st == FD_OK) {
+        if (st != FD_OK) {
+            newmark_failed(st, "in the step from", (double)(i - 1) * d->dt, fn);
+        } else {
             fd_newmark_system_state(nm, NULL, d->n, xv, xv + d->n, NULL);
-            st = driver_visit(d, sys, i, xv, xv + d->n);
+            st = driver_visit(d, sys, i, xv, xv + d->n, fn);
         }
     }
     fd__newmark_free_pooled(&nm, d->gl_pool, d->gl_pool_len);
@@ -341,26 +399,33 @@ fd_status fd_driver_run(fd_driver *driver, fd_forcing *forcing, double t_end)
     if (!driver)
         return FD_FAIL_NULLS(driver);
     if (!isfinite(t_end))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "t_end is NaN or infinite (%g)", t_end);
     if (t_end < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "t_end = %g must be >= 0", t_end);
     const double steps = round(t_end / driver->dt);
     if (!(steps <= FD_MAX_STEPS) || steps > (double)SIZE_MAX)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "t_end / dt = %g steps: more than %.16g", steps,
+                       fmin(FD_MAX_STEPS, (double)SIZE_MAX));
     /* A Duffing model is read at each run: it may have changed since. */
     fd_system *own = NULL;
     fd_status st = driver->model ? fd__system_from_duffing(driver->model, &driver->alloc, &own)
                                  : FD_OK;
+    st = fd__fail_as(st, __func__);
     const fd_system *sys = driver->model ? own : driver->system;
     if (st == FD_OK)
         st = driver->method == FD_METHOD_NEWMARK
-                 ? run_newmark(driver, sys, forcing, (size_t)steps)
-                 : run_bank(driver, sys, forcing, (size_t)steps);
+                 ? run_newmark(driver, sys, forcing, (size_t)steps, __func__)
+                 : run_bank(driver, sys, forcing, (size_t)steps, __func__);
     fd_system_free(&own);
     return st;
 }
 
 /* ---- W samples at once (driver_lanes.h) ---- */
+
+/* These run for the ensemble engine, often on its worker threads: their
+ * messages name fd_driver_run, whose runs they are, for the engine to
+ * relabel with its own public function on the calling thread. */
+static const char LANES_FN[] = "fd_driver_run";
 
 /* The run's system and its compiled kernel, if it can run in lanes. */
 static fd_status lanes_kernel(fd_driver *d, fd_system **own, const fd_system **sys,
@@ -369,10 +434,14 @@ static fd_status lanes_kernel(fd_driver *d, fd_system **own, const fd_system **s
     *own = NULL;
     *k = NULL;
     fd_status st = d->model ? fd__system_from_duffing(d->model, &d->alloc, own) : FD_OK;
+    st = fd__fail_as(st, LANES_FN);
     *sys = d->model ? *own : d->system;
-    if (st == FD_OK && d->method != FD_METHOD_NEWMARK)
+    if (st == FD_OK && d->method != FD_METHOD_NEWMARK) {
         st = fd__syskernel_create(k, *sys, d->method == FD_METHOD_RK4 ? FD_SK_RK4 : FD_SK_ETD4,
                                   NULL, &d->alloc);
+        if (st != FD_OK)
+            kernel_failed(st, LANES_FN);
+    }
     return st;
 }
 
@@ -408,14 +477,15 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
                                double t_end, void *const *users, fd_status *lane_status)
 {
     if (!driver || !loads || !users || !lane_status)
-        return FD_ENULL;
+        return fd__fail(FD_ENULL, LANES_FN, "driver, loads, users or lane_status is NULL");
     if (!isfinite(t_end))
-        return FD_ENOTFINITE;
+        return fd__fail(FD_ENOTFINITE, LANES_FN, "t_end is NaN or infinite (%g)", t_end);
     if (t_end < 0.0)
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, LANES_FN, "t_end = %g must be >= 0", t_end);
     const double steps_d = round(t_end / driver->dt);
     if (!(steps_d <= FD_MAX_STEPS) || steps_d > (double)SIZE_MAX)
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, LANES_FN, "t_end / dt = %g steps: more than %.16g", steps_d,
+                        fmin(FD_MAX_STEPS, (double)SIZE_MAX));
     const size_t steps = (size_t)steps_d;
     fd_system *own = NULL;
     const fd_system *sys = NULL;
@@ -423,14 +493,15 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
     fd_status st = lanes_kernel(driver, &own, &sys, &k);
     if (st == FD_OK && (W < 1 || W > FD_LANES_MAX || !k || !k->duffing ||
                         k->simd == FD_SIMD_REFERENCE || driver->output))
-        st = FD_EBACKEND;
+        st = fd__fail(FD_EBACKEND, LANES_FN, "this driver cannot run W = %zu samples at once",
+                      W);
     /* Room for the widest batch whatever W: a run's memory does not
      * depend on how many samples its last batch has. */
     double *Z = st == FD_OK
                     ? fd__alloc_array(&driver->alloc, k->dim, (FD_LANES_MAX + 1) * sizeof *Z)
                     : NULL;
     if (st == FD_OK && !Z)
-        st = FD_ENOMEM;
+        st = fd__fail(FD_ENOMEM, LANES_FN, "out of memory");
     if (st == FD_OK) {
         double *z = Z + k->dim * FD_LANES_MAX;
         fd_system_initial_state(sys, k->dim, z);

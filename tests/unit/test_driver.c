@@ -84,6 +84,9 @@ static void softening_spring_diverges_cleanly(void **state)
         assert_status(fd_driver_run(d, f, 100.0), FD_EDIVERGED);
         double t, x, v;
         assert_ok(fd_driver_state(d, &t, &x, NULL));
+        char said[64];
+        snprintf(said, sizeof said, "fd_driver_run: the state diverged at t = %g (", t);
+        assert_memory_equal(fd_last_error_message(), said, strlen(said));
         assert_true(t > 0.0 && t < 100.0);
         for (size_t i = 0; i < rows.n && i < 64; ++i)
             assert_true(isfinite(rows.x[i]));
@@ -112,6 +115,8 @@ static void output_callback_can_stop_the_run(void **state)
     log_rows rows = {.stop_after = 3};
     assert_ok(fd_driver_set_output(d, 2, record, &rows));
     assert_status(fd_driver_run(d, NULL, 10.0), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_driver_run: the output callback stopped the run at t = 0.4");
     assert_int_equal(rows.n, 3);
     double t;
     assert_ok(fd_driver_state(d, &t, NULL, NULL));
@@ -132,7 +137,9 @@ static void driver_rejects_bad_input(void **state)
     assert_status(fd_driver_create(&d, NULL, 0.1, NULL), FD_ENULL);
     assert_status(fd_driver_create(&d, m, 0.0, NULL), FD_EDOMAIN);
     assert_status(fd_driver_create(&d, m, -1.0, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_driver_create: dt = -1 must be > 0");
     assert_status(fd_driver_create(&d, m, NAN, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_driver_create: dt is NaN or infinite (nan)");
     /* Paper grid: r_max = 400, so RK4 needs dt <= 2.785 / 400 = 0.00696;
      * beyond, the driver takes ETD-RK4 (tests/unit/test_etd4.c). */
     assert_ptr_equal(d, (fd_driver *)(uintptr_t)0x1234);
@@ -146,14 +153,24 @@ static void driver_rejects_bad_input(void **state)
     assert_status(fd_driver_set_bound(d, 0.0), FD_EDOMAIN);
     assert_status(fd_driver_set_bound(d, INFINITY), FD_ENOTFINITE);
     assert_status(fd_driver_set_newton(d, 5, 1e-10), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_driver_set_newton: the method is RK4: Newton needs Newmark");
     assert_status(fd_driver_run(d, NULL, -1.0), FD_EDOMAIN);
     assert_status(fd_driver_run(d, NULL, NAN), FD_ENOTFINITE);
     assert_status(fd_driver_run(d, NULL, 1e300), FD_ESIZE);
     assert_status(fd_driver_run(NULL, NULL, 1.0), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_driver_run: driver is NULL");
     assert_status(fd_driver_state(NULL, NULL, NULL, NULL), FD_ENULL);
     fd_driver_free(&d);
     assert_null(d);
     fd_driver_free(NULL);
+    /* dt = 0.01: r_max dt = 4, past RK4's 2.785; the driver took ETD-RK4. */
+    assert_ok(fd_driver_create(&d, m, 0.01, NULL));
+    assert_status(fd_driver_set_method(d, FD_METHOD_RK4), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_driver_set_method: RK4 is unstable here: r_max dt = 4 > 2.785 "
+                        "(use ETD-RK4 or dt <= 0.0069625)");
+    fd_driver_free(&d);
     fd_duffing_free(&m);
     fd_frac_free(&op);
 }

@@ -15,18 +15,26 @@ static void system_rejects_bad_input(void **state)
     assert_status(fd_system_create(NULL, 2, NULL), FD_ENULL);
     assert_status(fd_system_create(&s, 0, NULL), FD_ESIZE);
     assert_status(fd_system_create(&s, FD_SYSTEM_MAX_DOFS + 1, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_system_create: dofs = 100001 outside [1, 100000]");
     assert_ptr_equal(s, (fd_system *)(uintptr_t)0x1234);
     assert_ok(fd_system_create(&s, 2, NULL));
     assert_status(fd_system_set_mass(s, 2, 1.0), FD_ESIZE);
     assert_status(fd_system_set_mass(s, 0, 0.0), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_system_set_mass: mass = 0 must be > 0");
     assert_status(fd_system_set_mass(s, 0, -1.0), FD_EDOMAIN);
     assert_status(fd_system_set_mass(s, 0, NAN), FD_ENOTFINITE);
     assert_status(fd_system_set_mass(NULL, 0, 1.0), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_system_set_mass: system is NULL");
     assert_status(fd_system_set_initial(s, 5, 0, 0), FD_ESIZE);
     assert_status(fd_system_set_initial(s, 0, INFINITY, 0), FD_ENOTFINITE);
     assert_status(fd_system_add_spring(s, 0, 0, 1, 0), FD_ESIZE);     /* to itself */
+    assert_string_equal(fd_last_error_message(),
+                        "fd_system_add_spring: a = b = 0: the two ends must differ");
     assert_status(fd_system_add_spring(s, 2, FD_GROUND, 1, 0), FD_ESIZE);
     assert_status(fd_system_add_spring(s, FD_GROUND, 0, 1, 0), FD_ESIZE); /* a is a DOF */
+    assert_string_equal(fd_last_error_message(),
+                        "fd_system_add_spring: a = FD_GROUND: a must be a DOF (< 2)");
     assert_status(fd_system_add_spring(s, 0, 1, -1, 0), FD_EDOMAIN);
     assert_status(fd_system_add_spring(s, 0, 1, 1, NAN), FD_ENOTFINITE);
     assert_status(fd_system_add_dashpot(s, 0, 1, -0.1), FD_EDOMAIN);
@@ -34,6 +42,7 @@ static void system_rejects_bad_input(void **state)
     assert_status(fd_system_add_element(s, 0, 1, NULL, NULL), FD_ENULL);
     assert_status(fd_system_add_load(s, 3, 1.0), FD_ESIZE);
     assert_status(fd_system_add_load(s, 0, NAN), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_system_add_load: p is NaN or infinite (nan)");
     assert_status(fd_system_add_observed(s, 1, 1), FD_ESIZE);
     size_t count = 9;
     assert_ok(fd_system_elements(s, &count));
@@ -57,6 +66,8 @@ static void system_rejects_bad_input(void **state)
     assert_status(fd_rk4_create_system(&rk, s, NULL, NULL), FD_EBACKEND);
     assert_status(fd_newmark_create_system(&nm, s, NULL, 0.01, NULL), FD_EBACKEND);
     assert_status(fd_driver_create_system(&d, s, 0.01, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(), "fd_driver_create_system: springpots on both "
+                                                 "Maxwell banks and GL: one kind only");
     /* State: 2 n plus the bank's states (GL adds none). */
     size_t dim = 0, states = 0;
     assert_ok(fd_frac_states(bank, &states));
@@ -109,6 +120,8 @@ static void response_of_one_dof_is_the_closed_form(void **state)
     double re, im;
     assert_ok(fd_system_create(&free_mass, 1, NULL));
     assert_status(fd_system_response(free_mass, 0.0, 1, 1, &re, &im), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_system_response: Z(omega) is singular at "
+                                                 "omega = 0 (or X is not finite)");
     assert_status(fd_system_response(free_mass, -1.0, 1, 1, &re, &im), FD_EDOMAIN);
     assert_status(fd_system_response(free_mass, 1.0, 1, 2, &re, &im), FD_ESIZE);
     fd_system_free(&free_mass);
@@ -356,6 +369,8 @@ static void user_elements_act_as_their_forces(void **state)
         fd_driver_free(&du);
         assert_ok(fd_driver_create_system(&du, user, 0.01, NULL));
         assert_status(fd_driver_run(du, load, 5.0), FD_ECANCELLED);
+        assert_string_equal(fd_last_error_message(), "fd_driver_run: a user element stopped "
+                                                     "the run in the step from t = 0.99");
         double t;
         assert_ok(fd_driver_state(du, &t, NULL, NULL));
         assert_true(t < 1.0 + 1e-9);
