@@ -77,6 +77,20 @@ static fd_status run_log_bank(const fd_allocator *alloc)
     return st;
 }
 
+/* A call of `fn` that ran out of memory says so under its own name (the
+ * message primed first, so that it must be the call's own). */
+#define said_nomem(call, fn) (fd_test_prime_error(#call), check_nomem((call), (fn)))
+
+static fd_status check_nomem(fd_status st, const char *fn)
+{
+    if (st == FD_ENOMEM) {
+        char want[96];
+        snprintf(want, sizeof want, "%s: out of memory", fn);
+        assert_string_equal(fd_last_error_message(), want);
+    }
+    return st;
+}
+
 /* Model, load, and a short driver run with each method. */
 static fd_status run_models_and_drivers(const fd_allocator *alloc)
 {
@@ -90,11 +104,11 @@ static fd_status run_models_and_drivers(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_forcing_create_harmonic(&f, 1.0, 1.0, alloc);
     for (int k = 0; k < 2 && st == FD_OK; ++k) {
-        st = fd_duffing_create(&m, 1.0, 1.0, 1.0, ops[k], alloc);
+        st = said_nomem(fd_duffing_create(&m, 1.0, 1.0, 1.0, ops[k], alloc), "fd_duffing_create");
         if (st == FD_OK)
-            st = fd_driver_create(&d, m, 0.005, alloc);
-        if (st == FD_OK)
-            st = fd_driver_run(d, f, 6.0); /* GL: 1200 samples, one history growth */
+            st = said_nomem(fd_driver_create(&d, m, 0.005, alloc), "fd_driver_create");
+        if (st == FD_OK) /* GL: 1200 samples, one history growth */
+            st = said_nomem(fd_driver_run(d, f, 6.0), "fd_driver_run");
         fd_driver_free(&d);
         fd_duffing_free(&m);
     }
@@ -269,11 +283,12 @@ static fd_status run_split_and_moments(const fd_allocator *alloc)
         st = fd_moments_stationary_psd(mo, flat_psd, NULL, 1e-6);
     fd_moments_free(&mo);
     if (st == FD_OK)
-        st = fd_system_create(&s, 1, alloc);
+        st = said_nomem(fd_system_create(&s, 1, alloc), "fd_system_create");
     if (st == FD_OK)
-        st = fd_system_add_spring(s, 0, FD_GROUND, 1.0, 0.0);
+        st = said_nomem(fd_system_add_spring(s, 0, FD_GROUND, 1.0, 0.0), "fd_system_add_spring");
     if (st == FD_OK)
-        st = fd_system_add_springpot(s, 0, FD_GROUND, 0.5, op);
+        st = said_nomem(fd_system_add_springpot(s, 0, FD_GROUND, 0.5, op),
+                        "fd_system_add_springpot");
     if (st == FD_OK)
         st = fd_moments_create(&mo, s, alloc);
     if (st == FD_OK)
