@@ -23,16 +23,21 @@
 #include "../core/error.h"
 
 
+/* fn: the public function that was called (for its error message). */
 static fd_status ensemble_new(fd_ensemble **out, const fd_duffing *model, const fd_system *system,
                               const fd_forcing *load, double dt, double t_end,
-                              const fd_allocator *alloc)
+                              const fd_allocator *alloc, const char *fn)
 {
-    if (!isfinite(dt) || !isfinite(t_end))
-        return FD_ENOTFINITE;
-    if (!(dt > 0.0) || t_end < 0.0)
-        return FD_EDOMAIN;
+    if (!isfinite(dt))
+        return fd__fail(FD_ENOTFINITE, fn, "dt is NaN or infinite (%g)", dt);
+    if (!isfinite(t_end))
+        return fd__fail(FD_ENOTFINITE, fn, "t_end is NaN or infinite (%g)", t_end);
+    if (!(dt > 0.0))
+        return fd__fail(FD_EDOMAIN, fn, "dt = %g must be > 0", dt);
+    if (t_end < 0.0)
+        return fd__fail(FD_EDOMAIN, fn, "t_end = %g must be >= 0", t_end);
     if (!(round(t_end / dt) <= FD_MAX_STEPS))
-        return FD_ESIZE;
+        return fd__fail(FD_ESIZE, fn, "t_end / dt = %g steps exceeds 2^53", t_end / dt);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     const size_t n = system ? system->n : 1;
@@ -43,7 +48,7 @@ static fd_status ensemble_new(fd_ensemble **out, const fd_duffing *model, const 
         if (e)
             fns.free_fn(e, fns.user);
         fd__free(&fns, range);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     *e = (fd_ensemble){
         .alloc = fns,
@@ -73,7 +78,7 @@ fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model, const f
 {
     if (!out || !model || !load)
         return FD_FAIL_NULLS(out, model, load);
-    return ensemble_new(out, model, NULL, load, dt, t_end, alloc);
+    return ensemble_new(out, model, NULL, load, dt, t_end, alloc, __func__);
 }
 
 fd_status fd_ensemble_create_system(fd_ensemble **out, const fd_system *system,
@@ -84,9 +89,9 @@ fd_status fd_ensemble_create_system(fd_ensemble **out, const fd_system *system,
         return FD_FAIL_NULLS(out, system, load);
     fd_frac_backend backend;
     const fd_status st = fd_system_backend(system, &backend);
-    if (st != FD_OK)
-        return st;
-    return ensemble_new(out, NULL, system, load, dt, t_end, alloc);
+    if (st != FD_OK) /* FD_EBACKEND: the only failure with both pointers set */
+        return FD_FAIL(st, "system has springpots of both kinds (GL and Maxwell)");
+    return ensemble_new(out, NULL, system, load, dt, t_end, alloc, __func__);
 }
 
 void fd__ensemble_release_results(fd_ensemble *e)
@@ -128,9 +133,11 @@ void fd_ensemble_free(fd_ensemble **ensemble)
 fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
-    if (samples == 0 || (double)samples > ENSEMBLE_MAX_SAMPLES)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (samples == 0)
+        return FD_FAIL(FD_ESIZE, "samples = 0 must be >= 1");
+    if ((double)samples > ENSEMBLE_MAX_SAMPLES)
+        return FD_FAIL(FD_ESIZE, "samples = %zu exceeds 2^53", samples);
     invalidate(e);
     e->samples = samples;
     return FD_OK;
@@ -139,7 +146,7 @@ fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
 fd_status fd_ensemble_set_seed(fd_ensemble *e, uint64_t seed)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     invalidate(e);
     e->seed = seed;
     return FD_OK;
@@ -148,9 +155,9 @@ fd_status fd_ensemble_set_seed(fd_ensemble *e, uint64_t seed)
 fd_status fd_ensemble_set_threads(fd_ensemble *e, size_t threads)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (threads > ENSEMBLE_MAX_THREADS)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "threads = %zu must be <= %d", threads, ENSEMBLE_MAX_THREADS);
     e->threads = threads;
     return FD_OK;
 }
@@ -158,9 +165,9 @@ fd_status fd_ensemble_set_threads(fd_ensemble *e, size_t threads)
 fd_status fd_ensemble_set_every(fd_ensemble *e, size_t every)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (every == 0)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "every = 0 must be >= 1");
     invalidate(e);
     e->every = every;
     return FD_OK;
@@ -169,11 +176,11 @@ fd_status fd_ensemble_set_every(fd_ensemble *e, size_t every)
 fd_status fd_ensemble_set_window(fd_ensemble *e, double t_stat)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (!isfinite(t_stat))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "t_stat is NaN or infinite (%g)", t_stat);
     if (t_stat < 0.0 || t_stat > e->t_end)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "t_stat = %g outside [0, t_end = %g]", t_stat, e->t_end);
     invalidate(e);
     e->t_stat = t_stat;
     return FD_OK;
@@ -182,9 +189,9 @@ fd_status fd_ensemble_set_window(fd_ensemble *e, double t_stat)
 fd_status fd_ensemble_set_bins(fd_ensemble *e, size_t bins)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (bins == 0 || bins > ENSEMBLE_MAX_BINS)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "bins = %zu outside [1, %d]", bins, ENSEMBLE_MAX_BINS);
     invalidate(e);
     e->bins = bins;
     return FD_OK;
@@ -194,11 +201,16 @@ fd_status fd_ensemble_set_range(fd_ensemble *e, double x_lo, double x_hi, double
                                 double v_hi)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
-    if (!isfinite(x_lo) || !isfinite(x_hi) || !isfinite(v_lo) || !isfinite(v_hi))
-        return FD_ENOTFINITE;
-    if (!(x_hi > x_lo) || !(v_hi > v_lo) || !isfinite(x_hi - x_lo) || !isfinite(v_hi - v_lo))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    const double arg[4] = {x_lo, x_hi, v_lo, v_hi};
+    for (int k = 0; k < 4; ++k)
+        if (!isfinite(arg[k]))
+            return FD_FAIL(FD_ENOTFINITE, "%s is NaN or infinite (%g)",
+                           (const char *[]){"x_lo", "x_hi", "v_lo", "v_hi"}[k], arg[k]);
+    if (!(x_hi > x_lo) || !isfinite(x_hi - x_lo))
+        return FD_FAIL(FD_EDOMAIN, "[x_lo, x_hi] = [%g, %g] is empty or too wide", x_lo, x_hi);
+    if (!(v_hi > v_lo) || !isfinite(v_hi - v_lo))
+        return FD_FAIL(FD_EDOMAIN, "[v_lo, v_hi] = [%g, %g] is empty or too wide", v_lo, v_hi);
     invalidate(e);
     e->fixed_range = 1;
     e->x_lo = x_lo;
@@ -211,10 +223,12 @@ fd_status fd_ensemble_set_range(fd_ensemble *e, double x_lo, double x_hi, double
 fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd_status st = fd__bound_status(bound);
+    if (st == FD_ENOTFINITE)
+        return FD_FAIL(st, "bound is NaN or infinite (%g)", bound);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "bound = %g must be > 0", bound);
     invalidate(e);
     e->bound = bound;
     return FD_OK;
@@ -223,10 +237,12 @@ fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd_status st = fd__newton_status(max_iter, tol);
+    if (st == FD_ENOTFINITE)
+        return FD_FAIL(st, "tol is NaN or infinite (%g)", tol);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "tol = %g must be > 0 when max_iter > 0", tol);
     /* As fd_driver_set_newton: only GL-Newmark has a Newton correction. */
     fd_frac_backend backend = FD_FRAC_MAXWELL;
     if (e->model) {
@@ -237,7 +253,7 @@ fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
         fd_system_backend(e->system, &backend);
     }
     if (backend != FD_FRAC_GL)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "backend is a Maxwell bank, not GL: no Newmark step");
     invalidate(e);
     e->newton_iter = max_iter;
     e->newton_tol = tol;
@@ -247,7 +263,7 @@ fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
 fd_status fd_ensemble_set_progress(fd_ensemble *e, fd_progress_fn fn, void *user)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     e->progress = fn;
     e->progress_user = user;
     return FD_OK;
@@ -255,18 +271,36 @@ fd_status fd_ensemble_set_progress(fd_ensemble *e, fd_progress_fn fn, void *user
 
 /* ---- Results ---- */
 
+/* FD_ESTATE from a result getter of fn: why there are no results. */
+static fd_status no_results(const fd_ensemble *e, const char *fn)
+{
+    return fd__fail(FD_ESTATE, fn, "%s",
+                    e->have_results == 2    ? "a shard's run: see fd_ensemble_partial_write"
+                    : e->have_results == -1 ? "no results: the last run diverged"
+                                            : "no results: call fd_ensemble_run first");
+}
+
+static fd_status bad_q(const fd_ensemble *e, size_t q, const char *fn)
+{
+    return fd__fail(FD_ESIZE, fn, "q = %zu must be < %zu (the quantities)", q, e->quantities);
+}
+
 fd_status fd_ensemble_rows(const fd_ensemble *e, size_t *rows)
 {
-    if (!e || !rows)
-        return FD_FAIL_NULLS(e, rows);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!rows)
+        return FD_FAIL_NULLS(rows);
     *rows = fd__ensemble_rows(e);
     return FD_OK;
 }
 
 fd_status fd_ensemble_quantities(const fd_ensemble *e, size_t *count)
 {
-    if (!e || !count)
-        return FD_FAIL_NULLS(e, count);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!count)
+        return FD_FAIL_NULLS(count);
     *count = e->quantities;
     return FD_OK;
 }
@@ -275,13 +309,13 @@ fd_status fd_ensemble_quantity_moments(const fd_ensemble *e, size_t q, size_t ro
                                        double *mean, double *var)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (q >= e->quantities)
-        return FD_ESIZE;
+        return bad_q(e, q, __func__);
     if (e->have_results != 1)
-        return FD_ESTATE;
+        return no_results(e, __func__);
     if (rows != e->rows)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "rows = %zu must be the run's %zu", rows, e->rows);
     for (size_t r = 0; r < rows; ++r) {
         const fd_welford *m = &e->row[r * e->quantities + q];
         if (t)
@@ -298,22 +332,22 @@ fd_status fd_ensemble_moments(const fd_ensemble *e, size_t rows, double *t, doub
                               double *var_x, double *mean_v, double *var_v)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd_status st = fd_ensemble_quantity_moments(e, 0, rows, t, mean_x, var_x);
     if (st == FD_OK)
         st = fd_ensemble_quantity_moments(e, e->n, rows, NULL, mean_v, var_v);
-    return st;
+    return fd__fail_as(st, __func__);
 }
 
 fd_status fd_ensemble_quantity_stationary(const fd_ensemble *e, size_t q, double *mean,
                                           double *var)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (q >= e->quantities)
-        return FD_ESIZE;
+        return bad_q(e, q, __func__);
     if (e->have_results != 1)
-        return FD_ESTATE;
+        return no_results(e, __func__);
     if (mean)
         *mean = e->win[q].mean;
     if (var)
@@ -325,24 +359,24 @@ fd_status fd_ensemble_stationary(const fd_ensemble *e, double *mean_x, double *v
                                  double *mean_v, double *var_v)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd_status st = fd_ensemble_quantity_stationary(e, 0, mean_x, var_x);
     if (st == FD_OK)
         st = fd_ensemble_quantity_stationary(e, e->n, mean_v, var_v);
-    return st;
+    return fd__fail_as(st, __func__);
 }
 
 fd_status fd_ensemble_quantity_pdf(const fd_ensemble *e, size_t q, size_t bins, double *centre,
                                    double *pdf, double *gauss)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (q >= e->quantities)
-        return FD_ESIZE;
+        return bad_q(e, q, __func__);
     if (e->have_results != 1)
-        return FD_ESTATE;
+        return no_results(e, __func__);
     if (bins != e->bins)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "bins = %zu must be the configured %zu", bins, e->bins);
     fd__histogram_pdf(&e->hist[q], &e->win[q], bins, centre, pdf, gauss);
     return FD_OK;
 }
@@ -351,41 +385,47 @@ fd_status fd_ensemble_pdf(const fd_ensemble *e, size_t bins, double *x, double *
                           double *gauss_x, double *v, double *pdf_v, double *gauss_v)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd_status st = fd_ensemble_quantity_pdf(e, 0, bins, x, pdf_x, gauss_x);
     if (st == FD_OK)
         st = fd_ensemble_quantity_pdf(e, e->n, bins, v, pdf_v, gauss_v);
-    return st;
+    return fd__fail_as(st, __func__);
 }
 
 fd_status fd_ensemble_quantity_outside(const fd_ensemble *e, size_t q, uint64_t *outside)
 {
-    if (!e || !outside)
-        return FD_FAIL_NULLS(e, outside);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!outside)
+        return FD_FAIL_NULLS(outside);
     if (q >= e->quantities)
-        return FD_ESIZE;
+        return bad_q(e, q, __func__);
     if (e->have_results != 1)
-        return FD_ESTATE;
+        return no_results(e, __func__);
     *outside = e->hist[q].outside;
     return FD_OK;
 }
 
 fd_status fd_ensemble_outside(const fd_ensemble *e, uint64_t *x_outside, uint64_t *v_outside)
 {
-    if (!e || !x_outside || !v_outside)
-        return FD_FAIL_NULLS(e, x_outside, v_outside);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!x_outside || !v_outside)
+        return FD_FAIL_NULLS(x_outside, v_outside);
     fd_status st = fd_ensemble_quantity_outside(e, 0, x_outside);
     if (st == FD_OK)
         st = fd_ensemble_quantity_outside(e, e->n, v_outside);
-    return st;
+    return fd__fail_as(st, __func__);
 }
 
 fd_status fd_ensemble_failed_sample(const fd_ensemble *e, size_t *sample)
 {
-    if (!e || !sample)
-        return FD_FAIL_NULLS(e, sample);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!sample)
+        return FD_FAIL_NULLS(sample);
     if (e->have_results != -1)
-        return FD_ESTATE;
+        return FD_FAIL(FD_ESTATE, "the last run did not diverge");
     *sample = e->failed_sample;
     return FD_OK;
 }

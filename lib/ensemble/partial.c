@@ -23,9 +23,11 @@ static const char magic[8] = "FDPARTL";
 fd_status fd_ensemble_set_shard(fd_ensemble *e, size_t index, size_t count)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
-    if (count == 0 || index >= count)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (count == 0)
+        return FD_FAIL(FD_ESIZE, "count = 0 must be >= 1");
+    if (index >= count)
+        return FD_FAIL(FD_ESIZE, "index = %zu must be < count = %zu", index, count);
     fd__ensemble_release_results(e);
     e->shard_index = index;
     e->shard_count = count;
@@ -195,12 +197,17 @@ static void write_image(const fd_ensemble *e, const char *tag, size_t tag_len, c
 
 fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size_t *bytes)
 {
-    if (!e || !bytes)
-        return FD_FAIL_NULLS(e, bytes);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!bytes)
+        return FD_FAIL_NULLS(bytes);
     if (e->have_results <= 0 || !e->tree)
-        return FD_ESTATE;
+        return FD_FAIL(FD_ESTATE, "no partial: %s",
+                       e->have_results == -1 ? "the last run diverged"
+                       : e->have_results == 0 ? "call fd_ensemble_run first"
+                                              : "call fd_ensemble_set_shard before the run");
     if (tag_length > ((size_t)1 << 30))
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "tag_length = %zu exceeds 2^30", tag_length);
     cursor c = {NULL, NULL, 0, 0, 0};
     write_image(e, "", 0, &c);
     *bytes = c.at + tag_length + (8 - tag_length % 8) % 8;
@@ -210,15 +217,17 @@ fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size
 fd_status fd_ensemble_partial_write(const fd_ensemble *e, const char *tag, void *buf,
                                     size_t size)
 {
-    if (!e || !tag || !buf)
-        return FD_FAIL_NULLS(e, tag, buf);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!tag || !buf)
+        return FD_FAIL_NULLS(tag, buf);
     size_t need = 0;
     const size_t tag_len = strlen(tag);
     fd_status st = fd_ensemble_partial_size(e, tag_len, &need);
     if (st != FD_OK)
-        return st;
+        return fd__fail_as(st, __func__);
     if (size < need)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "size = %zu below the %zu bytes needed", size, need);
     cursor c = {buf, NULL, 0, size, 0};
     write_image(e, tag, tag_len, &c);
     return FD_OK;
@@ -238,25 +247,34 @@ typedef struct partial {
     const double *values;      /* B x 2 x (s1 - s0) */
 } partial;
 
-static fd_status parse(const void *buf, size_t size, partial *p)
+/* FD_EFORMAT, with what is wrong in *why. */
+static fd_status bad_format(const char **why, const char *what)
+{
+    *why = what;
+    return FD_EFORMAT;
+}
+
+/* FD_OK or FD_EFORMAT, with *why saying what is wrong. */
+static fd_status parse(const void *buf, size_t size, partial *p, const char **why)
 {
     cursor c = {NULL, buf, 0, size, 0};
+    const char *corrupt = "its checksum holds but its layout is corrupt";
     if (size < sizeof magic + 8 || memcmp(buf, magic, sizeof magic) != 0)
-        return FD_EFORMAT;
+        return bad_format(why, "too short or no FDPARTL magic");
     take(&c, sizeof magic);
     if (take_u64(&c) != PARTIAL_VERSION || take_u64(&c) != BYTE_ORDER_MARK ||
         take_u64(&c) != FD_ENSEMBLE_BLOCK)
-        return FD_EFORMAT;
+        return bad_format(why, "another version, byte order or block size");
     /* The checksum first: nothing below trusts an unchecked byte. */
     uint64_t sum = 0;
     memcpy(&sum, (const unsigned char *)buf + size - 8, 8);
     if (size % 8 != 0 || fnv1a(buf, size - 8) != sum)
-        return FD_EFORMAT;
+        return bad_format(why, "checksum mismatch (damaged or truncated)");
     c.size = size - 8;
     p->g = take_config(&c);
     const uint64_t Q = p->g.u[C_QUANTITIES], B = p->g.u[C_BARRIERS];
     if (Q == 0 || Q > c.size / 16 || B > c.size / 16)
-        return FD_EFORMAT;
+        return bad_format(why, corrupt);
     p->lo = take(&c, Q * 8);
     p->hi = take(&c, Q * 8);
     p->barriers = take(&c, B * 16);
@@ -268,22 +286,22 @@ static fd_status parse(const void *buf, size_t size, partial *p)
     p->tag_len = take_u64(&c);
     if (c.bad || p->tag_len > c.size || p->s0 > p->s1 || p->s1 > p->g.u[C_SAMPLES] ||
         p->nodes > FD_ACCUM_DEPTH)
-        return FD_EFORMAT;
+        return bad_format(why, corrupt);
     p->tag = take(&c, (size_t)p->tag_len);
     take(&c, (size_t)((8 - p->tag_len % 8) % 8));
     const uint64_t rows = p->g.u[C_ROWS], bins = p->g.u[C_BINS];
     const fd_accum_shape shape = {(size_t)rows, (size_t)Q, (size_t)bins, (size_t)B};
     if (rows == 0 || rows > c.size || bins > c.size)
-        return FD_EFORMAT;
+        return bad_format(why, corrupt);
     const size_t node_bytes = 24 + fd__accum_bytes(&shape);
     if (p->nodes > (c.size - c.at) / node_bytes)
-        return FD_EFORMAT;
+        return bad_format(why, corrupt);
     p->node = take(&c, (size_t)p->nodes * node_bytes);
     const uint64_t n = p->s1 - p->s0;
     if (B && n > (c.size - c.at) / (16 * B))
-        return FD_EFORMAT;
+        return bad_format(why, corrupt);
     p->values = take(&c, (size_t)(2 * B * n) * 8);
-    return c.bad || c.at != c.size ? FD_EFORMAT : FD_OK;
+    return c.bad || c.at != c.size ? bad_format(why, corrupt) : FD_OK;
 }
 
 fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag,
@@ -292,9 +310,10 @@ fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag
     if (!buf || !tag || !length)
         return FD_FAIL_NULLS(buf, tag, length);
     partial p;
-    const fd_status st = parse(buf, size, &p);
+    const char *why = NULL;
+    const fd_status st = parse(buf, size, &p, &why);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "buf is not a partial: %s", why);
     *tag = p.tag;
     *length = (size_t)p.tag_len;
     return FD_OK;
@@ -314,26 +333,30 @@ static int by_start(const void *a, const void *b)
     return x->start < y->start ? -1 : x->start > y->start ? 1 : x->part < y->part ? -1 : x->part > y->part;
 }
 
-/* Every partial against e and the first one; *bad at fault. */
+/* Every partial against e and the first one; *bad at fault; fn: the
+ * public caller, for the message. */
 static fd_status check_all(fd_ensemble *e, const char *tag, const partial *p, size_t count,
-                           size_t *bad)
+                           size_t *bad, const char *fn)
 {
     const config mine = config_of(e);
     const size_t tag_len = strlen(tag);
     for (size_t i = 0; i < count; ++i) {
         *bad = i;
-        if (!same_config(&p[i].g, &mine) || p[i].tag_len != tag_len ||
-            memcmp(p[i].tag, tag, tag_len) != 0 ||
-            memcmp(p[i].lo, p[0].lo, e->quantities * 8) != 0 ||
+        if (!same_config(&p[i].g, &mine))
+            return fd__fail(FD_EMISMATCH, fn, "parts[%zu] has another configuration", i);
+        if (p[i].tag_len != tag_len || memcmp(p[i].tag, tag, tag_len) != 0)
+            return fd__fail(FD_EMISMATCH, fn, "parts[%zu] has another tag", i);
+        if (memcmp(p[i].lo, p[0].lo, e->quantities * 8) != 0 ||
             memcmp(p[i].hi, p[0].hi, e->quantities * 8) != 0)
-            return FD_EMISMATCH;
+            return fd__fail(FD_EMISMATCH, fn, "parts[%zu]'s histogram ranges are not parts[0]'s",
+                            i);
         for (size_t j = 0; j < e->barriers; ++j) {
             uint64_t q;
             double b;
             memcpy(&q, p[i].barriers + 16 * j, 8);
             memcpy(&b, p[i].barriers + 16 * j + 8, 8);
             if (q != e->barrier_q[j] || b != e->barrier_b[j])
-                return FD_EMISMATCH;
+                return fd__fail(FD_EMISMATCH, fn, "parts[%zu] has other barriers", i);
         }
     }
     return FD_OK;
@@ -346,24 +369,31 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
     if (!bad)
         bad = &dummy;
     *bad = 0;
-    if (!e || !tag || !parts || !sizes)
-        return FD_FAIL_NULLS(e, tag, parts, sizes);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!tag || !parts || !sizes)
+        return FD_FAIL_NULLS(tag, parts, sizes);
     if (count == 0)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "count = 0 must be >= 1");
     fd__ensemble_release_results(e);
     fd__ensemble_first_row(e);
     partial *p = fd__alloc_array(&e->alloc, count, sizeof *p);
     if (!p)
-        return FD_ENOMEM;
+        return FD_FAIL_NOMEM();
     fd_status st = FD_OK;
     size_t nodes = 0;
     for (size_t i = 0; i < count && st == FD_OK; ++i) {
         *bad = i;
-        st = parts[i] ? parse(parts[i], sizes[i], &p[i]) : FD_ENULL;
+        const char *why = NULL;
+        st = parts[i] ? parse(parts[i], sizes[i], &p[i], &why) : FD_ENULL;
+        if (st == FD_ENULL)
+            (void)FD_FAIL(st, "parts[%zu] is NULL", i);
+        else if (st != FD_OK)
+            (void)FD_FAIL(st, "parts[%zu] is not a partial: %s", i, why);
         nodes += st == FD_OK ? (size_t)p[i].nodes : 0;
     }
     if (st == FD_OK)
-        st = check_all(e, tag, p, count, bad);
+        st = check_all(e, tag, p, count, bad, __func__);
     node_ref *ref = st == FD_OK ? fd__alloc_array(&e->alloc, nodes ? nodes : 1, sizeof *ref) : NULL;
     if (st == FD_OK && !ref)
         st = FD_ENOMEM;
@@ -379,8 +409,11 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
                 memcpy(&index, at + 8, 8);
                 ref[k] = (node_ref){level < 64 ? index << level : UINT64_MAX, (unsigned)level,
                                     index, i, at};
-                if (level >= 64)
-                    st = FD_EFORMAT, *bad = i;
+                if (level >= 64) {
+                    st = FD_FAIL(FD_EFORMAT, "parts[%zu] has a node of level %llu >= 64", i,
+                                 (unsigned long long)level);
+                    *bad = i;
+                }
             }
         if (st == FD_OK)
             qsort(ref, nodes, sizeof *ref, by_start);
@@ -390,14 +423,21 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
         for (size_t r = 0; r < nodes && st == FD_OK; ++r) {
             const uint64_t end = (ref[r].index + 1) << ref[r].level;
             *bad = ref[r].part;
-            if (ref[r].start < next || end > blocks)
-                st = FD_EMISMATCH; /* a block twice, or beyond the run */
-            else if (ref[r].start > next)
-                st = FD_EMISMATCH, *bad = count; /* blocks missing */
+            if (ref[r].start < next || end > blocks) { /* a block twice, or beyond the run */
+                st = FD_FAIL(FD_EMISMATCH, "parts[%zu] repeats a block or is past the %llu blocks",
+                             ref[r].part, (unsigned long long)blocks);
+            } else if (ref[r].start > next) { /* blocks missing */
+                st = FD_FAIL(FD_EMISMATCH, "no part holds block %llu (of %llu)",
+                             (unsigned long long)next, (unsigned long long)blocks);
+                *bad = count;
+            }
             next = end;
         }
-        if (st == FD_OK && next != blocks)
-            st = FD_EMISMATCH, *bad = count;
+        if (st == FD_OK && next != blocks) {
+            st = FD_FAIL(FD_EMISMATCH, "no part holds block %llu (of %llu)",
+                         (unsigned long long)next, (unsigned long long)blocks);
+            *bad = count;
+        }
     }
     /* The ranges of the run, then its results. */
     if (st == FD_OK) {
@@ -418,6 +458,8 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
             memcpy(&acc.samples, ref[r].at + 16, 8);
             memcpy(acc.row, ref[r].at + 24, fd__accum_bytes(shape));
             st = fd__accum_tree_push(e->tree, ref[r].level, ref[r].index, &acc);
+            if (st == FD_ESTATE) /* the tiling above rules it out */
+                (void)FD_FAIL(st, "parts[%zu]'s nodes do not fit the tree", ref[r].part);
         }
         fd__free(&e->alloc, mem);
     }
@@ -435,7 +477,7 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
     fd__free(&e->alloc, p);
     if (st != FD_OK) {
         fd__ensemble_release_results(e);
-        return st;
+        return st == FD_ENOMEM ? FD_FAIL_NOMEM() : st;
     }
     e->have_results = 1;
     return FD_OK;

@@ -16,13 +16,13 @@
 fd_status fd_ensemble_add_barrier(fd_ensemble *e, size_t q, double b)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (!isfinite(b))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "b is NaN or infinite (%g)", b);
     if (!(b > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "b = %g must be > 0", b);
     if (q >= e->quantities)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "q = %zu must be < %zu (the quantities)", q, e->quantities);
     if (e->barriers == e->barrier_cap) {
         const size_t cap = e->barrier_cap ? 2 * e->barrier_cap : 8;
         size_t *qs = fd__alloc_array(&e->alloc, cap, sizeof(size_t));
@@ -30,7 +30,7 @@ fd_status fd_ensemble_add_barrier(fd_ensemble *e, size_t q, double b)
         if (!qs || !bs) {
             fd__free(&e->alloc, qs);
             fd__free(&e->alloc, bs);
-            return FD_ENOMEM;
+            return FD_FAIL_NOMEM();
         }
         if (e->barriers) {
             memcpy(qs, e->barrier_q, e->barriers * sizeof(size_t));
@@ -60,7 +60,7 @@ void fd__reliability_clear(fd_ensemble *e)
 fd_status fd_ensemble_clear_barriers(fd_ensemble *e)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd__ensemble_release_results(e);
     fd__reliability_clear(e);
     return FD_OK;
@@ -69,7 +69,7 @@ fd_status fd_ensemble_clear_barriers(fd_ensemble *e)
 fd_status fd_ensemble_set_one_sided(fd_ensemble *e, int one_sided)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd__ensemble_release_results(e);
     e->one_sided = one_sided != 0;
     return FD_OK;
@@ -78,7 +78,7 @@ fd_status fd_ensemble_set_one_sided(fd_ensemble *e, int one_sided)
 fd_status fd_ensemble_set_peak_window(fd_ensemble *e, int whole_run)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd__ensemble_release_results(e);
     e->peaks_whole_run = whole_run != 0;
     return FD_OK;
@@ -86,8 +86,10 @@ fd_status fd_ensemble_set_peak_window(fd_ensemble *e, int whole_run)
 
 fd_status fd_ensemble_barriers(const fd_ensemble *e, size_t *count)
 {
-    if (!e || !count)
-        return FD_FAIL_NULLS(e, count);
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (!count)
+        return FD_FAIL_NULLS(count);
     *count = e->barriers;
     return FD_OK;
 }
@@ -122,23 +124,30 @@ void fd__reliability_release(fd_ensemble *e)
     e->peak_w = e->rate_w = e->dot_w = NULL;
 }
 
-static fd_status barrier_status(const fd_ensemble *e, size_t barrier)
+/* A getter's checks of barrier and state; fn: the getter, for the message. */
+static fd_status barrier_status(const fd_ensemble *e, size_t barrier, const char *fn)
 {
     if (barrier >= e->barriers)
-        return FD_ESIZE;
-    return e->have_results == 1 ? FD_OK : FD_ESTATE;
+        return fd__fail(FD_ESIZE, fn, "barrier = %zu must be < %zu (the barriers)", barrier,
+                        e->barriers);
+    if (e->have_results == 1)
+        return FD_OK;
+    return fd__fail(FD_ESTATE, fn, "%s",
+                    e->have_results == 2    ? "a shard's run: see fd_ensemble_partial_write"
+                    : e->have_results == -1 ? "no results: the last run diverged"
+                                            : "no results: call fd_ensemble_run first");
 }
 
 fd_status fd_ensemble_passage(const fd_ensemble *e, size_t barrier, size_t rows, double *p,
                               double *lo, double *hi)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
-    fd_status st = barrier_status(e, barrier);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    fd_status st = barrier_status(e, barrier, __func__);
     if (st != FD_OK)
         return st;
     if (rows != e->rows)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "rows = %zu must be the run's %zu", rows, e->rows);
     const double n = (double)e->samples, z2 = Z95 * Z95;
     uint64_t passed = 0;
     for (size_t r = 0; r < rows; ++r) {
@@ -164,12 +173,12 @@ fd_status fd_ensemble_peaks(const fd_ensemble *e, size_t barrier, size_t samples
                             double *gumbel_location, double *gumbel_scale)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
-    fd_status st = barrier_status(e, barrier);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    fd_status st = barrier_status(e, barrier, __func__);
     if (st != FD_OK)
         return st;
     if (samples != e->samples)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "samples = %zu must be the run's %zu", samples, e->samples);
     if (peaks)
         memcpy(peaks, e->peaks + barrier * samples, samples * sizeof(double));
     const fd_welford *w = &e->peak_w[barrier];
@@ -185,8 +194,8 @@ fd_status fd_ensemble_crossings(const fd_ensemble *e, size_t barrier, double *ra
                                 double *stderr_rate, double *rice_rate)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
-    fd_status st = barrier_status(e, barrier);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    fd_status st = barrier_status(e, barrier, __func__);
     if (st != FD_OK)
         return st;
     const fd_welford *w = &e->rate_w[barrier];

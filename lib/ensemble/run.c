@@ -22,6 +22,7 @@
 #define PILOT_SAMPLES 8
 #define PILOT_MARGIN 0.25
 #define PASS_ROW_BYTES (256.0 * 1024 * 1024)
+#define RUN "fd_ensemble_run" /* the public function whose errors these are */
 
 typedef enum pass_kind {
     PASS_PILOT, /* window min/max only; order does not matter */
@@ -62,6 +63,7 @@ typedef struct pass {
     fd_accum cur;
     fd_accum_tree *tree;
     fd_status tree_status; /* FD_ENOMEM from the tree cancels the pass */
+    size_t fail_rows;      /* rows the failed sample wrote (its message) */
 } pass;
 
 /* The barriers' work at every output row (the main pass): first passage,
@@ -200,11 +202,13 @@ static fd_status compute_unit(void *ctx, void *worker_state, size_t index, void 
     return FD_OK;
 }
 
+/* Under the engine's lock, for the smallest failure so far. */
 static size_t unit_failed(void *ctx, size_t index, const void *in)
 {
-    (void)ctx;
     (void)index;
-    return ((const unit *)in)->failed;
+    const unit *u = in;
+    ((pass *)ctx)->fail_rows = u->lane[u->failed - u->first].filled;
+    return u->failed;
 }
 
 /* In sample order: into the current block's accumulators, which join the
@@ -350,7 +354,7 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
     p->samples = end;
     fd_status st = pass_lanes(e, &p->lanes);
     if (st != FD_OK)
-        return st;
+        return fd__fail_as(st, RUN); /* FD_ENOMEM is said by RUN itself */
     /* Narrower batches where the samples would not keep every thread busy
      * (the 8-sample pilot on 2 threads: two batches of 4): the width changes
      * only the speed, never the results. */
@@ -409,10 +413,12 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
         while (st == FD_OK && ready < nthreads) {
             st = worker_setup(&mem.workers[ready], p);
             mem.worker_state[ready] = &mem.workers[ready];
-            if (st != FD_OK)
+            if (st != FD_OK) {
                 worker_release(&mem.workers[ready]);
-            else
+                fd__fail_as(st, RUN);
+            } else {
                 ++ready;
+            }
         }
     }
     if (st == FD_OK) {
@@ -425,6 +431,21 @@ static fd_status run_pass(fd_ensemble *e, pass *p, size_t end)
             e->failed_sample = failed;
         if (st == FD_ECANCELLED && p->tree_status != FD_OK)
             st = p->tree_status;
+        /* The workers' messages are their threads': say it on this one. A
+         * sample that wrote k rows diverged at step k (K = 1; any K if k = 0),
+         * else after its last row's. */
+        const size_t k = p->fail_rows;
+        const int at = e->every == 1 || k == 0;
+        const double t = (double)(at ? k : (k - 1) * e->every) * e->dt;
+        if (st == FD_EDIVERGED && failed != SIZE_MAX)
+            fd__fail(st, RUN, "sample %zu diverged %s t = %g (bound = %g)", failed,
+                     at ? "at" : "after", t, e->bound);
+        else if (st != FD_OK && failed != SIZE_MAX)
+            fd__fail(st, RUN, "sample %zu failed: %s", failed, fd_status_string(st));
+        else if (st == FD_ECANCELLED)
+            fd__fail(st, RUN, "cancelled by the progress callback");
+        else if (st != FD_OK)
+            fd__fail(st, RUN, "%s", fd_status_string(st));
     }
     for (size_t k = 0; k < ready; ++k)
         worker_release(&mem.workers[k]);
@@ -517,7 +538,7 @@ fd_status fd__ensemble_alloc_results(fd_ensemble *e)
 fd_status fd_ensemble_run(fd_ensemble *e)
 {
     if (!e)
-        return FD_FAIL_NULLS(e);
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd__ensemble_release_results(e);
     const size_t first_row = fd__ensemble_first_row(e);
     fd_status st = set_ranges(e, first_row);
@@ -551,7 +572,7 @@ fd_status fd_ensemble_run(fd_ensemble *e)
         fd__ensemble_release_results(e);
         e->failed_sample = failed;
         e->have_results = st == FD_EDIVERGED ? -1 : 0;
-        return st;
+        return st == FD_ENOMEM ? FD_FAIL_NOMEM() : st; /* else run_pass said why */
     }
     /* A shard's results are its tree (fd_ensemble_partial_size). */
     e->have_results = e->shard_count == 0 ? 1 : 2;
