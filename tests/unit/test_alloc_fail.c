@@ -163,6 +163,16 @@ static fd_status run_steppers(const fd_allocator *alloc)
     return st;
 }
 
+/* After `fn` failed for memory: its message says so, under its name (for
+ * fd_ensemble_run, also where a worker ran out). */
+static void expect_nomem_message(fd_status st, const char *fn)
+{
+    char want[128];
+    snprintf(want, sizeof want, "%s: out of memory", fn);
+    if (st == FD_ENOMEM)
+        assert_string_equal(fd_last_error_message(), want);
+}
+
 /* Noise handles and a one-thread ensemble (pilot and main pass, workers,
  * per-run stepper state): every allocation the engine makes. */
 static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
@@ -188,14 +198,18 @@ static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
         st = fd_frac_create_maxwell_log(&op, 0.5, 6, 1e-2, 10.0, alloc);
     if (st == FD_OK)
         st = fd_duffing_create(&m, 1.0, 1.0, 1.0, op, alloc);
-    if (st == FD_OK)
+    if (st == FD_OK) {
         st = fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc);
+        expect_nomem_message(st, "fd_ensemble_create");
+    }
     if (st == FD_OK)
         st = fd_ensemble_set_samples(e, 2);
     if (st == FD_OK)
         st = fd_ensemble_set_threads(e, 1);
-    if (st == FD_OK)
+    if (st == FD_OK) {
         st = fd_ensemble_run(e);
+        expect_nomem_message(st, "fd_ensemble_run");
+    }
     if (st == FD_OK) {
         double v;
         st = fd_ensemble_stationary(e, NULL, &v, NULL, NULL);
@@ -303,14 +317,18 @@ static fd_status run_barriers(const fd_allocator *alloc)
         st = fd_duffing_create(&m, 1.0, 1.0, 1.0, op, NULL);
     if (st == FD_OK)
         st = fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc);
-    for (int k = 0; k < 10 && st == FD_OK; ++k)
+    for (int k = 0; k < 10 && st == FD_OK; ++k) {
         st = fd_ensemble_add_barrier(e, (size_t)(k % 2), 0.01 * (k + 1));
+        expect_nomem_message(st, "fd_ensemble_add_barrier");
+    }
     if (st == FD_OK)
         st = fd_ensemble_set_samples(e, 2);
     if (st == FD_OK)
         st = fd_ensemble_set_threads(e, 1);
-    if (st == FD_OK)
+    if (st == FD_OK) {
         st = fd_ensemble_run(e);
+        expect_nomem_message(st, "fd_ensemble_run");
+    }
     if (st == FD_OK) {
         double rate;
         st = fd_ensemble_crossings(e, 3, &rate, NULL, NULL);

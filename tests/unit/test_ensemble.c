@@ -255,9 +255,14 @@ static void progress_is_reported_in_order_and_can_cancel(void **state)
     assert_int_equal(p.total, 12);
     p = (progress_log){.stop_at = 3};
     assert_status(fd_ensemble_run(e), FD_ECANCELLED);
+    /* Cancelled on a worker thread, said on this one. */
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_run: cancelled by the progress callback");
     assert_int_equal(p.calls, 3);
     double v;
     assert_status(fd_ensemble_stationary(e, NULL, &v, NULL, NULL), FD_ESTATE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_stationary: no results: call fd_ensemble_run first");
     fd_ensemble_free(&e);
     rig_free(&r);
 }
@@ -271,28 +276,38 @@ static void ensemble_rejects_bad_input(void **state)
     assert_status(fd_ensemble_create(NULL, r.model, r.load, 0.01, 1, NULL), FD_ENULL);
     assert_status(fd_ensemble_create(&e, NULL, r.load, 0.01, 1, NULL), FD_ENULL);
     assert_status(fd_ensemble_create(&e, r.model, NULL, 0.01, 1, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_create: load is NULL");
     assert_status(fd_ensemble_create(&e, r.model, r.load, 0.0, 1, NULL), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_create: dt = 0 must be > 0");
     assert_status(fd_ensemble_create(&e, r.model, r.load, 0.01, -1, NULL), FD_EDOMAIN);
     assert_status(fd_ensemble_create(&e, r.model, r.load, NAN, 1, NULL), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_create: dt is NaN or infinite (nan)");
     assert_status(fd_ensemble_create(&e, r.model, r.load, 1e-300, 1e300, NULL), FD_ESIZE);
     assert_ptr_equal(e, (fd_ensemble *)(uintptr_t)0x1234);
     assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 1.0, NULL));
     assert_status(fd_ensemble_set_samples(e, 0), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_set_samples: samples = 0 must be >= 1");
     assert_status(fd_ensemble_set_samples(e, SIZE_MAX), FD_ESIZE); /* past 2^53 */
     assert_status(fd_ensemble_set_threads(e, 5000), FD_ESIZE);
     assert_status(fd_ensemble_set_every(e, 0), FD_ESIZE);
     assert_status(fd_ensemble_set_bins(e, 0), FD_ESIZE);
     assert_status(fd_ensemble_set_window(e, 2.0), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_set_window: t_stat = 2 outside [0, t_end = 1]");
     assert_status(fd_ensemble_set_window(e, -1.0), FD_EDOMAIN);
     assert_status(fd_ensemble_set_window(e, NAN), FD_ENOTFINITE);
     assert_status(fd_ensemble_set_range(e, 1, 1, 0, 1), FD_EDOMAIN);
     assert_status(fd_ensemble_set_range(e, 0, 1, 0, INFINITY), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_set_range: v_hi is NaN or infinite (inf)");
     assert_status(fd_ensemble_set_bound(e, 0), FD_EDOMAIN);
     assert_status(fd_ensemble_set_newton(e, 3, 0.0), FD_EDOMAIN);
     assert_status(fd_ensemble_set_samples(NULL, 1), FD_ENULL);
     assert_status(fd_ensemble_set_seed(NULL, 1), FD_ENULL);
     assert_status(fd_ensemble_set_progress(NULL, NULL, NULL), FD_ENULL);
     assert_status(fd_ensemble_run(NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_run: ensemble is NULL");
     double v[400];
     uint64_t o1, o2;
     size_t rows = 0, failed;
@@ -306,8 +321,13 @@ static void ensemble_rejects_bad_input(void **state)
     assert_ok(fd_ensemble_run(e));
     assert_status(fd_ensemble_moments(e, rows + 1, v, NULL, NULL, NULL, NULL), FD_ESIZE);
     assert_status(fd_ensemble_pdf(e, 99, v, NULL, NULL, NULL, NULL, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_pdf: bins = 99 must be the configured 100");
     assert_status(fd_ensemble_outside(e, NULL, &o2), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_outside: x_outside is NULL");
     assert_status(fd_ensemble_failed_sample(e, &failed), FD_ESTATE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_failed_sample: the last run did not diverge");
     fd_ensemble_free(&e);
     fd_ensemble_free(NULL);
     /* Beyond RK4's stability limit the ensemble, like the driver, uses
@@ -347,6 +367,8 @@ static void setters_after_a_run_invalidate_its_results(void **state)
     assert_ok(fd_ensemble_set_progress(e, NULL, NULL));
     assert_ok(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL));
     assert_status(fd_ensemble_set_newton(e, 3, 1e-12), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_set_newton: backend is a Maxwell "
+                                                 "bank, not GL: no Newmark step");
     assert_ok(fd_ensemble_pdf(e, 100, v, NULL, NULL, NULL, NULL, NULL)); /* refused: no change */
 
     assert_ok(fd_ensemble_set_bins(e, 5));

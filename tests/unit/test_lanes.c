@@ -177,6 +177,7 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
     assert_ok(fd_forcing_create_spectral(&load, 0.005, 0.2, 40, 0, 0, NULL));
     static const char *const widths[] = {"1", "2", "4", "8", "16"};
     size_t first[10];
+    char why[10][200]; /* fd_ensemble_run's message: the same at every width */
     for (int k = 0; k < 10; ++k) {
         setenv("FRACDAMP_LANES", widths[k % 5], 1);
         fd_ensemble *e = NULL;
@@ -185,6 +186,8 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
         assert_ok(fd_ensemble_set_threads(e, 1 + (size_t)(k / 5)));
         assert_ok(fd_ensemble_set_range(e, -5, 5, -5, 5));
         assert_status(fd_ensemble_run(e), FD_EDIVERGED);
+        snprintf(why[k], sizeof why[k], "%s", fd_last_error_message());
+        assert_string_equal(why[k], why[0]);
         assert_ok(fd_ensemble_failed_sample(e, &first[k]));
         fd_ensemble_free(&e);
         unsetenv("FRACDAMP_LANES");
@@ -198,6 +201,13 @@ static void a_diverging_lane_is_reported_as_alone(void **state)
         assert_ok(fd_forcing_reseed(load, 1, i));
         assert_status(fd_driver_run(d, load, 30.0), i == first[0] ? FD_EDIVERGED : FD_OK);
     }
+    /* The sample and the time the driver stopped at, on the calling thread. */
+    double t_div = -1.0;
+    assert_ok(fd_driver_state(d, &t_div, NULL, NULL));
+    char expected[200];
+    snprintf(expected, sizeof expected,
+             "fd_ensemble_run: sample %zu diverged at t = %g (bound = 1e+10)", first[0], t_div);
+    assert_string_equal(why[0], expected);
     fd_driver_free(&d);
     fd_forcing_free(&load);
     fd_duffing_free(&m);

@@ -32,10 +32,16 @@ static void barriers_reject_bad_input(void **state)
     fd_ensemble *e = NULL;
     assert_ok(fd_ensemble_create(&e, m, load, 0.01, 5.0, NULL));
     assert_status(fd_ensemble_add_barrier(NULL, 0, 1.0), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_add_barrier: ensemble is NULL");
     assert_status(fd_ensemble_add_barrier(e, 0, NAN), FD_ENOTFINITE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_add_barrier: b is NaN or infinite (nan)");
     assert_status(fd_ensemble_add_barrier(e, 0, 0.0), FD_EDOMAIN);
     assert_status(fd_ensemble_add_barrier(e, 0, -1.0), FD_EDOMAIN);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_add_barrier: b = -1 must be > 0");
     assert_status(fd_ensemble_add_barrier(e, 2, 1.0), FD_ESIZE); /* Q = 2 */
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_add_barrier: q = 2 must be < 2 (the quantities)");
     for (int k = 0; k < 20; ++k) /* beyond the first capacity */
         assert_ok(fd_ensemble_add_barrier(e, (size_t)(k % 2), 1.0 + k));
     size_t count = 0;
@@ -44,11 +50,19 @@ static void barriers_reject_bad_input(void **state)
     double p[600], rate;
     assert_status(fd_ensemble_passage(e, 0, 501, p, NULL, NULL), FD_ESTATE);
     assert_status(fd_ensemble_crossings(e, 0, &rate, NULL, NULL), FD_ESTATE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_crossings: no results: call fd_ensemble_run first");
     assert_ok(fd_ensemble_set_samples(e, 3));
     assert_ok(fd_ensemble_run(e));
     assert_status(fd_ensemble_passage(e, 20, 501, p, NULL, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_passage: barrier = 20 must be < 20 (the barriers)");
     assert_status(fd_ensemble_passage(e, 0, 500, p, NULL, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_passage: rows = 500 must be the run's 501");
     assert_status(fd_ensemble_peaks(e, 0, 4, p, NULL, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_peaks: samples = 4 must be the run's 3");
     assert_ok(fd_ensemble_passage(e, 0, 501, p, NULL, NULL));
     assert_ok(fd_ensemble_clear_barriers(e));
     assert_ok(fd_ensemble_barriers(e, &count));

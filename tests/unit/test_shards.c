@@ -79,6 +79,8 @@ static void *shard(const rig *r, size_t index, size_t count, size_t threads, uin
     assert_ok(fd_ensemble_run(e));
     double mean;
     assert_status(fd_ensemble_stationary(e, &mean, NULL, NULL, NULL), FD_ESTATE);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_stationary: a shard's run: see "
+                                                 "fd_ensemble_partial_write");
     assert_ok(fd_ensemble_partial_size(e, strlen(tag), size));
     void *buf = malloc(*size);
     assert_non_null(buf);
@@ -152,6 +154,8 @@ static void a_merge_refuses_what_does_not_belong(void **state)
     size_t missing_sizes[2] = {sizes[0], sizes[2]};
     assert_status(merge(&r, 7, "cfg", missing, missing_sizes, 2, &bad, NULL), FD_EMISMATCH);
     assert_int_equal(bad, 2); /* no partial at fault: blocks missing */
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_merge_partials: no part holds block 1 (of 5)");
     /* Repeated: shard 1 twice. */
     parts[3] = parts[1];
     sizes[3] = sizes[1];
@@ -162,6 +166,9 @@ static void a_merge_refuses_what_does_not_belong(void **state)
     bytes[sizes[2] / 2] ^= 0x10;
     assert_status(merge(&r, 7, "cfg", parts, sizes, 3, &bad, NULL), FD_EFORMAT);
     assert_int_equal(bad, 2);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_merge_partials: parts[2] is not a partial: checksum "
+                        "mismatch (damaged or truncated)");
     bytes[sizes[2] / 2] ^= 0x10;
     /* Truncated, and not a partial at all. */
     size_t cut[3] = {sizes[0], sizes[1] - 8, sizes[2]};
@@ -172,9 +179,16 @@ static void a_merge_refuses_what_does_not_belong(void **state)
     size_t junk_sizes[3] = {sizes[0], sizeof text, sizes[2]};
     assert_status(merge(&r, 7, "cfg", junk, junk_sizes, 3, &bad, NULL), FD_EFORMAT);
     assert_int_equal(bad, 1);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_merge_partials: parts[1] is not a partial: too short or "
+                        "no FDPARTL magic");
     /* Another configuration: a merge under another seed, or another tag. */
     assert_status(merge(&r, 8, "cfg", parts, sizes, 3, &bad, NULL), FD_EMISMATCH);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_merge_partials: parts[0] has another configuration");
     assert_status(merge(&r, 7, "other", parts, sizes, 3, &bad, NULL), FD_EMISMATCH);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_merge_partials: parts[0] has another tag");
     /* A partial of another seed among them. */
     void *foreign = shard(&r, 1, 3, 1, 8, "cfg", &sizes[3]);
     void *mixed[3] = {parts[0], foreign, parts[2]};
@@ -189,6 +203,8 @@ static void a_merge_refuses_what_does_not_belong(void **state)
     assert_int_equal(tag_len, 3);
     assert_memory_equal(tag, "cfg", 3);
     assert_status(fd_ensemble_partial_tag(text, sizeof text, &tag, &tag_len), FD_EFORMAT);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_partial_tag: buf is not a "
+                                                 "partial: too short or no FDPARTL magic");
     free(foreign);
     for (size_t i = 0; i < 3; ++i)
         free(parts[i]);
@@ -204,9 +220,14 @@ static void shard_arguments_are_checked(void **state)
     assert_status(fd_ensemble_set_shard(NULL, 0, 1), FD_ENULL);
     assert_status(fd_ensemble_set_shard(e, 0, 0), FD_ESIZE);
     assert_status(fd_ensemble_set_shard(e, 3, 3), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_set_shard: index = 3 must be < count = 3");
     size_t size = 0;
     assert_status(fd_ensemble_partial_size(e, 0, &size), FD_ESTATE); /* no run yet */
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_partial_size: no partial: call fd_ensemble_run first");
     assert_status(fd_ensemble_merge_partials(e, "", NULL, NULL, 0, NULL), FD_ENULL);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_merge_partials: parts is NULL");
     const void *none[1] = {NULL};
     const size_t zero[1] = {0};
     assert_status(fd_ensemble_merge_partials(e, "", none, zero, 0, NULL), FD_ESIZE);

@@ -214,6 +214,8 @@ static void duffing_ensemble_is_its_one_dof_systems(void **state)
     assert_ok(fd_ensemble_quantities(a, &Q));
     assert_int_equal(Q, 2);
     assert_status(fd_ensemble_quantity_stationary(a, 2, NULL, NULL), FD_ESIZE);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_quantity_stationary: q = 2 must be < 2 (the quantities)");
     free(ra);
     free(rb);
     fd_ensemble_free(&a);
@@ -224,6 +226,30 @@ static void duffing_ensemble_is_its_one_dof_systems(void **state)
     fd_frac_free(&op);
 }
 
+/* Springpots of both kinds have no one method: refused, saying so. */
+static void a_system_of_both_backends_is_refused(void **state)
+{
+    (void)state;
+    fd_system *s = NULL;
+    fd_frac *gl = NULL, *bank = NULL;
+    fd_forcing *load = NULL;
+    assert_ok(fd_system_create(&s, 2, NULL));
+    assert_ok(fd_frac_create_gl(&gl, 0.5, NULL));
+    assert_ok(fd_frac_create_maxwell_compact(&bank, 0.5, 0.01, 1.0, 1e-6, NULL));
+    assert_ok(fd_system_add_springpot(s, 0, FD_GROUND, 1.0, gl));
+    assert_ok(fd_system_add_springpot(s, 1, 0, 1.0, bank));
+    assert_ok(fd_forcing_create_spectral(&load, S0, 0.1, 10, 1, 0, NULL));
+    fd_ensemble *e = NULL;
+    assert_status(fd_ensemble_create_system(&e, s, load, 0.01, 1.0, NULL), FD_EBACKEND);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_create_system: system has "
+                                                 "springpots of both kinds (GL and Maxwell)");
+    assert_null(e);
+    fd_forcing_free(&load);
+    fd_frac_free(&bank);
+    fd_frac_free(&gl);
+    fd_system_free(&s);
+}
+
 int main(int argc, char **argv)
 {
     quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
@@ -231,6 +257,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(stationary_variances_match_the_exact_sums),
         cmocka_unit_test(ten_dof_results_do_not_depend_on_the_thread_count),
         cmocka_unit_test(duffing_ensemble_is_its_one_dof_systems),
+        cmocka_unit_test(a_system_of_both_backends_is_refused),
     };
     return cmocka_run_group_tests_name("system_ensemble", tests, NULL, NULL);
 }
