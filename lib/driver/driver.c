@@ -223,11 +223,9 @@ fd_status fd_driver_set_bound(fd_driver *driver, double bound)
 {
     if (!driver)
         return FD_FAIL_NULLS(driver);
-    fd_status st = fd__bound_status(bound);
-    if (st == FD_ENOTFINITE)
-        return FD_FAIL(st, "bound is NaN or infinite (%g)", bound);
+    fd_status st = fd__bound_status(bound, __func__);
     if (st != FD_OK)
-        return FD_FAIL(st, "bound = %g must be > 0", bound);
+        return st;
     driver->bound = bound;
     return FD_OK;
 }
@@ -236,11 +234,9 @@ fd_status fd_driver_set_newton(fd_driver *driver, unsigned max_iter, double tol)
 {
     if (!driver)
         return FD_FAIL_NULLS(driver);
-    fd_status st = fd__newton_status(max_iter, tol);
-    if (st == FD_ENOTFINITE)
-        return FD_FAIL(st, "tol is NaN or infinite (%g)", tol);
+    fd_status st = fd__newton_status(max_iter, tol, __func__);
     if (st != FD_OK)
-        return FD_FAIL(st, "tol = %g must be > 0 (max_iter = %u)", tol, max_iter);
+        return st;
     if (driver->method != FD_METHOD_NEWMARK)
         return FD_FAIL(FD_EBACKEND, "the method is %s: Newton needs Newmark",
                        driver->method == FD_METHOD_RK4 ? "RK4" : "ETD-RK4");

@@ -224,11 +224,9 @@ fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
-    fd_status st = fd__bound_status(bound);
-    if (st == FD_ENOTFINITE)
-        return FD_FAIL(st, "bound is NaN or infinite (%g)", bound);
+    fd_status st = fd__bound_status(bound, __func__);
     if (st != FD_OK)
-        return FD_FAIL(st, "bound = %g must be > 0", bound);
+        return st;
     invalidate(e);
     e->bound = bound;
     return FD_OK;
@@ -238,11 +236,9 @@ fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
-    fd_status st = fd__newton_status(max_iter, tol);
-    if (st == FD_ENOTFINITE)
-        return FD_FAIL(st, "tol is NaN or infinite (%g)", tol);
+    fd_status st = fd__newton_status(max_iter, tol, __func__);
     if (st != FD_OK)
-        return FD_FAIL(st, "tol = %g must be > 0 when max_iter > 0", tol);
+        return st;
     /* As fd_driver_set_newton: only GL-Newmark has a Newton correction. */
     fd_frac_backend backend = FD_FRAC_MAXWELL;
     if (e->model) {

@@ -437,22 +437,21 @@ void fd_newmark_free(fd_newmark **stepper)
     *stepper = NULL;
 }
 
-/* These two name themselves: their public callers relabel (fd__fail_as). */
-fd_status fd__newton_status(unsigned max_iter, double tol)
+fd_status fd__newton_status(unsigned max_iter, double tol, const char *fn)
 {
     if (!isfinite(tol))
-        return FD_FAIL(FD_ENOTFINITE, "tol is NaN or infinite (%g)", tol);
+        return fd__fail(FD_ENOTFINITE, fn, "tol is NaN or infinite (%g)", tol);
     if (max_iter > 0 && !(tol > 0.0))
-        return FD_FAIL(FD_EDOMAIN, "tol = %g must be > 0 (max_iter = %u)", tol, max_iter);
+        return fd__fail(FD_EDOMAIN, fn, "tol = %g must be > 0 (max_iter = %u)", tol, max_iter);
     return FD_OK;
 }
 
-fd_status fd__bound_status(double bound)
+fd_status fd__bound_status(double bound, const char *fn)
 {
     if (!isfinite(bound))
-        return FD_FAIL(FD_ENOTFINITE, "bound is NaN or infinite (%g)", bound);
+        return fd__fail(FD_ENOTFINITE, fn, "bound is NaN or infinite (%g)", bound);
     if (!(bound > 0.0))
-        return FD_FAIL(FD_EDOMAIN, "bound = %g must be > 0", bound);
+        return fd__fail(FD_EDOMAIN, fn, "bound = %g must be > 0", bound);
     return FD_OK;
 }
 
@@ -460,9 +459,9 @@ fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double t
 {
     if (!stepper)
         return FD_FAIL_NULLS(stepper);
-    fd_status st = fd__newton_status(max_iter, tol);
+    fd_status st = fd__newton_status(max_iter, tol, __func__);
     if (st != FD_OK)
-        return fd__fail_as(st, __func__);
+        return st;
     stepper->newton_iter = max_iter;
     stepper->newton_tol = tol;
     return FD_OK;

@@ -13,11 +13,13 @@
 /* Step counts beyond 2^53 cannot be told apart in double time. */
 #define FD_MAX_STEPS 9007199254740992.0
 
-/* Validity of a Newton setting: FD_OK, FD_ENOTFINITE, or FD_EDOMAIN. */
-fd_status fd__newton_status(unsigned max_iter, double tol);
+/* Validity of a Newton setting: FD_OK, FD_ENOTFINITE, or FD_EDOMAIN, its
+ * message under the public caller `fn`. */
+fd_status fd__newton_status(unsigned max_iter, double tol, const char *fn);
 
-/* Validity of a divergence bound (finite, > 0): FD_OK, FD_ENOTFINITE, FD_EDOMAIN. */
-fd_status fd__bound_status(double bound);
+/* Validity of a divergence bound (finite, > 0): FD_OK, FD_ENOTFINITE,
+ * FD_EDOMAIN, its message under `fn`. */
+fd_status fd__bound_status(double bound, const char *fn);
 
 /* A Newmark stepper that takes its springpots' GL histories from `pool`
  * (pool[j] for the j-th springpot in evaluation order, where its alpha
