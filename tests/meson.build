@@ -1,4 +1,6 @@
 cmocka_dep = dependency('cmocka', version: '>=1.1')
+# dlvsym, for test_versions (in libc since glibc 2.34, in libdl before).
+dl_dep = cc.find_library('dl', required: false)
 
 # TAP output lets meson (and our summary) count every cmocka case.
 cmocka_env = environment({'CMOCKA_MESSAGE_OUTPUT': 'TAP'})
@@ -18,10 +20,11 @@ unit_tests = {
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
   'system': 'unit/test_system.c',
+  'versions': 'unit/test_versions.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
-    dependencies: [fracdamp_dep, cmocka_dep, dependency('threads')],
+    dependencies: [fracdamp_dep, cmocka_dep, dependency('threads'), dl_dep],
   )
   test(name, exe, suite: 'unit', protocol: 'tap', env: cmocka_env, timeout: 120)
 endforeach

@@ -83,8 +83,9 @@ FD_API fd_status fd_driver_method(const fd_driver *driver, fd_method *method);
 /**
  * Choose the integration method.
  * @return FD_OK; FD_ENULL; FD_EBACKEND (Newmark for a Maxwell bank, or RK4 or
- *         ETD-RK4 for a GL operator); FD_EDOMAIN (RK4 where r_max dt > 2.785:
- *         it would be unstable); FD_ESIZE (an unknown method).
+ *         ETD-RK4 for a GL operator); FD_EUNSTABLE (since 1.1: RK4 where
+ *         r_max dt > 2.785, which it would not survive; programs linked
+ *         against 1.0 get FD_EDOMAIN there); FD_ESIZE (an unknown method).
  */
 FD_API fd_status fd_driver_set_method(fd_driver *driver, fd_method method);
 

@@ -81,10 +81,26 @@ FD_API void fd_rk4_free(fd_rk4 **stepper);
 FD_API fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim);
 
 /**
+ * The longest step RK4 is stable for (since 1.1): 2.785 / r_max for the
+ * fastest state r_max of the model's classic Maxwell banks (the end of RK4's
+ * stability region on the negative real axis). A split bank's states take
+ * exact steps and set no limit. INFINITY for a user system (fd_rk4_create:
+ * nothing is known of its right-hand side) or a model without classic banks.
+ * fd_rk4_step refuses longer steps with FD_EUNSTABLE.
+ * @param stepper the stepper
+ * @param[out] h_max the limit on h
+ * @return FD_OK; FD_ENULL.
+ */
+FD_API fd_status fd_rk4_max_step(const fd_rk4 *stepper, double *h_max);
+
+/**
  * Advance z (dim entries) in place from t to t + h by one RK4 step.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0, or
- *         below a split bank's lag; z unchanged); FD_ECANCELLED (the user
- *         rhs, or a system's user element, returned non-zero; z unchanged).
+ *         below a split bank's lag; z unchanged); FD_EUNSTABLE (since 1.1:
+ *         h > fd_rk4_max_step, where the step would amplify the fastest
+ *         bank state; z unchanged; programs linked against 1.0 get the
+ *         step); FD_ECANCELLED (the user rhs, or a system's user element,
+ *         returned non-zero; z unchanged).
  */
 FD_API fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z);
 

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "../core/alloc_internal.h"
+#include "../core/symver.h"
 #include "../forcing/forcing_impl.h"
 #include "../model/duffing_impl.h"
 #include "../model/system_impl.h"
@@ -15,10 +16,9 @@
 #include "fracdamp/newmark.h"
 #include "../core/error.h"
 
-/* Classic RK4 is stable for a decay rate r only while r dt <= 2.785 (the
- * real-axis end of its stability region); with a faster Maxwell state the
- * driver uses ETD-RK4, which integrates the decay exactly. */
-#define RK4_STABILITY_LIMIT 2.785
+/* Classic RK4 is stable for a decay rate r only while r dt <=
+ * FD_RK4_STABILITY_LIMIT; with a faster Maxwell state the driver uses
+ * ETD-RK4, which integrates the decay exactly. */
 
 struct fd_driver {
     fd_alloc_fns alloc;
@@ -124,7 +124,7 @@ static fd_status driver_new(fd_driver **out, const fd_duffing *model, const fd_s
         .backend = backend,
         .fastest = fastest,
         .method = backend == FD_FRAC_GL                     ? FD_METHOD_NEWMARK
-                  : fastest * dt <= RK4_STABILITY_LIMIT ? FD_METHOD_RK4
+                  : fastest * dt <= FD_RK4_STABILITY_LIMIT ? FD_METHOD_RK4
                                                         : FD_METHOD_ETDRK4,
         .dt = dt,
         .bound = 1e10,
@@ -177,35 +177,63 @@ fd_status fd_driver_method(const fd_driver *driver, fd_method *method)
     return FD_OK;
 }
 
-fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
+/* `unstable` is the status of an RK4 step beyond its stability limit:
+ * FD_EDOMAIN in 1.0, FD_EUNSTABLE since 1.1. */
+static fd_status set_method(fd_driver *driver, fd_method method, fd_status unstable,
+                            const char *fn)
 {
     if (!driver)
-        return FD_FAIL_NULLS(driver);
+        return fd__fail(FD_ENULL, fn, "driver is NULL");
     const fd_frac_backend backend = driver->backend;
     const double rdt = driver->fastest * driver->dt;
     switch (method) {
     case FD_METHOD_NEWMARK:
         if (backend != FD_FRAC_GL)
-            return FD_FAIL(FD_EBACKEND, "Newmark needs GL springpots (the model's are "
+            return fd__fail(FD_EBACKEND, fn, "Newmark needs GL springpots (the model's are "
                                         "Maxwell banks: use RK4 or ETD-RK4)");
         break;
     case FD_METHOD_RK4:
     case FD_METHOD_ETDRK4:
         if (backend != FD_FRAC_MAXWELL)
-            return FD_FAIL(FD_EBACKEND, "%s needs Maxwell banks (the model's springpots are "
+            return fd__fail(FD_EBACKEND, fn, "%s needs Maxwell banks (the model's springpots are "
                                         "GL: use Newmark)",
                            method == FD_METHOD_RK4 ? "RK4" : "ETD-RK4");
-        if (method == FD_METHOD_RK4 && rdt > RK4_STABILITY_LIMIT)
-            return FD_FAIL(FD_EDOMAIN, "RK4 is unstable here: r_max dt = %g > %g (use ETD-RK4 "
+        if (method == FD_METHOD_RK4 && rdt > FD_RK4_STABILITY_LIMIT)
+            return fd__fail(unstable, fn, "RK4 is unstable here: r_max dt = %g > %g (use ETD-RK4 "
                                        "or dt <= %g)",
-                           rdt, RK4_STABILITY_LIMIT, RK4_STABILITY_LIMIT / driver->fastest);
+                           rdt, FD_RK4_STABILITY_LIMIT, FD_RK4_STABILITY_LIMIT / driver->fastest);
         break;
     default:
-        return FD_FAIL(FD_ESIZE, "method = %d is not an fd_method", (int)method);
+        return fd__fail(FD_ESIZE, fn, "method = %d is not an fd_method", (int)method);
     }
     driver->method = method;
     return FD_OK;
 }
+
+/* fd_driver_set_method: FD_EUNSTABLE for an unstable RK4 step; programs
+ * linked against 1.0 keep its FD_EDOMAIN (core/symver.h). */
+FD_API fd_status fd__driver_set_method_v1_0(fd_driver *driver, fd_method method);
+FD_API fd_status fd__driver_set_method_v1_1(fd_driver *driver, fd_method method);
+
+fd_status fd__driver_set_method_v1_0(fd_driver *driver, fd_method method)
+{
+    return set_method(driver, method, FD_EDOMAIN, "fd_driver_set_method");
+}
+
+fd_status fd__driver_set_method_v1_1(fd_driver *driver, fd_method method)
+{
+    return set_method(driver, method, FD_EUNSTABLE, "fd_driver_set_method");
+}
+
+#if FD_HAVE_SYMVER
+FD_SYMVER_OLD(fd__driver_set_method_v1_0, fd_driver_set_method, FRACDAMP_1.0);
+FD_SYMVER_DEFAULT(fd__driver_set_method_v1_1, fd_driver_set_method, FRACDAMP_1.1);
+#else
+fd_status fd_driver_set_method(fd_driver *driver, fd_method method)
+{
+    return fd__driver_set_method_v1_1(driver, method);
+}
+#endif
 
 fd_status fd_driver_set_output(fd_driver *driver, size_t every, fd_output_fn fn, void *user)
 {

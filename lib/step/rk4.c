@@ -8,8 +8,10 @@
 
 #include "../model/duffing_impl.h"
 #include "fracdamp/rk4.h"
+#include "step_internal.h"
 #include "system_kernel.h"
 #include "../core/error.h"
+#include "../core/symver.h"
 
 struct fd_rk4 {
     fd_alloc_fns alloc;
@@ -20,6 +22,10 @@ struct fd_rk4 {
     double *k1, *k2, *k3, *k4, *stage;
     /* A model (a Duffing oscillator or an fd_system): compiled for RK4. */
     fd_syskernel *sys;
+    /* The longest stable step: FD_RK4_STABILITY_LIMIT over the fastest
+     * state of the model's classic banks; INFINITY where nothing is known
+     * (a user system) or nothing limits it (no classic bank). */
+    double max_step;
 };
 
 /* Allocate the stepper with its five work arrays. */
@@ -63,6 +69,7 @@ fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
         return st;
     s->rhs = rhs;
     s->user = user;
+    s->max_step = INFINITY;
     *out = s;
     return FD_OK;
 }
@@ -82,6 +89,13 @@ static fd_status rk4_for_system(fd_rk4 **out, const fd_system *system, fd_forcin
         return fd__fail_as(st, fn);
     }
     s->dim = s->sys->dim;
+    /* A split bank's states take exact exponential steps: no limit. */
+    double fastest = 0.0;
+    for (size_t b = 0; b < s->sys->banks; ++b)
+        if (!s->sys->bank[b].split)
+            for (size_t j = 0; j < s->sys->bank[b].n; ++j)
+                fastest = fmax(fastest, s->sys->bank[b].rate[j]);
+    s->max_step = fastest > 0.0 ? FD_RK4_STABILITY_LIMIT / fastest : INFINITY;
     *out = s;
     return FD_OK;
 }
@@ -138,6 +152,14 @@ fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim)
     return FD_OK;
 }
 
+fd_status fd_rk4_max_step(const fd_rk4 *stepper, double *h_max)
+{
+    if (!stepper || !h_max)
+        return FD_FAIL_NULLS(stepper, h_max);
+    *h_max = stepper->max_step;
+    return FD_OK;
+}
+
 static void rk4_combine(size_t dim, double h, const double *k1, const double *k2,
                         const double *k3, const double *k4, double *z)
 {
@@ -153,19 +175,25 @@ static fd_status rhs_stopped(int r, double t)
                     r, t);
 }
 
-fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z)
+/* One step; `check_stability`: refuse h > max_step (FD_EUNSTABLE). */
+static fd_status rk4_step(fd_rk4 *stepper, double t, double h, double *z, int check_stability)
 {
+    static const char fn[] = "fd_rk4_step";
     if (!stepper || !z)
-        return FD_FAIL_NULLS(stepper, z);
+        return fd__fail(FD_ENULL, fn, "%s is NULL", !stepper ? "stepper" : "z");
     if (!isfinite(t))
-        return FD_FAIL(FD_ENOTFINITE, "t is NaN or infinite (%g)", t);
+        return fd__fail(FD_ENOTFINITE, fn, "t is NaN or infinite (%g)", t);
     if (!isfinite(h))
-        return FD_FAIL(FD_ENOTFINITE, "h is NaN or infinite (%g)", h);
+        return fd__fail(FD_ENOTFINITE, fn, "h is NaN or infinite (%g)", h);
     if (!(h > 0.0))
-        return FD_FAIL(FD_EDOMAIN, "h = %g must be > 0", h);
+        return fd__fail(FD_EDOMAIN, fn, "h = %g must be > 0", h);
     fd_rk4 *s = stepper;
+    if (check_stability && h > s->max_step)
+        return fd__fail(FD_EUNSTABLE, fn, "h = %g is beyond RK4's stability limit %g for the "
+                        "fastest bank state (r_max h <= %g): take smaller steps or use fd_etd4",
+                        h, s->max_step, FD_RK4_STABILITY_LIMIT);
     if (s->sys)
-        return fd__fail_as(fd__syskernel_step(s->sys, t, h, z), __func__);
+        return fd__fail_as(fd__syskernel_step(s->sys, t, h, z), fn);
     const size_t dim = s->dim;
     const double half = 0.5 * h;
     int r;
@@ -187,3 +215,28 @@ fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z)
     rk4_combine(dim, h, s->k1, s->k2, s->k3, s->k4, z);
     return FD_OK;
 }
+
+/* fd_rk4_step: FD_EUNSTABLE beyond the stability limit; programs linked
+ * against 1.0 keep its unchecked steps (core/symver.h). */
+FD_API fd_status fd__rk4_step_v1_0(fd_rk4 *stepper, double t, double h, double *z);
+FD_API fd_status fd__rk4_step_v1_1(fd_rk4 *stepper, double t, double h, double *z);
+
+fd_status fd__rk4_step_v1_0(fd_rk4 *stepper, double t, double h, double *z)
+{
+    return rk4_step(stepper, t, h, z, 0);
+}
+
+fd_status fd__rk4_step_v1_1(fd_rk4 *stepper, double t, double h, double *z)
+{
+    return rk4_step(stepper, t, h, z, 1);
+}
+
+#if FD_HAVE_SYMVER
+FD_SYMVER_OLD(fd__rk4_step_v1_0, fd_rk4_step, FRACDAMP_1.0);
+FD_SYMVER_DEFAULT(fd__rk4_step_v1_1, fd_rk4_step, FRACDAMP_1.1);
+#else
+fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z)
+{
+    return rk4_step(stepper, t, h, z, 1);
+}
+#endif

@@ -10,6 +10,10 @@
 #include "fracdamp/status.h"
 #include "fracdamp/system.h"
 
+/* Classic RK4 is stable for a decay rate r while r h <= 2.785, the end of
+ * its stability region on the negative real axis (2.7853). */
+#define FD_RK4_STABILITY_LIMIT 2.785
+
 /* Step counts beyond 2^53 cannot be told apart in double time. */
 #define FD_MAX_STEPS 9007199254740992.0
 

@@ -166,7 +166,7 @@ static void driver_rejects_bad_input(void **state)
     fd_driver_free(NULL);
     /* dt = 0.01: r_max dt = 4, past RK4's 2.785; the driver took ETD-RK4. */
     assert_ok(fd_driver_create(&d, m, 0.01, NULL));
-    assert_status(fd_driver_set_method(d, FD_METHOD_RK4), FD_EDOMAIN);
+    assert_status(fd_driver_set_method(d, FD_METHOD_RK4), FD_EUNSTABLE);
     assert_string_equal(fd_last_error_message(),
                         "fd_driver_set_method: RK4 is unstable here: r_max dt = 4 > 2.785 "
                         "(use ETD-RK4 or dt <= 0.0069625)");

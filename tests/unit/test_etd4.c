@@ -161,7 +161,7 @@ static void driver_selects_and_accepts_methods(void **state)
     assert_ok(fd_driver_create(&d, mp, 0.01, NULL));
     assert_ok(fd_driver_method(d, &method));
     assert_int_equal(method, FD_METHOD_ETDRK4);
-    assert_status(fd_driver_set_method(d, FD_METHOD_RK4), FD_EDOMAIN);
+    assert_status(fd_driver_set_method(d, FD_METHOD_RK4), FD_EUNSTABLE);
     assert_ok(fd_driver_run(d, NULL, 1.0));
     fd_driver_free(&d);
     assert_ok(fd_driver_create(&d, mg, 0.01, NULL));
