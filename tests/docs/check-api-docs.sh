@@ -10,9 +10,12 @@ doxygen=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT INT TERM
 
-run_doxygen() { # SRCDIR LOG: XML only (the quickest output that still checks everything)
+# HTML, not XML alone: doxygen 1.9.4 with only GENERATE_XML reports "parameters
+# (return type) of member ... are not documented" for fully documented
+# functions; the HTML run, which `ninja docs` makes, checks correctly.
+run_doxygen() { # SRCDIR LOG
     sed -e "s|@SRCDIR@|$1|g" -e "s|@OUTDIR@|$tmp/out|g" -e "s|@VERSION@|test|g" \
-        -e "s|@HTML@|NO|g" -e "s|@XML@|YES|g" "$src/docs/Doxyfile.in" > "$tmp/Doxyfile"
+        -e "s|@HTML@|YES|g" -e "s|@XML@|NO|g" "$src/docs/Doxyfile.in" > "$tmp/Doxyfile"
     "$doxygen" "$tmp/Doxyfile" > "$2" 2>&1
 }
 
