@@ -21,27 +21,61 @@
 
 FD_BEGIN_DECLS
 
-/** Like malloc(size); `user` is the pointer given to fd_allocator_create. */
+/**
+ * @brief Allocation function of a hook, like malloc(size).
+ * @param size bytes wanted; the library never asks for 0.
+ * @param user the pointer given to fd_allocator_create().
+ * @return memory suitably aligned for any object type, or NULL on failure.
+ */
 typedef void *(*fd_malloc_fn)(size_t size, void *user);
-/** Like realloc(ptr, size); on failure returns NULL and leaves ptr valid. */
+/**
+ * @brief Reallocation function of a hook, like realloc(ptr, size).
+ * @param ptr a block from this hook's fd_malloc_fn or fd_realloc_fn, or NULL.
+ * @param size new size in bytes; the library never asks for 0.
+ * @param user the pointer given to fd_allocator_create().
+ * @return the moved or resized block, or NULL on failure, leaving `ptr`
+ *         valid and unchanged.
+ */
 typedef void *(*fd_realloc_fn)(void *ptr, size_t size, void *user);
-/** Like free(ptr); must accept NULL. */
+/**
+ * @brief Release function of a hook, like free(ptr).
+ * @param ptr a block from this hook's fd_malloc_fn or fd_realloc_fn. It
+ *        should accept NULL, like free(); the library itself never passes
+ *        NULL.
+ * @param user the pointer given to fd_allocator_create().
+ */
 typedef void (*fd_free_fn)(void *ptr, void *user);
 
 /** Opaque allocator hook. */
 typedef struct fd_allocator fd_allocator;
 
 /**
- * Create an allocator hook. The hook object itself is allocated with
- * `malloc_fn` and released with `free_fn`.
- * @return FD_OK; FD_ENULL if `out` or any function is NULL (`user` may be
- *         NULL); FD_ENOMEM if `malloc_fn` fails. `*out` is set only on FD_OK.
+ * @brief Create an allocator hook.
+ *
+ * The hook object itself is allocated with `malloc_fn` and released with
+ * `free_fn`.
+ * @param[out] out receives the new hook, owned by the caller (release it
+ *        with fd_allocator_free()); not NULL. Set only on FD_OK.
+ * @param malloc_fn allocation function; not NULL. It must stay callable
+ *        while any handle made with the hook lives.
+ * @param realloc_fn reallocation function; not NULL; the same lifetime.
+ * @param free_fn release function; not NULL; the same lifetime.
+ * @param user passed unchanged to the three functions; may be NULL.
+ *        Borrowed: what it points to must outlive the handles.
+ * @return FD_OK; FD_ENULL if `out` or any function is NULL; FD_ENOMEM if
+ *         `malloc_fn` fails.
  */
 FD_API fd_status fd_allocator_create(fd_allocator **out, fd_malloc_fn malloc_fn,
                                      fd_realloc_fn realloc_fn, fd_free_fn free_fn,
                                      void *user);
 
-/** Free an allocator hook and set `*alloc` to NULL. NULL and `*alloc == NULL` are no-ops. */
+/**
+ * @brief Free an allocator hook and set `*alloc` to NULL.
+ *
+ * Handles made with the hook keep working: each holds its own copy.
+ * @param[in,out] alloc the hook to free; NULL and `*alloc == NULL` are
+ *        no-ops.
+ */
 FD_API void fd_allocator_free(fd_allocator **alloc);
 
 FD_END_DECLS

@@ -11,16 +11,22 @@
 #define FRACDAMP_EXPORT_H
 
 #if defined(FD_BUILDING_LIBRARY) && defined(__GNUC__)
+/** Marks an exported declaration (default visibility while building the library). */
 #define FD_API __attribute__((visibility("default")))
 #else
+/** Marks an exported declaration (empty for users of the library). */
 #define FD_API
 #endif
 
 #ifdef __cplusplus
+/** Opens a block of declarations with C linkage (`extern "C" {` in C++). */
 #define FD_BEGIN_DECLS extern "C" {
+/** Closes a block opened by FD_BEGIN_DECLS. */
 #define FD_END_DECLS }
 #else
+/** Opens a block of declarations with C linkage (empty in C). */
 #define FD_BEGIN_DECLS
+/** Closes a block opened by FD_BEGIN_DECLS (empty in C). */
 #define FD_END_DECLS
 #endif
 

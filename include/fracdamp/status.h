@@ -5,6 +5,11 @@
  *
  * ABI rule: values only grow. A retired value keeps its number as a
  * placeholder and its message says so; numbers are never reused.
+ *
+ * Each function's `@return` lists the statuses it can return and when.
+ * After any error, fd_last_error_message() says in words which function
+ * failed, which argument and which rule it broke; the function
+ * descriptions do not repeat this.
  */
 #ifndef FRACDAMP_STATUS_H
 #define FRACDAMP_STATUS_H
@@ -35,22 +40,30 @@ typedef enum fd_status {
 } fd_status;
 
 /**
- * Human-readable description of a status code.
+ * @brief Human-readable description of a status code.
+ *
+ * The text is fixed per code; for the details of a failed call see
+ * fd_last_error_message().
+ * @param status any value, including one that is not an fd_status
+ *        enumerator.
  * @return a static, NUL-terminated English string; never NULL. Unknown codes
  *         give "unknown status".
  */
 FD_API const char *fd_status_string(fd_status status);
 
 /**
- * What went wrong in the most recent libfracdamp call that failed on the
- * calling thread (since 1.1): the function, the argument and the rule, e.g.
- * "fd_frac_create_maxwell_compact: alpha = 0.99 outside [0.02, 0.98]".
+ * @brief What went wrong in the most recent failed libfracdamp call on the
+ *        calling thread (since 1.1).
  *
+ * The message names the function, the argument and the rule, e.g.
+ * "fd_frac_create_maxwell_compact: alpha = 0.99 outside [0.02, 0.98]".
  * Every function that returns an error status sets it; successful calls
  * leave it as it was, like errno. It is thread-local, so threads never see
  * each other's messages; this is the library's only per-thread state.
- * @return a NUL-terminated string owned by the library, valid on this thread
- *         until its next failing call; "" before any call has failed.
+ * A message longer than 255 bytes is cut, never overflowed.
+ * @return a NUL-terminated string owned by the library (not to be freed or
+ *         modified), valid on this thread until its next failing call; ""
+ *         before any call on this thread has failed. Never NULL.
  */
 FD_API const char *fd_last_error_message(void);
 
