@@ -29,10 +29,12 @@
  *
  * The system is parameters only, like fd_duffing (which is its one-DOF
  * case: mass 1, a springpot c and a spring omega0^2, eps to the ground,
- * load scale s): the integrators copy what they need. Springpots on Maxwell
+ * load scale s): the steppers copy what they need; fd_driver, the
+ * ensembles and fd_moments borrow the system. Springpots on Maxwell
  * banks make the system an ODE system for fd_rk4 and fd_etd4; springpots on
  * Grunwald-Letnikov operators need fd_newmark. One system mixes no
- * backends.
+ * backends: fd_system_add_springpot() accepts either, and
+ * fd_system_backend() and the integrators refuse a mix (FD_EBACKEND).
  *
  * A displacement input r(t) through a spring (a tyre on a road profile, a
  * support) is a force k_t r(t) on its DOF: add the spring k_t to the ground
@@ -54,138 +56,243 @@ FD_BEGIN_DECLS
 /** Opaque structural model. */
 typedef struct fd_system fd_system;
 
-/** The ground, as the second end of an element or observed quantity. */
+/** The ground (x = 0), as the second end `b` of an element or observed quantity. */
 #define FD_GROUND ((size_t)-1)
 
-/** Most degrees of freedom a system may have. */
+/** Most degrees of freedom a system may have (fd_system_create()). */
 #define FD_SYSTEM_MAX_DOFS 100000
 
 /**
- * A user element's force f(d, d', t) on the deformation d = x_a - x_b, and
- * its slopes df/dd and df/dd' (for Newton in implicit integrators; the
- * explicit ones ignore them; either pointer may be NULL when not wanted).
- * Return 0; non-zero stops the integration (FD_ECANCELLED).
+ * @brief A user element's force and its slopes (fd_system_add_element()).
+ *
+ * The slopes serve Newmark's tangent and Newton iterations and the
+ * statistical linearisation of fd_moments (both pass them zeroed); the
+ * explicit steppers (and fd_driver's RK4 and ETD-RK4) pass NULL for them.
+ * @param d the deformation x_a - x_b.
+ * @param ddot its rate x_a' - x_b'.
+ * @param t the time.
+ * @param[out] force receives f(d, d', t); never NULL.
+ * @param[out] dforce_dd receives df/dd, or is NULL when not wanted.
+ * @param[out] dforce_dddot receives df/dd', or is NULL when not wanted.
+ * @param user the pointer given to fd_system_add_element().
+ * @return 0 to go on; non-zero stops the integration or computation
+ *         (FD_ECANCELLED).
  */
 typedef int (*fd_element_fn)(double d, double ddot, double t, double *force, double *dforce_dd,
                              double *dforce_dddot, void *user);
 
 /**
- * A system of `dofs` degrees of freedom: masses 1, initial state 0, no
- * elements, no load.
- * @return FD_OK; FD_ENULL; FD_ESIZE (dofs == 0 or > FD_SYSTEM_MAX_DOFS);
- *         FD_ENOMEM.
+ * @brief A system of `dofs` degrees of freedom.
+ *
+ * Masses 1, initial state 0, no elements, no load, nothing observed.
+ * @param[out] out receives the new system, owned by the caller (free it
+ *        with fd_system_free()); not NULL. Set only on FD_OK.
+ * @param dofs number of degrees of freedom, 1 .. FD_SYSTEM_MAX_DOFS.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return FD_OK; FD_ENULL (out); FD_ESIZE (dofs == 0 or
+ *         > FD_SYSTEM_MAX_DOFS); FD_ENOMEM.
  */
 FD_API fd_status fd_system_create(fd_system **out, size_t dofs, const fd_allocator *alloc);
 
-/** Free the system and set `*system` to NULL. NULL and `*system == NULL` are no-ops. */
+/**
+ * @brief Free the system (and its springpots' operators) and set `*system`
+ *        to NULL.
+ * @param[in,out] system the system to free; NULL and `*system == NULL` are
+ *        no-ops.
+ */
 FD_API void fd_system_free(fd_system **system);
 
 /**
- * Mass of DOF `dof`, > 0.
- * @return FD_OK; FD_ENULL; FD_ESIZE (no such DOF); FD_ENOTFINITE; FD_EDOMAIN.
+ * @brief Set the mass of one DOF (default 1).
+ * @param[in,out] system the system; not NULL.
+ * @param dof the DOF, 0 .. dofs - 1.
+ * @param mass the mass, > 0.
+ * @return FD_OK; FD_ENULL (system); FD_ESIZE (no such DOF); FD_ENOTFINITE
+ *         (mass); FD_EDOMAIN (mass <= 0).
  */
 FD_API fd_status fd_system_set_mass(fd_system *system, size_t dof, double mass);
 
 /**
- * Initial displacement and velocity of DOF `dof` (default 0, 0).
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ENOTFINITE.
+ * @brief Set the initial displacement and velocity of one DOF (default 0, 0).
+ * @param[in,out] system the system; not NULL.
+ * @param dof the DOF, 0 .. dofs - 1.
+ * @param x0 initial displacement.
+ * @param v0 initial velocity.
+ * @return FD_OK; FD_ENULL (system); FD_ESIZE (no such DOF); FD_ENOTFINITE
+ *         (x0 or v0).
  */
 FD_API fd_status fd_system_set_initial(fd_system *system, size_t dof, double x0, double v0);
 
 /**
- * Spring k d + e3 d^3 between DOF a and DOF b (or FD_GROUND), k >= 0.
- * @return FD_OK; FD_ENULL; FD_ESIZE (no such DOF, a == b, or too many
- *         elements); FD_ENOTFINITE; FD_EDOMAIN (k < 0); FD_ENOMEM.
+ * @brief Add a spring k d + e3 d^3 between DOF a and DOF b (or the ground).
+ * @param[in,out] system the system; not NULL.
+ * @param a first end, a DOF 0 .. dofs - 1.
+ * @param b second end, another DOF or FD_GROUND.
+ * @param k linear stiffness, >= 0.
+ * @param e3 cubic coefficient, any finite value (< 0: softening).
+ * @return FD_OK; FD_ENULL (system); FD_ESIZE (no such DOF, or a == b);
+ *         FD_ENOTFINITE (k or e3); FD_EDOMAIN (k < 0); FD_ENOMEM (the
+ *         element list cannot grow).
  */
 FD_API fd_status fd_system_add_spring(fd_system *system, size_t a, size_t b, double k, double e3);
 
 /**
- * Dashpot c d', c >= 0.
- * @return as fd_system_add_spring (FD_EDOMAIN for c < 0).
+ * @brief Add a dashpot c d' between DOF a and DOF b (or the ground).
+ * @param[in,out] system the system; not NULL.
+ * @param a first end, a DOF.
+ * @param b second end, another DOF or FD_GROUND.
+ * @param c viscous coefficient, >= 0.
+ * @return as fd_system_add_spring() (FD_ENOTFINITE for c, FD_EDOMAIN for
+ *         c < 0).
  */
 FD_API fd_status fd_system_add_dashpot(fd_system *system, size_t a, size_t b, double c);
 
 /**
- * Springpot c D^a d, c >= 0, with the operator `op` (copied: its order a and
- * its backend, a Maxwell bank or GL).
- * @return as fd_system_add_spring (FD_EDOMAIN for c < 0).
+ * @brief Add a springpot c D^a d between DOF a and DOF b (or the ground).
+ * @param[in,out] system the system; not NULL.
+ * @param a first end, a DOF.
+ * @param b second end, another DOF or FD_GROUND.
+ * @param c fractional damping coefficient, >= 0.
+ * @param[in] op the operator D^a (a Maxwell bank or GL, with its order);
+ *        not NULL; copied (fd_frac_clone()).
+ * @return as fd_system_add_spring(), and FD_ENULL for op, FD_ENOTFINITE
+ *         for c, FD_EDOMAIN for c < 0, FD_ENOMEM also for the copy.
  */
 FD_API fd_status fd_system_add_springpot(fd_system *system, size_t a, size_t b, double c,
                                          const fd_frac *op);
 
 /**
- * User element (see fd_element_fn); `user` must stay valid while any
- * integrator made from the system lives.
- * @return FD_OK; FD_ENULL (system or fn); FD_ESIZE; FD_ENOMEM.
+ * @brief Add a user element between DOF a and DOF b (or the ground).
+ * @param[in,out] system the system; not NULL.
+ * @param a first end, a DOF.
+ * @param b second end, another DOF or FD_GROUND.
+ * @param fn the element's force (fd_element_fn); not NULL; must stay valid
+ *        while the system or any integrator made from it lives.
+ * @param user passed to `fn`; may be NULL; borrowed for the same lifetime.
+ * @return FD_OK; FD_ENULL (system or fn); FD_ESIZE (no such DOF, or
+ *         a == b); FD_ENOMEM.
  */
 FD_API fd_status fd_system_add_element(fd_system *system, size_t a, size_t b, fd_element_fn fn,
                                        void *user);
 
 /**
- * p_dof += p: the load on DOF `dof` is p_dof w(t).
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ENOTFINITE.
+ * @brief Add to the load vector: p_dof += p.
+ *
+ * The load on DOF `dof` is p_dof w(t).
+ * @param[in,out] system the system; not NULL.
+ * @param dof the DOF, 0 .. dofs - 1.
+ * @param p the amount added, finite.
+ * @return FD_OK; FD_ENULL (system); FD_ESIZE (no such DOF); FD_ENOTFINITE
+ *         (p, or the sum overflows).
  */
 FD_API fd_status fd_system_add_load(fd_system *system, size_t dof, double p);
 
 /**
- * Rigid-base excitation: p_i += -m_i for every DOF, with the masses set at
- * this call (set them first), so that w(t) is the ground acceleration and x
- * is relative to the base.
- * @return FD_OK; FD_ENULL.
+ * @brief Rigid-base excitation: p_i += -m_i for every DOF.
+ *
+ * The masses are those set at this call (set them first), so that w(t) is
+ * the ground acceleration and x is relative to the base.
+ * @param[in,out] system the system; not NULL.
+ * @return FD_OK; FD_ENULL (system); FD_ENOTFINITE (a load would overflow;
+ *         nothing is changed).
  */
 FD_API fd_status fd_system_add_base(fd_system *system);
 
 /**
- * Observe x_a - x_b (b may be FD_GROUND); observed quantities are numbered
- * 0, 1, ... in the order added.
- * @return FD_OK; FD_ENULL; FD_ESIZE (no such DOF, a == b); FD_ENOMEM.
+ * @brief Observe the relative displacement x_a - x_b.
+ *
+ * Observed quantities are numbered 0, 1, ... in the order added.
+ * @param[in,out] system the system; not NULL.
+ * @param a first DOF.
+ * @param b second DOF, or FD_GROUND (then x_a itself).
+ * @return FD_OK; FD_ENULL (system); FD_ESIZE (no such DOF, a == b);
+ *         FD_ENOMEM.
  */
 FD_API fd_status fd_system_add_observed(fd_system *system, size_t a, size_t b);
 
-/** @return FD_OK and the number of DOFs; FD_ENULL. */
+/**
+ * @brief The number of degrees of freedom.
+ * @param[in] system the system; not NULL.
+ * @param[out] dofs receives the count; not NULL.
+ * @return FD_OK and the number of DOFs; FD_ENULL (system or dofs).
+ */
 FD_API fd_status fd_system_dofs(const fd_system *system, size_t *dofs);
 
-/** @return FD_OK and the number of observed quantities; FD_ENULL. */
+/**
+ * @brief The number of observed quantities.
+ * @param[in] system the system; not NULL.
+ * @param[out] count receives the count; not NULL.
+ * @return FD_OK and the number of observed quantities; FD_ENULL (system or
+ *         count).
+ */
 FD_API fd_status fd_system_observed(const fd_system *system, size_t *count);
 
-/** @return FD_OK and the number of elements; FD_ENULL. */
+/**
+ * @brief The number of elements of all kinds.
+ * @param[in] system the system; not NULL.
+ * @param[out] count receives the count; not NULL.
+ * @return FD_OK and the number of elements; FD_ENULL (system or count).
+ */
 FD_API fd_status fd_system_elements(const fd_system *system, size_t *count);
 
 /**
- * Size of the first-order state z = [x_1..x_n, v_1..v_n, the springpots'
- * Maxwell states in element order]: 2 n + the banks' states (GL springpots
- * add none); a springpot on a split bank has its n states followed by 4 for
- * the previous step (fd_duffing_state_size()).
- * @return FD_OK; FD_ENULL.
+ * @brief Size of the first-order state of the explicit steppers.
+ *
+ * z = [x_1..x_n, v_1..v_n, the springpots' Maxwell states in element
+ * order]: 2 n + the banks' states (GL springpots add none); a springpot on
+ * a split bank has its n states followed by 4 for the previous step
+ * (fd_duffing_state_size()).
+ * @param[in] system the system; not NULL.
+ * @param[out] dim receives the state size; not NULL.
+ * @return FD_OK; FD_ENULL (system or dim).
  */
 FD_API fd_status fd_system_state_size(const fd_system *system, size_t *dim);
 
 /**
- * Fill z[0..dim-1] with the initial state (Maxwell states 0).
- * @return FD_OK; FD_ENULL; FD_ESIZE (dim is not fd_system_state_size()).
+ * @brief Fill a state vector with the initial state (Maxwell states 0).
+ * @param[in] system the system; not NULL.
+ * @param dim length of `z`; must equal fd_system_state_size().
+ * @param[out] z receives the dim entries; not NULL.
+ * @return FD_OK; FD_ENULL (system or z); FD_ESIZE (dim is not
+ *         fd_system_state_size()).
  */
 FD_API fd_status fd_system_initial_state(const fd_system *system, size_t dim, double *z);
 
 /**
- * The operators of the springpots: FD_FRAC_MAXWELL if all are Maxwell banks
- * (fd_rk4, fd_etd4 integrate the system), FD_FRAC_GL if all are GL
- * (fd_newmark). A system without springpots reports FD_FRAC_MAXWELL; the
- * Newmark stepper takes it too.
- * @return FD_OK; FD_ENULL; FD_EBACKEND (springpots of both kinds).
+ * @brief The backend of the springpots' operators.
+ *
+ * FD_FRAC_MAXWELL if all are Maxwell banks (fd_rk4, fd_etd4 integrate the
+ * system), FD_FRAC_GL if all are GL (fd_newmark). A system without
+ * springpots reports FD_FRAC_MAXWELL; the Newmark stepper takes it too.
+ * @param[in] system the system; not NULL.
+ * @param[out] backend receives the backend; not NULL; not written on
+ *        FD_EBACKEND.
+ * @return FD_OK; FD_ENULL (system or backend); FD_EBACKEND (springpots of
+ *         both kinds).
  */
 FD_API fd_status fd_system_backend(const fd_system *system, fd_frac_backend *backend);
 
 /**
- * Steady-state complex amplitudes X_i (re[i] + i im[i], one per DOF) of the
- * linearised system under the load p e^(i omega t): X = Z(omega)^-1 p with
+ * @brief Steady-state frequency response of the linearised system.
+ *
+ * The complex amplitudes X_i (re[i] + i im[i], one per DOF) under the load
+ * p e^(i omega t): X = Z(omega)^-1 p with
  * Z = -omega^2 M + i omega C + K + sum_springpots c (i omega)^a B, where K
  * and C collect the springs' k (not e3) and the dashpots' c. With
  * `exact` != 0 the springpots use the true (i omega)^a; with 0, each its
  * own operator's response (a Maxwell bank's, fd_frac_maxwell_response;
  * GL has none: the true one). User elements are not linear: refused.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (omega < 0, or Z
- *         singular); FD_EBACKEND (a user element); FD_ESIZE (dofs is not
- *         the DOF count); FD_ENOMEM.
+ * @param[in] system the system; not NULL.
+ * @param omega angular frequency, >= 0, in rad per time unit.
+ * @param exact non-zero: the true (i omega)^a; 0: each springpot's own
+ *        operator's response.
+ * @param dofs length of `re` and `im`; must equal the DOF count.
+ * @param[out] re receives Re X_i; not NULL; not written on an error.
+ * @param[out] im receives Im X_i; not NULL; not written on an error.
+ * @return FD_OK; FD_ENULL (system, re or im); FD_ENOTFINITE (omega);
+ *         FD_EDOMAIN (omega < 0, Z singular, or X not finite); FD_ESIZE
+ *         (dofs is not the DOF count); FD_EBACKEND (a user element);
+ *         FD_ENOMEM.
  */
 FD_API fd_status fd_system_response(const fd_system *system, double omega, int exact,
                                     size_t dofs, double *re, double *im);
