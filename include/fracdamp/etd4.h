@@ -2,7 +2,8 @@
 /**
  * @file etd4.h
  * @brief Fourth-order exponential time differencing (ETD-RK4, Cox & Matthews
- *        2002) for a Duffing model on a Maxwell bank of any stiffness.
+ *        2002) for a Duffing model or a structure on Maxwell banks of any
+ *        stiffness.
  *
  * The Maxwell states obey u_j' = x' - r_j u_j: linear and, for fast states,
  * stiff. ETD-RK4 integrates the linear part -r_j u_j exactly (through the
@@ -40,9 +41,16 @@ FD_BEGIN_DECLS
 typedef struct fd_etd4 fd_etd4;
 
 /**
- * Stepper for a Duffing model whose operator is a Maxwell bank; the model's
- * parameters and bank are copied, `forcing` is borrowed (NULL: no load). The
- * state is z = [x, x', u_1 .. u_n] as for fd_rk4 (fd_duffing_initial_state).
+ * @brief Stepper for a Duffing model whose operator is a Maxwell bank.
+ *
+ * The state is z = [x, x', u_1 .. u_n] as for fd_rk4
+ * (fd_duffing_initial_state).
+ * @param[out] out receives the new stepper, owned by the caller (free it
+ *        with fd_etd4_free()); not NULL. Set only on FD_OK.
+ * @param[in] model the model; not NULL; its parameters and bank are copied.
+ * @param forcing the load, borrowed: it must outlive the stepper; NULL for
+ *        no load.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
  * @return FD_OK; FD_ENULL (out or model); FD_EBACKEND (GL operator);
  *         FD_ENOMEM.
  */
@@ -50,23 +58,43 @@ FD_API fd_status fd_etd4_create(fd_etd4 **out, const fd_duffing *model, fd_forci
                                 const fd_allocator *alloc);
 
 /**
- * Stepper for a structure (since 1.1) whose springpots are all on Maxwell
- * banks: state z = [x, v, bank states] as for fd_rk4_create_system. The
- * system is copied; `forcing` is borrowed (NULL: no load).
+ * @brief Stepper for a structure (since 1.1) whose springpots are all on
+ *        Maxwell banks (or that has none).
+ *
+ * State z = [x, v, bank states] as for fd_rk4_create_system.
+ * @param[out] out receives the new stepper, owned by the caller; not NULL.
+ *        Set only on FD_OK.
+ * @param[in] system the structure; not NULL; copied (a user element's `fn`
+ *        and `user` are kept by pointer).
+ * @param forcing the load w(t), borrowed: it must outlive the stepper; NULL
+ *        for no load.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
  * @return FD_OK; FD_ENULL (out or system); FD_EBACKEND (a GL springpot);
- *         FD_ESIZE; FD_ENOMEM.
+ *         FD_ESIZE (too many states); FD_ENOMEM.
  */
 FD_API fd_status fd_etd4_create_system(fd_etd4 **out, const fd_system *system,
                                        fd_forcing *forcing, const fd_allocator *alloc);
 
-/** Free the stepper and set `*stepper` to NULL. NULL and `*stepper == NULL` are no-ops. */
+/**
+ * @brief Free the stepper and set `*stepper` to NULL.
+ * @param[in,out] stepper the stepper to free; NULL and `*stepper == NULL`
+ *        are no-ops.
+ */
 FD_API void fd_etd4_free(fd_etd4 **stepper);
 
 /**
- * Advance z in place from t to t + h. A split bank
- * (fd_frac_create_maxwell_split) is stepped exactly as fd_rk4 steps it.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0, or
- *         below a split bank's lag; z unchanged); FD_ECANCELLED (a system's user element returned non-zero; z
+ * @brief Advance z in place from t to t + h by one ETD-RK4 step.
+ *
+ * A split bank (fd_frac_create_maxwell_split) is stepped exactly as fd_rk4
+ * steps it. The state is not checked (fd_driver checks it).
+ * @param[in,out] stepper the stepper; not NULL.
+ * @param t the time at the start of the step.
+ * @param h the step, > 0; a new h recomputes the cached coefficients.
+ * @param[in,out] z the state (fd_duffing_state_size() or
+ *        fd_system_state_size() entries); not NULL.
+ * @return FD_OK; FD_ENULL (stepper or z); FD_ENOTFINITE (t or h);
+ *         FD_EDOMAIN (h <= 0, or below a split bank's lag; z unchanged);
+ *         FD_ECANCELLED (a system's user element returned non-zero; z
  *         unchanged).
  */
 FD_API fd_status fd_etd4_step(fd_etd4 *stepper, double t, double h, double *z);

@@ -4,7 +4,8 @@
  * @brief Classic fixed-step fourth-order Runge-Kutta stepper.
  *
  * For any first-order system z' = F(t, z) given as a callback (like GSL's
- * rk4), and for the Duffing model with a Maxwell-bank operator, whose state
+ * rk4), for a structure on Maxwell banks (fd_rk4_create_system), and for
+ * the Duffing model with a Maxwell-bank operator, whose state
  * z = [x, x', u_1 .. u_n] obeys the seed paper's eqs. (25)-(28):
  *
  *     x'   = x'
@@ -32,9 +33,13 @@
 FD_BEGIN_DECLS
 
 /**
- * Right-hand side of z' = F(t, z): write F into dzdt[0..dim-1] (z and dzdt
- * never alias). Return 0 to go on; any other value stops the step, which
- * then returns FD_ECANCELLED and leaves z unchanged.
+ * @brief Right-hand side of a user system z' = F(t, z) (fd_rk4_create()).
+ * @param t the stage time.
+ * @param[in] z the stage state, dim entries; valid during the call.
+ * @param[out] dzdt receives F(t, z), dim entries; never aliases z.
+ * @param user the pointer given to fd_rk4_create().
+ * @return 0 to go on; any other value stops the step, which then returns
+ *         FD_ECANCELLED and leaves z unchanged.
  */
 typedef int (*fd_ode_fn)(double t, const double *z, double *dzdt, void *user);
 
@@ -42,18 +47,33 @@ typedef int (*fd_ode_fn)(double t, const double *z, double *dzdt, void *user);
 typedef struct fd_rk4 fd_rk4;
 
 /**
- * Stepper for a user system of `dim` equations. `rhs` and `user` must stay
- * valid while the stepper lives.
- * @return FD_OK; FD_ENULL; FD_ESIZE (dim == 0 or too large); FD_ENOMEM.
+ * @brief Stepper for a user system of `dim` equations.
+ * @param[out] out receives the new stepper, owned by the caller (free it
+ *        with fd_rk4_free()); not NULL. Set only on FD_OK.
+ * @param dim number of equations, >= 1.
+ * @param rhs the right-hand side; not NULL; must stay valid while the
+ *        stepper lives.
+ * @param user passed to `rhs`; may be NULL; borrowed for the same lifetime.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return FD_OK; FD_ENULL (out or rhs); FD_ESIZE (dim == 0 or too large
+ *         for the work arrays); FD_ENOMEM.
  */
 FD_API fd_status fd_rk4_create(fd_rk4 **out, size_t dim, fd_ode_fn rhs, void *user,
                                const fd_allocator *alloc);
 
 /**
- * Stepper for a Duffing model whose operator is a Maxwell bank. The model's
- * parameters and bank are copied; `forcing` is borrowed (it must outlive the
- * stepper) and may be NULL for free vibration. The state has
- * fd_duffing_state_size() entries; fd_duffing_initial_state() fills it.
+ * @brief Stepper for a Duffing model whose operator is a Maxwell bank.
+ *
+ * The state has fd_duffing_state_size() entries; fd_duffing_initial_state()
+ * fills it.
+ * @param[out] out receives the new stepper, owned by the caller; not NULL.
+ *        Set only on FD_OK.
+ * @param[in] model the model; not NULL; its parameters and bank are copied
+ *        (later changes to the model are not seen).
+ * @param forcing the load, borrowed: it must outlive the stepper, and is
+ *        evaluated (its caches updated) by each step; NULL for free
+ *        vibration.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
  * @return FD_OK; FD_ENULL (out or model); FD_EBACKEND (GL operator: use
  *         fd_newmark); FD_ENOMEM.
  */
@@ -61,30 +81,56 @@ FD_API fd_status fd_rk4_create_duffing(fd_rk4 **out, const fd_duffing *model,
                                        fd_forcing *forcing, const fd_allocator *alloc);
 
 /**
- * Stepper for a structure (since 1.1) whose springpots are all on Maxwell
- * banks (or that has none): the state is z = [x, v, bank states]
- * (fd_system_state_size, fd_system_initial_state). The system is copied;
- * `forcing` is borrowed (NULL: no load). Explicit RK4 is stable while
- * r_max h <= ~2.78 for the fastest bank state (fd_driver checks it); the
- * states of a split bank take exact steps and set no limit, but h must be
- * >= its lag (fd_frac_create_maxwell_split; FD_EDOMAIN from the step).
+ * @brief Stepper for a structure (since 1.1) whose springpots are all on
+ *        Maxwell banks (or that has none).
+ *
+ * The state is z = [x, v, bank states] (fd_system_state_size,
+ * fd_system_initial_state). Explicit RK4 is stable while r_max h <= ~2.78
+ * for the fastest bank state (fd_driver checks it); the states of a split
+ * bank take exact steps and set no limit, but h must be >= its lag
+ * (fd_frac_create_maxwell_split; FD_EDOMAIN from the step).
+ * @param[out] out receives the new stepper, owned by the caller; not NULL.
+ *        Set only on FD_OK.
+ * @param[in] system the structure; not NULL; copied (a user element's `fn`
+ *        and `user` are kept by pointer).
+ * @param forcing the load w(t), borrowed: it must outlive the stepper; NULL
+ *        for no load.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
  * @return FD_OK; FD_ENULL (out or system); FD_EBACKEND (a GL springpot:
- *         use fd_newmark); FD_ESIZE; FD_ENOMEM.
+ *         use fd_newmark); FD_ESIZE (too many states); FD_ENOMEM.
  */
 FD_API fd_status fd_rk4_create_system(fd_rk4 **out, const fd_system *system, fd_forcing *forcing,
                                       const fd_allocator *alloc);
 
-/** Free the stepper and set `*stepper` to NULL. NULL and `*stepper == NULL` are no-ops. */
+/**
+ * @brief Free the stepper and set `*stepper` to NULL.
+ * @param[in,out] stepper the stepper to free; NULL and `*stepper == NULL`
+ *        are no-ops.
+ */
 FD_API void fd_rk4_free(fd_rk4 **stepper);
 
-/** @return FD_OK and the system size; FD_ENULL. */
+/**
+ * @brief The number of equations the stepper advances.
+ * @param[in] stepper the stepper; not NULL.
+ * @param[out] dim receives the size of z; not NULL.
+ * @return FD_OK and the system size in `*dim`; FD_ENULL (stepper or dim).
+ */
 FD_API fd_status fd_rk4_dim(const fd_rk4 *stepper, size_t *dim);
 
 /**
- * Advance z (dim entries) in place from t to t + h by one RK4 step.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (t or h); FD_EDOMAIN (h <= 0, or
- *         below a split bank's lag; z unchanged); FD_ECANCELLED (the user
- *         rhs, or a system's user element, returned non-zero; z unchanged).
+ * @brief Advance z in place from t to t + h by one RK4 step.
+ *
+ * The state is not checked: a non-finite value is carried on (fd_driver
+ * checks it).
+ * @param[in,out] stepper the stepper; not NULL.
+ * @param t the time at the start of the step (the load is read at t,
+ *        t + h/2 and t + h).
+ * @param h the step, > 0.
+ * @param[in,out] z the state, fd_rk4_dim() entries; not NULL.
+ * @return FD_OK; FD_ENULL (stepper or z); FD_ENOTFINITE (t or h);
+ *         FD_EDOMAIN (h <= 0, or below a split bank's lag; z unchanged);
+ *         FD_ECANCELLED (the user rhs, or a system's user element, returned
+ *         non-zero; z unchanged).
  */
 FD_API fd_status fd_rk4_step(fd_rk4 *stepper, double t, double h, double *z);
 

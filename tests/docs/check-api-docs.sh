@@ -28,8 +28,9 @@ fi
 mkdir -p "$tmp/copy/docs"
 cp -R "$src/include" "$tmp/copy/include"
 cp "$src/docs/Doxyfile.in" "$src/docs/api-mainpage.md" "$tmp/copy/docs/"
-# fd_rk4_dim's whole comment is "@return ...": without the tag it documents no return.
-sed -i 's|/\*\* @return FD_OK and the system size; FD_ENULL. \*/|/** The system size: FD_OK; FD_ENULL. */|' \
+# fd_rk4_dim documents its return in one "@return" line: with that line
+# turned into plain text it documents no return value.
+sed -i 's|^ \* @return FD_OK and the system size in `\*dim`; FD_ENULL (stepper or dim)\.$| * The system size: FD_OK; FD_ENULL.|' \
     "$tmp/copy/include/fracdamp/rk4.h"
 if cmp -s "$src/include/fracdamp/rk4.h" "$tmp/copy/include/fracdamp/rk4.h"; then
     echo "FAIL: the mutation found nothing to change in rk4.h (update this test)"
