@@ -35,8 +35,9 @@
  *
  * Results belong to the configuration they were computed with: a setter that
  * changes what a run computes (samples, seed, every, window, bins, range,
- * bound, Newton) discards them, and the result getters return FD_ESTATE
- * until the next run. fd_ensemble_set_threads() and
+ * bound, Newton, the barriers and their options, the shard) discards them,
+ * and the result getters return FD_ESTATE until the next run (or merge). A
+ * failed run leaves no results either. fd_ensemble_set_threads() and
  * fd_ensemble_set_progress() keep them (the results do not depend on them).
  */
 #ifndef FRACDAMP_ENSEMBLE_H
@@ -58,164 +59,329 @@ FD_BEGIN_DECLS
 typedef struct fd_ensemble fd_ensemble;
 
 /**
- * Progress: `done` of `total` samples merged. Called from worker threads,
- * one call at a time, with done = 1, 2, ..., total. Return 0 to go on;
- * non-zero cancels the run (FD_ECANCELLED) as soon as the running samples
- * notice.
+ * @brief Progress of a run (fd_ensemble_set_progress()).
+ *
+ * Called from the run's threads (the calling thread among them), one call
+ * at a time, as the samples are merged in order; not during the pilot.
+ * @param done samples merged so far: 1, 2, ..., total.
+ * @param total the samples of this run (a shard's share in a shard run).
+ * @param user the pointer given to fd_ensemble_set_progress().
+ * @return 0 to go on; non-zero cancels the run (FD_ECANCELLED) as soon as
+ *         the running samples notice.
  */
 typedef int (*fd_progress_fn)(size_t done, size_t total, void *user);
 
 /**
- * Ensemble of `model` (borrowed, read-only while running) under `load`
- * (borrowed; each thread works on its own copy) with step dt up to t_end.
+ * @brief Ensemble of a Duffing model under a random load.
+ *
  * Defaults: 1000 samples, seed 1, all online cores, every step written,
- * window from t_end / 2, 100 bins, divergence bound 1e10.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (dt <= 0, t_end < 0);
- *         FD_ESIZE (too many steps); FD_ENOMEM.
+ * window from t_end / 2, 100 bins, pilot ranges, divergence bound 1e10,
+ * no Newton correction, no barriers, not sharded, no progress callback.
+ * @param[out] out receives the new ensemble, owned by the caller (free it
+ *        with fd_ensemble_free()); not NULL. Set only on FD_OK.
+ * @param[in] model the model; not NULL. Borrowed: it must outlive the
+ *        ensemble and stay unchanged while a run is in progress.
+ * @param[in] load the load; not NULL. Borrowed like the model; each run
+ *        works on copies (fd_forcing_clone()), one per thread, reseeded per
+ *        sample.
+ * @param dt the step, > 0.
+ * @param t_end the end of every sample's run, >= 0.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return FD_OK; FD_ENULL (out, model or load); FD_ENOTFINITE (dt or
+ *         t_end); FD_EDOMAIN (dt <= 0, t_end < 0); FD_ESIZE (more than 2^53
+ *         steps); FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_create(fd_ensemble **out, const fd_duffing *model,
                                     const fd_forcing *load, double dt, double t_end,
                                     const fd_allocator *alloc);
 
 /**
- * Ensemble of a structure (since 1.1; borrowed, read-only while running)
- * under `load`, each sample integrated as fd_driver_create_system would.
- * @return as fd_ensemble_create; FD_EBACKEND (springpots of both kinds).
+ * @brief Ensemble of a structure under a random load (since 1.1).
+ *
+ * Each sample is integrated as fd_driver_create_system would.
+ * @param[out] out receives the new ensemble, owned by the caller; not NULL.
+ *        Set only on FD_OK.
+ * @param[in] system the structure; not NULL. Borrowed: it must outlive the
+ *        ensemble and stay unchanged while a run is in progress.
+ * @param[in] load the load w(t); not NULL; borrowed as in
+ *        fd_ensemble_create().
+ * @param dt the step, > 0.
+ * @param t_end the end of every sample's run, >= 0.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return as fd_ensemble_create() (FD_ENULL for out, system or load);
+ *         FD_EBACKEND (springpots of both kinds).
  */
 FD_API fd_status fd_ensemble_create_system(fd_ensemble **out, const fd_system *system,
                                            const fd_forcing *load, double dt, double t_end,
                                            const fd_allocator *alloc);
 
-/** Free the ensemble and set `*ensemble` to NULL. NULL and `*ensemble == NULL` are no-ops. */
+/**
+ * @brief Free the ensemble and its results and set `*ensemble` to NULL.
+ * @param[in,out] ensemble the ensemble to free; NULL and `*ensemble == NULL`
+ *        are no-ops.
+ */
 FD_API void fd_ensemble_free(fd_ensemble **ensemble);
 
 /**
- * Number of samples, 1 .. 2^53 (the statistics count in doubles, exact up
- * to 2^53). @return FD_OK; FD_ENULL; FD_ESIZE.
+ * @brief Set the number of samples (default 1000).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param samples 1 .. 2^53 (the statistics count in doubles, exact up to
+ *        2^53).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (0 or more than 2^53).
  */
 FD_API fd_status fd_ensemble_set_samples(fd_ensemble *ensemble, size_t samples);
 
-/** Seed of the samples' loads. @return FD_OK; FD_ENULL. */
+/**
+ * @brief Set the seed of the samples' loads (default 1).
+ *
+ * Sample i runs under the load reseeded to (seed, i).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param seed any value.
+ * @return FD_OK; FD_ENULL (ensemble).
+ */
 FD_API fd_status fd_ensemble_set_seed(fd_ensemble *ensemble, uint64_t seed);
 
 /**
- * Worker threads; 0 means all online cores. The results do not depend on it.
- * @return FD_OK; FD_ENULL; FD_ESIZE (more than 4096).
+ * @brief Set the number of worker threads.
+ *
+ * The results do not depend on it, and are kept. A run never uses more
+ * threads than it has work for; a thread that cannot be started only
+ * means fewer workers.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param threads 0 (the default: all online cores) .. 4096.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (more than 4096).
  */
 FD_API fd_status fd_ensemble_set_threads(fd_ensemble *ensemble, size_t threads);
 
-/** Output every K-th step, K >= 1. @return FD_OK; FD_ENULL; FD_ESIZE. */
+/**
+ * @brief Record every K-th step as an output row (default 1).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param every K, >= 1.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (every == 0).
+ */
 FD_API fd_status fd_ensemble_set_every(fd_ensemble *ensemble, size_t every);
 
 /**
- * Start of the stationary window, 0 <= t_stat <= t_end.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN.
+ * @brief Set the start of the stationary window [t_stat, t_end].
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param t_stat 0 <= t_stat <= t_end (default t_end / 2).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (t_stat); FD_EDOMAIN
+ *         (t_stat < 0 or > t_end).
  */
 FD_API fd_status fd_ensemble_set_window(fd_ensemble *ensemble, double t_stat);
 
-/** Histogram bins, 1 .. 1e6. @return FD_OK; FD_ENULL; FD_ESIZE. */
+/**
+ * @brief Set the number of histogram bins (default 100).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param bins 1 .. 1e6.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (0 or more than 1e6).
+ */
 FD_API fd_status fd_ensemble_set_bins(fd_ensemble *ensemble, size_t bins);
 
 /**
- * Fixed histogram ranges [x_lo, x_hi] and [v_lo, v_hi] instead of the pilot's.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (empty range).
+ * @brief Fixed histogram ranges instead of the pilot's.
+ *
+ * For a structure, the x range applies to every displacement and observed
+ * quantity, the v range to every velocity. There is no way back to the
+ * pilot's ranges on this handle.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param x_lo lower end of the displacement range.
+ * @param x_hi upper end, > x_lo.
+ * @param v_lo lower end of the velocity range.
+ * @param v_hi upper end, > v_lo.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (a bound); FD_EDOMAIN
+ *         (an empty range, or a width that overflows).
  */
 FD_API fd_status fd_ensemble_set_range(fd_ensemble *ensemble, double x_lo, double x_hi,
                                        double v_lo, double v_hi);
 
-/** Divergence bound, as fd_driver_set_bound. */
+/**
+ * @brief Set the divergence bound of every sample, as fd_driver_set_bound.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param bound the bound on |x| and |x'|, finite and > 0 (default 1e10).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (bound); FD_EDOMAIN
+ *         (bound <= 0).
+ */
 FD_API fd_status fd_ensemble_set_bound(fd_ensemble *ensemble, double bound);
 
 /**
- * Newton correction for GL-Newmark, as fd_driver_set_newton.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN; FD_EBACKEND (the
- *         model's operator is a Maxwell bank, which has no Newmark step).
+ * @brief Newton correction for GL-Newmark, as fd_driver_set_newton.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param max_iter most iterations per step; 0 (the default) turns it off.
+ * @param tol relative tolerance, finite, > 0 when max_iter > 0.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (tol); FD_EDOMAIN
+ *         (tol <= 0 with max_iter > 0); FD_EBACKEND (the model is not
+ *         integrated by Newmark: a Maxwell-bank operator, or a system
+ *         without GL springpots).
  */
 FD_API fd_status fd_ensemble_set_newton(fd_ensemble *ensemble, unsigned max_iter, double tol);
 
-/** Progress callback (NULL: none). @return FD_OK; FD_ENULL (ensemble). */
+/**
+ * @brief Set the progress callback (keeps the results).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param fn the callback (fd_progress_fn), or NULL for none.
+ * @param user passed to `fn`; may be NULL; borrowed while runs use it.
+ * @return FD_OK; FD_ENULL (ensemble).
+ */
 FD_API fd_status fd_ensemble_set_progress(fd_ensemble *ensemble, fd_progress_fn fn, void *user);
 
 /**
- * Run all samples. Earlier results are discarded.
- * @return FD_OK; FD_ENULL; FD_EDIVERGED (a sample diverged: the smallest such
- *         index is in fd_ensemble_failed_sample, whatever the thread count);
- *         FD_ECANCELLED; FD_ENOMEM.
+ * @brief Run all samples (or the shard's, fd_ensemble_set_shard()).
+ *
+ * Earlier results are discarded. The pilot, when the ranges are not fixed,
+ * runs first and is kept for later runs of the same configuration.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_EDIVERGED (a sample diverged: the
+ *         smallest such index is in fd_ensemble_failed_sample, whatever the
+ *         thread count); FD_ECANCELLED (the progress callback, or a
+ *         system's user element in a sample, stopped it); FD_ENOMEM; or
+ *         another status of a sample's fd_driver_create(_system) or
+ *         fd_driver_run, e.g. FD_EDOMAIN for dt below a split bank's lag.
  */
 FD_API fd_status fd_ensemble_run(fd_ensemble *ensemble);
 
 /**
- * Output rows per sample (t = 0 included) that a run with the current
- * settings writes: the `rows` fd_ensemble_moments() expects after that run.
- * @return FD_OK; FD_ENULL.
+ * @brief Output rows per sample that a run with the current settings writes.
+ *
+ * round(t_end / dt) / K + 1 rows (t = 0 included): the `rows`
+ * fd_ensemble_moments() expects after that run.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[out] rows receives the count; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble or rows).
  */
 FD_API fd_status fd_ensemble_rows(const fd_ensemble *ensemble, size_t *rows);
 
 /**
- * Copy the per-row statistics; `rows` must equal fd_ensemble_rows(). Any
- * output array may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE (no successful run since the
- *         ensemble was created or last reconfigured).
+ * @brief Copy the per-row statistics of x and x' (of the first DOF).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param rows length of every array; must equal fd_ensemble_rows().
+ * @param[out] t receives the row times r K dt, or NULL if not wanted.
+ * @param[out] mean_x receives the means of x, or NULL.
+ * @param[out] var_x receives the variances of x (divisor N - 1), or NULL.
+ * @param[out] mean_v receives the means of x', or NULL.
+ * @param[out] var_v receives the variances of x', or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no successful run since
+ *         the ensemble was created or last reconfigured); FD_ESIZE (rows
+ *         mismatch).
  */
 FD_API fd_status fd_ensemble_moments(const fd_ensemble *ensemble, size_t rows, double *t,
                                      double *mean_x, double *var_x, double *mean_v,
                                      double *var_v);
 
 /**
- * Pooled mean and variance over the stationary window. Any output may be NULL.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE.
+ * @brief Pooled mean and variance of x and x' (of the first DOF) over the
+ *        stationary window.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[out] mean_x receives the mean of x, or NULL if not wanted.
+ * @param[out] var_x receives the variance of x, or NULL.
+ * @param[out] mean_v receives the mean of x', or NULL.
+ * @param[out] var_v receives the variance of x', or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_stationary(const fd_ensemble *ensemble, double *mean_x,
                                         double *var_x, double *mean_v, double *var_v);
 
 /**
- * The window's pdfs: bin centres x[b], v[b], histogram pdfs (count / (all
- * window values * bin width)) and the Gaussian pdfs of the pooled mean and
- * variance. `bins` must equal the configured count; any array may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ * @brief The window's pdfs of x and x' (of the first DOF).
+ *
+ * Bin centres, histogram pdfs (count / (all window values * bin width))
+ * and the Gaussian pdfs of the pooled mean and variance (0 where the
+ * variance is 0).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param bins length of every array; must equal the configured count.
+ * @param[out] x receives the bin centres of x, or NULL if not wanted.
+ * @param[out] pdf_x receives the histogram pdf of x, or NULL.
+ * @param[out] gauss_x receives the Gaussian pdf of x, or NULL.
+ * @param[out] v receives the bin centres of x', or NULL.
+ * @param[out] pdf_v receives the histogram pdf of x', or NULL.
+ * @param[out] gauss_v receives the Gaussian pdf of x', or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no results); FD_ESIZE
+ *         (bins mismatch).
  */
 FD_API fd_status fd_ensemble_pdf(const fd_ensemble *ensemble, size_t bins, double *x,
                                  double *pdf_x, double *gauss_x, double *v, double *pdf_v,
                                  double *gauss_v);
 
-/** Window values of x and of x' outside the histogram ranges. @return FD_OK; FD_ENULL; FD_ESTATE. */
+/**
+ * @brief Window values of x and of x' (of the first DOF) outside the
+ *        histogram ranges.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[out] x_outside receives the count for x; not NULL.
+ * @param[out] v_outside receives the count for x'; not NULL.
+ * @return FD_OK; FD_ENULL (any argument); FD_ESTATE (no results).
+ */
 FD_API fd_status fd_ensemble_outside(const fd_ensemble *ensemble, uint64_t *x_outside,
                                      uint64_t *v_outside);
 
-/** After FD_EDIVERGED: the smallest diverged sample index. @return FD_OK; FD_ENULL; FD_ESTATE. */
+/**
+ * @brief After FD_EDIVERGED: the smallest diverged sample index.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[out] sample receives the sample index; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble or sample); FD_ESTATE (the last run
+ *         did not end with FD_EDIVERGED, or the configuration changed
+ *         since).
+ */
 FD_API fd_status fd_ensemble_failed_sample(const fd_ensemble *ensemble, size_t *sample);
 
-/** The number of quantities Q (since 1.1; see the file comment). @return FD_OK; FD_ENULL. */
+/**
+ * @brief The number of quantities Q (since 1.1; see the file comment).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[out] count receives Q = 2 n + m (2 for a Duffing model); not NULL.
+ * @return FD_OK; FD_ENULL (ensemble or count).
+ */
 FD_API fd_status fd_ensemble_quantities(const fd_ensemble *ensemble, size_t *count);
 
 /**
- * Per-row mean and variance of quantity q (since 1.1); `rows` must equal
- * fd_ensemble_rows(). Any output array may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE (q >= Q, or rows); FD_ESTATE.
+ * @brief Per-row mean and variance of quantity q (since 1.1).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param q the quantity, 0 .. Q - 1.
+ * @param rows length of every array; must equal fd_ensemble_rows().
+ * @param[out] t receives the row times, or NULL if not wanted.
+ * @param[out] mean receives the means, or NULL.
+ * @param[out] var receives the variances (divisor N - 1), or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (q >= Q, or rows mismatch);
+ *         FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_quantity_moments(const fd_ensemble *ensemble, size_t q, size_t rows,
                                               double *t, double *mean, double *var);
 
 /**
- * Pooled mean and variance of quantity q over the stationary window (since
- * 1.1). Either output may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE (q >= Q); FD_ESTATE.
+ * @brief Pooled mean and variance of quantity q over the stationary window
+ *        (since 1.1).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param q the quantity, 0 .. Q - 1.
+ * @param[out] mean receives the mean, or NULL if not wanted.
+ * @param[out] var receives the variance, or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (q >= Q); FD_ESTATE (no
+ *         results).
  */
 FD_API fd_status fd_ensemble_quantity_stationary(const fd_ensemble *ensemble, size_t q,
                                                  double *mean, double *var);
 
 /**
- * Quantity q's window pdf (since 1.1): bin centres, histogram pdf, and the
- * Gaussian pdf of its pooled mean and variance; `bins` must be the
- * configured count; any array may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ * @brief Quantity q's window pdf (since 1.1).
+ *
+ * Bin centres, histogram pdf, and the Gaussian pdf of its pooled mean and
+ * variance.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param q the quantity, 0 .. Q - 1.
+ * @param bins length of every array; must be the configured count.
+ * @param[out] centre receives the bin centres, or NULL if not wanted.
+ * @param[out] pdf receives the histogram pdf, or NULL.
+ * @param[out] gauss receives the Gaussian pdf, or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (q >= Q, or bins mismatch);
+ *         FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_quantity_pdf(const fd_ensemble *ensemble, size_t q, size_t bins,
                                           double *centre, double *pdf, double *gauss);
 
 /**
- * Window values of quantity q outside its histogram range (since 1.1).
- * @return FD_OK; FD_ENULL; FD_ESIZE (q >= Q); FD_ESTATE.
+ * @brief Window values of quantity q outside its histogram range (since 1.1).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param q the quantity, 0 .. Q - 1.
+ * @param[out] outside receives the count; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble or outside); FD_ESIZE (q >= Q);
+ *         FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_t q,
                                               uint64_t *outside);
@@ -223,58 +389,111 @@ FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_
 /* ---- Reliability (since 1.1): barriers of any quantity q ---- */
 
 /**
- * Add a barrier b > 0 on quantity q (numbered as above; q = 0 is x of a
- * Duffing model). Each run then tracks, at the output rows (every K steps:
+ * @brief Add a barrier b > 0 on quantity q.
+ *
+ * q is numbered as above (q = 0 is x of a Duffing model). Each run then
+ * tracks, at the output rows (every K steps:
  * K = 1 for every step): each sample's first passage, |q| >= b (or q >= b,
  * one-sided); its peak max |q| (or max q) over the window [t_stat, t_end]
  * (or [0, t_end], fd_ensemble_set_peak_window); its up-crossings of +b
  * between consecutive rows of the window. The peaks take one double per
  * sample and barrier. Barriers number 0, 1, ...
  * in the order added. Changes the configuration (the results are dropped).
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (b <= 0); FD_ESIZE
- *         (q >= Q); FD_ENOMEM.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param q the quantity, 0 .. Q - 1.
+ * @param b the barrier level, finite and > 0.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (b); FD_EDOMAIN
+ *         (b <= 0); FD_ESIZE (q >= Q); FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_add_barrier(fd_ensemble *ensemble, size_t q, double b);
 
-/** Remove every barrier. @return FD_OK; FD_ENULL. */
+/**
+ * @brief Remove every barrier (the results are dropped).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble).
+ */
 FD_API fd_status fd_ensemble_clear_barriers(fd_ensemble *ensemble);
 
-/** One-sided barriers (q >= b) instead of double ones (|q| >= b). @return FD_OK; FD_ENULL. */
+/**
+ * @brief One-sided barriers (q >= b) instead of double ones (|q| >= b).
+ *
+ * Applies to every barrier; the results are dropped.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param one_sided non-zero: one-sided; 0 (the default): double.
+ * @return FD_OK; FD_ENULL (ensemble).
+ */
 FD_API fd_status fd_ensemble_set_one_sided(fd_ensemble *ensemble, int one_sided);
 
-/** Peaks over the whole run [0, t_end] (1) or the window (0, default). @return FD_OK; FD_ENULL. */
+/**
+ * @brief Peaks over the whole run or over the window.
+ *
+ * The results are dropped.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param whole_run non-zero: peaks over [0, t_end]; 0 (the default): over
+ *        the window [t_stat, t_end].
+ * @return FD_OK; FD_ENULL (ensemble).
+ */
 FD_API fd_status fd_ensemble_set_peak_window(fd_ensemble *ensemble, int whole_run);
 
-/** @return FD_OK and the number of barriers; FD_ENULL. */
+/**
+ * @brief The number of barriers.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[out] count receives the count; not NULL.
+ * @return FD_OK and the number of barriers; FD_ENULL (ensemble or count).
+ */
 FD_API fd_status fd_ensemble_barriers(const fd_ensemble *ensemble, size_t *count);
 
 /**
- * First-passage probability of barrier `barrier` at each output row:
- * p[r] = the fraction of samples that reached it at a row <= r, with
- * the 95 % Wilson score interval [lo, hi]; any output may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE (no such barrier, rows mismatch);
- *         FD_ESTATE.
+ * @brief First-passage probability of a barrier at each output row.
+ *
+ * p[r] = the fraction of samples that reached it at a row <= r, with the
+ * 95 % Wilson score interval [lo, hi].
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param barrier the barrier, 0 .. fd_ensemble_barriers() - 1.
+ * @param rows length of every array; must equal fd_ensemble_rows().
+ * @param[out] p receives the probabilities, or NULL if not wanted.
+ * @param[out] lo receives the interval's lower ends, or NULL.
+ * @param[out] hi receives the interval's upper ends, or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier, rows
+ *         mismatch); FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_passage(const fd_ensemble *ensemble, size_t barrier, size_t rows,
                                      double *p, double *lo, double *hi);
 
 /**
- * The samples' peaks for barrier `barrier`, in sample order (`samples` must
- * equal the run's), and the Gumbel distribution fitted to them by moments
- * (scale = s sqrt(6) / pi, location = mean - 0.5772 scale: a fit, for
- * extrapolation); outputs may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ * @brief The samples' peaks for a barrier, and a Gumbel fit to them.
+ *
+ * The peaks come in sample order; the Gumbel distribution is fitted by
+ * moments (scale = s sqrt(6) / pi, location = mean - 0.5772 scale: a fit,
+ * for extrapolation).
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param barrier the barrier, 0 .. fd_ensemble_barriers() - 1.
+ * @param samples length of `peaks`; must equal the run's sample count.
+ * @param[out] peaks receives the peaks, or NULL if not wanted.
+ * @param[out] gumbel_location receives the location, or NULL.
+ * @param[out] gumbel_scale receives the scale, or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier, samples
+ *         mismatch); FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_peaks(const fd_ensemble *ensemble, size_t barrier, size_t samples,
                                    double *peaks, double *gumbel_location, double *gumbel_scale);
 
 /**
+ * @brief Up-crossing rates of a barrier's +b in the window, beside Rice's.
+ *
  * Up-crossings of +b in the window [t_stat, t_end], counted between rows:
  * the mean rate over the samples and its standard error, and Rice's rate
  * sigma_r / (2 pi sigma) exp(-b^2 / (2 sigma^2)) from the window variances
- * of the quantity and of its rate (NAN for a velocity quantity, whose rate
- * is not recorded); outputs may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ * of the quantity and of its rate.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param barrier the barrier, 0 .. fd_ensemble_barriers() - 1.
+ * @param[out] rate receives the mean rate, or NULL if not wanted.
+ * @param[out] stderr_rate receives its standard error (NAN for fewer than
+ *        2 samples), or NULL.
+ * @param[out] rice_rate receives Rice's rate (NAN for a velocity quantity,
+ *        whose rate is not recorded, or a zero window variance), or NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier);
+ *         FD_ESTATE (no results).
  */
 FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barrier,
                                        double *rate, double *stderr_rate, double *rice_rate);
@@ -291,52 +510,88 @@ FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barri
  */
 
 /**
- * Limit fd_ensemble_run() to shard `index` of `count`: the blocks
- * [index B / count, (index + 1) B / count) of the B = ceil(samples / 64)
- * blocks (a shard may hold none). 0 of 1, the default, runs everything;
- * after a shard's run the getters return FD_ESTATE and the results are
- * read with fd_ensemble_partial_write().
- * @return FD_OK; FD_ENULL; FD_ESIZE (count 0, or index >= count).
+ * @brief Limit fd_ensemble_run() to one shard of the samples.
+ *
+ * Shard `index` of `count` is the blocks [index B / count,
+ * (index + 1) B / count) of the B = ceil(samples / 64) blocks (a shard may
+ * hold none). By default an ensemble is not sharded: a run covers every
+ * sample and fills the results. Once a shard is set (0 of 1 included, which
+ * covers every block) each run is a shard's run: the getters return
+ * FD_ESTATE and the results are read with fd_ensemble_partial_write().
+ * There is no way back to an unsharded run on this handle.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param index the shard, 0 .. count - 1.
+ * @param count number of shards, >= 1.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (count 0, or
+ *         index >= count).
  */
 FD_API fd_status fd_ensemble_set_shard(fd_ensemble *ensemble, size_t index, size_t count);
 
 /**
- * Bytes fd_ensemble_partial_write() needs after the last run (a shard's or
- * a whole run's) with a tag of `tag_length` bytes.
- * @return FD_OK; FD_ENULL; FD_ESTATE (no run, or it failed); FD_ESIZE.
+ * @brief Bytes fd_ensemble_partial_write() needs for the last shard run.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param tag_length length of the tag to be written, at most 2^30 bytes.
+ * @param[out] bytes receives the size; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble or bytes); FD_ESTATE (no shard run
+ *         since the last change, or it failed: an unsharded run or a merge
+ *         keeps no partial); FD_ESIZE (tag_length > 2^30).
  */
 FD_API fd_status fd_ensemble_partial_size(const fd_ensemble *ensemble, size_t tag_length,
                                           size_t *bytes);
 
 /**
- * Write the last run's partial into buf (`size` bytes, at least
- * fd_ensemble_partial_size()). `tag` (NUL-terminated, may be "") travels
- * with it: a caller's description of the configuration (the CLI's
- * options), which a merge requires to be equal in every partial.
- * @return FD_OK; FD_ENULL; FD_ESTATE; FD_ESIZE (buf too small).
+ * @brief Write the last shard run's partial into a buffer.
+ * @param[in] ensemble the ensemble; not NULL.
+ * @param[in] tag NUL-terminated, may be "": it travels with the partial, a
+ *        caller's description of the configuration (the CLI's options),
+ *        which a merge requires to be equal in every partial; not NULL.
+ * @param[out] buf receives the partial (versioned binary, with a checksum,
+ *        docs/distributed.md); not NULL.
+ * @param size bytes available at `buf`, at least fd_ensemble_partial_size()
+ *        for this tag.
+ * @return FD_OK; FD_ENULL (ensemble, tag or buf); FD_ESTATE (as
+ *         fd_ensemble_partial_size()); FD_ESIZE (buf too small, or the tag
+ *         longer than 2^30).
  */
 FD_API fd_status fd_ensemble_partial_write(const fd_ensemble *ensemble, const char *tag,
                                            void *buf, size_t size);
 
 /**
- * The tag stored in a partial: a pointer into buf and its length (not
- * NUL-terminated there).
- * @return FD_OK; FD_ENULL; FD_EFORMAT (not a valid partial).
+ * @brief The tag stored in a partial.
+ * @param[in] buf the partial; not NULL.
+ * @param size its size in bytes.
+ * @param[out] tag receives a pointer into `buf` (not NUL-terminated there;
+ *        valid while `buf` is); not NULL.
+ * @param[out] length receives the tag's length; not NULL.
+ * @return FD_OK; FD_ENULL (buf, tag or length); FD_EFORMAT (not a valid
+ *         partial: magic, version, byte order, size or checksum).
  */
 FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag,
                                          size_t *length);
 
 /**
- * Merge `count` partials into the results of `ensemble`, configured as
- * the runs that wrote them (the same samples, seed, grid, bins, window
- * and barriers; nothing is run): afterwards the getters give the bytes a
- * whole fd_ensemble_run() gives. Every partial must carry `tag` and
- * together they must hold every block once. On failure *bad is the index
- * of the partial at fault, or `count` when blocks are missing.
- * @return FD_OK; FD_ENULL; FD_ESIZE (count 0); FD_EFORMAT (a partial is
- *         not valid: magic, version, byte order, size, checksum);
- *         FD_EMISMATCH (another configuration or tag, a block repeated,
- *         blocks missing); FD_ENOMEM.
+ * @brief Merge partials into the results of the whole run.
+ *
+ * `ensemble` must be configured as the runs that wrote them (the same
+ * samples, seed, grid, every, bins, window and barriers with their
+ * options; nothing is run): afterwards the getters give the bytes a whole
+ * fd_ensemble_run() gives. Every partial must carry `tag` and together
+ * they must hold every block once, in any order. Earlier results are
+ * discarded, also on failure (but not for FD_ENULL or count 0).
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param[in] tag the tag every partial must carry, NUL-terminated; not
+ *        NULL.
+ * @param[in] parts the `count` partials; not NULL, nor any of them; read
+ *        during the call only.
+ * @param[in] sizes their sizes in bytes; not NULL.
+ * @param count number of partials, >= 1.
+ * @param[out] bad on failure, the index of the partial at fault, or
+ *        `count` when blocks are missing; may be NULL.
+ * @return FD_OK; FD_ENULL (ensemble, tag, parts, sizes, or a part);
+ *         FD_ESIZE (count 0); FD_EFORMAT (a partial is not valid: magic,
+ *         version, byte order, size, checksum); FD_EMISMATCH (another
+ *         configuration or tag, a block repeated, blocks missing);
+ *         FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_merge_partials(fd_ensemble *ensemble, const char *tag,
                                             const void *const *parts, const size_t *sizes,
