@@ -16,7 +16,9 @@
  *   quadrature, with an error estimate - what the physical process gives.
  * The springpots' (i w)^a is the true one (FD_MOMENTS_EXACT) or their
  * bank's own response (FD_MOMENTS_BANK, fd_frac_maxwell_response), so that
- * the bank's share of a simulation's error can be seen apart.
+ * the bank's share of a simulation's error can be seen apart. A third way,
+ * the Lyapunov equations of the bank model (fd_moments_stationary_lyapunov,
+ * fd_moments_transient), uses the banks' states themselves.
  *
  * Cubic springs k d + e3 d^3 are replaced by their Gaussian statistical
  * linearisation k_eq = k + 3 e3 E[d^2] (Roberts & Spanos), and user
@@ -51,7 +53,8 @@ typedef enum fd_moments_operator {
 } fd_moments_operator;
 
 /** The filter that shapes white noise into the load, for the Lyapunov
- * equations (fd_psd_kanai_tajimi, fd_psd_clough_penzien). Values only grow. */
+ * equations (fd_moments_set_filter(); the spectra of fd_psd_kanai_tajimi,
+ * fd_psd_clough_penzien). Values only grow. */
 typedef enum fd_moments_filter {
     FD_MOMENTS_WHITE = 1,         /**< the load is the white noise itself */
     FD_MOMENTS_KANAI_TAJIMI = 2,  /**< y'' + 2 zg wg y' + wg^2 y = w, load wg^2 y + 2 zg wg y' */
@@ -60,94 +63,155 @@ typedef enum fd_moments_filter {
 } fd_moments_filter;
 
 /**
- * One output row of fd_moments_transient(): the variances at t of x and v
- * of each DOF and of each observed quantity. Return 0 to go on.
+ * @brief One output row of fd_moments_transient().
+ * @param t the time of the row.
+ * @param[in] var_x the n DOFs' displacement variances at t, valid during
+ *        the call.
+ * @param[in] var_v the n DOFs' velocity variances at t.
+ * @param[in] var_observed the m observed quantities' variances at t.
+ * @param user the pointer given to fd_moments_transient().
+ * @return 0 to go on; non-zero stops the computation (FD_ECANCELLED).
  */
 typedef int (*fd_moments_row_fn)(double t, const double *var_x, const double *var_v,
                                  const double *var_observed, void *user);
 
 /**
- * Calculator for a system, borrowed: it must outlive the calculator and not
- * change while it computes. User elements are linearised (their callbacks
- * are called from the computing thread, with t = 0 for stationary moments).
- * @return FD_OK; FD_ENULL; FD_ENOMEM.
+ * @brief Calculator for a system.
+ *
+ * User elements are linearised (their callbacks are called from the
+ * computing thread, with t = 0 for stationary moments).
+ * @param[out] out receives the new calculator, owned by the caller (free it
+ *        with fd_moments_free()); not NULL. Set only on FD_OK.
+ * @param[in] system the structure; not NULL. Borrowed: it must outlive the
+ *        calculator and not change while it computes.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return FD_OK; FD_ENULL (out or system); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_create(fd_moments **out, const fd_system *system,
                                    const fd_allocator *alloc);
 
 /**
- * Calculator for a Duffing model: its one-DOF system (x, v; no observed
- * quantities).
- * @return FD_OK; FD_ENULL; FD_ENOMEM.
+ * @brief Calculator for a Duffing model: its one-DOF system (x, v; no
+ *        observed quantities).
+ * @param[out] out receives the new calculator, owned by the caller; not
+ *        NULL. Set only on FD_OK.
+ * @param[in] model the model; not NULL; copied (as its one-DOF system), so
+ *        later changes to it are not seen and it may be freed.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return FD_OK; FD_ENULL (out or model); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_create_duffing(fd_moments **out, const fd_duffing *model,
                                            const fd_allocator *alloc);
 
-/** Free the calculator and set `*moments` to NULL. NULL and `*moments == NULL` are no-ops. */
+/**
+ * @brief Free the calculator and set `*moments` to NULL.
+ * @param[in,out] moments the calculator to free; NULL and `*moments == NULL`
+ *        are no-ops.
+ */
 FD_API void fd_moments_free(fd_moments **moments);
 
 /**
- * The operator the springpots use (default FD_MOMENTS_EXACT). With
- * FD_MOMENTS_BANK a GL springpot still uses the true (i w)^a.
- * @return FD_OK; FD_ENULL; FD_EDOMAIN (not a known value).
+ * @brief The (i w)^a the springpots use in the frequency domain.
+ *
+ * Read by fd_moments_stationary_spectral() and fd_moments_stationary_psd();
+ * the Lyapunov calls always use the banks' states. With FD_MOMENTS_BANK a
+ * GL springpot still uses the true (i w)^a.
+ * @param[in,out] moments the calculator; not NULL.
+ * @param op FD_MOMENTS_EXACT (the default) or FD_MOMENTS_BANK.
+ * @return FD_OK; FD_ENULL (moments); FD_EDOMAIN (not a known value).
  */
 FD_API fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operator op);
 
 /**
- * Allow the statistical linearisation of cubic springs and user elements:
- * iterate until the relative change of every linearised element's E[d^2]
- * (and a user element's E[d'^2]) is <= tol (> 0), at most max_iter (>= 1)
- * times (default: not allowed, and a model with e3 != 0 or a user element
- * gives FD_EBACKEND). The iteration is relaxed on the variances (halved
- * steps while the change grows); a softening spring's k_eq is kept >= 0.
- * max_iter = 0 turns the linearisation off again.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (tol <= 0 or >= 1).
+ * @brief Allow the statistical linearisation of cubic springs and user
+ *        elements.
+ *
+ * Iterate until the relative change of every linearised element's E[d^2]
+ * (and a user element's E[d'^2]) is <= tol, at most max_iter times
+ * (default: not allowed, and a model with e3 != 0 or a user element gives
+ * FD_EBACKEND). The iteration is relaxed on the variances (halved steps
+ * while the change grows); a softening spring's k_eq is kept >= 0, and a
+ * fixed point that needs k_eq < 0 is reported as FD_ENOCONVERGE.
+ * @param[in,out] moments the calculator; not NULL.
+ * @param tol relative tolerance, 0 < tol < 1 (checked also when max_iter
+ *        is 0).
+ * @param max_iter most iterations, >= 1; 0 turns the linearisation off
+ *        again.
+ * @return FD_OK; FD_ENULL (moments); FD_ENOTFINITE (tol); FD_EDOMAIN
+ *         (tol <= 0 or >= 1).
  */
 FD_API fd_status fd_moments_set_linearization(fd_moments *moments, double tol,
                                               unsigned max_iter);
 
 /**
- * Stationary variances under the harmonics of a spectral load (made by
- * fd_forcing_create_spectral or fd_forcing_create_spectral_psd; a modulated
- * one counts as the load it modulates): sum_k S(w_k) dw |Q(w_k)|^2.
- * @return FD_OK; FD_ENULL; FD_EBACKEND (not a spectral load, or cubic
- *         springs or user elements without linearisation allowed);
- *         FD_EDOMAIN (the system is singular at a harmonic, e.g. no
- *         stiffness: var x infinite); FD_ENOCONVERGE (linearisation: no
- *         fixed point within max_iter); FD_ECANCELLED, FD_ENOTFINITE (a
- *         user element's callback stopped or gave a non-finite slope);
- *         FD_ENOMEM.
+ * @brief Stationary variances under the harmonics of a spectral load.
+ *
+ * The load is made by fd_forcing_create_spectral or
+ * fd_forcing_create_spectral_psd (a modulated one counts as the load it
+ * modulates): var q = sum_k S(w_k) dw |Q(w_k)|^2. The results are read
+ * with fd_moments_variances() and fd_moments_observed_variances().
+ * @param[in,out] moments the calculator; not NULL.
+ * @param[in] load the spectral load; not NULL; read during the call only.
+ * @return FD_OK; FD_ENULL (moments or load); FD_EBACKEND (not a spectral
+ *         load, or cubic springs or user elements without linearisation
+ *         allowed); FD_EDOMAIN (the system is singular at a harmonic, e.g.
+ *         no stiffness: var x infinite); FD_ENOCONVERGE (linearisation: no
+ *         fixed point within max_iter, or one with k_eq < 0);
+ *         FD_ECANCELLED, FD_ENOTFINITE (a user element's callback stopped
+ *         or gave a non-finite slope); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *load);
 
 /**
- * Stationary variances under a continuous one-sided PSD `psd` on (0, inf)
- * (finite, >= 0), by global adaptive 7-15 point Gauss-Kronrod quadrature
+ * @brief Stationary variances under a continuous one-sided PSD.
+ *
+ * The PSD `psd` on (0, inf) (finite, >= 0) is integrated by global
+ * adaptive 7-15 point Gauss-Kronrod quadrature
  * on w = w_s u / (1 - u), to a relative tolerance rel_tol in [1e-13, 0.1)
  * on every variance; fd_moments_error_estimate() reads the estimate.
  * The integrals must be finite: S bounded near 0 with every DOF held
  * by a stiffness (else var x is infinite), and S(w) / w^2 integrable at
  * infinity (white noise is: |i w X|^2 ~ 1 / w^2).
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE (psd returned NaN/inf);
- *         FD_EDOMAIN (rel_tol, or psd < 0, or a singular system);
- *         FD_EBACKEND (as above); FD_ENOCONVERGE (the quadrature did not
- *         reach rel_tol with 4000 intervals, or the linearisation did not
- *         converge); FD_ENOMEM.
+ * @param[in,out] moments the calculator; not NULL.
+ * @param psd the spectrum; not NULL; called from this thread during the
+ *        call only, at w > 0.
+ * @param user passed to `psd`; may be NULL.
+ * @param rel_tol relative tolerance, 1e-13 <= rel_tol < 0.1.
+ * @return FD_OK; FD_ENULL (moments or psd); FD_ENOTFINITE (rel_tol, psd
+ *         returned NaN/inf, or a user element's slope); FD_EDOMAIN
+ *         (rel_tol out of range, psd < 0, or a singular system);
+ *         FD_EBACKEND (cubic springs or user elements without
+ *         linearisation); FD_ENOCONVERGE (the quadrature did not reach
+ *         rel_tol with 4000 intervals, or the linearisation did not
+ *         converge); FD_ECANCELLED (a user element's callback stopped it);
+ *         FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *user,
                                            double rel_tol);
 
 /**
- * The filter of the white noise for the Lyapunov equations (default
- * FD_MOMENTS_WHITE); wf, zf are read for Clough-Penzien only.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (an unknown filter,
- *         a frequency <= 0, a damping ratio <= 0).
+ * @brief The filter of the white noise for the Lyapunov equations.
+ *
+ * Read by fd_moments_stationary_lyapunov() and fd_moments_transient().
+ * @param[in,out] moments the calculator; not NULL.
+ * @param filter an fd_moments_filter value (default FD_MOMENTS_WHITE, for
+ *        which no parameter is read or checked).
+ * @param wg filter frequency, > 0 (Kanai-Tajimi, Clough-Penzien).
+ * @param zg filter damping ratio, > 0 (Kanai-Tajimi, Clough-Penzien).
+ * @param wf high-pass frequency, > 0 (read for Clough-Penzien only, but
+ *        checked to be finite for both).
+ * @param zf high-pass damping ratio, > 0 (likewise).
+ * @return FD_OK; FD_ENULL (moments); FD_ENOTFINITE (a parameter, unless
+ *         FD_MOMENTS_WHITE); FD_EDOMAIN (an unknown filter, a frequency
+ *         <= 0, a damping ratio <= 0).
  */
 FD_API fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter filter, double wg,
                                        double zg, double wf, double zf);
 
 /**
- * Stationary variances of the bank model - the ordinary differential
+ * @brief Stationary variances of the bank model under filtered white noise.
+ *
+ * The bank model is the ordinary differential
  * equations of x, v and every springpot's Maxwell states, z' = A z + b w -
  * under white noise w of two-sided density S0 (E[w(t) w(s)] = 2 pi S0
  * delta(t - s)) through the filter: P from A P + P A^T + 2 pi S0 b b^T = 0
@@ -156,15 +220,23 @@ FD_API fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter fi
  * a viscous term for the kernel below its lag that the states miss (its
  * exact last step is not an ODE). Cubic springs as in
  * fd_moments_stationary_spectral.
- * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (S0 <= 0, or the
- *         model is not asymptotically stable: no stationary state);
- *         FD_EBACKEND (a GL springpot; cubic springs without
- *         linearisation); FD_ENOCONVERGE; FD_ENOMEM.
+ * @param[in,out] moments the calculator; not NULL.
+ * @param S0 two-sided white-noise level, > 0.
+ * @return FD_OK; FD_ENULL (moments); FD_ENOTFINITE (S0, or a user
+ *         element's slope); FD_EDOMAIN (S0 <= 0, or the model is not
+ *         asymptotically stable: no stationary state); FD_EBACKEND (a GL
+ *         springpot; cubic springs or user elements without
+ *         linearisation); FD_ESIZE (more than 46340 states);
+ *         FD_ENOCONVERGE (linearisation); FD_ECANCELLED (a user element's
+ *         callback stopped it); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
 
 /**
- * The covariance of the bank model from rest, P(0) = 0,
+ * @brief The covariance of the bank model from rest under modulated white
+ *        noise.
+ *
+ * From P(0) = 0,
  *     P' = A P + P A^T + g(t)^2 2 pi S0 b b^T,
  * stepped exactly from one output to the next (h = `step`), the matrix
  * exponential and the load's integral from one Van Loan exponential, with
@@ -174,44 +246,76 @@ FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
  * the covariance, each step taken with k_eq at its start and again at the
  * mean of start and prediction (second order in h). Afterwards
  * fd_moments_variances() reads the last row.
- * @return FD_OK; FD_ENULL (moments or fn); FD_ENOTFINITE; FD_EDOMAIN
- *         (S0 <= 0, step <= 0, or a model that is not asymptotically
- *         stable); FD_ESIZE (steps == 0); FD_EBACKEND (a GL springpot;
- *         cubic springs without linearisation); FD_ECANCELLED (fn
- *         returned non-zero); FD_ENOMEM.
+ * @param[in,out] moments the calculator; not NULL.
+ * @param S0 two-sided white-noise level, > 0.
+ * @param g the envelope (fd_envelope_fn), called at the steps' midpoints
+ *        during the call; NULL for g = 1.
+ * @param g_user passed to `g`; may be NULL.
+ * @param step the output step h, > 0.
+ * @param steps number of steps, >= 1 (rows at t = 0 .. steps h).
+ * @param fn receives each row; not NULL; called during the call only.
+ * @param user passed to `fn`; may be NULL.
+ * @return FD_OK; FD_ENULL (moments or fn); FD_ENOTFINITE (S0, step, a
+ *         value of g, or a user element's slope); FD_EDOMAIN (S0 <= 0,
+ *         step <= 0, or a model that is not asymptotically stable);
+ *         FD_ESIZE (steps == 0, or more than 46340 states); FD_EBACKEND (a
+ *         GL springpot; cubic springs or user elements without
+ *         linearisation); FD_ECANCELLED (fn returned non-zero, or a user
+ *         element's callback stopped it); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
                                       void *g_user, double step, size_t steps,
                                       fd_moments_row_fn fn, void *user);
 
 /**
- * The variances of the last successful computation: var x and var v of
- * each DOF (`dofs` must equal the system's DOF count), either may be NULL.
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE (nothing computed yet).
+ * @brief The DOFs' variances from the last computation.
+ *
+ * A failed computation leaves none, and an earlier one's results are gone
+ * too - unless it was refused for its arguments (or for memory before it
+ * started), which keeps them.
+ * @param[in] moments the calculator; not NULL.
+ * @param dofs length of the arrays; must equal the system's DOF count.
+ * @param[out] var_x receives var x of each DOF, or NULL if not wanted.
+ * @param[out] var_v receives var v of each DOF, or NULL.
+ * @return FD_OK; FD_ENULL (moments); FD_ESIZE (dofs mismatch); FD_ESTATE
+ *         (nothing computed yet, or the last computation failed).
  */
 FD_API fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *var_x,
                                       double *var_v);
 
 /**
- * Variances of the observed quantities (fd_system_add_observed; `count`
- * must equal their number, 0 with var NULL for none).
- * @return FD_OK; FD_ENULL; FD_ESIZE; FD_ESTATE.
+ * @brief The observed quantities' variances from the last computation.
+ * @param[in] moments the calculator; not NULL.
+ * @param count length of `var`; must equal the number of observed
+ *        quantities (fd_system_add_observed), 0 for none.
+ * @param[out] var receives the variances; not NULL unless count is 0.
+ * @return FD_OK; FD_ENULL (moments, or var with count > 0); FD_ESIZE
+ *         (count mismatch); FD_ESTATE (as fd_moments_variances()).
  */
 FD_API fd_status fd_moments_observed_variances(const fd_moments *moments, size_t count,
                                                double *var);
 
 /**
- * The last computation's linearisation: iterations taken (0 for a linear
- * model) and the final relative change of E[d^2]; either may be NULL.
- * @return FD_OK; FD_ENULL (moments); FD_ESTATE.
+ * @brief The last computation's linearisation.
+ * @param[in] moments the calculator; not NULL.
+ * @param[out] iterations receives the iterations taken (0 for a linear
+ *        model and for fd_moments_transient()), or NULL if not wanted.
+ * @param[out] residual receives the final relative change of E[d^2] of
+ *        the last stationary computation (0 for a linear model;
+ *        fd_moments_transient() leaves it as it was), or NULL.
+ * @return FD_OK; FD_ENULL (moments); FD_ESTATE (as fd_moments_variances()).
  */
 FD_API fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *iterations,
                                                double *residual);
 
 /**
- * The quadrature's estimate of the largest relative error of the variances
- * of the last fd_moments_stationary_psd() (0 after a harmonic sum).
- * @return FD_OK; FD_ENULL; FD_ESTATE.
+ * @brief The quadrature's estimate of the largest relative error of the
+ *        last fd_moments_stationary_psd().
+ * @param[in] moments the calculator; not NULL.
+ * @param[out] rel_err receives the estimate (0 after a harmonic sum or a
+ *        Lyapunov computation); not NULL.
+ * @return FD_OK; FD_ENULL (moments or rel_err); FD_ESTATE (as
+ *         fd_moments_variances()).
  */
 FD_API fd_status fd_moments_error_estimate(const fd_moments *moments, double *rel_err);
 
