@@ -7,8 +7,10 @@
  *
  * Sample i runs the model from its initial state under the load reseeded to
  * (seed, i) (fd_forcing_reseed), with the method fd_driver would choose
- * (Newmark for GL; RK4 for a Maxwell bank, ETD-RK4 where RK4 is unstable). The engine streams: its memory depends on the
- * number of output rows and threads, never on N. Statistics:
+ * (Newmark for GL; RK4 for a Maxwell bank, ETD-RK4 where RK4 is unstable).
+ * The engine streams: its memory depends on the number of output rows and
+ * threads, not on N - except for barriers, which keep two doubles per
+ * sample and barrier (fd_ensemble_add_barrier). Statistics:
  *
  * - per output row t_r = r K dt (every K steps from t = 0): the mean and the
  *   variance (unbiased, divisor N - 1; 0 for N = 1) of x and x' over the
@@ -396,8 +398,8 @@ FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_
  * K = 1 for every step): each sample's first passage, |q| >= b (or q >= b,
  * one-sided); its peak max |q| (or max q) over the window [t_stat, t_end]
  * (or [0, t_end], fd_ensemble_set_peak_window); its up-crossings of +b
- * between consecutive rows of the window. The peaks take one double per
- * sample and barrier. Barriers number 0, 1, ...
+ * between consecutive rows of the window. The peaks and the up-crossing
+ * rates take two doubles per sample and barrier. Barriers number 0, 1, ...
  * in the order added. Changes the configuration (the results are dropped).
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param q the quantity, 0 .. Q - 1.
