@@ -31,9 +31,10 @@
  * - **streaming**: fd_frac_stream_begin(dt, x_0), then fd_frac_stream_push()
  *   with each next sample, which returns D^a at that sample's time;
  * - **bulk**: fd_frac_apply() on a whole uniformly sampled signal.
- * The Maxwell backend treats the samples as a piecewise-linear signal and
- * advances every state by its exact exponential update over each step, so
- * stiff nodes (r_j dt >> 1) are safe.
+ * The Maxwell backend treats the samples as a piecewise-linear signal (a
+ * split bank: the parabola through the last three samples) and advances
+ * every state by its exact exponential update over each step, so stiff
+ * nodes (r_j dt >> 1) are safe.
  *
  * Handles are independent: functions taking a `const fd_frac *` may run
  * concurrently on one handle; the others need exclusive access.

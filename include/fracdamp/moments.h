@@ -238,10 +238,11 @@ FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
  *
  * From P(0) = 0,
  *     P' = A P + P A^T + g(t)^2 2 pi S0 b b^T,
- * stepped exactly from one output to the next (h = `step`), the matrix
- * exponential and the load's integral from one Van Loan exponential, with
- * g taken at each step's midpoint (error O(h^2) in g); `g` NULL means
- * g = 1. Calls `fn` at t = 0, h, 2 h, ..., steps h. Cubic springs need
+ * stepped exactly from one output to the next (h = `step`):
+ * P <- Phi P Phi^T + g^2 Q_h with Phi = e^(A h) (scaling and squaring) and
+ * the load's integral Q_h = X - Phi X Phi^T from the stationary solution X
+ * (hence the need for an asymptotically stable model), g taken at each
+ * step's midpoint (error O(h^2) in g); `g` NULL means g = 1. Calls `fn` at t = 0, h, 2 h, ..., steps h. Cubic springs need
  * fd_moments_set_linearization(): their k_eq = k + 3 e3 E[d^2](t) follows
  * the covariance, each step taken with k_eq at its start and again at the
  * mean of start and prediction (second order in h). Afterwards
