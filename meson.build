@@ -42,6 +42,7 @@ endif
 
 subdir('include')
 subdir('lib')
+subdir('python')
 
 fracdamp_dep = declare_dependency(
   link_with: libfracdamp,
@@ -110,4 +111,5 @@ summary({
   'tests': build_tests,
   'examples': build_examples,
   'fuzz targets': get_option('fuzz'),
+  'Python package': fracdamp_python.found(),
 }, section: 'libfracdamp')

@@ -1,0 +1,45 @@
+# SPDX-License-Identifier: MIT
+"""fracdamp: libfracdamp from Python, over its stable C ABI with ctypes.
+
+    import fracdamp
+    d = fracdamp.frac_apply(x, alpha=0.5, dt=1e-3, backend="maxwell", grid="compact")
+    s = fracdamp.sample(seed=7)                  # = fracdamp sample --seed 7
+    e = fracdamp.ensemble(samples=200, t_end=50)  # = fracdamp ensemble ...
+    m = fracdamp.moments(linearize=True)          # = fracdamp moments --linearize
+
+Keyword arguments are the CLI's options with dashes as underscores, with
+the CLI's defaults; arrays come back as NumPy float64 arrays. A refused
+value raises FracdampValueError (also a ValueError), a failed allocation
+FracdampMemoryError (also a MemoryError), anything else FracdampError; each
+carries .status, .status_name and the library's detail (docs/python.md).
+"""
+from ._errors import (DivergedError, FracdampError, FracdampMemoryError, FracdampValueError,
+                      last_error_message, status_string)
+from ._lib import path as _path, version_number as _version_number, lib as _lib
+from .ensemble import EnsembleResult, ensemble
+from .frac import frac_apply
+from .moments import MomentsResult, moments
+from .sample import Sample, sample
+
+__all__ = ["frac_apply", "sample", "ensemble", "moments", "Sample", "EnsembleResult",
+           "MomentsResult", "FracdampError", "FracdampValueError", "FracdampMemoryError",
+           "DivergedError", "status_string", "last_error_message", "library_path",
+           "library_version", "kernel_name"]
+
+#: The package's version: the library's it was installed with.
+__version__ = "1.1.0"
+
+
+def library_path():
+    """The path of the libfracdamp that was loaded."""
+    return _path
+
+
+def library_version():
+    """fd_version_string() of the loaded library, e.g. "1.1.0"."""
+    return _lib.fd_version_string().decode()
+
+
+def kernel_name():
+    """fd_kernel_name(): "avx512", "avx2" or "generic" (docs/performance.md)."""
+    return _lib.fd_kernel_name().decode()

@@ -1,0 +1,141 @@
+# SPDX-License-Identifier: MIT
+"""Monte Carlo ensembles, as `fracdamp ensemble`."""
+import ctypes
+
+import numpy as np
+
+from . import _options
+from ._errors import FD_EDIVERGED, call, error_for, invoke, option_error
+from ._handles import Handles
+from ._lib import dbl_p, lib
+
+MAX_THREADS, MAX_BINS = 4096, 1000000
+EXTRA = [("samples", "count", 1000), ("threads", "count?", None), ("t_stat", "real?", None),
+         ("bins", "count", 100)]
+
+
+class EnsembleResult:
+    """What `fracdamp ensemble` writes, as arrays:
+
+    - t, mean_x, var_x, mean_v, var_v: the columns of --out (the moments
+      over the samples every `every` steps; var with divisor N - 1),
+    - pdf: dict of the columns of --pdf (x, pdf_x, gauss_x, v, pdf_v,
+      gauss_v) over the stationary window,
+    - stats: dict of the one row of --stats (mean_x, var_x, mean_v, var_v,
+      samples, t_stat, t_end, outside_x, outside_v), the window's pooled
+      statistics.
+
+    With model=FILE the same per quantity: `quantities` names them (x_A,
+    v_A, ... for each DOF, then x_O for each observed O), mean and var
+    are 2-D (rows x quantities), pdf[name] and stats[name] are dicts."""
+
+    def __repr__(self):
+        return f"<fracdamp.EnsembleResult: {self.t.size} rows, {self.samples} samples>"
+
+
+def _out(n):
+    a = np.zeros(n, dtype=np.float64)
+    return a, a.ctypes.data_as(dbl_p)
+
+
+def _check(run):
+    if run.samples < 1 or run.samples > 2**53:
+        raise option_error("ensemble", "samples", "must be in 1 .. 2^53 = 9007199254740992")
+    if run.threads is not None and not 1 <= run.threads <= MAX_THREADS:
+        raise option_error("ensemble", "threads", f"must be in 1 .. {MAX_THREADS}")
+    if not 1 <= run.bins <= MAX_BINS:
+        raise option_error("ensemble", "bins", f"must be in 1 .. {MAX_BINS}")
+    if run.t_stat is not None and not 0.0 <= run.t_stat <= run.t_end:
+        raise option_error("ensemble", "t_stat", f"must be in [0, t_end = {run.t_end:g}], "
+                                                 f"got {run.t_stat:g}")
+
+
+def ensemble(**options):
+    run = _options.parse("ensemble", options, EXTRA)
+    _check(run)
+    res = EnsembleResult()
+    with Handles() as hs:
+        kind, model, load, _, desc = _options.build("ensemble", run, hs)
+        create = "fd_ensemble_create" if kind == "duffing" else "fd_ensemble_create_system"
+        ens = hs.new(create, "fd_ensemble_free", model, load, run.dt, run.t_end, None)
+        # The calls and order of configure() in lib/cli/ensemble.c.
+        call("fd_ensemble_set_samples", ens, run.samples)
+        call("fd_ensemble_set_threads", ens, run.threads or 0)
+        call("fd_ensemble_set_every", ens, run.every)
+        call("fd_ensemble_set_bins", ens, run.bins)
+        call("fd_ensemble_set_seed", ens, run.seed)
+        call("fd_ensemble_set_bound", ens, run.bound)
+        if run.t_stat is not None:
+            call("fd_ensemble_set_window", ens, run.t_stat)
+        if run.newton > 0:
+            call("fd_ensemble_set_newton", ens, run.newton, 1e-12)
+        status, detail = invoke("fd_ensemble_run", ens)  # ctypes lets go of the GIL meanwhile
+        if status == FD_EDIVERGED:
+            failed = ctypes.c_size_t()
+            lib.fd_ensemble_failed_sample(ens, ctypes.byref(failed))
+            exc = error_for(status, "fd_ensemble_run", detail, sample=failed.value)
+            exc.args = (f"sample {failed.value} diverged (|x| or |v| above bound "
+                        f"{run.bound:g}, or not finite): {exc}",)
+            raise exc
+        if status != 0:
+            raise error_for(status, "fd_ensemble_run", detail)
+        rows = ctypes.c_size_t()
+        call("fd_ensemble_rows", ens, ctypes.byref(rows))
+        res.samples = run.samples
+        t_stat = 0.5 * run.t_end if run.t_stat is None else run.t_stat
+        if kind == "duffing":
+            _oscillator(res, ens, rows.value, run, t_stat)
+        else:
+            _structure(res, ens, rows.value, run, t_stat, desc)
+    return res
+
+
+def _oscillator(res, ens, rows, run, t_stat):
+    (res.t, t), (res.mean_x, mx), (res.var_x, vx), (res.mean_v, mv), (res.var_v, vv) = \
+        [_out(rows) for _ in range(5)]
+    call("fd_ensemble_moments", ens, rows, t, mx, vx, mv, vv)
+    cols = [_out(run.bins) for _ in range(6)]
+    call("fd_ensemble_pdf", ens, run.bins, *[p for _, p in cols])
+    res.pdf = dict(zip(["x", "pdf_x", "gauss_x", "v", "pdf_v", "gauss_v"], [a for a, _ in cols]))
+    d = [ctypes.c_double() for _ in range(4)]
+    call("fd_ensemble_stationary", ens, *[ctypes.byref(v) for v in d])
+    ox, ov = ctypes.c_uint64(), ctypes.c_uint64()
+    call("fd_ensemble_outside", ens, ctypes.byref(ox), ctypes.byref(ov))
+    res.stats = {"mean_x": d[0].value, "var_x": d[1].value, "mean_v": d[2].value,
+                 "var_v": d[3].value, "samples": run.samples, "t_stat": t_stat,
+                 "t_end": run.t_end, "outside_x": ox.value, "outside_v": ov.value}
+
+
+def _structure(res, ens, rows, run, t_stat, desc):
+    count = ctypes.c_size_t()
+    call("fd_ensemble_quantities", ens, ctypes.byref(count))
+    names = [f"x_{d.name}" for d in desc.dofs] + [f"v_{d.name}" for d in desc.dofs] + \
+        [f"x_{o.name}" for o in desc.observed]
+    res.quantities = names
+    res.mean = np.zeros((rows, len(names)))
+    res.var = np.zeros((rows, len(names)))
+    res.pdf, res.stats = {}, {}
+    res.t, t = _out(rows)
+    for q, name in enumerate(names):
+        mean, pm = _out(rows)
+        var, pv = _out(rows)
+        call("fd_ensemble_quantity_moments", ens, q, rows, t if q == 0 else None, pm, pv)
+        res.mean[:, q], res.var[:, q] = mean, var
+        cols = [_out(run.bins) for _ in range(3)]
+        call("fd_ensemble_quantity_pdf", ens, q, run.bins, *[p for _, p in cols])
+        res.pdf[name] = dict(zip(["centre", "pdf", "gauss"], [a for a, _ in cols]))
+        m, v, o = ctypes.c_double(), ctypes.c_double(), ctypes.c_uint64()
+        call("fd_ensemble_quantity_stationary", ens, q, ctypes.byref(m), ctypes.byref(v))
+        call("fd_ensemble_quantity_outside", ens, q, ctypes.byref(o))
+        res.stats[name] = {"mean": m.value, "var": v.value, "samples": run.samples,
+                           "t_stat": t_stat, "t_end": run.t_end, "outside": o.value}
+
+
+ensemble.__signature__ = _options.signature(EXTRA)
+ensemble.__doc__ = """Run `samples` random-load samples, as `fracdamp ensemble` with the
+same keyword options (dashes as underscores, the same defaults; threads
+None is all cores, t_stat None is t_end / 2). The results do not depend on
+threads. Returns an EnsembleResult whose arrays are the columns of the
+CLI's --out, --pdf and --stats files, bit for bit. Barriers, shards and
+checkpoints are the CLI's alone for now. Raises DivergedError (.sample)
+when a sample diverges, FracdampValueError for a refused option."""

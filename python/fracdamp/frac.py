@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: MIT
+"""The fractional operator on sampled data: fd_frac_apply()."""
+import numpy as np
+
+from . import _options, _specs
+from ._errors import call, option_error
+from ._handles import Handles
+from ._lib import dbl_p
+
+
+def frac_apply(x, *, alpha=0.3, dt=0.002, backend="maxwell", grid="paper"):
+    """The Caputo derivative D^alpha of the samples x[i] = x(i dt) as a new
+    float64 array of the same length (its first value is 0).
+
+    backend "gl": the Grunwald-Letnikov series (first order in dt, O(n^2)).
+    backend "maxwell": a Maxwell bank, with grid as the CLI's --grid:
+    "paper" (the seed paper's 300 states; biased by 8-57 %, kept to
+    reproduce the paper), "compact[:TOL]" (the split compact bank fitted to
+    TOL on [dt, (n-1) dt], L1-2 reading of the samples: error O(dt^(3-a))
+    plus ~TOL), "compact-tail[:TOL]" or "log[:N[:YMIN:YMAX]]".
+    The defaults are the CLI's (--alpha 0.3 --dt 0.002 --method maxwell
+    --grid paper). Errors: ValueError (a FracdampValueError carrying the
+    library's status and detail) for a refused value.
+    """
+    if backend not in ("maxwell", "gl"):
+        raise option_error("frac_apply", "backend", f"unknown backend '{backend}' "
+                                                    "(maxwell | gl)")
+    samples = np.ascontiguousarray(x, dtype=np.float64)
+    if samples.ndim != 1:
+        raise option_error("frac_apply", "x", f"must be one-dimensional, got shape "
+                                              f"{samples.shape}")
+    alpha, dt = float(alpha), float(dt)
+    n = samples.size
+    spec = _specs.parse_grid("frac_apply", grid)
+    out = np.zeros(n, dtype=np.float64)
+    with Handles() as hs:
+        # A compact bank is fitted over the signal's whole span.
+        op = _options.build_operator("frac_apply", hs, backend, spec, alpha, dt,
+                                     max(n - 1, 1) * dt, grid)
+        call("fd_frac_apply", op, dt, n, samples.ctypes.data_as(dbl_p),
+             out.ctypes.data_as(dbl_p))
+    return out
