@@ -229,3 +229,5 @@ if meson_prog.found() and get_option('b_sanitize') == 'none'
     args: [files('subproject/test-subproject.sh'), meson.project_source_root(), meson_prog.full_path()],
     suite: 'install', timeout: 600, is_parallel: false)
 endif
+
+subdir('python')

@@ -1,0 +1,146 @@
+# SPDX-License-Identifier: MIT
+"""The package against the fracdamp program of the same build: the same
+options give the same doubles - every row of `sample`, every column of
+`ensemble`'s --out, --pdf and --stats, `moments`' variances. The CLI writes
+%.17g, which float() reads back to the very double, so the comparisons are
+exact, not within a tolerance."""
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+import fracdamp
+
+from support import SOURCE, run_cli, same_bits
+
+BUILDING = os.path.join(SOURCE, "examples", "building10.model")
+
+
+class Sample(unittest.TestCase):
+    def check(self, **options):
+        s = fracdamp.sample(**options)
+        header, cols = run_cli("sample", options)["out"]
+        self.assertEqual(header, ["t", "x", "v"])
+        for name in header:
+            self.assertTrue(same_bits(cols[name], getattr(s, name)), f"{options}: {name}")
+        return s
+
+    def test_defaults_seed_7(self):
+        # fracdamp.sample(seed=7) is `fracdamp sample --seed 7`: the paper's
+        # oscillator, 100001 rows.
+        s = self.check(seed=7)
+        self.assertEqual(s.t.size, 100001)
+        t, x, v = s
+        self.assertIs(x, s.x)
+
+    def test_methods_loads_and_envelopes(self):
+        self.check(method="gl", newton=3, t_end=5.0, every=7, seed=3)
+        self.check(grid="compact:1e-8", preset="paper2", t_end=10.0, dt=0.01)
+        self.check(grid="log:24", forcing="white", sample_index=5, t_end=5.0, x0=0.5)
+        self.check(forcing="harmonic", amp=2.0, omega=1.5, t_end=5.0, v0=-1.0)
+        self.check(psd="kanai-tajimi:15.6,0.6", envelope="shinozuka-sato:0.13,0.5",
+                   t_end=5.0, M=200)
+        self.check(psd="iso8608:C,20", envelope="trapezoid:1,2,4", t_end=5.0, dw=0.1)
+
+    def test_record_as_file_and_as_arrays(self):
+        t = np.linspace(0.0, 5.0, 501)
+        f = np.sin(3.0 * t) * np.exp(-0.2 * t)
+        with tempfile.TemporaryDirectory(prefix="fracdamp-py-") as tmp:
+            path = os.path.join(tmp, "record.csv")
+            with open(path, "w") as fp:
+                fp.write("t,f\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t, f)))
+            from_file = self.check(forcing="file:" + path, scale=9.81, base=True, t_end=5.0)
+        from_arrays = fracdamp.sample(forcing=(t, f), scale=9.81, base=True, t_end=5.0)
+        self.assertTrue(same_bits(from_file.x, from_arrays.x))
+
+    def test_structure(self):
+        options = {"model": BUILDING, "t_end": 2.0, "dt": 0.001, "grid": "compact",
+                   "every": 10, "seed": 4}
+        s = fracdamp.sample(**options)
+        header, cols = run_cli("sample", options)["out"]
+        names = ["t"] + [f"x_{d}" for d in s.dofs] + [f"v_{d}" for d in s.dofs] + \
+            [f"x_{o}" for o in s.observed_names]
+        self.assertEqual(header, names)
+        mine = np.column_stack([s.t, s.x, s.v, s.observed])
+        theirs = np.column_stack([cols[n] for n in header])
+        self.assertTrue(same_bits(mine, theirs))
+
+
+class Ensemble(unittest.TestCase):
+    def test_stats_and_columns(self):
+        options = {"samples": 130, "t_end": 20.0, "seed": 11, "bins": 40, "threads": 2}
+        e = fracdamp.ensemble(**options)
+        files = run_cli("ensemble", options, files=("stats", "pdf"))
+        # The window's variance, as --stats reports it: identical doubles.
+        _, stats = files["stats"]
+        for name, value in e.stats.items():
+            self.assertTrue(same_bits(stats[name], [value]), name)
+        header, out = files["out"]
+        self.assertEqual(header, ["t", "mean_x", "var_x", "mean_v", "var_v"])
+        for name in header:
+            self.assertTrue(same_bits(out[name], getattr(e, name)), name)
+        header, pdf = files["pdf"]
+        self.assertEqual(header, list(e.pdf))
+        for name in header:
+            self.assertTrue(same_bits(pdf[name], e.pdf[name]), name)
+        # Independent of the thread count, as the CLI's files are.
+        one = fracdamp.ensemble(**dict(options, threads=1))
+        self.assertTrue(same_bits(one.var_x, e.var_x))
+        self.assertEqual(one.stats, e.stats)
+
+    def test_window_and_gl(self):
+        options = {"samples": 20, "t_end": 5.0, "t_stat": 1.0, "method": "gl", "every": 5}
+        e = fracdamp.ensemble(**options)
+        _, stats = run_cli("ensemble", options, files=("stats",))["stats"]
+        self.assertTrue(same_bits(stats["var_x"], [e.stats["var_x"]]))
+        self.assertTrue(same_bits(stats["var_v"], [e.stats["var_v"]]))
+        self.assertEqual(e.stats["t_stat"], 1.0)
+
+    def test_structure(self):
+        options = {"model": BUILDING, "t_end": 2.0, "dt": 0.001, "grid": "compact",
+                   "samples": 16, "bins": 10}
+        e = fracdamp.ensemble(**options)
+        files = run_cli("ensemble", options, files=("stats",))
+        _, stats = files["stats"]
+        n = len(stats["dof"])
+        for row, name in enumerate(stats["dof"]):
+            qx = e.stats["x_" + name]
+            self.assertEqual(stats["var_x"][row], qx["var"], name)
+            if "v_" + name in e.stats:
+                self.assertEqual(stats["var_v"][row], e.stats["v_" + name]["var"], name)
+        self.assertEqual(n, 20)  # 10 floors and 10 drifts
+        _, out = files["out"]
+        for q, name in enumerate(e.quantities):
+            kind, who = name.split("_", 1)
+            self.assertTrue(same_bits(out[f"var_{kind}_{who}"], e.var[:, q]), name)
+
+
+class Moments(unittest.TestCase):
+    def check(self, **options):
+        m = fracdamp.moments(**options)
+        _, cols = run_cli("moments", options)["out"]
+        self.assertEqual(cols["dof"], m.names)
+        self.assertTrue(same_bits(cols["var_x"], m.var_x))
+        self.assertTrue(same_bits(cols["var_v"], m.var_v))
+
+    def test_stationary(self):
+        self.check(linearize=True)
+        self.check(linearize=True, forcing="white")
+        self.check(linearize=True, operator="bank", grid="compact")
+        self.check(eps=0.0, psd="kanai-tajimi:15.6,0.6", spectrum="continuous")
+        self.check(model=BUILDING)
+
+    def test_transient(self):
+        # A compact bank: the paper grid's 300 states make the Lyapunov
+        # equation 20 s long, for the CLI as for us.
+        options = {"linearize": True, "transient": True, "t_end": 5.0, "every": 100,
+                   "grid": "compact", "envelope": "trapezoid:0,1,4"}
+        m = fracdamp.moments(**options)
+        _, cols = run_cli("moments", options)["out"]
+        for name in ("t", "var_x", "var_v"):
+            self.assertTrue(same_bits(cols[name], getattr(m, name)), name)
+
+
+if __name__ == "__main__":
+    unittest.main()
