@@ -12,7 +12,7 @@
 set -u
 cd "$(dirname "$0")/.."
 sh .ci/ensure-packages.sh meson ninja-build pkg-config gcc g++ clang libc6-dev \
-    libcmocka-dev abigail-tools valgrind python3 gnuplot-nox libclang-rt-14-dev \
+    libcmocka-dev abigail-tools valgrind python3 python3-numpy gnuplot-nox libclang-rt-14-dev \
     liblapacke-dev libblas-dev libopenmpi-dev openmpi-bin cmake || exit 1
 
 status=0
