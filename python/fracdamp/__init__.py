@@ -15,7 +15,7 @@ carries .status, .status_name and the library's detail (docs/python.md).
 """
 from ._errors import (DivergedError, FracdampError, FracdampMemoryError, FracdampValueError,
                       last_error_message, status_string)
-from ._lib import path as _path, version_number as _version_number, lib as _lib
+from ._lib import lib as _lib, path as _path
 from .ensemble import EnsembleResult, ensemble
 from .frac import frac_apply
 from .moments import MomentsResult, moments

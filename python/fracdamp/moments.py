@@ -1,6 +1,5 @@
 # SPDX-License-Identifier: MIT
 """Variances without sampling, as `fracdamp moments`."""
-import ctypes
 import math
 
 import numpy as np
