@@ -4,6 +4,7 @@
 # where python3-numpy installs), or a machine file's `python` entry.
 fracdamp_python_sources = files(
   'fracdamp/__init__.py',
+  'fracdamp/_barriers.py',
   'fracdamp/_errors.py',
   'fracdamp/_handles.py',
   'fracdamp/_lib.py',

@@ -122,6 +122,12 @@ PROTOTYPES = {
     "fd_ensemble_quantity_stationary": (_S, [_V, _Z, dbl_p, dbl_p]),
     "fd_ensemble_quantity_pdf": (_S, [_V, _Z, _Z, dbl_p, dbl_p, dbl_p]),
     "fd_ensemble_quantity_outside": (_S, [_V, _Z, u64_p]),
+    "fd_ensemble_add_barrier": (_S, [_V, _Z, _D]),
+    "fd_ensemble_set_one_sided": (_S, [_V, c_int]),
+    "fd_ensemble_set_peak_window": (_S, [_V, c_int]),
+    "fd_ensemble_passage": (_S, [_V, _Z, _Z, dbl_p, dbl_p, dbl_p]),
+    "fd_ensemble_peaks": (_S, [_V, _Z, _Z, dbl_p, dbl_p, dbl_p]),
+    "fd_ensemble_crossings": (_S, [_V, _Z, dbl_p, dbl_p, dbl_p]),
     # moments.h
     "fd_moments_create": (_S, [handle_p, _V, _V]),
     "fd_moments_create_duffing": (_S, [handle_p, _V, _V]),

@@ -99,6 +99,8 @@ def _convert(cmd, name, kind, value):
         if not isinstance(value, str):
             raise TypeError(f"fracdamp.{cmd}: {name} must be a path, got {value!r}")
         return value
+    if kind == "any":  # checked by its command
+        return value
     if kind == "text?" and value is None:
         return None
     if not isinstance(value, str):

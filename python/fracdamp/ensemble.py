@@ -4,14 +4,15 @@ import ctypes
 
 import numpy as np
 
-from . import _options
+from . import _barriers, _options
 from ._errors import FD_EDIVERGED, call, error_for, invoke, option_error
 from ._handles import Handles
 from ._lib import dbl_p, lib
 
 MAX_THREADS, MAX_BINS = 4096, 1000000
 EXTRA = [("samples", "count", 1000), ("threads", "count?", None), ("t_stat", "real?", None),
-         ("bins", "count", 100)]
+         ("bins", "count", 100), ("barrier", "any", None), ("one_sided", "flag", False),
+         ("peak_window", "text", "window"), ("levels", "count", 50)]
 
 
 class EnsembleResult:
@@ -27,7 +28,12 @@ class EnsembleResult:
 
     With model=FILE the same per quantity: `quantities` names them (x_A,
     v_A, ... for each DOF, then x_O for each observed O), mean and var
-    are 2-D (rows x quantities), pdf[name] and stats[name] are dicts."""
+    are 2-D (rows x quantities), pdf[name] and stats[name] are dicts.
+
+    With barrier: passage (dict of --passage's columns: t, p_NAME_B,
+    lo_NAME_B, hi_NAME_B), peaks (dict by quantity of --peaks' level, cdf,
+    gumbel_cdf, and each sample's peak) and crossings (list of --crossings'
+    rows as dicts); None without."""
 
     def __repr__(self):
         return f"<fracdamp.EnsembleResult: {self.t.size} rows, {self.samples} samples>"
@@ -48,6 +54,13 @@ def _check(run):
     if run.t_stat is not None and not 0.0 <= run.t_stat <= run.t_end:
         raise option_error("ensemble", "t_stat", f"must be in [0, t_end = {run.t_end:g}], "
                                                  f"got {run.t_stat:g}")
+    if run.one_sided and not run.barrier:
+        raise option_error("ensemble", "one_sided", "needs at least one barrier")
+    if run.peak_window not in ("window", "run"):
+        raise option_error("ensemble", "peak_window", f"unknown window '{run.peak_window}' "
+                                                      "(window | run)")
+    if not 2 <= run.levels <= _barriers.MAX_LEVELS:
+        raise option_error("ensemble", "levels", f"must be in 2 .. {_barriers.MAX_LEVELS}")
 
 
 def ensemble(**options):
@@ -69,6 +82,12 @@ def ensemble(**options):
             call("fd_ensemble_set_window", ens, run.t_stat)
         if run.newton > 0:
             call("fd_ensemble_set_newton", ens, run.newton, 1e-12)
+        barriers = _barriers.parse(run.barrier, desc)
+        for b in barriers:
+            call("fd_ensemble_add_barrier", ens, b.q, b.level)
+        if barriers:
+            call("fd_ensemble_set_one_sided", ens, int(run.one_sided))
+            call("fd_ensemble_set_peak_window", ens, int(run.peak_window == "run"))
         status, detail = invoke("fd_ensemble_run", ens)  # ctypes lets go of the GIL meanwhile
         if status == FD_EDIVERGED:
             failed = ctypes.c_size_t()
@@ -87,6 +106,11 @@ def ensemble(**options):
             _oscillator(res, ens, rows.value, run, t_stat)
         else:
             _structure(res, ens, rows.value, run, t_stat, desc)
+        res.passage = res.peaks = res.crossings = None
+        if barriers:
+            res.passage = _barriers.passage(ens, barriers, rows.value)
+            res.peaks = _barriers.peaks(ens, barriers, run.samples, run.levels)
+            res.crossings = _barriers.crossings(ens, barriers)
     return res
 
 
@@ -136,6 +160,8 @@ ensemble.__doc__ = """Run `samples` random-load samples, as `fracdamp ensemble` 
 same keyword options (dashes as underscores, the same defaults; threads
 None is all cores, t_stat None is t_end / 2). The results do not depend on
 threads. Returns an EnsembleResult whose arrays are the columns of the
-CLI's --out, --pdf and --stats files, bit for bit. Barriers, shards and
-checkpoints are the CLI's alone for now. Raises DivergedError (.sample)
+CLI's --out, --pdf and --stats files, bit for bit, and with barrier (a
+level B, "NAME=B" with model, or a list of them) those of --passage,
+--peaks and --crossings. Shards and checkpoints are the CLI's alone for
+now. Raises DivergedError (.sample)
 when a sample diverges, FracdampValueError for a refused option."""

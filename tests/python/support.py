@@ -21,6 +21,9 @@ def cli_args(options):
         flag = "--" + name.replace("_", "-")
         if value is True:
             words.append(flag)
+        elif isinstance(value, (list, tuple)):  # a repeatable option
+            for item in value:
+                words += [flag, str(item)]
         elif value is not False:
             words += [flag, repr(value) if isinstance(value, float) else str(value)]
     return words

@@ -89,6 +89,37 @@ class Ensemble(unittest.TestCase):
         self.assertTrue(same_bits(one.var_x, e.var_x))
         self.assertEqual(one.stats, e.stats)
 
+    def check_barriers(self, e, files):
+        header, passage = files["passage"]
+        self.assertEqual(header, list(e.passage))
+        for name in header:
+            self.assertTrue(same_bits(passage[name], e.passage[name]), name)
+        _, peaks = files["peaks"]
+        for quantity, table in e.peaks.items():
+            rows = [k for k, q in enumerate(peaks["quantity"]) if q == quantity]
+            for name in ("level", "cdf", "gumbel_cdf"):
+                self.assertTrue(same_bits(peaks[name][rows], table[name]), f"{quantity} {name}")
+        _, crossings = files["crossings"]
+        self.assertEqual(crossings["quantity"], [r["quantity"] for r in e.crossings])
+        self.assertTrue(same_bits(crossings["barrier"], [r["level"] for r in e.crossings]))
+        for name in ("rate", "stderr", "rice_rate"):
+            self.assertTrue(same_bits(crossings[name], [r[name] for r in e.crossings]), name)
+
+    def test_barriers(self):
+        # --passage, --peaks and --crossings, with the levels written as the
+        # CLI prints them in its headers.
+        options = {"samples": 40, "t_end": 20.0, "dt": 0.01, "grid": "compact",
+                   "barrier": ["1.0", 1.5], "levels": 12, "one_sided": True}
+        e = fracdamp.ensemble(**options)
+        files = run_cli("ensemble", options, files=("passage", "peaks", "crossings"))
+        self.check_barriers(e, files)
+        self.assertIn("p_x_1.5", e.passage)
+        options = {"model": BUILDING, "t_end": 2.0, "dt": 0.001, "grid": "compact",
+                   "samples": 16, "barrier": ["d1=0.05", "f10=0.2"], "peak_window": "run"}
+        e = fracdamp.ensemble(**options)
+        self.check_barriers(e, run_cli("ensemble", options,
+                                       files=("passage", "peaks", "crossings")))
+
     def test_window_and_gl(self):
         options = {"samples": 20, "t_end": 5.0, "t_stat": 1.0, "method": "gl", "every": 5}
         e = fracdamp.ensemble(**options)
