@@ -61,6 +61,25 @@ class LibraryStatuses(unittest.TestCase):
         self.assertEqual(_errors.error_for(99, detail="").status_name, "fd_status 99")
 
 
+class HandlesAreFreed(unittest.TestCase):
+    """Handles go back to the library when the call's `with` block ends,
+    normally or by an exception: fd_*_free(&h) sets h to NULL."""
+
+    def test_freed_at_the_end_and_on_errors(self):
+        from fracdamp._handles import Handles
+        with Handles() as hs:
+            op = hs.new("fd_frac_create_gl", "fd_frac_free", 0.5, None)
+            model = hs.new("fd_duffing_create", "fd_duffing_free", 1.0, 1.0, 0.0, op, None)
+            self.assertIsNotNone(op.value)
+        self.assertIsNone(op.value)
+        self.assertIsNone(model.value)
+        with self.assertRaises(ValueError):
+            with Handles() as hs:
+                op = hs.new("fd_frac_create_gl", "fd_frac_free", 0.5, None)
+                hs.new("fd_frac_create_gl", "fd_frac_free", 2.0, None)  # refused
+        self.assertIsNone(op.value)
+
+
 class Keywords(unittest.TestCase):
     def test_values_the_cli_refuses(self):
         # Each refused the same way by the CLI (exit 2): the keyword named.
