@@ -61,6 +61,10 @@ expect_usage "dt < 0" "--dt" $h --dt -0.1
 expect_usage "t-end < 0" "--t-end" --forcing harmonic --t-end -1
 expect_usage "every = 0" "--every" $h --every 0
 expect_usage "every negative" "--every" $h --every -3
+# A value only the library refuses: its detail (fd_last_error_message) is on the line.
+expect_usage "a library refusal says which argument and why" \
+    "^fracdamp sample: --grid: .*(fd_frac_create_maxwell_log: y\[2\] = 1e+200 gives rate inf" \
+    $h --grid log:4:1:1e300
 expect_usage "every fractional" "--every" $h --every 1.5
 expect_usage "M = 0" "--M" $h --M 0
 expect_usage "omega0 < 0" "--omega0" $h --omega0 -1
