@@ -17,7 +17,9 @@ if not meson.is_cross_build()
       install: true,
       install_dir: get_option('mandir') / 'man1')
   endforeach
-  if is_variable('fracdamp_mpi_exe')
+  # Open MPI's start-up leaks by LeakSanitizer's count: no page from a
+  # sanitized fracdamp-mpi (cli_mpi skips those builds too).
+  if is_variable('fracdamp_mpi_exe') and get_option('b_sanitize') == 'none'
     fd_man_pages += custom_target('fracdamp-mpi.1',
       output: 'fracdamp-mpi.1',
       command: [python3, help_to_man, fracdamp_mpi_exe, '-', fd_man_version, '@OUTPUT@'],
