@@ -76,6 +76,7 @@ sh = find_program('sh')
 test('public_headers_opaque', sh,
   args: [files('abi/check-headers.sh'), fd_public_headers, fd_version_h],
   suite: 'abi')
+test('getter_names', sh, args: [files('abi/check-getters.sh'), fd_public_headers], suite: 'abi')
 test('exported_symbols', sh,
   args: [files('abi/check-symbols.sh'), libfracdamp.get_shared_lib(), fd_map],
   suite: 'abi')

@@ -302,8 +302,8 @@ FD_API fd_status fd_moments_observed_variances(const fd_moments *moments, size_t
  * @param[out] iterations receives the iterations taken (0 for a linear
  *        model and for fd_moments_transient()), or NULL if not wanted.
  * @param[out] residual receives the final relative change of E[d^2] of
- *        the last stationary computation (0 for a linear model;
- *        fd_moments_transient() leaves it as it was), or NULL.
+ *        the last computation (0 for a linear model and for
+ *        fd_moments_transient()), or NULL.
  * @return FD_OK; FD_ENULL (moments); FD_ESTATE (as fd_moments_variances()).
  */
 FD_API fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *iterations,

@@ -10,9 +10,8 @@
 /* A white-noise step index absorbs the rounding of t = i dt. */
 #define WHITE_INDEX_SLACK 1e-6
 
-/* fn: the public function, for the failure's message. */
-static fd_status forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns,
-                             const char *fn)
+fd_status fd__forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns,
+                          const char *fn)
 {
     fd_forcing *f = fns->malloc_fn(sizeof *f, fns->user);
     if (!f)
@@ -32,7 +31,7 @@ fd_status fd_forcing_create_callback(fd_forcing **out, fd_forcing_fn fn, void *u
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_CALLBACK, &fns, __func__);
+    fd_status st = fd__forcing_new(&f, FD_FORCING_CALLBACK, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.callback.fn = fn;
@@ -55,7 +54,7 @@ fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, double 
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_HARMONIC, &fns, __func__);
+    fd_status st = fd__forcing_new(&f, FD_FORCING_HARMONIC, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.harmonic.amplitude = amplitude;
@@ -93,7 +92,7 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
     if (st != FD_OK)
         return FD_FAIL(st, "out of memory"); /* its only failure */
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
+    st = fd__forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -136,7 +135,7 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
         }
     }
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
+    st = fd__forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -171,7 +170,7 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_WHITE, &fns, __func__);
+    fd_status st = fd__forcing_new(&f, FD_FORCING_WHITE, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.white.sigma = sqrt(2.0 * FD_PI * S0 / dt);
@@ -197,111 +196,6 @@ static uint64_t white_index(const fd_white *w, double t)
     return s > 0.0 ? (uint64_t)s : 0;
 }
 
-/* ---- Tabulated loads ---- */
-
-/* Natural cubic spline: second derivatives m with m_0 = m_{n-1} = 0 from the
- * tridiagonal system h_{i-1} m_{i-1} + 2 (h_{i-1} + h_i) m_i + h_i m_{i+1}
- * = 6 (slope_i - slope_{i-1}), solved by elimination (diagonally dominant,
- * so no pivoting). `work` holds n doubles. */
-static void spline_second_derivatives(size_t n, const double *t, const double *f, double *m,
-                                      double *work)
-{
-    m[0] = m[n - 1] = 0.0;
-    if (n < 3)
-        return;
-    double *c = work; /* modified super-diagonal */
-    double prev_slope = (f[1] - f[0]) / (t[1] - t[0]);
-    for (size_t i = 1; i + 1 < n; ++i) {
-        const double h0 = t[i] - t[i - 1], h1 = t[i + 1] - t[i];
-        const double slope = (f[i + 1] - f[i]) / h1;
-        const double diag = 2.0 * (h0 + h1) - (i > 1 ? h0 * c[i - 1] : 0.0);
-        const double rhs = 6.0 * (slope - prev_slope) - (i > 1 ? h0 * m[i - 1] : 0.0);
-        c[i] = h1 / diag;
-        m[i] = rhs / diag;
-        prev_slope = slope;
-    }
-    for (size_t i = n - 2; i >= 1; --i)
-        m[i] -= c[i] * m[i + 1];
-}
-
-fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t, const double *f,
-                                  fd_interp interp, const fd_allocator *alloc)
-{
-    if (!out || !t || !f)
-        return FD_FAIL_NULLS(out, t, f);
-    if (n < 2 || n > FD_FORCING_MAX_SAMPLES)
-        return FD_FAIL(FD_ESIZE, "n = %zu outside [2, %zu]", n, FD_FORCING_MAX_SAMPLES);
-    for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(t[i]))
-            return FD_FAIL(FD_ENOTFINITE, "t[%zu] is NaN or infinite (%g)", i, t[i]);
-        if (!isfinite(f[i]))
-            return FD_FAIL(FD_ENOTFINITE, "f[%zu] is NaN or infinite (%g)", i, f[i]);
-    }
-    for (size_t i = 1; i < n; ++i)
-        if (!(t[i] > t[i - 1]))
-            return FD_FAIL(FD_EDOMAIN, "t[%zu] = %g must be > t[%zu] = %g (times increase)", i,
-                           t[i], i - 1, t[i - 1]);
-    if (interp != FD_INTERP_LINEAR && interp != FD_INTERP_CUBIC)
-        return FD_FAIL(FD_EDOMAIN, "interp = %d is not FD_INTERP_LINEAR or FD_INTERP_CUBIC",
-                       (int)interp);
-    fd_alloc_fns fns;
-    fd__alloc_init(&fns, alloc);
-    double *block = fd__alloc_array(&fns, n, 4 * sizeof(double));
-    if (!block)
-        return FD_FAIL_NOMEM();
-    fd_forcing *fc;
-    fd_status st = forcing_new(&fc, FD_FORCING_TABLE, &fns, __func__);
-    if (st != FD_OK) {
-        fd__free(&fns, block);
-        return st;
-    }
-    fd_table *tb = &fc->p.table;
-    tb->n = n;
-    tb->t = block;
-    tb->f = block + n;
-    tb->m = block + 2 * n;
-    tb->interp = interp;
-    tb->last = 0;
-    memcpy(tb->t, t, n * sizeof(double));
-    memcpy(tb->f, f, n * sizeof(double));
-    memset(tb->m, 0, n * sizeof(double));
-    if (interp == FD_INTERP_CUBIC)
-        spline_second_derivatives(n, tb->t, tb->f, tb->m, block + 3 * n);
-    *out = fc;
-    return FD_OK;
-}
-
-static double table_value(fd_table *tb, double t)
-{
-    if (!(t >= tb->t[0]) || !(t <= tb->t[tb->n - 1]))
-        return 0.0;
-    /* Steppers read in time order: try the previous interval and its
-     * neighbour before a binary search. */
-    size_t i = tb->last;
-    if (!(tb->t[i] <= t && t <= tb->t[i + 1])) {
-        if (i + 2 < tb->n && tb->t[i + 1] <= t && t <= tb->t[i + 2]) {
-            ++i;
-        } else {
-            size_t lo = 0, hi = tb->n - 1;
-            while (hi - lo > 1) {
-                const size_t mid = lo + (hi - lo) / 2;
-                if (tb->t[mid] <= t)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            i = lo;
-        }
-        tb->last = i;
-    }
-    const double h = tb->t[i + 1] - tb->t[i];
-    const double u = (t - tb->t[i]) / h, v = 1.0 - u;
-    double value = v * tb->f[i] + u * tb->f[i + 1];
-    if (tb->interp == FD_INTERP_CUBIC)
-        value += h * h / 6.0 * ((v * v * v - v) * tb->m[i] + (u * u * u - u) * tb->m[i + 1]);
-    return value;
-}
-
 /* ---- Uniformly modulated loads ---- */
 
 static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns,
@@ -319,7 +213,7 @@ static fd_status modulated_new(fd_forcing **out, const fd_forcing *inner,
     if (st != FD_OK)
         return st;
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_MODULATED, &fns, api);
+    st = fd__forcing_new(&f, FD_FORCING_MODULATED, &fns, api);
     if (st != FD_OK) {
         fd_forcing_free(&copy);
         return st;
@@ -436,7 +330,7 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
         if (st != FD_OK)
             return fd__fail(st, api, "out of memory"); /* its only failure */
         fd_forcing *f;
-        st = forcing_new(&f, src->kind, fns, api);
+        st = fd__forcing_new(&f, src->kind, fns, api);
         if (st != FD_OK) {
             fd__spectral_release(&sp, fns);
             return st;
@@ -454,7 +348,7 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
             return fd__fail(FD_ENOMEM, api, "out of memory");
     }
     fd_forcing *f;
-    fd_status st = forcing_new(&f, src->kind, fns, api);
+    fd_status st = fd__forcing_new(&f, src->kind, fns, api);
     if (st != FD_OK) {
         fd__free(fns, block);
         return st;
@@ -507,7 +401,7 @@ double fd__forcing_value(fd_forcing *forcing, double t)
     case FD_FORCING_WHITE:
         return white_step(&forcing->p.white, white_index(&forcing->p.white, t));
     case FD_FORCING_TABLE:
-        return table_value(&forcing->p.table, t);
+        return fd__table_value(&forcing->p.table, t);
     case FD_FORCING_MODULATED:
         return fd__envelope_value(&forcing->p.modulated, t) *
                fd__forcing_value(forcing->p.modulated.inner, t);

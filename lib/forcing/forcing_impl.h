@@ -185,6 +185,14 @@ size_t fd__forcing_lanes_scratch(fd_forcing *const *loads, size_t W);
 fd_status fd__forcing_spectrum(const fd_forcing *forcing, size_t *M, double *omega,
                                double *power);
 
+/* An empty handle of `kind` on `fns`; `fn` names the public caller in an
+ * out-of-memory message. */
+fd_status fd__forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns,
+                          const char *fn);
+
+/* A table's value at t (table.c): interpolated, 0 outside its times. */
+double fd__table_value(fd_table *tb, double t);
+
 /* f(t) anywhere, exact (the public fd_forcing_eval without checks). */
 double fd__forcing_value(fd_forcing *forcing, double t);
 

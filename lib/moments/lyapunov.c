@@ -506,7 +506,8 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
         memcpy(mo->result, w.vars, mo->q * sizeof(double));
         mo->computed = 1;
         mo->rel_err = 0.0;
-        mo->iterations = 0;
+        mo->iterations = 0; /* k_eq follows E[d^2](t): no fixed point to report */
+        mo->residual = 0.0;
     }
     fd__free(&mo->alloc, ipiv);
     fd__free(&mo->alloc, block);

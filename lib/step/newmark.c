@@ -36,6 +36,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "dense_lu.h"
 #include "../forcing/forcing_impl.h"
 #include "../frac/gl_history.h"
 #include "../model/duffing_impl.h"
@@ -75,54 +76,6 @@ struct fd_newmark {
     size_t i;
     int cancelled;
 };
-
-/* ---- Dense LU with partial pivoting (n x n, row-major) ---- */
-
-static int lu_factor(double *A, size_t *piv, size_t n)
-{
-    for (size_t k = 0; k < n; ++k) {
-        size_t p = k;
-        for (size_t i = k + 1; i < n; ++i)
-            if (fabs(A[i * n + k]) > fabs(A[p * n + k]))
-                p = i;
-        piv[k] = p;
-        if (!(A[p * n + k] != 0.0) || !isfinite(A[p * n + k]))
-            return 0;
-        if (p != k)
-            for (size_t j = 0; j < n; ++j) {
-                const double t = A[k * n + j];
-                A[k * n + j] = A[p * n + j];
-                A[p * n + j] = t;
-            }
-        for (size_t i = k + 1; i < n; ++i) {
-            const double f = A[i * n + k] / A[k * n + k];
-            A[i * n + k] = f;
-            for (size_t j = k + 1; j < n; ++j)
-                A[i * n + j] -= f * A[k * n + j];
-        }
-    }
-    return 1;
-}
-
-/* x = A^-1 b in place, with A factored by lu_factor. For n = 1: x = b / A. */
-static void lu_solve(const double *A, const size_t *piv, size_t n, double *x)
-{
-    for (size_t k = 0; k < n; ++k) {
-        if (piv[k] != k) {
-            const double t = x[k];
-            x[k] = x[piv[k]];
-            x[piv[k]] = t;
-        }
-        for (size_t i = k + 1; i < n; ++i)
-            x[i] -= A[i * n + k] * x[k];
-    }
-    for (size_t k = n; k-- > 0;) {
-        double acc = x[k];
-        for (size_t j = k + 1; j < n; ++j)
-            acc -= A[k * n + j] * x[j];
-        x[k] = acc / A[k * n + k];
-    }
-}
 
 /* K[a,a] += k, and the couplings to b unless it is the ground. */
 static void stamp(double *K, size_t n, size_t a, size_t b, double k)
@@ -522,10 +475,10 @@ static int newton(fd_newmark *s, double t_next)
         linear_stiffness(s, s->J);
         if (add_tangents(s, s->xn, s->vn, t_next, s->J))
             return 1;
-        if (!lu_factor(s->J, s->piv, n))
+        if (!fd__lu_factor(s->J, s->piv, n))
             return 0; /* a singular Jacobian: keep the tangent increment */
         memcpy(s->delta, s->r, n * sizeof(double));
-        lu_solve(s->J, s->piv, n, s->delta);
+        fd__lu_solve(s->J, s->piv, n, s->delta);
         double dmax = 0.0, xmax = 0.0;
         for (size_t i = 0; i < n; ++i) {
             s->dx[i] -= s->delta[i];
@@ -592,12 +545,12 @@ fd_status fd_newmark_step(fd_newmark *stepper)
         linear_stiffness(s, s->J);
         if (add_tangents(s, s->x, s->v, t, s->J)) /* constant without e3 and users */
             return FD_ECANCELLED;
-        if (!lu_factor(s->J, s->piv, n)) /* a singular tangent: the motion cannot go on */
+        if (!fd__lu_factor(s->J, s->piv, n)) /* a singular tangent: the motion cannot go on */
             return FD_FAIL(FD_EDIVERGED, "singular effective stiffness at t = %g", t);
         s->factored = !s->nonlinear;
     }
     memcpy(s->dx, s->dp, n * sizeof(double));
-    lu_solve(s->J, s->piv, n, s->dx);
+    fd__lu_solve(s->J, s->piv, n, s->dx);
     /* Newton as the Duffing model always had it: on whenever asked for,
      * even on a linear spring (then it changes dx only by rounding). */
     if (s->newton_iter > 0 && s->tangents) {
@@ -613,8 +566,10 @@ fd_status fd_newmark_step(fd_newmark *stepper)
     }
     /* Accelerations from the equations at t_{i+1}, with S_{i+1} =
      * g_0 (d_{i+1} - d_0) + R_{i+1}. */
-    if (accelerations(s, s->load_next, s->xn, s->vn, t_next, 1, s->a) != 0)
-        return FD_ECANCELLED; /* a is garbage now: the stepper is spent */
+    if (accelerations(s, s->load_next, s->xn, s->vn, t_next, 1, s->a) != 0) {
+        s->cancelled = 1; /* a is garbage now: the stepper is spent until a reset */
+        return FD_ECANCELLED;
+    }
     for (size_t e = 0; e < s->elements; ++e) {
         nm_element *el = &s->el[e];
         if (el->gl) {

@@ -26,8 +26,9 @@ __all__ = ["frac_apply", "sample", "ensemble", "moments", "Sample", "EnsembleRes
            "DivergedError", "status_string", "last_error_message", "library_path",
            "library_version", "kernel_name"]
 
-#: The package's version: the library's it was installed with.
-__version__ = "1.1.0"
+#: The package's version: that of the library it runs on (the two are
+#: installed together; _lib.py refuses a library older than 1.1).
+__version__ = _lib.fd_version_string().decode()
 
 
 def library_path():

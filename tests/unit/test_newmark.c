@@ -287,6 +287,14 @@ static void newmark_system_messages(void **state)
     assert_status(fd_newmark_step(s), FD_ECANCELLED);
     assert_string_equal(fd_last_error_message(),
                         "fd_newmark_step: a user element returned 7 at t = 1");
+    /* It failed in the accelerations at t = 1, which are lost: the stepper
+     * is spent until a reset, even once the element would succeed (it
+     * stepped on from the lost accelerations before). */
+    code = 0;
+    assert_status(fd_newmark_step(s), FD_ECANCELLED);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_newmark_step: a user element stopped the stepper: call "
+                        "fd_newmark_reset");
     double x[2];
     assert_status(fd_newmark_system_state(s, NULL, 2, x, NULL, NULL), FD_ESIZE);
     assert_string_equal(fd_last_error_message(),
