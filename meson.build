@@ -42,6 +42,8 @@ endif
 
 subdir('include')
 subdir('lib')
+subdir('docs')
+subdir('python')
 
 fracdamp_dep = declare_dependency(
   link_with: libfracdamp,
@@ -110,4 +112,5 @@ summary({
   'tests': build_tests,
   'examples': build_examples,
   'fuzz targets': get_option('fuzz'),
+  'Python package': fracdamp_python.found(),
 }, section: 'libfracdamp')

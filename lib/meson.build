@@ -10,6 +10,7 @@ blas_dep = dependency('blas')
 fd_sources = files(
   'core/alloc.c',
   'core/caputo.c',
+  'core/error.c',
   'core/fft.c',
   'core/simd.c',
   'core/status.c',
@@ -28,6 +29,7 @@ fd_sources = files(
   'forcing/lanes_loads.c',
   'forcing/psd.c',
   'forcing/spectral.c',
+  'forcing/table.c',
   'frac/compact.c',
   'frac/frac.c',
   'frac/gl.c',
@@ -43,6 +45,7 @@ fd_sources = files(
   'moments/quadrature.c',
   'rng/rng.c',
   'step/bank_kernel.c',
+  'step/dense_lu.c',
   'step/duffing_kernel.c',
   'step/etd4.c',
   'step/newmark.c',

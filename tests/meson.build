@@ -1,4 +1,6 @@
 cmocka_dep = dependency('cmocka', version: '>=1.1')
+# dlvsym, for test_versions (in libc since glibc 2.34, in libdl before).
+dl_dep = cc.find_library('dl', required: false)
 
 # TAP output lets meson (and our summary) count every cmocka case.
 cmocka_env = environment({'CMOCKA_MESSAGE_OUTPUT': 'TAP'})
@@ -18,10 +20,11 @@ unit_tests = {
   'table': 'unit/test_table.c',
   'excitation': 'unit/test_excitation.c',
   'system': 'unit/test_system.c',
+  'versions': 'unit/test_versions.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
-    dependencies: [fracdamp_dep, cmocka_dep, dependency('threads')],
+    dependencies: [fracdamp_dep, cmocka_dep, dependency('threads'), dl_dep],
   )
   test(name, exe, suite: 'unit', protocol: 'tap', env: cmocka_env, timeout: 120)
 endforeach
@@ -73,6 +76,7 @@ sh = find_program('sh')
 test('public_headers_opaque', sh,
   args: [files('abi/check-headers.sh'), fd_public_headers, fd_version_h],
   suite: 'abi')
+test('getter_names', sh, args: [files('abi/check-getters.sh'), fd_public_headers], suite: 'abi')
 test('exported_symbols', sh,
   args: [files('abi/check-symbols.sh'), libfracdamp.get_shared_lib(), fd_map],
   suite: 'abi')
@@ -219,7 +223,16 @@ if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize
     suite: 'cli', protocol: 'tap', timeout: 600, is_parallel: false)
 endif
 
-test('docs_links', sh, args: [files('docs-links.sh'), meson.project_source_root()], suite: 'docs')
+test('docs_links', sh, args: [files('docs/check-links.sh'), meson.project_source_root()], suite: 'docs')
+if doxygen.found()
+  test('docs_api', sh, args: [files('docs/check-api-docs.sh'), meson.project_source_root(), doxygen.full_path()],
+       suite: 'docs')
+endif
+
+if is_variable('fd_man_dir') and find_program('man', required: false).found()
+  test('cli_man', sh, args: [files('cli/test-man.sh'), fracdamp_exe, fd_man_dir],
+       depends: fd_man_pages, suite: 'docs', protocol: 'tap')
+endif
 
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')
 
@@ -229,3 +242,5 @@ if meson_prog.found() and get_option('b_sanitize') == 'none'
     args: [files('subproject/test-subproject.sh'), meson.project_source_root(), meson_prog.full_path()],
     suite: 'install', timeout: 600, is_parallel: false)
 endif
+
+subdir('python')

@@ -1,18 +1,21 @@
 /* SPDX-License-Identifier: MIT */
+#include <inttypes.h>
 #include <math.h>
 #include <string.h>
 
 #include "../core/constants.h"
 #include "forcing_impl.h"
+#include "../core/error.h"
 
 /* A white-noise step index absorbs the rounding of t = i dt. */
 #define WHITE_INDEX_SLACK 1e-6
 
-static fd_status forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns)
+fd_status fd__forcing_new(fd_forcing **out, fd_forcing_kind kind, const fd_alloc_fns *fns,
+                          const char *fn)
 {
     fd_forcing *f = fns->malloc_fn(sizeof *f, fns->user);
     if (!f)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     memset(f, 0, sizeof *f);
     f->kind = kind;
     f->alloc = *fns;
@@ -24,11 +27,11 @@ fd_status fd_forcing_create_callback(fd_forcing **out, fd_forcing_fn fn, void *u
                                      const fd_allocator *alloc)
 {
     if (!out || !fn)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, fn);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_CALLBACK, &fns);
+    fd_status st = fd__forcing_new(&f, FD_FORCING_CALLBACK, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.callback.fn = fn;
@@ -41,15 +44,17 @@ fd_status fd_forcing_create_harmonic(fd_forcing **out, double amplitude, double 
                                      const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
-    if (!isfinite(amplitude) || !isfinite(omega))
-        return FD_ENOTFINITE;
+        return FD_FAIL_NULLS(out);
+    if (!isfinite(amplitude))
+        return FD_FAIL(FD_ENOTFINITE, "amplitude is NaN or infinite (%g)", amplitude);
+    if (!isfinite(omega))
+        return FD_FAIL(FD_ENOTFINITE, "omega is NaN or infinite (%g)", omega);
     if (omega < 0.0)
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "omega = %g must be >= 0", omega);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_HARMONIC, &fns);
+    fd_status st = fd__forcing_new(&f, FD_FORCING_HARMONIC, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.harmonic.amplitude = amplitude;
@@ -64,23 +69,30 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
                                      uint64_t seed, uint64_t sample, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
-    if (!isfinite(S0) || !isfinite(dw))
-        return FD_ENOTFINITE;
-    if (!(S0 > 0.0) || !(dw > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL_NULLS(out);
+    if (!isfinite(S0))
+        return FD_FAIL(FD_ENOTFINITE, "S0 is NaN or infinite (%g)", S0);
+    if (!isfinite(dw))
+        return FD_FAIL(FD_ENOTFINITE, "dw is NaN or infinite (%g)", dw);
+    if (!(S0 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g must be > 0", S0);
+    if (!(dw > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "dw = %g must be > 0", dw);
     if (M == 0 || M > FD_FORCING_MAX_HARMONICS)
-        return FD_ESIZE;
-    if (!isfinite(sqrt(4.0 * S0 * dw)) || !isfinite((double)M * dw))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_ESIZE, "M = %zu outside [1, %zu]", M, FD_FORCING_MAX_HARMONICS);
+    if (!isfinite(sqrt(4.0 * S0 * dw)))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g with dw = %g overflows the amplitude sqrt(4 S0 dw)",
+                       S0, dw);
+    if (!isfinite((double)M * dw))
+        return FD_FAIL(FD_EDOMAIN, "M dw = %zu * %g overflows", M, dw);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_spectral sp;
     fd_status st = fd__spectral_init(&sp, &fns, dw, M, 0);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "out of memory"); /* its only failure */
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    st = fd__forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -99,31 +111,31 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
                                          const fd_allocator *alloc)
 {
     if (!out || !psd)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, psd);
     if (!isfinite(dw))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "dw is NaN or infinite (%g)", dw);
     if (!(dw > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "dw = %g must be > 0", dw);
     if (M == 0 || M > FD_FORCING_MAX_HARMONICS)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "M = %zu outside [1, %zu]", M, FD_FORCING_MAX_HARMONICS);
     if (!isfinite((double)M * dw))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "M dw = %zu * %g overflows", M, dw);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_spectral sp;
     fd_status st = fd__spectral_init(&sp, &fns, dw, M, 1);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "out of memory"); /* its only failure */
     for (size_t k = 0; k < M; ++k) {
-        const double S = psd((double)(k + 1) * dw, user);
+        const double w = (double)(k + 1) * dw, S = psd(w, user);
         sp.amp_k[k] = sqrt(2.0 * S * dw);
         if (!(S >= 0.0) || !isfinite(sp.amp_k[k])) {
             fd__spectral_release(&sp, &fns);
-            return FD_EDOMAIN;
+            return FD_FAIL(FD_EDOMAIN, "psd(%g) = %g must be finite and >= 0", w, S);
         }
     }
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_SPECTRAL, &fns);
+    st = fd__forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -143,15 +155,22 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
                                   uint64_t sample, const fd_allocator *alloc)
 {
     if (!out)
-        return FD_ENULL;
-    if (!isfinite(S0) || !isfinite(dt))
-        return FD_ENOTFINITE;
-    if (!(S0 > 0.0) || !(dt > 0.0) || !isfinite(sqrt(2.0 * FD_PI * S0 / dt)))
-        return FD_EDOMAIN;
+        return FD_FAIL_NULLS(out);
+    if (!isfinite(S0))
+        return FD_FAIL(FD_ENOTFINITE, "S0 is NaN or infinite (%g)", S0);
+    if (!isfinite(dt))
+        return FD_FAIL(FD_ENOTFINITE, "dt is NaN or infinite (%g)", dt);
+    if (!(S0 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "S0 = %g must be > 0", S0);
+    if (!(dt > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "dt = %g must be > 0", dt);
+    if (!isfinite(sqrt(2.0 * FD_PI * S0 / dt)))
+        return FD_FAIL(FD_EDOMAIN, "S0 / dt = %g / %g overflows sigma = sqrt(2 pi S0 / dt)", S0,
+                       dt);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *f;
-    fd_status st = forcing_new(&f, FD_FORCING_WHITE, &fns);
+    fd_status st = fd__forcing_new(&f, FD_FORCING_WHITE, &fns, __func__);
     if (st != FD_OK)
         return st;
     f->p.white.sigma = sqrt(2.0 * FD_PI * S0 / dt);
@@ -177,123 +196,24 @@ static uint64_t white_index(const fd_white *w, double t)
     return s > 0.0 ? (uint64_t)s : 0;
 }
 
-/* ---- Tabulated loads ---- */
-
-/* Natural cubic spline: second derivatives m with m_0 = m_{n-1} = 0 from the
- * tridiagonal system h_{i-1} m_{i-1} + 2 (h_{i-1} + h_i) m_i + h_i m_{i+1}
- * = 6 (slope_i - slope_{i-1}), solved by elimination (diagonally dominant,
- * so no pivoting). `work` holds n doubles. */
-static void spline_second_derivatives(size_t n, const double *t, const double *f, double *m,
-                                      double *work)
-{
-    m[0] = m[n - 1] = 0.0;
-    if (n < 3)
-        return;
-    double *c = work; /* modified super-diagonal */
-    double prev_slope = (f[1] - f[0]) / (t[1] - t[0]);
-    for (size_t i = 1; i + 1 < n; ++i) {
-        const double h0 = t[i] - t[i - 1], h1 = t[i + 1] - t[i];
-        const double slope = (f[i + 1] - f[i]) / h1;
-        const double diag = 2.0 * (h0 + h1) - (i > 1 ? h0 * c[i - 1] : 0.0);
-        const double rhs = 6.0 * (slope - prev_slope) - (i > 1 ? h0 * m[i - 1] : 0.0);
-        c[i] = h1 / diag;
-        m[i] = rhs / diag;
-        prev_slope = slope;
-    }
-    for (size_t i = n - 2; i >= 1; --i)
-        m[i] -= c[i] * m[i + 1];
-}
-
-fd_status fd_forcing_create_table(fd_forcing **out, size_t n, const double *t, const double *f,
-                                  fd_interp interp, const fd_allocator *alloc)
-{
-    if (!out || !t || !f)
-        return FD_ENULL;
-    if (n < 2 || n > FD_FORCING_MAX_SAMPLES)
-        return FD_ESIZE;
-    for (size_t i = 0; i < n; ++i)
-        if (!isfinite(t[i]) || !isfinite(f[i]))
-            return FD_ENOTFINITE;
-    for (size_t i = 1; i < n; ++i)
-        if (!(t[i] > t[i - 1]))
-            return FD_EDOMAIN;
-    if (interp != FD_INTERP_LINEAR && interp != FD_INTERP_CUBIC)
-        return FD_EDOMAIN;
-    fd_alloc_fns fns;
-    fd__alloc_init(&fns, alloc);
-    double *block = fd__alloc_array(&fns, n, 4 * sizeof(double));
-    if (!block)
-        return FD_ENOMEM;
-    fd_forcing *fc;
-    fd_status st = forcing_new(&fc, FD_FORCING_TABLE, &fns);
-    if (st != FD_OK) {
-        fd__free(&fns, block);
-        return st;
-    }
-    fd_table *tb = &fc->p.table;
-    tb->n = n;
-    tb->t = block;
-    tb->f = block + n;
-    tb->m = block + 2 * n;
-    tb->interp = interp;
-    tb->last = 0;
-    memcpy(tb->t, t, n * sizeof(double));
-    memcpy(tb->f, f, n * sizeof(double));
-    memset(tb->m, 0, n * sizeof(double));
-    if (interp == FD_INTERP_CUBIC)
-        spline_second_derivatives(n, tb->t, tb->f, tb->m, block + 3 * n);
-    *out = fc;
-    return FD_OK;
-}
-
-static double table_value(fd_table *tb, double t)
-{
-    if (!(t >= tb->t[0]) || !(t <= tb->t[tb->n - 1]))
-        return 0.0;
-    /* Steppers read in time order: try the previous interval and its
-     * neighbour before a binary search. */
-    size_t i = tb->last;
-    if (!(tb->t[i] <= t && t <= tb->t[i + 1])) {
-        if (i + 2 < tb->n && tb->t[i + 1] <= t && t <= tb->t[i + 2]) {
-            ++i;
-        } else {
-            size_t lo = 0, hi = tb->n - 1;
-            while (hi - lo > 1) {
-                const size_t mid = lo + (hi - lo) / 2;
-                if (tb->t[mid] <= t)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            i = lo;
-        }
-        tb->last = i;
-    }
-    const double h = tb->t[i + 1] - tb->t[i];
-    const double u = (t - tb->t[i]) / h, v = 1.0 - u;
-    double value = v * tb->f[i] + u * tb->f[i + 1];
-    if (tb->interp == FD_INTERP_CUBIC)
-        value += h * h / 6.0 * ((v * v * v - v) * tb->m[i] + (u * u * u - u) * tb->m[i + 1]);
-    return value;
-}
-
 /* ---- Uniformly modulated loads ---- */
 
 static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns,
-                               fd_forcing **out);
+                               fd_forcing **out, const char *api);
 
+/* api: the public function, for a failure's message. */
 static fd_status modulated_new(fd_forcing **out, const fd_forcing *inner,
                                fd_envelope_kind envelope, const double prm[3], fd_envelope_fn fn,
-                               void *user, const fd_allocator *alloc)
+                               void *user, const fd_allocator *alloc, const char *api)
 {
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_forcing *copy;
-    fd_status st = forcing_clone(inner, &fns, &copy);
+    fd_status st = forcing_clone(inner, &fns, &copy, api);
     if (st != FD_OK)
         return st;
     fd_forcing *f;
-    st = forcing_new(&f, FD_FORCING_MODULATED, &fns);
+    st = fd__forcing_new(&f, FD_FORCING_MODULATED, &fns, api);
     if (st != FD_OK) {
         fd_forcing_free(&copy);
         return st;
@@ -314,35 +234,48 @@ fd_status fd_forcing_create_modulated(fd_forcing **out, const fd_forcing *inner,
                                       fd_envelope_fn fn, void *user, const fd_allocator *alloc)
 {
     if (!out || !inner || !fn)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, inner, fn);
     const double none[3] = {0.0, 0.0, 0.0};
-    return modulated_new(out, inner, FD_ENVELOPE_CALLBACK, none, fn, user, alloc);
+    return modulated_new(out, inner, FD_ENVELOPE_CALLBACK, none, fn, user, alloc, __func__);
 }
 
 fd_status fd_forcing_create_shinozuka_sato(fd_forcing **out, const fd_forcing *inner, double b1,
                                            double b2, const fd_allocator *alloc)
 {
     if (!out || !inner)
-        return FD_ENULL;
-    if (!isfinite(b1) || !isfinite(b2))
-        return FD_ENOTFINITE;
-    if (!(b1 > 0.0) || !(b2 > b1))
-        return FD_EDOMAIN;
+        return FD_FAIL_NULLS(out, inner);
+    if (!isfinite(b1))
+        return FD_FAIL(FD_ENOTFINITE, "b1 is NaN or infinite (%g)", b1);
+    if (!isfinite(b2))
+        return FD_FAIL(FD_ENOTFINITE, "b2 is NaN or infinite (%g)", b2);
+    if (!(b1 > 0.0))
+        return FD_FAIL(FD_EDOMAIN, "b1 = %g must be > 0", b1);
+    if (!(b2 > b1))
+        return FD_FAIL(FD_EDOMAIN, "b2 = %g must be > b1 = %g", b2, b1);
     const double prm[3] = {b1, b2, 0.0};
-    return modulated_new(out, inner, FD_ENVELOPE_SHINOZUKA_SATO, prm, NULL, NULL, alloc);
+    return modulated_new(out, inner, FD_ENVELOPE_SHINOZUKA_SATO, prm, NULL, NULL, alloc,
+                         __func__);
 }
 
 fd_status fd_forcing_create_trapezoid(fd_forcing **out, const fd_forcing *inner, double t1,
                                       double t2, double t3, const fd_allocator *alloc)
 {
     if (!out || !inner)
-        return FD_ENULL;
-    if (!isfinite(t1) || !isfinite(t2) || !isfinite(t3))
-        return FD_ENOTFINITE;
-    if (!(t1 >= 0.0) || !(t2 >= t1) || !(t3 > t2))
-        return FD_EDOMAIN;
+        return FD_FAIL_NULLS(out, inner);
+    if (!isfinite(t1))
+        return FD_FAIL(FD_ENOTFINITE, "t1 is NaN or infinite (%g)", t1);
+    if (!isfinite(t2))
+        return FD_FAIL(FD_ENOTFINITE, "t2 is NaN or infinite (%g)", t2);
+    if (!isfinite(t3))
+        return FD_FAIL(FD_ENOTFINITE, "t3 is NaN or infinite (%g)", t3);
+    if (!(t1 >= 0.0))
+        return FD_FAIL(FD_EDOMAIN, "t1 = %g must be >= 0", t1);
+    if (!(t2 >= t1))
+        return FD_FAIL(FD_EDOMAIN, "t2 = %g must be >= t1 = %g", t2, t1);
+    if (!(t3 > t2))
+        return FD_FAIL(FD_EDOMAIN, "t3 = %g must be > t2 = %g", t3, t2);
     const double prm[3] = {t1, t2, t3};
-    return modulated_new(out, inner, FD_ENVELOPE_TRAPEZOID, prm, NULL, NULL, alloc);
+    return modulated_new(out, inner, FD_ENVELOPE_TRAPEZOID, prm, NULL, NULL, alloc, __func__);
 }
 
 double fd__envelope_value(const fd_modulated *md, double t)
@@ -376,15 +309,17 @@ void fd_forcing_free(fd_forcing **forcing)
     *forcing = NULL;
 }
 
-/* A copy of src whose memory comes from `fns`. */
-static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, fd_forcing **out)
+/* A copy of src whose memory comes from `fns`; api names the public
+ * function in a failure's message. */
+static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, fd_forcing **out,
+                               const char *api)
 {
     if (src->kind == FD_FORCING_MODULATED) {
         const fd_modulated *md = &src->p.modulated;
         fd_forcing *f;
         const fd_allocator hook = {*fns};
         fd_status st = modulated_new(&f, md->inner, md->envelope, md->prm, md->fn, md->user,
-                                     &hook);
+                                     &hook, api);
         if (st == FD_OK)
             *out = f;
         return st;
@@ -393,9 +328,9 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
         fd_spectral sp;
         fd_status st = fd__spectral_copy(&sp, &src->p.spectral, fns);
         if (st != FD_OK)
-            return st;
+            return fd__fail(st, api, "out of memory"); /* its only failure */
         fd_forcing *f;
-        st = forcing_new(&f, src->kind, fns);
+        st = fd__forcing_new(&f, src->kind, fns, api);
         if (st != FD_OK) {
             fd__spectral_release(&sp, fns);
             return st;
@@ -410,10 +345,10 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
     if (src->kind == FD_FORCING_TABLE) {
         block = fd__alloc_array(fns, src->p.table.n, 4 * sizeof(double));
         if (!block)
-            return FD_ENOMEM;
+            return fd__fail(FD_ENOMEM, api, "out of memory");
     }
     fd_forcing *f;
-    fd_status st = forcing_new(&f, src->kind, fns);
+    fd_status st = fd__forcing_new(&f, src->kind, fns, api);
     if (st != FD_OK) {
         fd__free(fns, block);
         return st;
@@ -435,14 +370,14 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
 fd_status fd_forcing_clone(const fd_forcing *src, fd_forcing **out)
 {
     if (!src || !out)
-        return FD_ENULL;
-    return forcing_clone(src, &src->alloc, out);
+        return FD_FAIL_NULLS(src, out);
+    return forcing_clone(src, &src->alloc, out, __func__);
 }
 
 fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
 {
     if (!forcing)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(forcing);
     forcing->seed = seed;
     forcing->sample = sample;
     if (forcing->kind == FD_FORCING_SPECTRAL)
@@ -466,7 +401,7 @@ double fd__forcing_value(fd_forcing *forcing, double t)
     case FD_FORCING_WHITE:
         return white_step(&forcing->p.white, white_index(&forcing->p.white, t));
     case FD_FORCING_TABLE:
-        return table_value(&forcing->p.table, t);
+        return fd__table_value(&forcing->p.table, t);
     case FD_FORCING_MODULATED:
         return fd__envelope_value(&forcing->p.modulated, t) *
                fd__forcing_value(forcing->p.modulated.inner, t);
@@ -528,9 +463,9 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
 fd_status fd_forcing_eval(fd_forcing *forcing, double t, double *value)
 {
     if (!forcing || !value)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(forcing, value);
     if (!isfinite(t))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "t is NaN or infinite (%g)", t);
     *value = fd__forcing_value(forcing, t);
     return FD_OK;
 }
@@ -551,13 +486,15 @@ fd_status fd_forcing_values(fd_forcing *forcing, double delta, uint64_t first, s
                             double *values)
 {
     if (!forcing || !values)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(forcing, values);
     if (!isfinite(delta))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "delta is NaN or infinite (%g)", delta);
     if (!(delta > 0.0))
-        return FD_EDOMAIN;
-    if (n == 0 || first > UINT64_MAX - n)
-        return FD_ESIZE;
+        return FD_FAIL(FD_EDOMAIN, "delta = %g must be > 0", delta);
+    if (n == 0)
+        return FD_FAIL(FD_ESIZE, "n = 0 must be >= 1");
+    if (first > UINT64_MAX - n)
+        return FD_FAIL(FD_ESIZE, "first + n = %" PRIu64 " + %zu overflows uint64_t", first, n);
     for (size_t m = 0; m < n; ++m)
         values[m] = grid_value(forcing, delta, first + m);
     return FD_OK;

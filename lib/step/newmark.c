@@ -36,12 +36,14 @@
 #include <math.h>
 #include <string.h>
 
+#include "dense_lu.h"
 #include "../forcing/forcing_impl.h"
 #include "../frac/gl_history.h"
 #include "../model/duffing_impl.h"
 #include "../model/system_impl.h"
 #include "fracdamp/newmark.h"
 #include "step_internal.h"
+#include "../core/error.h"
 
 typedef struct nm_element {
     fd_element_kind kind;
@@ -74,54 +76,6 @@ struct fd_newmark {
     size_t i;
     int cancelled;
 };
-
-/* ---- Dense LU with partial pivoting (n x n, row-major) ---- */
-
-static int lu_factor(double *A, size_t *piv, size_t n)
-{
-    for (size_t k = 0; k < n; ++k) {
-        size_t p = k;
-        for (size_t i = k + 1; i < n; ++i)
-            if (fabs(A[i * n + k]) > fabs(A[p * n + k]))
-                p = i;
-        piv[k] = p;
-        if (!(A[p * n + k] != 0.0) || !isfinite(A[p * n + k]))
-            return 0;
-        if (p != k)
-            for (size_t j = 0; j < n; ++j) {
-                const double t = A[k * n + j];
-                A[k * n + j] = A[p * n + j];
-                A[p * n + j] = t;
-            }
-        for (size_t i = k + 1; i < n; ++i) {
-            const double f = A[i * n + k] / A[k * n + k];
-            A[i * n + k] = f;
-            for (size_t j = k + 1; j < n; ++j)
-                A[i * n + j] -= f * A[k * n + j];
-        }
-    }
-    return 1;
-}
-
-/* x = A^-1 b in place, with A factored by lu_factor. For n = 1: x = b / A. */
-static void lu_solve(const double *A, const size_t *piv, size_t n, double *x)
-{
-    for (size_t k = 0; k < n; ++k) {
-        if (piv[k] != k) {
-            const double t = x[k];
-            x[k] = x[piv[k]];
-            x[piv[k]] = t;
-        }
-        for (size_t i = k + 1; i < n; ++i)
-            x[i] -= A[i * n + k] * x[k];
-    }
-    for (size_t k = n; k-- > 0;) {
-        double acc = x[k];
-        for (size_t j = k + 1; j < n; ++j)
-            acc -= A[k * n + j] * x[j];
-        x[k] = acc / A[k * n + k];
-    }
-}
 
 /* K[a,a] += k, and the couplings to b unless it is the ground. */
 static void stamp(double *K, size_t n, size_t a, size_t b, double k)
@@ -159,9 +113,14 @@ static int element_force(const nm_element *el, double d, double dd, double t, do
         *kf = 0.0;
         *cf = el->c;
         return 0;
-    default:
+    default: {
         *kf = *cf = 0.0;
-        return el->fn(d, dd, t, f, kf, cf, el->user);
+        const int r = el->fn(d, dd, t, f, kf, cf, el->user);
+        if (r != 0) /* as fd_newmark_step's: newmark_start relabels it */
+            fd__fail(FD_ECANCELLED, "fd_newmark_step", "a user element returned %d at t = %g", r,
+                     t);
+        return r;
+    }
     }
 }
 
@@ -227,7 +186,7 @@ static int add_tangents(fd_newmark *s, const double *x, const double *v, double 
 
 /* ---- Life cycle ---- */
 
-static fd_status newmark_start(fd_newmark *s)
+static fd_status newmark_start(fd_newmark *s, const char *fn)
 {
     s->i = 0;
     s->factored = 0;
@@ -247,7 +206,7 @@ static fd_status newmark_start(fd_newmark *s)
     /* The equations at t = 0, where every S_0 = g_0 (d_0 - d_0) = 0. */
     if (accelerations(s, s->load, s->x, s->v, 0.0, 0, s->a) != 0) {
         s->cancelled = 1;
-        return FD_ECANCELLED;
+        return fd__fail_as(FD_ECANCELLED, fn);
     }
     return FD_OK;
 }
@@ -263,12 +222,12 @@ static void newmark_release(fd_newmark *s)
 
 static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_forcing *forcing,
                                     double dt, const fd_alloc_fns *fns, fd_frac **pool,
-                                    size_t pool_len)
+                                    size_t pool_len, const char *fn)
 {
     const size_t n = sys->n;
     fd_newmark *s = fns->malloc_fn(sizeof *s, fns->user);
     if (!s)
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     memset(s, 0, sizeof *s);
     s->alloc = *fns;
     s->forcing = forcing;
@@ -287,7 +246,7 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
         s->mass = NULL;
         newmark_release(s);
         fns->free_fn(s, fns->user);
-        return FD_ENOMEM;
+        return fd__fail(FD_ENOMEM, fn, "out of memory");
     }
     double *q = block;
     double **arrays[] = {&s->mass, &s->p,         &s->x0, &s->v0, &s->x, &s->v,
@@ -331,12 +290,14 @@ static fd_status newmark_for_system(fd_newmark **out, const fd_system *sys, fd_f
             pool[j] = NULL;
         } else {
             st = fd_frac_create_gl(&el->gl, alpha, &hook);
+            if (st != FD_OK)
+                st = st == FD_ENOMEM ? fd__fail(st, fn, "out of memory") : fd__fail_as(st, fn);
         }
         el->ch = src->c * pow(dt, -alpha);
         el->d0 = fd__system_deformation(sys->x0, src->a, src->b);
     }
     if (st == FD_OK)
-        st = newmark_start(s);
+        st = newmark_start(s, fn);
     if (st != FD_OK) {
         newmark_release(s);
         fns->free_fn(s, fns->user);
@@ -350,21 +311,23 @@ fd_status fd_newmark_create(fd_newmark **out, const fd_duffing *model, fd_forcin
                             double dt, const fd_allocator *alloc)
 {
     if (!out || !model)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, model);
     if (!isfinite(dt))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "dt is NaN or infinite (%g)", dt);
     if (!(dt > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "dt = %g must be > 0", dt);
     fd_frac_backend backend = FD_FRAC_MAXWELL;
     fd_frac_get_backend(model->op, &backend);
     if (backend != FD_FRAC_GL)
-        return FD_EBACKEND;
+        return FD_FAIL(FD_EBACKEND, "model's operator is not GL (backend is Maxwell): use fd_rk4");
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_system *sys = NULL;
     fd_status st = fd__system_from_duffing(model, &fns, &sys);
-    if (st == FD_OK)
-        st = newmark_for_system(out, sys, forcing, dt, &fns, NULL, 0);
+    if (st != FD_OK)
+        st = st == FD_ENOMEM ? FD_FAIL_NOMEM() : fd__fail_as(st, __func__);
+    else
+        st = newmark_for_system(out, sys, forcing, dt, &fns, NULL, 0, __func__);
     fd_system_free(&sys);
     return st;
 }
@@ -373,28 +336,29 @@ fd_status fd_newmark_create_system(fd_newmark **out, const fd_system *system, fd
                                    double dt, const fd_allocator *alloc)
 {
     if (!out || !system)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(out, system);
     if (!isfinite(dt))
-        return FD_ENOTFINITE;
+        return FD_FAIL(FD_ENOTFINITE, "dt is NaN or infinite (%g)", dt);
     if (!(dt > 0.0))
-        return FD_EDOMAIN;
+        return FD_FAIL(FD_EDOMAIN, "dt = %g must be > 0", dt);
     fd_frac_backend backend = FD_FRAC_MAXWELL;
     fd_status st = fd_system_backend(system, &backend);
     if (st != FD_OK)
-        return st;
+        return FD_FAIL(st, "system mixes GL and Maxwell-bank springpots");
     for (size_t e = 0; e < system->elements; ++e)
         if (system->element[e].kind == FD_ELEMENT_SPRINGPOT && backend != FD_FRAC_GL)
-            return FD_EBACKEND;
+            return FD_FAIL(FD_EBACKEND, "element %zu is a Maxwell-bank springpot: use fd_rk4", e);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
-    return newmark_for_system(out, system, forcing, dt, &fns, NULL, 0);
+    return newmark_for_system(out, system, forcing, dt, &fns, NULL, 0, __func__);
 }
 
 fd_status fd__newmark_create_pooled(fd_newmark **out, const fd_system *system,
                                     fd_forcing *forcing, double dt, const fd_alloc_fns *fns,
                                     fd_frac **pool, size_t pool_len)
 {
-    return newmark_for_system(out, system, forcing, dt, fns, pool, pool_len);
+    /* Named after this function: the driver relabels (fd__fail_as). */
+    return newmark_for_system(out, system, forcing, dt, fns, pool, pool_len, __func__);
 }
 
 void fd__newmark_free_pooled(fd_newmark **stepper, fd_frac **pool, size_t pool_len)
@@ -426,29 +390,29 @@ void fd_newmark_free(fd_newmark **stepper)
     *stepper = NULL;
 }
 
-fd_status fd__newton_status(unsigned max_iter, double tol)
+fd_status fd__newton_status(unsigned max_iter, double tol, const char *fn)
 {
     if (!isfinite(tol))
-        return FD_ENOTFINITE;
+        return fd__fail(FD_ENOTFINITE, fn, "tol is NaN or infinite (%g)", tol);
     if (max_iter > 0 && !(tol > 0.0))
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, fn, "tol = %g must be > 0 (max_iter = %u)", tol, max_iter);
     return FD_OK;
 }
 
-fd_status fd__bound_status(double bound)
+fd_status fd__bound_status(double bound, const char *fn)
 {
     if (!isfinite(bound))
-        return FD_ENOTFINITE;
+        return fd__fail(FD_ENOTFINITE, fn, "bound is NaN or infinite (%g)", bound);
     if (!(bound > 0.0))
-        return FD_EDOMAIN;
+        return fd__fail(FD_EDOMAIN, fn, "bound = %g must be > 0", bound);
     return FD_OK;
 }
 
 fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double tol)
 {
     if (!stepper)
-        return FD_ENULL;
-    fd_status st = fd__newton_status(max_iter, tol);
+        return FD_FAIL_NULLS(stepper);
+    fd_status st = fd__newton_status(max_iter, tol, __func__);
     if (st != FD_OK)
         return st;
     stepper->newton_iter = max_iter;
@@ -459,8 +423,8 @@ fd_status fd_newmark_set_newton(fd_newmark *stepper, unsigned max_iter, double t
 fd_status fd_newmark_reset(fd_newmark *stepper)
 {
     if (!stepper)
-        return FD_ENULL;
-    return newmark_start(stepper);
+        return FD_FAIL_NULLS(stepper);
+    return newmark_start(stepper, __func__);
 }
 
 /* ---- One step ---- */
@@ -511,10 +475,10 @@ static int newton(fd_newmark *s, double t_next)
         linear_stiffness(s, s->J);
         if (add_tangents(s, s->xn, s->vn, t_next, s->J))
             return 1;
-        if (!lu_factor(s->J, s->piv, n))
+        if (!fd__lu_factor(s->J, s->piv, n))
             return 0; /* a singular Jacobian: keep the tangent increment */
         memcpy(s->delta, s->r, n * sizeof(double));
-        lu_solve(s->J, s->piv, n, s->delta);
+        fd__lu_solve(s->J, s->piv, n, s->delta);
         double dmax = 0.0, xmax = 0.0;
         for (size_t i = 0; i < n; ++i) {
             s->dx[i] -= s->delta[i];
@@ -527,17 +491,18 @@ static int newton(fd_newmark *s, double t_next)
     return 0;
 }
 
-fd_status fd_newmark_step(fd_newmark *s)
+fd_status fd_newmark_step(fd_newmark *stepper)
 {
-    if (!s)
-        return FD_ENULL;
+    if (!stepper)
+        return FD_FAIL_NULLS(stepper);
+    fd_newmark *s = stepper;
     if (s->cancelled)
-        return FD_ECANCELLED;
+        return FD_FAIL(FD_ECANCELLED, "a user element stopped the stepper: call fd_newmark_reset");
     for (size_t e = 0; e < s->elements; ++e)
         if (s->el[e].gl) {
             const fd_status st = fd__gl_reserve(s->el[e].gl);
             if (st != FD_OK)
-                return st;
+                return st == FD_ENOMEM ? FD_FAIL_NOMEM() : FD_FAIL(st, "the history is full");
         }
     const size_t n = s->n;
     const double h = s->h, t = (double)s->i * h, t_next = (double)(s->i + 1) * h;
@@ -580,12 +545,12 @@ fd_status fd_newmark_step(fd_newmark *s)
         linear_stiffness(s, s->J);
         if (add_tangents(s, s->x, s->v, t, s->J)) /* constant without e3 and users */
             return FD_ECANCELLED;
-        if (!lu_factor(s->J, s->piv, n))
-            return FD_EDIVERGED; /* a singular tangent: the motion cannot go on */
+        if (!fd__lu_factor(s->J, s->piv, n)) /* a singular tangent: the motion cannot go on */
+            return FD_FAIL(FD_EDIVERGED, "singular effective stiffness at t = %g", t);
         s->factored = !s->nonlinear;
     }
     memcpy(s->dx, s->dp, n * sizeof(double));
-    lu_solve(s->J, s->piv, n, s->dx);
+    fd__lu_solve(s->J, s->piv, n, s->dx);
     /* Newton as the Duffing model always had it: on whenever asked for,
      * even on a linear spring (then it changes dx only by rounding). */
     if (s->newton_iter > 0 && s->tangents) {
@@ -601,8 +566,10 @@ fd_status fd_newmark_step(fd_newmark *s)
     }
     /* Accelerations from the equations at t_{i+1}, with S_{i+1} =
      * g_0 (d_{i+1} - d_0) + R_{i+1}. */
-    if (accelerations(s, s->load_next, s->xn, s->vn, t_next, 1, s->a) != 0)
-        return FD_ECANCELLED; /* a is garbage now: the stepper is spent */
+    if (accelerations(s, s->load_next, s->xn, s->vn, t_next, 1, s->a) != 0) {
+        s->cancelled = 1; /* a is garbage now: the stepper is spent until a reset */
+        return FD_ECANCELLED;
+    }
     for (size_t e = 0; e < s->elements; ++e) {
         nm_element *el = &s->el[e];
         if (el->gl) {
@@ -621,7 +588,7 @@ fd_status fd_newmark_state(const fd_newmark *stepper, double *t, double *x, doub
                            double *a)
 {
     if (!stepper)
-        return FD_ENULL;
+        return FD_FAIL_NULLS(stepper);
     if (t)
         *t = (double)stepper->i * stepper->h;
     if (x)
@@ -633,13 +600,14 @@ fd_status fd_newmark_state(const fd_newmark *stepper, double *t, double *x, doub
     return FD_OK;
 }
 
-fd_status fd_newmark_system_state(const fd_newmark *s, double *t, size_t dofs, double *x,
+fd_status fd_newmark_system_state(const fd_newmark *stepper, double *t, size_t dofs, double *x,
                                   double *v, double *a)
 {
-    if (!s)
-        return FD_ENULL;
+    if (!stepper)
+        return FD_FAIL_NULLS(stepper);
+    const fd_newmark *s = stepper;
     if (dofs != s->n)
-        return FD_ESIZE;
+        return FD_FAIL(FD_ESIZE, "dofs = %zu, the system has %zu", dofs, s->n);
     if (t)
         *t = (double)s->i * s->h;
     if (x)
