@@ -83,6 +83,16 @@ static inline void fd_test_check_message(const char *call, const char *file, int
 
 #define assert_ok(call) assert_status(call, FD_OK)
 
+/* x'' = -x as z = [x, v]: an fd_ode_fn for a user system's stepper. */
+static inline int fd_test_unit_oscillator(double t, const double *z, double *dz, void *user)
+{
+    (void)t;
+    (void)user;
+    dz[0] = z[1];
+    dz[1] = -z[0];
+    return 0;
+}
+
 /* ---- Recording a run ---- */
 
 /* Where fd_test_keep (an fd_output_fn) appends the states it is sent. */

@@ -6,6 +6,20 @@
  * allocation site a scenario passes through, without listing them. */
 #include "fd_test.h"
 
+/* A direct fd_ call whose FD_ENOMEM must leave the message "<its name>:
+ * out of memory", written afresh. */
+#define NOMEM_NAMED(call) nomem_named((fd_test_prime_error(#call), (call)), #call)
+
+static fd_status nomem_named(fd_status st, const char *call)
+{
+    if (st == FD_ENOMEM) {
+        char want[80];
+        snprintf(want, sizeof want, "%.*s: out of memory", (int)fd_test_called_name(call), call);
+        assert_string_equal(fd_last_error_message(), want);
+    }
+    return st;
+}
+
 typedef fd_status (*scenario_fn)(const fd_allocator *alloc);
 
 static fd_status run_gl_stream(const fd_allocator *alloc)
@@ -77,20 +91,6 @@ static fd_status run_log_bank(const fd_allocator *alloc)
     return st;
 }
 
-/* A call of `fn` that ran out of memory says so under its own name (the
- * message primed first, so that it must be the call's own). */
-#define said_nomem(call, fn) (fd_test_prime_error(#call), check_nomem((call), (fn)))
-
-static fd_status check_nomem(fd_status st, const char *fn)
-{
-    if (st == FD_ENOMEM) {
-        char want[96];
-        snprintf(want, sizeof want, "%s: out of memory", fn);
-        assert_string_equal(fd_last_error_message(), want);
-    }
-    return st;
-}
-
 /* Model, load, and a short driver run with each method. */
 static fd_status run_models_and_drivers(const fd_allocator *alloc)
 {
@@ -104,11 +104,11 @@ static fd_status run_models_and_drivers(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_forcing_create_harmonic(&f, 1.0, 1.0, alloc);
     for (int k = 0; k < 2 && st == FD_OK; ++k) {
-        st = said_nomem(fd_duffing_create(&m, 1.0, 1.0, 1.0, ops[k], alloc), "fd_duffing_create");
+        st = NOMEM_NAMED(fd_duffing_create(&m, 1.0, 1.0, 1.0, ops[k], alloc));
         if (st == FD_OK)
-            st = said_nomem(fd_driver_create(&d, m, 0.005, alloc), "fd_driver_create");
+            st = NOMEM_NAMED(fd_driver_create(&d, m, 0.005, alloc));
         if (st == FD_OK) /* GL: 1200 samples, one history growth */
-            st = said_nomem(fd_driver_run(d, f, 6.0), "fd_driver_run");
+            st = NOMEM_NAMED(fd_driver_run(d, f, 6.0));
         fd_driver_free(&d);
         fd_duffing_free(&m);
     }
@@ -118,33 +118,10 @@ static fd_status run_models_and_drivers(const fd_allocator *alloc)
     return st;
 }
 
-static int unit_oscillator(double t, const double *z, double *dz, void *user)
-{
-    (void)t;
-    (void)user;
-    dz[0] = z[1];
-    dz[1] = -z[0];
-    return 0;
-}
-
 static double step_load(double t, void *user)
 {
     (void)user;
     return t > 1.0 ? 1.0 : 0.0;
-}
-
-/* A stepper's call (a direct fd_ call) whose FD_ENOMEM must leave the
- * message "<its name>: out of memory", written afresh. */
-#define NOMEM_NAMED(call) nomem_named((fd_test_prime_error(#call), (call)), #call)
-
-static fd_status nomem_named(fd_status st, const char *call)
-{
-    if (st == FD_ENOMEM) {
-        char want[80];
-        snprintf(want, sizeof want, "%.*s: out of memory", (int)fd_test_called_name(call), call);
-        assert_string_equal(fd_last_error_message(), want);
-    }
-    return st;
 }
 
 static fd_status run_steppers(const fd_allocator *alloc)
@@ -155,7 +132,7 @@ static fd_status run_steppers(const fd_allocator *alloc)
     fd_duffing *m = NULL;
     fd_forcing *f = NULL;
     double z[2] = {1.0, 0.0};
-    fd_status st = NOMEM_NAMED(fd_rk4_create(&rk, 2, unit_oscillator, NULL, alloc));
+    fd_status st = NOMEM_NAMED(fd_rk4_create(&rk, 2, fd_test_unit_oscillator, NULL, alloc));
     if (st == FD_OK)
         st = fd_rk4_step(rk, 0.0, 0.1, z);
     if (st == FD_OK)
@@ -191,27 +168,6 @@ static fd_status run_steppers(const fd_allocator *alloc)
     return st;
 }
 
-/* A failed allocation in `fn` says so under fn's name. */
-static fd_status nomem_as(fd_status st, const char *fn)
-{
-    if (st == FD_ENOMEM) {
-        char want[128];
-        snprintf(want, sizeof want, "%s: out of memory", fn);
-        assert_string_equal(fd_last_error_message(), want);
-    }
-    return st;
-}
-
-/* After `fn` failed for memory: its message says so, under its name (for
- * fd_ensemble_run, also where a worker ran out). */
-static void expect_nomem_message(fd_status st, const char *fn)
-{
-    char want[128];
-    snprintf(want, sizeof want, "%s: out of memory", fn);
-    if (st == FD_ENOMEM)
-        assert_string_equal(fd_last_error_message(), want);
-}
-
 /* Noise handles and a one-thread ensemble (pilot and main pass, workers,
  * per-run stepper state): every allocation the engine makes. */
 static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
@@ -222,35 +178,30 @@ static fd_status run_noise_and_ensemble(const fd_allocator *alloc)
     fd_ensemble *e = NULL;
     fd_forcing *table = NULL, *table_copy = NULL;
     const double tt[] = {0.0, 1.0, 2.0, 3.0}, ff[] = {0.0, 1.0, 0.0, -1.0};
-    fd_status st = nomem_as(fd_forcing_create_table(&table, 4, tt, ff, FD_INTERP_CUBIC, alloc),
-                               "fd_forcing_create_table");
+    fd_status st = NOMEM_NAMED(fd_forcing_create_table(&table, 4, tt, ff, FD_INTERP_CUBIC, alloc));
     if (st == FD_OK)
-        st = nomem_as(fd_forcing_clone(table, &table_copy), "fd_forcing_clone");
+        st = NOMEM_NAMED(fd_forcing_clone(table, &table_copy));
     fd_forcing_free(&table_copy);
     fd_forcing_free(&table);
     if (st == FD_OK)
-        st = nomem_as(fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc),
-                         "fd_forcing_create_spectral");
+        st = NOMEM_NAMED(fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc));
     if (st == FD_OK)
-        st = nomem_as(fd_forcing_create_white(&white, 0.2, 0.01, 1, 0, alloc),
-                         "fd_forcing_create_white");
+        st = NOMEM_NAMED(fd_forcing_create_white(&white, 0.2, 0.01, 1, 0, alloc));
     if (st == FD_OK)
-        st = nomem_as(fd_forcing_clone(spec, &copy), "fd_forcing_clone");
+        st = NOMEM_NAMED(fd_forcing_clone(spec, &copy));
     if (st == FD_OK)
         st = fd_frac_create_maxwell_log(&op, 0.5, 6, 1e-2, 10.0, alloc);
     if (st == FD_OK)
         st = fd_duffing_create(&m, 1.0, 1.0, 1.0, op, alloc);
     if (st == FD_OK) {
-        st = fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc);
-        expect_nomem_message(st, "fd_ensemble_create");
+        st = NOMEM_NAMED(fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc));
     }
     if (st == FD_OK)
         st = fd_ensemble_set_samples(e, 2);
     if (st == FD_OK)
         st = fd_ensemble_set_threads(e, 1);
     if (st == FD_OK) {
-        st = fd_ensemble_run(e);
-        expect_nomem_message(st, "fd_ensemble_run");
+        st = NOMEM_NAMED(fd_ensemble_run(e));
     }
     if (st == FD_OK) {
         double v;
@@ -272,10 +223,9 @@ static fd_status run_modulated(const fd_allocator *alloc)
     fd_forcing *spec = NULL, *mod = NULL, *copy = NULL;
     fd_status st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, NULL);
     if (st == FD_OK)
-        st = nomem_as(fd_forcing_create_shinozuka_sato(&mod, spec, 0.1, 0.3, alloc),
-                         "fd_forcing_create_shinozuka_sato");
+        st = NOMEM_NAMED(fd_forcing_create_shinozuka_sato(&mod, spec, 0.1, 0.3, alloc));
     if (st == FD_OK)
-        st = nomem_as(fd_forcing_clone(mod, &copy), "fd_forcing_clone");
+        st = NOMEM_NAMED(fd_forcing_clone(mod, &copy));
     double v[4];
     if (st == FD_OK)
         st = fd_forcing_values(copy, 0.1, 0, 4, v);
@@ -317,28 +267,24 @@ static fd_status run_split_and_moments(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_forcing_create_spectral(&spec, 0.2, 0.5, 10, 1, 0, alloc);
     if (st == FD_OK)
-        st = nomem_as(fd_moments_create_duffing(&mo, m, alloc), "fd_moments_create_duffing");
+        st = NOMEM_NAMED(fd_moments_create_duffing(&mo, m, alloc));
     if (st == FD_OK)
         st = fd_moments_set_linearization(mo, 1e-6, 50);
     if (st == FD_OK)
-        st = nomem_as(fd_moments_stationary_spectral(mo, spec),
-                         "fd_moments_stationary_spectral");
+        st = NOMEM_NAMED(fd_moments_stationary_spectral(mo, spec));
     if (st == FD_OK)
-        st = nomem_as(fd_moments_stationary_psd(mo, flat_psd, NULL, 1e-6),
-                         "fd_moments_stationary_psd");
+        st = NOMEM_NAMED(fd_moments_stationary_psd(mo, flat_psd, NULL, 1e-6));
     fd_moments_free(&mo);
     if (st == FD_OK)
-        st = said_nomem(fd_system_create(&s, 1, alloc), "fd_system_create");
+        st = NOMEM_NAMED(fd_system_create(&s, 1, alloc));
     if (st == FD_OK)
-        st = said_nomem(fd_system_add_spring(s, 0, FD_GROUND, 1.0, 0.0), "fd_system_add_spring");
+        st = NOMEM_NAMED(fd_system_add_spring(s, 0, FD_GROUND, 1.0, 0.0));
     if (st == FD_OK)
-        st = said_nomem(fd_system_add_springpot(s, 0, FD_GROUND, 0.5, op),
-                        "fd_system_add_springpot");
+        st = NOMEM_NAMED(fd_system_add_springpot(s, 0, FD_GROUND, 0.5, op));
     if (st == FD_OK)
-        st = nomem_as(fd_moments_create(&mo, s, alloc), "fd_moments_create");
+        st = NOMEM_NAMED(fd_moments_create(&mo, s, alloc));
     if (st == FD_OK)
-        st = nomem_as(fd_moments_stationary_spectral(mo, spec),
-                         "fd_moments_stationary_spectral");
+        st = NOMEM_NAMED(fd_moments_stationary_spectral(mo, spec));
     fd_moments_free(&mo);
     fd_system_free(&s);
     fd_forcing_free(&spec);
@@ -365,16 +311,14 @@ static fd_status run_barriers(const fd_allocator *alloc)
     if (st == FD_OK)
         st = fd_ensemble_create(&e, m, spec, 0.01, 0.5, alloc);
     for (int k = 0; k < 10 && st == FD_OK; ++k) {
-        st = fd_ensemble_add_barrier(e, (size_t)(k % 2), 0.01 * (k + 1));
-        expect_nomem_message(st, "fd_ensemble_add_barrier");
+        st = NOMEM_NAMED(fd_ensemble_add_barrier(e, (size_t)(k % 2), 0.01 * (k + 1)));
     }
     if (st == FD_OK)
         st = fd_ensemble_set_samples(e, 2);
     if (st == FD_OK)
         st = fd_ensemble_set_threads(e, 1);
     if (st == FD_OK) {
-        st = fd_ensemble_run(e);
-        expect_nomem_message(st, "fd_ensemble_run");
+        st = NOMEM_NAMED(fd_ensemble_run(e));
     }
     if (st == FD_OK) {
         double rate;

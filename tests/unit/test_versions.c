@@ -68,22 +68,12 @@ static void rk4_refuses_steps_beyond_its_limit(void **state)
     bank_case_free(&c);
 }
 
-/* x'' = -x, for a user system's RK4. */
-static int unit_oscillator(double t, const double *z, double *dz, void *user)
-{
-    (void)t;
-    (void)user;
-    dz[0] = z[1];
-    dz[1] = -z[0];
-    return 0;
-}
-
 static void unlimited_where_nothing_limits(void **state)
 {
     (void)state;
     fd_rk4 *user = NULL;
     double h_max = 0.0;
-    assert_ok(fd_rk4_create(&user, 2, unit_oscillator, NULL, NULL));
+    assert_ok(fd_rk4_create(&user, 2, fd_test_unit_oscillator, NULL, NULL));
     assert_ok(fd_rk4_max_step(user, &h_max));
     assert_true(isinf(h_max) && h_max > 0.0);
     fd_rk4_free(&user);
