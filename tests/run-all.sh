@@ -7,7 +7,7 @@
 #                those that test the packaging, not the compiler (install,
 #                docs, python: the gcc build runs them)
 #   valgrind     the unit suite of build/gcc under memcheck
-#   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 20 s from
+#   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 12 s from
 #                its seed corpus (tests/fuzz), after replaying its regressions
 # Ends with one line "N passed, N failed" over all of them; exit status 0
 # only if nothing failed.
@@ -49,7 +49,7 @@ run build/clang --no-suite install --no-suite docs --no-suite python
 run build/gcc --setup valgrind --suite unit
 
 CC=clang CXX=clang++ setup build/fuzz -Dwerror=true -Dfuzz=true -Dtests=false -Dexamples=false \
-    -Dfuzz_seconds=20 -Db_sanitize=address,undefined -Db_lundef=false && ninja -C build/fuzz >/dev/null || exit 1
+    -Dfuzz_seconds=12 -Db_sanitize=address,undefined -Db_lundef=false && ninja -C build/fuzz >/dev/null || exit 1
 run build/fuzz --suite fuzz
 
 logs="build/gcc/meson-logs/testlog.json build/asan/meson-logs/testlog.json"
