@@ -79,6 +79,10 @@ int cli_file_error(const char *cmd, const char *option, const char *path, size_t
  * right after the failing call; the text lives until the next call. */
 const char *cli_status_text(fd_status st);
 
+/* Say that stderr's last line is open (a progress bar drawn with \r, no
+ * newline) or closed; a message then begins on a new line. */
+void cli_stderr_mid_line(int open);
+
 /* Print "fracdamp CMD: MESSAGE" as one line, as cli_usage_error. */
 void cli_error(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -97,6 +97,7 @@ static int show_progress(size_t done, size_t total, void *user)
                 eta);
         if (done == total)
             fputc('\n', stderr);
+        cli_stderr_mid_line(done != total);
         fflush(stderr);
     }
     return 0;

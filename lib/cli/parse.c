@@ -12,6 +12,15 @@
 
 /* One line on stderr, whatever the values in it: control characters (a
  * newline inside an argument or a file name) are shown as '?'. */
+/* A progress bar's line is open on stderr (cli_stderr_mid_line): the next
+ * message starts on a line of its own. The program reports from one thread. */
+static int stderr_mid_line;
+
+void cli_stderr_mid_line(int open)
+{
+    stderr_mid_line = open;
+}
+
 static void print_line(const char *cmd, const char *option, const char *fmt, va_list ap)
 {
     char text[MESSAGE_MAX + 4];
@@ -21,6 +30,10 @@ static void print_line(const char *cmd, const char *option, const char *fmt, va_
     for (char *p = text; *p; ++p)
         if ((unsigned char)*p < 0x20 || *p == 0x7f)
             *p = '?';
+    if (stderr_mid_line) {
+        fputc('\n', stderr);
+        stderr_mid_line = 0;
+    }
     fprintf(stderr, "fracdamp%s%s: ", *cmd ? " " : "", cmd);
     if (option)
         fprintf(stderr, "--%s: ", option);

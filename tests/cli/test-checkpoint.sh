@@ -24,6 +24,18 @@ done_chunks() { [ -f "$1" ] && od -An -t u8 -j 16 -N 8 "$1" | tr -d ' ' || echo 
 # shellcheck disable=SC2086
 "$bin" ensemble $run --threads 2 $(outs whole) 2>err || fail "the uninterrupted run" "$(cat err)"
 
+# Wait (at most 20 s) for a background run's first progress update in FILE:
+# it comes from inside the run, where a signal means "checkpoint and stop",
+# whereas a fixed sleep was outlasted by a slow start (sanitizers, a loaded
+# host) and the signal came before the run could save anything.
+wait_progress() { # FILE
+    w=0
+    while [ ! -s "$1" ] && [ $w -lt 400 ]; do
+        sleep 0.05
+        w=$((w + 1))
+    done
+}
+
 # --- SIGKILL at three points, each after a checkpoint, then resume --------
 killed=0
 for target in 2 6 11; do
@@ -54,15 +66,18 @@ ls -A | grep -q '^\.fracdamp-' && fail "no temporary file left" "$(ls -A)" || pa
 # --- SIGTERM: a final checkpoint, exit 143, no output ----------------------
 rm -f term.csv term.pdf term.peaks
 # shellcheck disable=SC2086
-"$bin" ensemble $run --threads 1 --checkpoint ck2 --checkpoint-every 1000 $(outs term) 2>err &
+"$bin" ensemble $run --threads 1 --checkpoint ck2 --checkpoint-every 1000 --progress \
+    $(outs term) 2>err &
 pid=$!
-sleep 0.5
+wait_progress err
 kill -TERM $pid
 wait $pid
 rc=$?
 saved=$(done_chunks ck2)
-if [ $rc -eq 143 ] && [ -f ck2 ] && [ ! -e term.csv ] && [ "$(wc -l <err)" -eq 1 ] &&
-    grep -q "interrupted by SIGTERM; 'ck2' holds $saved of 16 chunks" err; then
+# stderr: the progress bar's \r-separated updates, then one line.
+tr '\r' '\n' <err | grep -v '^\[' | grep . >err.lines
+if [ $rc -eq 143 ] && [ -f ck2 ] && [ ! -e term.csv ] && [ "$(wc -l <err.lines)" -eq 1 ] &&
+    grep -q "interrupted by SIGTERM; 'ck2' holds $saved of 16 chunks" err.lines; then
     pass "SIGTERM writes a final checkpoint ($saved of 16 chunks), exits 143, no output"
 else
     fail "SIGTERM writes a final checkpoint, exits 143, no output" "exit $rc" "$(cat err)"
@@ -86,9 +101,10 @@ refused() { # DESC PATTERN ARGS...
 }
 plain="--preset paper1 --grid compact --samples 1000 --t-end 40 --dt 0.01 --every 10"
 # shellcheck disable=SC2086
-"$bin" ensemble $plain --threads 1 --checkpoint ck3 --checkpoint-every 1000 --out x.csv 2>/dev/null &
+"$bin" ensemble $plain --threads 1 --checkpoint ck3 --checkpoint-every 1000 --progress \
+    --out x.csv 2>progress.txt &
 pid=$!
-sleep 0.3
+wait_progress progress.txt
 kill -HUP $pid # (a background job of a script ignores SIGINT)
 wait $pid
 # shellcheck disable=SC2086
