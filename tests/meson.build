@@ -220,7 +220,7 @@ if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize
   test('cli_mpi', sh,
     args: [files('cli/test-mpi.sh'), fracdamp_exe, fracdamp_mpi_exe, mpirun.full_path(),
            meson.project_source_root()],
-    suite: 'cli', protocol: 'tap', timeout: 600, is_parallel: false)
+    suite: ['cli', 'mpi'], protocol: 'tap', timeout: 600, is_parallel: false)
 endif
 
 test('docs_links', sh, args: [files('docs/check-links.sh'), meson.project_source_root()], suite: 'docs')

@@ -2,10 +2,12 @@
 # The whole test suite, from a fresh Debian 12 machine: installs what is
 # missing, then builds and tests four ways, all with warnings as errors:
 #   build/gcc    gcc, debugoptimized: every suite (unit, abi, install, examples)
-#   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer
+#   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer: the
+#                library's suites (the examples, plain API users, and the
+#                docs run in the other builds)
 #   build/clang  clang: build and all suites but the gcc-only ABI baseline and
 #                those that test the packaging, not the compiler (install,
-#                docs, python: the gcc build runs them)
+#                docs, python, mpi: the gcc build runs them)
 #   valgrind     the unit suite of build/gcc under memcheck
 #   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 12 s from
 #                its seed corpus (tests/fuzz), after replaying its regressions
@@ -37,13 +39,13 @@ run() { # DIR [meson test options...]
 setup build/gcc -Dwerror=true && ninja -C build/gcc >/dev/null || exit 1
 run build/gcc
 
-setup build/asan -Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false &&
+setup build/asan -Dwerror=true -Dexamples=false -Db_sanitize=address,undefined -Db_lundef=false &&
     ninja -C build/asan >/dev/null || exit 1
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     run build/asan --no-suite docs
 
 CC=clang CXX=clang++ setup build/clang -Dwerror=true && ninja -C build/clang >/dev/null || exit 1
-run build/clang --no-suite install --no-suite docs --no-suite python
+run build/clang --no-suite install --no-suite docs --no-suite python --no-suite mpi
 
 # meson logs a test setup's run apart, in testlog-valgrind.json.
 run build/gcc --setup valgrind --suite unit

@@ -31,7 +31,7 @@ int main(void)
 C
 cd "$tmp/parent"
 "$meson" setup build >setup.log 2>&1 || { cat setup.log; exit 1; }
-ninja -C build >build.log 2>&1 || { cat build.log; exit 1; }
+ninja -C build parent_app >build.log 2>&1 || { cat build.log; exit 1; }
 ./build/parent_app
 targets=$("$meson" introspect --targets build)
 case $targets in
