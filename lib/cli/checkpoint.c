@@ -18,7 +18,10 @@
 #include "cli.h"
 #include "signals.h"
 
-static const char magic[8] = "FDCKPT01";
+static const char magic[8] = "FDCKPT02";
+/* The same header of the format before the run's tag hash (refused). */
+static const char magic_01[8] = "FDCKPT01";
+enum { HEADER = 32 }; /* magic, count, done, tag hash */
 
 int cli_chunks_init(cli_chunks *c, size_t count)
 {
@@ -95,23 +98,29 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
         cli_error(cmd, "--checkpoint: cannot read '%s': %s", path, strerror(errno));
         return CLI_EXIT_USAGE;
     }
-    int rc = CLI_EXIT_OK;
-    uint64_t count = 0, done = 0, sum = 0;
-    if (len < 32 || len % 8 != 0 || memcmp(buf, magic, 8) != 0)
+    int rc = CLI_EXIT_OK, foreign = 0;
+    uint64_t count = 0, done = 0, tag_hash = 0, sum = 0;
+    if (len >= 8 && memcmp(buf, magic_01, 8) == 0)
+        foreign = 2; /* an older fracdamp's: its run cannot be told */
+    if (len < HEADER + 8 || len % 8 != 0 || memcmp(buf, magic, 8) != 0)
         rc = CLI_EXIT_USAGE;
     if (rc == CLI_EXIT_OK) {
         memcpy(&sum, buf + len - 8, 8);
         memcpy(&count, buf + 8, 8);
         memcpy(&done, buf + 16, 8);
+        memcpy(&tag_hash, buf + 24, 8);
         if (fnv1a(buf, len - 8, FNV_START) != sum || count == 0 || count > (1u << 20) ||
             done > count)
             rc = CLI_EXIT_USAGE;
+        else if (tag_hash != fnv1a((const unsigned char *)tag, strlen(tag), FNV_START)) {
+            foreign = 1;
+            rc = CLI_EXIT_USAGE;
+        }
     }
     cli_chunks loaded = {0, NULL, NULL};
     if (rc == CLI_EXIT_OK && cli_chunks_init(&loaded, (size_t)count) != CLI_EXIT_OK)
         rc = CLI_EXIT_RUNTIME;
-    size_t at = 24;
-    int foreign = 0;
+    size_t at = HEADER;
     for (uint64_t k = 0; k < done && rc == CLI_EXIT_OK; ++k) {
         uint64_t index = 0, size = 0;
         if (len - 8 - at < 16) {
@@ -146,8 +155,10 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
         rc = CLI_EXIT_USAGE;
     free(buf);
     if (rc == CLI_EXIT_USAGE)
-        cli_error(cmd, foreign ? "--checkpoint: '%s' is another run's (other options)"
-                               : "--checkpoint: '%s' is not a checkpoint, or damaged",
+        cli_error(cmd, foreign == 2  ? "--checkpoint: '%s' is an older fracdamp's (format 01); "
+                                       "remove it to start afresh"
+                       : foreign     ? "--checkpoint: '%s' is another run's (other options)"
+                                     : "--checkpoint: '%s' is not a checkpoint, or damaged",
                   path);
     else if (rc == CLI_EXIT_RUNTIME)
         cli_error(cmd, "%s", fd_status_string(FD_ENOMEM));
@@ -207,7 +218,7 @@ void cli_checkpoint_remove(const char *path)
     free(temp);
 }
 
-int cli_checkpoint_save(const char *cmd, const char *path, const cli_chunks *c)
+int cli_checkpoint_save(const char *cmd, const char *path, const char *tag, const cli_chunks *c)
 {
     /* The temporary file beside the checkpoint, so that rename() is atomic. */
     const char *slash = strrchr(path, '/');
@@ -232,8 +243,9 @@ int cli_checkpoint_save(const char *cmd, const char *path, const cli_chunks *c)
     if (fd >= 0) {
         uint64_t h = FNV_START;
         const uint64_t count = c->count, done = cli_chunks_done(c);
+        const uint64_t tag_hash = fnv1a((const unsigned char *)tag, strlen(tag), FNV_START);
         int ok = put(fd, magic, 8, &h) == 0 && put(fd, &count, 8, &h) == 0 &&
-                 put(fd, &done, 8, &h) == 0;
+                 put(fd, &done, 8, &h) == 0 && put(fd, &tag_hash, 8, &h) == 0;
         for (size_t k = 0; ok && k < c->count; ++k) {
             if (!c->part[k])
                 continue;

@@ -2,11 +2,13 @@
 /* fracdamp ensemble --checkpoint: the run as chunks of its sample blocks
  * (each an ensemble partial, see fracdamp/ensemble.h), the completed ones
  * kept in a file that is replaced atomically (temporary file, fsync,
- * rename, fsync of the directory). Format: "FDCKPT01", the chunk count, the
- * completed count, per completed chunk its index, size and partial image,
- * and the FNV-1a hash of all before it (8-byte words, the writer's byte
- * order). The partials carry the run's tag, so a checkpoint of another run
- * is recognised. */
+ * rename, fsync of the directory). Format: "FDCKPT02", the chunk count, the
+ * completed count, the FNV-1a hash of the run's tag, per completed chunk its
+ * index, size and partial image, and the FNV-1a hash of all before it
+ * (8-byte words, the writer's byte order). The tag's hash recognises another
+ * run's checkpoint even before its first chunk is saved (format 01 had only
+ * the partials' tags, so one with no chunk done was taken for any run's),
+ * and each partial's own tag is checked too. */
 #ifndef FRACDAMP_CLI_CHECKPOINT_H
 #define FRACDAMP_CLI_CHECKPOINT_H
 
@@ -31,7 +33,7 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
 
 /* Write the completed chunks to `path` atomically. CLI_EXIT_OK, or
  * CLI_EXIT_RUNTIME after one line. */
-int cli_checkpoint_save(const char *cmd, const char *path, const cli_chunks *c);
+int cli_checkpoint_save(const char *cmd, const char *path, const char *tag, const cli_chunks *c);
 
 /* The run is done: remove the checkpoint and any temporary file a killed
  * save left beside it. */

@@ -375,7 +375,7 @@ static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag
         ++unsaved;
         if (*st == FD_OK && (eo->checkpoint_every == 0.0 ||
                              seconds_now() - last >= eo->checkpoint_every)) {
-            rc = cli_checkpoint_save(CMD, eo->checkpoint, ch);
+            rc = cli_checkpoint_save(CMD, eo->checkpoint, tag, ch);
             if (rc != CLI_EXIT_OK)
                 return rc;
             last = seconds_now();
@@ -386,7 +386,7 @@ static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag
     if (sig) {
         /* Always a final one, even with no chunk done: the file says so. */
         (void)unsaved;
-        cli_checkpoint_save(CMD, eo->checkpoint, ch);
+        cli_checkpoint_save(CMD, eo->checkpoint, tag, ch);
         cli_error(CMD, "interrupted by %s; '%s' holds %zu of %zu chunks (--resume continues); "
                        "no output file written",
                   sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP",

@@ -82,6 +82,7 @@ if [ $rc -eq 143 ] && [ -f ck2 ] && [ ! -e term.csv ] && [ "$(wc -l <err.lines)"
 else
     fail "SIGTERM writes a final checkpoint, exits 143, no output" "exit $rc" "$(cat err)"
 fi
+cp ck2 ck2.early
 # shellcheck disable=SC2086
 "$bin" ensemble $run --threads 2 --checkpoint ck2 --resume $(outs term) 2>err &&
     same whole term && pass "resumed after SIGTERM: the same bytes" ||
@@ -110,6 +111,15 @@ wait $pid
 # shellcheck disable=SC2086
 refused "a checkpoint of another run (--seed 5) is refused: exit 2" "another run" \
     $plain --seed 5 --checkpoint ck3 --resume --out y.csv
+# The SIGTERM checkpoint may hold no chunk yet: its run is still known.
+# shellcheck disable=SC2086
+refused "a checkpoint of another run, saved before any chunk, is refused" "another run" \
+    $run --seed 5 --checkpoint ck2.early --resume --out y.csv --peaks y.peaks
+printf 'FDCKPT01' >ck.old
+dd if=ck2.early of=ck.old bs=8 skip=1 seek=1 2>/dev/null
+# shellcheck disable=SC2086
+refused "an older fracdamp's checkpoint (format 01) is refused, saying so" "older fracdamp" \
+    $run --checkpoint ck.old --resume --out y.csv --peaks y.peaks
 cp ck3 ck4
 printf 'XXXXXXXX' | dd of=ck4 bs=1 seek=40 conv=notrunc 2>/dev/null
 # shellcheck disable=SC2086
