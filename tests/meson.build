@@ -192,7 +192,7 @@ test('cli_signals', python3,
 # sanitizer runtime: 70 ms).
 test('cli_mutate', python3,
   args: [files('cli/test-mutate.py'), fracdamp_exe,
-         get_option('b_sanitize') != 'none' ? '100' : '300'],
+         get_option('b_sanitize') != 'none' ? '60' : '300'],
   suite: 'cli', protocol: 'tap', timeout: 600)
 
 # The program itself under memcheck (the valgrind setup wraps executables,

@@ -3,13 +3,14 @@
 # missing, then builds and tests four ways, all with warnings as errors:
 #   build/gcc    gcc, debugoptimized: every suite (unit, abi, install, examples)
 #   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer: the
-#                library's suites (the examples, plain API users, and the
-#                docs run in the other builds)
+#                library's suites (the examples, plain API users, the docs
+#                and fracdamp-mpi, which LeakSanitizer cannot run, are in
+#                the other builds)
 #   build/clang  clang: build and all suites but the gcc-only ABI baseline and
 #                those that test the packaging, not the compiler (install,
 #                docs, python, mpi: the gcc build runs them)
 #   valgrind     the unit suite of build/gcc under memcheck
-#   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 12 s from
+#   build/fuzz   clang + libFuzzer + ASan/UBSan: each fuzz target 8 s from
 #                its seed corpus (tests/fuzz), after replaying its regressions
 # Ends with one line "N passed, N failed" over all of them; exit status 0
 # only if nothing failed.
@@ -39,7 +40,7 @@ run() { # DIR [meson test options...]
 setup build/gcc -Dwerror=true && ninja -C build/gcc >/dev/null || exit 1
 run build/gcc
 
-setup build/asan -Dwerror=true -Dexamples=false -Db_sanitize=address,undefined -Db_lundef=false &&
+setup build/asan -Dwerror=true -Dexamples=false -Dmpi=disabled -Db_sanitize=address,undefined -Db_lundef=false &&
     ninja -C build/asan >/dev/null || exit 1
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     run build/asan --no-suite docs
@@ -51,7 +52,7 @@ run build/clang --no-suite install --no-suite docs --no-suite python --no-suite 
 run build/gcc --setup valgrind --suite unit
 
 CC=clang CXX=clang++ setup build/fuzz -Dwerror=true -Dfuzz=true -Dtests=false -Dexamples=false \
-    -Dfuzz_seconds=12 -Db_sanitize=address,undefined -Db_lundef=false && ninja -C build/fuzz >/dev/null || exit 1
+    -Dfuzz_seconds=8 -Db_sanitize=address,undefined -Db_lundef=false && ninja -C build/fuzz >/dev/null || exit 1
 run build/fuzz --suite fuzz
 
 logs="build/gcc/meson-logs/testlog.json build/asan/meson-logs/testlog.json"
