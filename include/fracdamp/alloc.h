@@ -10,6 +10,29 @@
  *
  * The library has no global allocator: two handles made with different hooks
  * never share memory.
+ *
+ * @par Threads
+ * A hook is called on the thread that calls the library function, with one
+ * exception: fd_ensemble_run() runs its samples on worker threads
+ * (fd_ensemble_set_threads(); the calling thread is one of them), and during
+ * the run these call two hooks, concurrently with each other and with the
+ * calling thread:
+ * - the ensemble's own hook (given to fd_ensemble_create() or
+ *   fd_ensemble_create_system()), for each sample's working memory (the
+ *   model as a structure, the step kernel, state vectors, Newmark and GL
+ *   histories) and for the statistics merged in sample order;
+ * - in an ensemble of a Duffing model, the hook of the model's fractional
+ *   operator: the hook of the fd_frac given to fd_duffing_create(), since
+ *   fd_frac_clone() keeps an operator's hook and each sample copies the
+ *   model's operator on its worker.
+ *
+ * The hooks of the load, of a structure (fd_ensemble_create_system()) and
+ * its operators, and of the fd_duffing itself are called on the calling
+ * thread only. A hook that may be called from several threads must be
+ * thread-safe: the C library's functions are; one that keeps state (a count,
+ * a pool) needs atomics or a lock, as in examples/ensemble_api.c. The same
+ * holds for a hook shared by handles that the application itself uses on
+ * several threads.
  */
 #ifndef FRACDAMP_ALLOC_H
 #define FRACDAMP_ALLOC_H
@@ -57,7 +80,8 @@ typedef struct fd_allocator fd_allocator;
  * @param[out] out receives the new hook, owned by the caller (release it
  *        with fd_allocator_free()); not NULL. Set only on FD_OK.
  * @param malloc_fn allocation function; not NULL. It must stay callable
- *        while any handle made with the hook lives.
+ *        while any handle made with the hook lives, and be thread-safe if
+ *        several threads may call it (see Threads above).
  * @param realloc_fn reallocation function; not NULL; the same lifetime.
  * @param free_fn release function; not NULL; the same lifetime.
  * @param user passed unchanged to the three functions; may be NULL.
