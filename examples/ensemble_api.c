@@ -9,6 +9,7 @@
  */
 #include <fracdamp/fracdamp.h>
 
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,9 +31,12 @@ static void check(fd_status st, const char *what)
 }
 
 /* The allocator hook: every allocation of the handles made with it goes
- * through these, with a size header so that free knows what it returns. */
+ * through these, with a size header so that free knows what it returns.
+ * fd_ensemble_run calls it from its worker threads at the same time
+ * (alloc.h), so the counts are atomic: a plain `live += size` from two
+ * threads loses updates. */
 typedef struct account {
-    size_t live, calls;
+    atomic_size_t live, calls;
 } account;
 
 static void *count_malloc(size_t size, void *user)
@@ -42,8 +46,8 @@ static void *count_malloc(size_t size, void *user)
     if (!p)
         return NULL;
     *p = size;
-    a->live += size;
-    ++a->calls;
+    atomic_fetch_add(&a->live, size);
+    atomic_fetch_add(&a->calls, 1);
     return p + 1;
 }
 
@@ -56,8 +60,8 @@ static void *count_realloc(void *ptr, size_t size, void *user)
     if (!p)
         return NULL;
     *p = size;
-    a->live += size - was;
-    ++a->calls;
+    atomic_fetch_add(&a->live, size - was); /* modulo 2^N: a shrink subtracts */
+    atomic_fetch_add(&a->calls, 1);
     return p + 1;
 }
 
@@ -67,7 +71,7 @@ static void count_free(void *ptr, void *user)
         return;
     account *a = user;
     size_t *p = (size_t *)ptr - 1;
-    a->live -= *p;
+    atomic_fetch_sub(&a->live, *p);
     free(p);
 }
 
@@ -156,7 +160,8 @@ int main(void)
     fd_duffing_free(&model);
     fd_frac_free(&op);
     fd_allocator_free(&hook); /* the hook's own handle is one of its allocations */
+    const size_t live = atomic_load(&acc.live); /* every thread joined: final */
     printf("allocator hook: %s calls; %zu bytes live after every handle is freed\n",
-           acc.calls > 0 ? "many" : "no", acc.live);
-    return acc.live != 0;
+           atomic_load(&acc.calls) > 0 ? "many" : "no", live);
+    return live != 0;
 }
