@@ -9,11 +9,23 @@ build=$1 src=$2 cmake=$3
 root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
 meson install -C "$build" --no-rebuild --quiet --destdir "$root" >/dev/null
-config=$(find "$root" -name fracdampConfig.cmake | head -n 1)
-[ -n "$config" ] && [ -f "$(dirname "$config")/fracdampConfigVersion.cmake" ] ||
-    { echo "fracdampConfig.cmake / fracdampConfigVersion.cmake not installed"; exit 1; }
-# The prefix inside the temporary root: four levels above lib/<triplet>/cmake/fracdamp.
-prefix=$(cd "$(dirname "$config")/../../../.." && pwd)
+# The prefix and libdir the build installs to, moved into the temporary root:
+# from the build's options, not from the depth of the config file, which
+# depends on the libdir (lib/<triplet>, lib64, lib).
+options=$(meson introspect --buildoptions "$build" | python3 -c '
+import json, sys
+opts = {o["name"]: o["value"] for o in json.load(sys.stdin)}
+print(opts["prefix"])
+print(opts["libdir"])')
+prefix=$root$(echo "$options" | sed -n 1p)
+libdir=$(echo "$options" | sed -n 2p)
+case $libdir in
+/*) libdir=$root$libdir ;; # meson keeps a libdir outside the prefix absolute
+*) libdir=$prefix/$libdir ;;
+esac
+config=$libdir/cmake/fracdamp/fracdampConfig.cmake
+[ -f "$config" ] && [ -f "$(dirname "$config")/fracdampConfigVersion.cmake" ] ||
+    { echo "fracdampConfig.cmake / fracdampConfigVersion.cmake not installed in $libdir/cmake/fracdamp"; exit 1; }
 for kind in shared static; do
     static=OFF
     [ $kind = static ] && static=ON
@@ -31,7 +43,7 @@ for kind in shared static; do
             ! readelf -d "$root/$kind/$exe" | grep -q 'libfracdamp' ||
                 { echo "$kind $exe links libfracdamp dynamically"; exit 1; }
         fi
-        LD_LIBRARY_PATH="$(dirname "$(dirname "$(dirname "$config")")")" "$root/$kind/$exe" >"$root/run.out" ||
+        LD_LIBRARY_PATH="$libdir" "$root/$kind/$exe" >"$root/run.out" ||
             { echo "$kind $exe failed:"; cat "$root/run.out"; exit 1; }
     done
     echo "CMake consumer, $kind: C and C++ built against fracdamp::fracdamp and ran"
