@@ -41,6 +41,19 @@
  * and the result getters return FD_ESTATE until the next run (or merge). A
  * failed run leaves no results either. fd_ensemble_set_threads() and
  * fd_ensemble_set_progress() keep them (the results do not depend on them).
+ *
+ * Calls during a run: the run's callbacks - the progress callback, and what
+ * its samples call back (a system's user elements, a callback load or
+ * envelope, the allocator hooks) - may reach the ensemble being run through
+ * their user pointers, on any of the run's threads. On that ensemble every
+ * setter and fd_ensemble_run() then return FD_ESTATE and change nothing,
+ * fd_ensemble_free() does nothing (fd_last_error_message() says why), and
+ * the result getters return FD_ESTATE (the results are being computed);
+ * fd_ensemble_rows(), fd_ensemble_quantities() and fd_ensemble_barriers()
+ * answer as usual. The run's results are those of an undisturbed run.
+ * Other ensembles may be configured and run from a callback. This is not a
+ * lock: one ensemble must still not be used from two of the caller's own
+ * threads at once.
  */
 #ifndef FRACDAMP_ENSEMBLE_H
 #define FRACDAMP_ENSEMBLE_H
@@ -64,7 +77,9 @@ typedef struct fd_ensemble fd_ensemble;
  * @brief Progress of a run (fd_ensemble_set_progress()).
  *
  * Called from the run's threads (the calling thread among them), one call
- * at a time, as the samples are merged in order; not during the pilot.
+ * at a time, as the samples are merged in order; not during the pilot. It
+ * may not reconfigure, rerun or free its own ensemble: such calls return
+ * FD_ESTATE (see the file comment).
  * @param done samples merged so far: 1, 2, ..., total.
  * @param total the samples of this run (a shard's share in a shard run).
  * @param user the pointer given to fd_ensemble_set_progress().
@@ -119,6 +134,10 @@ FD_API fd_status fd_ensemble_create_system(fd_ensemble **out, const fd_system *s
 
 /**
  * @brief Free the ensemble and its results and set `*ensemble` to NULL.
+ *
+ * Called during a run of this ensemble (from one of its callbacks), it does
+ * nothing, leaves `*ensemble` as it is and records FD_ESTATE in
+ * fd_last_error_message(): the run still uses the ensemble.
  * @param[in,out] ensemble the ensemble to free; NULL and `*ensemble == NULL`
  *        are no-ops.
  */
@@ -129,7 +148,8 @@ FD_API void fd_ensemble_free(fd_ensemble **ensemble);
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param samples 1 .. 2^53 (the statistics count in doubles, exact up to
  *        2^53).
- * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (0 or more than 2^53).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (0 or more than 2^53);
+ *         FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_samples(fd_ensemble *ensemble, size_t samples);
 
@@ -139,7 +159,7 @@ FD_API fd_status fd_ensemble_set_samples(fd_ensemble *ensemble, size_t samples);
  * Sample i runs under the load reseeded to (seed, i).
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param seed any value.
- * @return FD_OK; FD_ENULL (ensemble).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_seed(fd_ensemble *ensemble, uint64_t seed);
 
@@ -151,7 +171,8 @@ FD_API fd_status fd_ensemble_set_seed(fd_ensemble *ensemble, uint64_t seed);
  * means fewer workers.
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param threads 0 (the default: all online cores) .. 4096.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (more than 4096).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (more than 4096); FD_ESTATE
+ *         (during a run).
  */
 FD_API fd_status fd_ensemble_set_threads(fd_ensemble *ensemble, size_t threads);
 
@@ -159,7 +180,8 @@ FD_API fd_status fd_ensemble_set_threads(fd_ensemble *ensemble, size_t threads);
  * @brief Record every K-th step as an output row (default 1).
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param every K, >= 1.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (every == 0).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (every == 0); FD_ESTATE
+ *         (during a run).
  */
 FD_API fd_status fd_ensemble_set_every(fd_ensemble *ensemble, size_t every);
 
@@ -168,7 +190,7 @@ FD_API fd_status fd_ensemble_set_every(fd_ensemble *ensemble, size_t every);
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param t_stat 0 <= t_stat <= t_end (default t_end / 2).
  * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (t_stat); FD_EDOMAIN
- *         (t_stat < 0 or > t_end).
+ *         (t_stat < 0 or > t_end); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_window(fd_ensemble *ensemble, double t_stat);
 
@@ -176,7 +198,8 @@ FD_API fd_status fd_ensemble_set_window(fd_ensemble *ensemble, double t_stat);
  * @brief Set the number of histogram bins (default 100).
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param bins 1 .. 1e6.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (0 or more than 1e6).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (0 or more than 1e6);
+ *         FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_bins(fd_ensemble *ensemble, size_t bins);
 
@@ -192,7 +215,8 @@ FD_API fd_status fd_ensemble_set_bins(fd_ensemble *ensemble, size_t bins);
  * @param v_lo lower end of the velocity range.
  * @param v_hi upper end, > v_lo.
  * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (a bound); FD_EDOMAIN
- *         (an empty range, or a width that overflows).
+ *         (an empty range, or a width that overflows); FD_ESTATE (during a
+ *         run).
  */
 FD_API fd_status fd_ensemble_set_range(fd_ensemble *ensemble, double x_lo, double x_hi,
                                        double v_lo, double v_hi);
@@ -202,7 +226,7 @@ FD_API fd_status fd_ensemble_set_range(fd_ensemble *ensemble, double x_lo, doubl
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param bound the bound on |x| and |x'|, finite and > 0 (default 1e10).
  * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (bound); FD_EDOMAIN
- *         (bound <= 0).
+ *         (bound <= 0); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_bound(fd_ensemble *ensemble, double bound);
 
@@ -211,10 +235,10 @@ FD_API fd_status fd_ensemble_set_bound(fd_ensemble *ensemble, double bound);
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param max_iter most iterations per step; 0 (the default) turns it off.
  * @param tol relative tolerance, finite, > 0 when max_iter > 0.
- * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (tol); FD_EDOMAIN
- *         (tol <= 0 with max_iter > 0); FD_EBACKEND (the model is not
- *         integrated by Newmark: a Maxwell-bank operator, or a system
- *         without GL springpots).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (tol); FD_EDOMAIN (tol
+ *         <= 0 with max_iter > 0); FD_EBACKEND (the model is not integrated
+ *         by Newmark: a Maxwell-bank operator, or a system without GL
+ *         springpots); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_newton(fd_ensemble *ensemble, unsigned max_iter, double tol);
 
@@ -223,7 +247,7 @@ FD_API fd_status fd_ensemble_set_newton(fd_ensemble *ensemble, unsigned max_iter
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param fn the callback (fd_progress_fn), or NULL for none.
  * @param user passed to `fn`; may be NULL; borrowed while runs use it.
- * @return FD_OK; FD_ENULL (ensemble).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_progress(fd_ensemble *ensemble, fd_progress_fn fn, void *user);
 
@@ -235,10 +259,11 @@ FD_API fd_status fd_ensemble_set_progress(fd_ensemble *ensemble, fd_progress_fn 
  * @param[in,out] ensemble the ensemble; not NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_EDIVERGED (a sample diverged: the
  *         smallest such index is in fd_ensemble_failed_sample, whatever the
- *         thread count); FD_ECANCELLED (the progress callback, or a
- *         system's user element in a sample, stopped it); FD_ENOMEM; or
- *         another status of a sample's fd_driver_create(_system) or
- *         fd_driver_run, e.g. FD_EDOMAIN for dt below a split bank's lag.
+ *         thread count); FD_ECANCELLED (the progress callback, or a system's
+ *         user element in a sample, stopped it); FD_ENOMEM; or another
+ *         status of a sample's fd_driver_create(_system) or fd_driver_run,
+ *         e.g. FD_EDOMAIN for dt below a split bank's lag; FD_ESTATE (during
+ *         its own run).
  */
 FD_API fd_status fd_ensemble_run(fd_ensemble *ensemble);
 
@@ -262,9 +287,9 @@ FD_API fd_status fd_ensemble_rows(const fd_ensemble *ensemble, size_t *rows);
  * @param[out] var_x receives the variances of x (divisor N - 1), or NULL.
  * @param[out] mean_v receives the means of x', or NULL.
  * @param[out] var_v receives the variances of x', or NULL.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no successful run since
- *         the ensemble was created or last reconfigured); FD_ESIZE (rows
- *         mismatch).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no successful run since the
+ *         ensemble was created or last reconfigured, or during a run);
+ *         FD_ESIZE (rows mismatch).
  */
 FD_API fd_status fd_ensemble_moments(const fd_ensemble *ensemble, size_t rows, double *t,
                                      double *mean_x, double *var_x, double *mean_v,
@@ -278,7 +303,8 @@ FD_API fd_status fd_ensemble_moments(const fd_ensemble *ensemble, size_t rows, d
  * @param[out] var_x receives the variance of x, or NULL.
  * @param[out] mean_v receives the mean of x', or NULL.
  * @param[out] var_v receives the variance of x', or NULL.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no results).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no results, or during a
+ *         run).
  */
 FD_API fd_status fd_ensemble_stationary(const fd_ensemble *ensemble, double *mean_x,
                                         double *var_x, double *mean_v, double *var_v);
@@ -297,8 +323,8 @@ FD_API fd_status fd_ensemble_stationary(const fd_ensemble *ensemble, double *mea
  * @param[out] v receives the bin centres of x', or NULL.
  * @param[out] pdf_v receives the histogram pdf of x', or NULL.
  * @param[out] gauss_v receives the Gaussian pdf of x', or NULL.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no results); FD_ESIZE
- *         (bins mismatch).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no results, or during a
+ *         run); FD_ESIZE (bins mismatch).
  */
 FD_API fd_status fd_ensemble_pdf(const fd_ensemble *ensemble, size_t bins, double *x,
                                  double *pdf_x, double *gauss_x, double *v, double *pdf_v,
@@ -310,7 +336,8 @@ FD_API fd_status fd_ensemble_pdf(const fd_ensemble *ensemble, size_t bins, doubl
  * @param[in] ensemble the ensemble; not NULL.
  * @param[out] x_outside receives the count for x; not NULL.
  * @param[out] v_outside receives the count for x'; not NULL.
- * @return FD_OK; FD_ENULL (any argument); FD_ESTATE (no results).
+ * @return FD_OK; FD_ENULL (any argument); FD_ESTATE (no results, or during a
+ *         run).
  */
 FD_API fd_status fd_ensemble_outside(const fd_ensemble *ensemble, uint64_t *x_outside,
                                      uint64_t *v_outside);
@@ -319,9 +346,9 @@ FD_API fd_status fd_ensemble_outside(const fd_ensemble *ensemble, uint64_t *x_ou
  * @brief After FD_EDIVERGED: the smallest diverged sample index.
  * @param[in] ensemble the ensemble; not NULL.
  * @param[out] sample receives the sample index; not NULL.
- * @return FD_OK; FD_ENULL (ensemble or sample); FD_ESTATE (the last run
- *         did not end with FD_EDIVERGED, or the configuration changed
- *         since).
+ * @return FD_OK; FD_ENULL (ensemble or sample); FD_ESTATE (the last run did
+ *         not end with FD_EDIVERGED, or the configuration changed since, or
+ *         during a run).
  */
 FD_API fd_status fd_ensemble_failed_sample(const fd_ensemble *ensemble, size_t *sample);
 
@@ -342,7 +369,7 @@ FD_API fd_status fd_ensemble_quantities(const fd_ensemble *ensemble, size_t *cou
  * @param[out] mean receives the means, or NULL.
  * @param[out] var receives the variances (divisor N - 1), or NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (q >= Q, or rows mismatch);
- *         FD_ESTATE (no results).
+ *         FD_ESTATE (no results, or during a run).
  */
 FD_API fd_status fd_ensemble_quantity_moments(const fd_ensemble *ensemble, size_t q, size_t rows,
                                               double *t, double *mean, double *var);
@@ -355,7 +382,7 @@ FD_API fd_status fd_ensemble_quantity_moments(const fd_ensemble *ensemble, size_
  * @param[out] mean receives the mean, or NULL if not wanted.
  * @param[out] var receives the variance, or NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (q >= Q); FD_ESTATE (no
- *         results).
+ *         results, or during a run).
  */
 FD_API fd_status fd_ensemble_quantity_stationary(const fd_ensemble *ensemble, size_t q,
                                                  double *mean, double *var);
@@ -372,7 +399,7 @@ FD_API fd_status fd_ensemble_quantity_stationary(const fd_ensemble *ensemble, si
  * @param[out] pdf receives the histogram pdf, or NULL.
  * @param[out] gauss receives the Gaussian pdf, or NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (q >= Q, or bins mismatch);
- *         FD_ESTATE (no results).
+ *         FD_ESTATE (no results, or during a run).
  */
 FD_API fd_status fd_ensemble_quantity_pdf(const fd_ensemble *ensemble, size_t q, size_t bins,
                                           double *centre, double *pdf, double *gauss);
@@ -383,7 +410,7 @@ FD_API fd_status fd_ensemble_quantity_pdf(const fd_ensemble *ensemble, size_t q,
  * @param q the quantity, 0 .. Q - 1.
  * @param[out] outside receives the count; not NULL.
  * @return FD_OK; FD_ENULL (ensemble or outside); FD_ESIZE (q >= Q);
- *         FD_ESTATE (no results).
+ *         FD_ESTATE (no results, or during a run).
  */
 FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_t q,
                                               uint64_t *outside);
@@ -404,15 +431,15 @@ FD_API fd_status fd_ensemble_quantity_outside(const fd_ensemble *ensemble, size_
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param q the quantity, 0 .. Q - 1.
  * @param b the barrier level, finite and > 0.
- * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (b); FD_EDOMAIN
- *         (b <= 0); FD_ESIZE (q >= Q); FD_ENOMEM.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ENOTFINITE (b); FD_EDOMAIN (b <=
+ *         0); FD_ESIZE (q >= Q); FD_ENOMEM; FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_add_barrier(fd_ensemble *ensemble, size_t q, double b);
 
 /**
  * @brief Remove every barrier (the results are dropped).
  * @param[in,out] ensemble the ensemble; not NULL.
- * @return FD_OK; FD_ENULL (ensemble).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_clear_barriers(fd_ensemble *ensemble);
 
@@ -422,7 +449,7 @@ FD_API fd_status fd_ensemble_clear_barriers(fd_ensemble *ensemble);
  * Applies to every barrier; the results are dropped.
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param one_sided non-zero: one-sided; 0 (the default): double.
- * @return FD_OK; FD_ENULL (ensemble).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_one_sided(fd_ensemble *ensemble, int one_sided);
 
@@ -433,7 +460,7 @@ FD_API fd_status fd_ensemble_set_one_sided(fd_ensemble *ensemble, int one_sided)
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param whole_run non-zero: peaks over [0, t_end]; 0 (the default): over
  *        the window [t_stat, t_end].
- * @return FD_OK; FD_ENULL (ensemble).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_peak_window(fd_ensemble *ensemble, int whole_run);
 
@@ -457,7 +484,7 @@ FD_API fd_status fd_ensemble_barriers(const fd_ensemble *ensemble, size_t *count
  * @param[out] lo receives the interval's lower ends, or NULL.
  * @param[out] hi receives the interval's upper ends, or NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier, rows
- *         mismatch); FD_ESTATE (no results).
+ *         mismatch); FD_ESTATE (no results, or during a run).
  */
 FD_API fd_status fd_ensemble_passage(const fd_ensemble *ensemble, size_t barrier, size_t rows,
                                      double *p, double *lo, double *hi);
@@ -475,7 +502,7 @@ FD_API fd_status fd_ensemble_passage(const fd_ensemble *ensemble, size_t barrier
  * @param[out] gumbel_location receives the location, or NULL.
  * @param[out] gumbel_scale receives the scale, or NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier, samples
- *         mismatch); FD_ESTATE (no results).
+ *         mismatch); FD_ESTATE (no results, or during a run).
  */
 FD_API fd_status fd_ensemble_peaks(const fd_ensemble *ensemble, size_t barrier, size_t samples,
                                    double *peaks, double *gumbel_location, double *gumbel_scale);
@@ -494,8 +521,8 @@ FD_API fd_status fd_ensemble_peaks(const fd_ensemble *ensemble, size_t barrier, 
  *        2 samples), or NULL.
  * @param[out] rice_rate receives Rice's rate (NAN for a velocity quantity,
  *        whose rate is not recorded, or a zero window variance), or NULL.
- * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier);
- *         FD_ESTATE (no results).
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (no such barrier); FD_ESTATE
+ *         (no results, or during a run).
  */
 FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barrier,
                                        double *rate, double *stderr_rate, double *rice_rate);
@@ -516,7 +543,8 @@ FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barri
  *
  * Shard `index` of `count` is the blocks [index B / count,
  * (index + 1) B / count) of the B = ceil(samples / 64) blocks (a shard may
- * hold none). By default an ensemble is not sharded: a run covers every
+ * hold none: more shards than blocks; its run computes nothing and its
+ * partial, holding no block, is valid and merges). By default an ensemble is not sharded: a run covers every
  * sample and fills the results. Once a shard is set (0 of 1 included, which
  * covers every block) each run is a shard's run: the getters return
  * FD_ESTATE and the results are read with fd_ensemble_partial_write().
@@ -566,7 +594,10 @@ FD_API fd_status fd_ensemble_partial_write(const fd_ensemble *ensemble, const ch
  *        valid while `buf` is); not NULL.
  * @param[out] length receives the tag's length; not NULL.
  * @return FD_OK; FD_ENULL (buf, tag or length); FD_EFORMAT (not a valid
- *         partial: magic, version, byte order, size or checksum).
+ *         partial: magic, version, byte order, checksum, or sizes in its
+ *         header that do not fill `size` bytes exactly; any bytes are
+ *         safe to pass. Only the format is checked: the statistics are
+ *         checked by fd_ensemble_merge_partials()).
  */
 FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag,
                                          size_t *length);
@@ -578,8 +609,27 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
  * samples, seed, grid, every, bins, window and barriers with their
  * options; nothing is run): afterwards the getters give the bytes a whole
  * fd_ensemble_run() gives. Every partial must carry `tag` and together
- * they must hold every block once, in any order. Earlier results are
- * discarded, also on failure (but not for FD_ENULL or count 0).
+ * they must hold every block once, in any order; a shard that holds no
+ * block (fd_ensemble_set_shard()) is one of them like any other.
+ *
+ * The checksum only detects damage: anyone can recompute it. So each
+ * partial is also checked as the data a run of this configuration writes
+ * (and FD_EFORMAT otherwise): its shard index below its count; its
+ * samples [s0, s1) whole blocks, tiled in order by its nodes, each node's
+ * sample count exactly that of its blocks; per node, every Welford count
+ * that of the values its samples add (every row; the window's rows; none
+ * for a velocity barrier's rate), means and M2 finite, M2 >= 0; each
+ * quantity's histogram counts with its outside count adding up to the
+ * window's values, first passages at most the samples; finite histogram
+ * ranges (lo < hi) where the window holds a row; per sample, its peak
+ * finite (>= 0 for a two-sided barrier), or -inf, the maximum over no
+ * row, exactly where the peak window holds no row; its up-crossing rate
+ * in [0, (window rows - 1) / window length]. A failed check sets
+ * fd_last_error_message() ("fd_ensemble_merge_partials: parts[2]: node 0
+ * (level 0, index 2): sample count -5, not the 2 of its blocks"). The
+ * checks only read: valid partials merge to the same bits with them.
+ * Earlier results are discarded, also on failure (but not for FD_ENULL or
+ * count 0).
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param[in] tag the tag every partial must carry, NUL-terminated; not
  *        NULL.
@@ -591,8 +641,10 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
  *        `count` when blocks are missing; may be NULL.
  * @return FD_OK; FD_ENULL (ensemble, tag, parts, sizes, or a part);
  *         FD_ESIZE (count 0); FD_EFORMAT (a partial is not valid: magic,
- *         version, byte order, size, checksum); FD_EMISMATCH (another
- *         configuration or tag, a block repeated, blocks missing);
+ *         version, byte order, size, checksum, layout as for
+ *         fd_ensemble_partial_tag(), or data no run of this configuration
+ *         writes, above); FD_EMISMATCH (another configuration, tag,
+ *         barriers or histogram ranges, a block repeated, blocks missing);
  *         FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_merge_partials(fd_ensemble *ensemble, const char *tag,

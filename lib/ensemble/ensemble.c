@@ -117,11 +117,22 @@ static void invalidate(fd_ensemble *e)
     e->ranges_ready = 0; /* the pilot's ranges too */
 }
 
+fd_status fd__ensemble_busy(const char *fn)
+{
+    return fd__fail(FD_ESTATE, fn,
+                    "called during a run of this ensemble (from one of its callbacks): "
+                    "nothing was changed");
+}
+
 void fd_ensemble_free(fd_ensemble **ensemble)
 {
     if (!ensemble || !*ensemble)
         return;
     fd_ensemble *e = *ensemble;
+    if (e->running) { /* the run still uses it: leave it, and say why */
+        (void)fd__ensemble_busy(__func__);
+        return;
+    }
     const fd_alloc_fns fns = e->alloc;
     fd__ensemble_release_results(e);
     fd__reliability_clear(e);
@@ -134,6 +145,8 @@ fd_status fd_ensemble_set_samples(fd_ensemble *e, size_t samples)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     if (samples == 0)
         return FD_FAIL(FD_ESIZE, "samples = 0 must be >= 1");
     if ((double)samples > ENSEMBLE_MAX_SAMPLES)
@@ -147,6 +160,8 @@ fd_status fd_ensemble_set_seed(fd_ensemble *e, uint64_t seed)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     invalidate(e);
     e->seed = seed;
     return FD_OK;
@@ -156,6 +171,8 @@ fd_status fd_ensemble_set_threads(fd_ensemble *e, size_t threads)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     if (threads > ENSEMBLE_MAX_THREADS)
         return FD_FAIL(FD_ESIZE, "threads = %zu must be <= %d", threads, ENSEMBLE_MAX_THREADS);
     e->threads = threads;
@@ -166,6 +183,8 @@ fd_status fd_ensemble_set_every(fd_ensemble *e, size_t every)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     if (every == 0)
         return FD_FAIL(FD_ESIZE, "every = 0 must be >= 1");
     invalidate(e);
@@ -177,6 +196,8 @@ fd_status fd_ensemble_set_window(fd_ensemble *e, double t_stat)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     if (!isfinite(t_stat))
         return FD_FAIL(FD_ENOTFINITE, "t_stat is NaN or infinite (%g)", t_stat);
     if (t_stat < 0.0 || t_stat > e->t_end)
@@ -190,6 +211,8 @@ fd_status fd_ensemble_set_bins(fd_ensemble *e, size_t bins)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     if (bins == 0 || bins > ENSEMBLE_MAX_BINS)
         return FD_FAIL(FD_ESIZE, "bins = %zu outside [1, %d]", bins, ENSEMBLE_MAX_BINS);
     invalidate(e);
@@ -202,6 +225,8 @@ fd_status fd_ensemble_set_range(fd_ensemble *e, double x_lo, double x_hi, double
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     const double arg[4] = {x_lo, x_hi, v_lo, v_hi};
     for (int k = 0; k < 4; ++k)
         if (!isfinite(arg[k]))
@@ -224,6 +249,8 @@ fd_status fd_ensemble_set_bound(fd_ensemble *e, double bound)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     fd_status st = fd__bound_status(bound, __func__);
     if (st != FD_OK)
         return st;
@@ -236,6 +263,8 @@ fd_status fd_ensemble_set_newton(fd_ensemble *e, unsigned max_iter, double tol)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     fd_status st = fd__newton_status(max_iter, tol, __func__);
     if (st != FD_OK)
         return st;
@@ -260,6 +289,8 @@ fd_status fd_ensemble_set_progress(fd_ensemble *e, fd_progress_fn fn, void *user
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     e->progress = fn;
     e->progress_user = user;
     return FD_OK;
@@ -271,9 +302,10 @@ fd_status fd_ensemble_set_progress(fd_ensemble *e, fd_progress_fn fn, void *user
 static fd_status no_results(const fd_ensemble *e, const char *fn)
 {
     return fd__fail(FD_ESTATE, fn, "%s",
-                    e->have_results == 2    ? "a shard's run: see fd_ensemble_partial_write"
-                    : e->have_results == -1 ? "no results: the last run diverged"
-                                            : "no results: call fd_ensemble_run first");
+                    e->running                ? "no results: a run of this ensemble is in progress"
+                    : e->have_results == 2    ? "a shard's run: see fd_ensemble_partial_write"
+                    : e->have_results == -1   ? "no results: the last run diverged"
+                                              : "no results: call fd_ensemble_run first");
 }
 
 static fd_status bad_q(const fd_ensemble *e, size_t q, const char *fn)
@@ -420,6 +452,8 @@ fd_status fd_ensemble_failed_sample(const fd_ensemble *e, size_t *sample)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (!sample)
         return FD_FAIL_NULLS(sample);
+    if (e->running)
+        return no_results(e, __func__);
     if (e->have_results != -1)
         return FD_FAIL(FD_ESTATE, "the last run did not diverge");
     *sample = e->failed_sample;

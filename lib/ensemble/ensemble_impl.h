@@ -55,7 +55,18 @@ struct fd_ensemble {
      * whole run, finished into the results), and the blocks' tree. */
     size_t shard_index, shard_count;
     fd_accum_tree *tree;
+    /* Inside fd_ensemble_run: its callbacks (progress, a sample's user
+     * elements, loads, the allocator hook) may call this handle's functions,
+     * which must then refuse (fd__ensemble_busy). A plain int is race-free:
+     * only fd_ensemble_run writes it, on the calling thread, before its
+     * passes start their threads and after it has joined them. */
+    int running;
 };
+
+/* FD_ESTATE from the public function fn, called during a run of its
+ * ensemble (from one of the run's callbacks): "fn: called during a run of
+ * this ensemble ...". */
+fd_status fd__ensemble_busy(const char *fn);
 
 /* The reliability results' memory for a run (reliability.c); FD_ENOMEM. */
 fd_status fd__reliability_alloc(fd_ensemble *e);

@@ -17,6 +17,8 @@ fd_status fd_ensemble_add_barrier(fd_ensemble *e, size_t q, double b)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     if (!isfinite(b))
         return FD_FAIL(FD_ENOTFINITE, "b is NaN or infinite (%g)", b);
     if (!(b > 0.0))
@@ -61,6 +63,8 @@ fd_status fd_ensemble_clear_barriers(fd_ensemble *e)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     fd__ensemble_release_results(e);
     fd__reliability_clear(e);
     return FD_OK;
@@ -70,6 +74,8 @@ fd_status fd_ensemble_set_one_sided(fd_ensemble *e, int one_sided)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     fd__ensemble_release_results(e);
     e->one_sided = one_sided != 0;
     return FD_OK;
@@ -79,6 +85,8 @@ fd_status fd_ensemble_set_peak_window(fd_ensemble *e, int whole_run)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
     fd__ensemble_release_results(e);
     e->peaks_whole_run = whole_run != 0;
     return FD_OK;
@@ -133,9 +141,10 @@ static fd_status barrier_status(const fd_ensemble *e, size_t barrier, const char
     if (e->have_results == 1)
         return FD_OK;
     return fd__fail(FD_ESTATE, fn, "%s",
-                    e->have_results == 2    ? "a shard's run: see fd_ensemble_partial_write"
-                    : e->have_results == -1 ? "no results: the last run diverged"
-                                            : "no results: call fd_ensemble_run first");
+                    e->running                ? "no results: a run of this ensemble is in progress"
+                    : e->have_results == 2    ? "a shard's run: see fd_ensemble_partial_write"
+                    : e->have_results == -1   ? "no results: the last run diverged"
+                                              : "no results: call fd_ensemble_run first");
 }
 
 fd_status fd_ensemble_passage(const fd_ensemble *e, size_t barrier, size_t rows, double *p,

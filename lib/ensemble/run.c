@@ -535,10 +535,9 @@ fd_status fd__ensemble_alloc_results(fd_ensemble *e)
     return fd__reliability_alloc(e);
 }
 
-fd_status fd_ensemble_run(fd_ensemble *e)
+/* fd_ensemble_run's work, inside its running flag. */
+static fd_status run_all(fd_ensemble *e)
 {
-    if (!e)
-        return FD_FAIL(FD_ENULL, "ensemble is NULL");
     fd__ensemble_release_results(e);
     const size_t first_row = fd__ensemble_first_row(e);
     fd_status st = set_ranges(e, first_row);
@@ -572,10 +571,24 @@ fd_status fd_ensemble_run(fd_ensemble *e)
         fd__ensemble_release_results(e);
         e->failed_sample = failed;
         e->have_results = st == FD_EDIVERGED ? -1 : 0;
-        return st == FD_ENOMEM ? FD_FAIL_NOMEM() : st; /* else run_pass said why */
+        /* Said as fd_ensemble_run (this is its body); else run_pass said why. */
+        return st == FD_ENOMEM ? fd__fail(st, RUN, "out of memory") : st;
     }
     /* A shard's results are its tree (fd_ensemble_partial_size). */
     e->have_results = e->shard_count == 0 ? 1 : 2;
     return FD_OK;
 }
 
+fd_status fd_ensemble_run(fd_ensemble *e)
+{
+    if (!e)
+        return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running)
+        return fd__ensemble_busy(__func__);
+    /* Set before anything calls back (the allocator hook, in the first
+     * release), cleared after the last: the rule of ensemble_impl.h. */
+    e->running = 1;
+    const fd_status st = run_all(e);
+    e->running = 0;
+    return st;
+}
