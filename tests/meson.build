@@ -21,6 +21,7 @@ unit_tests = {
   'excitation': 'unit/test_excitation.c',
   'system': 'unit/test_system.c',
   'versions': 'unit/test_versions.c',
+  'moments_finite': 'unit/test_moments_finite.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -207,6 +208,12 @@ endif
 
 test('cli_shards', sh,
   args: [files('cli/test-shards.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
+# Crafted partials, planted links, outputs named like inputs, crafted and
+# stale checkpoints, two runs on one checkpoint (issue 26).
+test('cli_hostile', sh,
+  args: [files('cli/test-hostile.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
 test('cli_checkpoint', sh,

@@ -10,13 +10,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <fracdamp/fracdamp.h>
 
 #include "cli.h"
-#include "signals.h"
+#include "output.h"
 
 static const char magic[8] = "FDCKPT02";
 /* The same header of the format before the run's tag hash (refused). */
@@ -98,7 +99,7 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
         cli_error(cmd, "--checkpoint: cannot read '%s': %s", path, strerror(errno));
         return CLI_EXIT_USAGE;
     }
-    int rc = CLI_EXIT_OK, foreign = 0;
+    int rc = CLI_EXIT_OK, foreign = 0, layout = 0;
     uint64_t count = 0, done = 0, tag_hash = 0, sum = 0;
     if (len >= 8 && memcmp(buf, magic_01, 8) == 0)
         foreign = 2; /* an older fracdamp's: its run cannot be told */
@@ -112,10 +113,18 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
         if (fnv1a(buf, len - 8, FNV_START) != sum || count == 0 || count > (1u << 20) ||
             done > count)
             rc = CLI_EXIT_USAGE;
+        else if (count != c->count)
+            layout = 1; /* checksum fine: another layout of chunks, not this run's */
         else if (tag_hash != fnv1a((const unsigned char *)tag, strlen(tag), FNV_START)) {
             foreign = 1;
             rc = CLI_EXIT_USAGE;
         }
+    }
+    if (layout) {
+        free(buf);
+        return cli_usage_error(cmd, "checkpoint", "'%s' holds %llu chunks, this run has %zu: "
+                                                  "another run's, or damaged",
+                               path, (unsigned long long)count, c->count);
     }
     cli_chunks loaded = {0, NULL, NULL};
     if (rc == CLI_EXIT_OK && cli_chunks_init(&loaded, (size_t)count) != CLI_EXIT_OK)
@@ -171,108 +180,156 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
     return CLI_EXIT_OK;
 }
 
-static int put(int fd, const void *p, size_t n, uint64_t *h)
+static int put(FILE *fp, const void *p, size_t n, uint64_t *h)
 {
     *h = fnv1a(p, n, *h);
-    const unsigned char *b = p;
-    while (n > 0) {
-        const ssize_t w = write(fd, b, n);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            return -1;
-        }
-        b += w;
-        n -= (size_t)w;
-    }
-    return 0;
+    return fwrite(p, 1, n, fp) == n ? 0 : -1;
 }
 
-/* The temporary file's name for `path`: always the same one, so that a save
- * after a SIGKILL in the middle of a save reuses (and renames away) what
- * that one left. */
-static void temp_name(const char *path, char name[32])
+/* The lock file's name beside the checkpoint: hidden, of fixed length
+ * whatever the checkpoint's name, and not a name the writer's temporary
+ * files can take (output.h). */
+static void lock_name(const char *base, char name[48])
 {
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    snprintf(name, 32, ".fracdamp-ckpt-%016llx",
+    snprintf(name, 48, CLI_TEMP_PREFIX "lock-%016llx",
              (unsigned long long)fnv1a((const unsigned char *)base, strlen(base), FNV_START));
+}
+
+/* The directory of `path` (open) and its last component. */
+static int open_parent(const char *path, const char **base)
+{
+    const char *slash = strrchr(path, '/');
+    *base = slash ? slash + 1 : path;
+    char *dir = slash ? strndup(path, slash == path ? 1 : (size_t)(slash - path)) : strdup(".");
+    if (!dir) {
+        errno = ENOMEM;
+        return -1;
+    }
+    const int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    free(dir);
+    return fd;
+}
+
+int cli_checkpoint_lock(const char *cmd, const char *path, cli_ckpt_lock *lock)
+{
+    lock->dirfd = lock->fd = -1;
+    const char *base = NULL;
+    const int dirfd = open_parent(path, &base);
+    if (dirfd < 0)
+        return cli_usage_error(cmd, "checkpoint", "'%s': its directory cannot be used: %s", path,
+                               strerror(errno));
+    lock_name(base, lock->name);
+    /* Another run may unlink the file it held between our open and our
+     * flock: then the name leads elsewhere, and we try again. */
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        const int fd =
+            openat(dirfd, lock->name, O_RDONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0600);
+        if (fd < 0) {
+            const int err = errno;
+            close(dirfd);
+            return cli_usage_error(cmd, "checkpoint", "'%s': cannot make its lock file %s: %s",
+                                   path, lock->name, strerror(err));
+        }
+        if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            const int err = errno;
+            close(fd);
+            close(dirfd);
+            if (err == EWOULDBLOCK)
+                return cli_usage_error(cmd, "checkpoint", "'%s' is in use by another fracdamp "
+                                                          "run",
+                                       path);
+            return cli_usage_error(cmd, "checkpoint", "'%s': cannot lock it: %s", path,
+                                   strerror(err));
+        }
+        struct stat held, named;
+        if (fstat(fd, &held) == 0 && fstatat(dirfd, lock->name, &named, AT_SYMLINK_NOFOLLOW) == 0 &&
+            held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+            lock->dirfd = dirfd;
+            lock->fd = fd;
+            return CLI_EXIT_OK;
+        }
+        close(fd);
+    }
+    close(dirfd);
+    return cli_usage_error(cmd, "checkpoint", "'%s': its lock file keeps changing", path);
+}
+
+void cli_checkpoint_unlock(cli_ckpt_lock *lock)
+{
+    if (lock->fd < 0)
+        return;
+    /* Ours while we hold it: remove it unless someone replaced it. */
+    struct stat held, named;
+    if (fstat(lock->fd, &held) == 0 &&
+        fstatat(lock->dirfd, lock->name, &named, AT_SYMLINK_NOFOLLOW) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino)
+        unlinkat(lock->dirfd, lock->name, 0);
+    close(lock->fd);
+    close(lock->dirfd);
+    lock->fd = lock->dirfd = -1;
 }
 
 void cli_checkpoint_remove(const char *path)
 {
-    unlink(path);
-    char name[32];
-    temp_name(path, name);
-    const char *slash = strrchr(path, '/');
-    if (!slash) {
-        unlink(name);
-        return;
-    }
-    char *temp = malloc((size_t)(slash - path) + 1 + sizeof name);
-    if (!temp)
-        return;
-    memcpy(temp, path, (size_t)(slash - path) + 1);
-    strcpy(temp + (slash - path) + 1, name);
-    unlink(temp);
-    free(temp);
+    struct stat st;
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode))
+        unlink(path);
+}
+
+/* Only ever a regular file or a free name: a link planted at the name
+ * while the run went on is not followed. */
+static int plain_file(const char *cmd, const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) == 0 ? S_ISREG(st.st_mode) : errno == ENOENT)
+        return CLI_EXIT_OK;
+    return cli_usage_error(cmd, "checkpoint", "'%s' is not a regular file", path);
+}
+
+int cli_checkpoint_check(const char *cmd, const char *path)
+{
+    int rc = plain_file(cmd, path);
+    cli_outputs set;
+    FILE *fp = NULL;
+    cli_outputs_init(&set, cmd);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_outputs_add(&set, "checkpoint", path, &fp);
+    cli_outputs_discard(&set);
+    return rc;
 }
 
 int cli_checkpoint_save(const char *cmd, const char *path, const char *tag, const cli_chunks *c)
 {
-    /* The temporary file beside the checkpoint, so that rename() is atomic. */
-    const char *slash = strrchr(path, '/');
-    const size_t dir_len = slash ? (size_t)(slash - path) + 1 : 0;
-    char *dir = malloc(dir_len + 2), *temp = malloc(dir_len + 32);
-    if (!dir || !temp) {
-        free(dir);
-        free(temp);
-        cli_error(cmd, "%s", fd_status_string(FD_ENOMEM));
+    /* The writer of every output: a fresh hidden temporary file (O_EXCL,
+     * O_NOFOLLOW), fsync, rename over the name, fsync of the directory. */
+    cli_outputs set;
+    FILE *fp = NULL;
+    cli_outputs_init(&set, cmd);
+    int rc = plain_file(cmd, path);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_outputs_add(&set, "checkpoint", path, &fp);
+    if (rc != CLI_EXIT_OK) {
+        cli_outputs_discard(&set);
         return CLI_EXIT_RUNTIME;
     }
-    memcpy(dir, path, dir_len);
-    strcpy(dir + dir_len, dir_len ? "" : ".");
-    const int dirfd = open(dir, O_RDONLY | O_DIRECTORY);
-    char name[32];
-    temp_name(path, name);
-    memcpy(temp, path, dir_len);
-    strcpy(temp + dir_len, name);
-    int rc = CLI_EXIT_RUNTIME;
-    const int fd = dirfd >= 0 ? openat(dirfd, name, O_WRONLY | O_CREAT | O_TRUNC, 0666) : -1;
-    const int slot = fd >= 0 ? cli_signals_track(dirfd, name) : -1;
-    if (fd >= 0) {
-        uint64_t h = FNV_START;
-        const uint64_t count = c->count, done = cli_chunks_done(c);
-        const uint64_t tag_hash = fnv1a((const unsigned char *)tag, strlen(tag), FNV_START);
-        int ok = put(fd, magic, 8, &h) == 0 && put(fd, &count, 8, &h) == 0 &&
-                 put(fd, &done, 8, &h) == 0 && put(fd, &tag_hash, 8, &h) == 0;
-        for (size_t k = 0; ok && k < c->count; ++k) {
-            if (!c->part[k])
-                continue;
-            const uint64_t index = k, size = c->size[k];
-            ok = put(fd, &index, 8, &h) == 0 && put(fd, &size, 8, &h) == 0 &&
-                 put(fd, c->part[k], c->size[k], &h) == 0;
-        }
-        const uint64_t sum = h;
-        ok = ok && put(fd, &sum, 8, &h) == 0 && fsync(fd) == 0;
-        ok = close(fd) == 0 && ok;
-        /* The name in place, then the directory entry on disk. */
-        if (ok && rename(temp, path) == 0) {
-            cli_signals_untrack(slot);
-            fsync(dirfd);
-            rc = CLI_EXIT_OK;
-        }
+    uint64_t h = FNV_START;
+    const uint64_t count = c->count, done = cli_chunks_done(c);
+    const uint64_t tag_hash = fnv1a((const unsigned char *)tag, strlen(tag), FNV_START);
+    int ok = put(fp, magic, 8, &h) == 0 && put(fp, &count, 8, &h) == 0 &&
+             put(fp, &done, 8, &h) == 0 && put(fp, &tag_hash, 8, &h) == 0;
+    for (size_t k = 0; ok && k < c->count; ++k) {
+        if (!c->part[k])
+            continue;
+        const uint64_t index = k, size = c->size[k];
+        ok = put(fp, &index, 8, &h) == 0 && put(fp, &size, 8, &h) == 0 &&
+             put(fp, c->part[k], c->size[k], &h) == 0;
     }
-    if (rc != CLI_EXIT_OK) {
+    const uint64_t sum = h;
+    ok = ok && put(fp, &sum, 8, &h) == 0;
+    if (!ok) {
         cli_error(cmd, "--checkpoint: cannot write '%s': %s", path, strerror(errno));
-        if (fd >= 0) {
-            unlinkat(dirfd, name, 0);
-            cli_signals_untrack(slot);
-        }
+        cli_outputs_discard(&set);
+        return CLI_EXIT_RUNTIME;
     }
-    if (dirfd >= 0)
-        close(dirfd);
-    free(dir);
-    free(temp);
-    return rc;
+    return cli_outputs_commit(&set);
 }

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /* fracdamp ensemble --checkpoint: the run as chunks of its sample blocks
  * (each an ensemble partial, see fracdamp/ensemble.h), the completed ones
- * kept in a file that is replaced atomically (temporary file, fsync,
- * rename, fsync of the directory). Format: "FDCKPT02", the chunk count, the
+ * kept in a file written by the writer of every output (output.h: a fresh
+ * hidden temporary file, fsync, rename, fsync of the directory), never
+ * through a link, and locked against a second run. Format: "FDCKPT02", the chunk count, the
  * completed count, the FNV-1a hash of the run's tag, per completed chunk its
  * index, size and partial image, and the FNV-1a hash of all before it
  * (8-byte words, the writer's byte order). The tag's hash recognises another
@@ -25,18 +26,37 @@ int cli_chunks_init(cli_chunks *c, size_t count);
 void cli_chunks_free(cli_chunks *c);
 size_t cli_chunks_done(const cli_chunks *c);
 
-/* Replace *c by the chunks in `path`, checking that every partial there
- * carries `tag`. A missing file leaves *c as it is. CLI_EXIT_OK; or
+/* Replace *c by the chunks in `path`, checking that there are c->count of
+ * them (the run's layout) and that every partial there carries `tag`. A
+ * missing file leaves *c as it is. CLI_EXIT_OK; or
  * CLI_EXIT_USAGE after one line naming --checkpoint (damaged, or another
  * run's); CLI_EXIT_RUNTIME (memory, read error). */
 int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_chunks *c);
+
+/* Before any work: `path` is a regular file or a free name in a directory
+ * where the checkpoint can be written. CLI_EXIT_OK, or CLI_EXIT_USAGE after
+ * one line naming --checkpoint. */
+int cli_checkpoint_check(const char *cmd, const char *path);
+
+/* An exclusive lock on `path` (flock of a hidden file beside it, held until
+ * cli_checkpoint_unlock or the process ends), so that two runs never share
+ * a checkpoint. */
+typedef struct cli_ckpt_lock {
+    int dirfd, fd;
+    char name[48];
+} cli_ckpt_lock;
+/* CLI_EXIT_OK, or CLI_EXIT_USAGE after one line naming --checkpoint (in use
+ * by another run, or the lock cannot be made). */
+int cli_checkpoint_lock(const char *cmd, const char *path, cli_ckpt_lock *lock);
+/* Release the lock and remove its file; nothing for a lock not taken
+ * (fd < 0). */
+void cli_checkpoint_unlock(cli_ckpt_lock *lock);
 
 /* Write the completed chunks to `path` atomically. CLI_EXIT_OK, or
  * CLI_EXIT_RUNTIME after one line. */
 int cli_checkpoint_save(const char *cmd, const char *path, const char *tag, const cli_chunks *c);
 
-/* The run is done: remove the checkpoint and any temporary file a killed
- * save left beside it. */
+/* The run is done: remove the checkpoint (a regular file only). */
 void cli_checkpoint_remove(const char *path);
 
 #endif /* FRACDAMP_CLI_CHECKPOINT_H */

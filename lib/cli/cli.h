@@ -164,8 +164,12 @@ typedef struct cli_merge_input {
     char *const *names;
     const char *tag;
 } cli_merge_input;
-/* fracdamp ensemble's options in argv, its files from mi's partials. */
-int cli_ensemble_merge(int argc, char **argv, const cli_merge_input *mi);
+/* The ensemble of mi's partials (their tag, checked: tag.h) with the
+ * files it read from `files` and its outputs from the merge's own output
+ * options (nout words). An exit code. */
+struct cli_tag_files;
+int cli_ensemble_merge(char *program, int nout, char **outputs, const struct cli_tag_files *files,
+                       const cli_merge_input *mi);
 
 /* fracdamp ensemble with its chunks (shards of its 64-sample blocks)
  * computed by `run` - fracdamp-mpi's ranks. run() sets up ch (count chunks

@@ -17,8 +17,11 @@
 #include "ensemble_csv.h"
 #include "model.h"
 #include "output.h"
+#include "paths.h"
+#include "progress.h"
 #include "reliability_csv.h"
 #include "signals.h"
+#include "tag.h"
 
 #define CMD "ensemble"
 #define MAX_THREADS 4096
@@ -44,64 +47,6 @@ typedef struct ensemble_opts {
     int resume;
     int progress, quiet; /* force the progress bar on or off */
 } ensemble_opts;
-
-static double seconds_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* A progress bar on stderr with the time left, redrawn only when the shown
- * percentage changes. */
-typedef struct progress_bar {
-    int last_percent;
-    int draw;         /* stderr is a terminal, or --progress */
-    double start;     /* of the current run (a chunk restarts the count) */
-    size_t last_done;
-} progress_bar;
-
-/* Also the checkpointed run's way to stop at a signal (cli_signals_defer). */
-static int show_progress(size_t done, size_t total, void *user)
-{
-    progress_bar *bar = user;
-    if (cli_signals_pending())
-        return 1;
-    if (!bar->draw)
-        return 0;
-    const double now = seconds_now();
-    if (done <= bar->last_done || bar->start == 0.0) { /* a new run */
-        bar->start = now;
-        bar->last_percent = -1;
-    }
-    bar->last_done = done;
-    const int percent = (int)(100.0 * (double)done / (double)total);
-    if (percent != bar->last_percent || done == total) {
-        bar->last_percent = percent;
-        char fill[41];
-        const int n = percent * 40 / 100;
-        memset(fill, '#', (size_t)n);
-        memset(fill + n, ' ', (size_t)(40 - n));
-        fill[40] = '\0';
-        /* The time left at the mean rate so far. */
-        const double left = (now - bar->start) / (double)done * (double)(total - done);
-        const long secs = (long)(left + 0.5);
-        char eta[32];
-        if (secs >= 3600)
-            snprintf(eta, sizeof eta, "%ldh%02ldm", secs / 3600, secs / 60 % 60);
-        else if (secs >= 60)
-            snprintf(eta, sizeof eta, "%ldm%02lds", secs / 60, secs % 60);
-        else
-            snprintf(eta, sizeof eta, "%lds", secs);
-        fprintf(stderr, "\r[%s] %3d%% %zu/%zu samples, ETA %-7s", fill, percent, done, total,
-                eta);
-        if (done == total)
-            fputc('\n', stderr);
-        cli_stderr_mid_line(done != total);
-        fflush(stderr);
-    }
-    return 0;
-}
 
 static void ensemble_help(FILE *to)
 {
@@ -175,17 +120,9 @@ static int configure(const cli_run *run, const ensemble_opts *eo, fd_ensemble *e
     return st;
 }
 
-/* Parse and check the options; exit code. */
-static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo,
-                            int merging)
+/* fracdamp ensemble's own options (the run options come first). */
+static size_t ensemble_extra(ensemble_opts *eo, cli_option *opts, size_t cap)
 {
-    cli_run_defaults(run);
-    memset(eo, 0, sizeof *eo);
-    eo->samples = 1000;
-    eo->bins = 100;
-    eo->t_stat = NAN;
-    eo->peak_window = "window";
-    eo->levels = 50;
     const cli_option extra[] = {
         CLI_OPTION("samples", CLI_COUNT, &eo->samples, NULL),
         {"threads", CLI_COUNT, &eo->threads, NULL, &eo->threads_given},
@@ -208,8 +145,34 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
         CLI_OPTION("progress", CLI_FLAG, &eo->progress, NULL),
         CLI_OPTION("quiet", CLI_FLAG, &eo->quiet, NULL),
     };
-    const int rc =
-        cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], ensemble_help);
+    const size_t n = sizeof extra / sizeof extra[0];
+    for (size_t k = 0; k < n && k < cap; ++k)
+        opts[k] = extra[k];
+    return n;
+}
+
+/* Every option of the command: what a tag is written and read with. */
+#define MAX_OPTIONS 64
+static size_t ensemble_table(cli_run *run, ensemble_opts *eo, cli_option *opts)
+{
+    size_t n = cli_run_options(run, opts, MAX_OPTIONS);
+    return n + ensemble_extra(eo, opts + n, MAX_OPTIONS - n);
+}
+
+/* Parse and check the options; exit code. */
+static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo,
+                            int merging)
+{
+    cli_run_defaults(run);
+    memset(eo, 0, sizeof *eo);
+    eo->samples = 1000;
+    eo->bins = 100;
+    eo->t_stat = NAN;
+    eo->peak_window = "window";
+    eo->levels = 50;
+    cli_option extra[MAX_OPTIONS];
+    const size_t nextra = ensemble_extra(eo, extra, MAX_OPTIONS);
+    const int rc = cli_parse_run(CMD, argc, argv, run, extra, nextra, ensemble_help);
     if (rc != CLI_EXIT_OK)
         return rc;
     if (eo->progress && eo->quiet)
@@ -232,9 +195,13 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
     if (eo->partial && !eo->shard)
         return cli_usage_error(CMD, "partial", "needs --shard I/N");
     if (eo->shard) {
+        /* Digits only: sscanf alone would take " 1/1" and "+1/+1". */
         unsigned long long i = 0, n = 0;
         char tail = 0;
-        if (sscanf(eo->shard, "%llu/%llu%c", &i, &n, &tail) != 2 || i < 1 || i > n ||
+        const size_t digits = strspn(eo->shard, "0123456789");
+        if (digits == 0 || eo->shard[digits] != '/' ||
+            strspn(eo->shard + digits + 1, "0123456789") != strlen(eo->shard + digits + 1) ||
+            sscanf(eo->shard, "%llu/%llu%c", &i, &n, &tail) != 2 || i < 1 || i > n ||
             n > 1000000)
             return cli_usage_error(CMD, "shard", "must be I/N with 1 <= I <= N <= 1000000, got "
                                                  "'%s'",
@@ -284,45 +251,6 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
 /* ---- Shards: the tag that identifies a run, and the partial file ---- */
 
 
-/* Options that name outputs or split the work: not part of what a run
- * computes, so not in its tag. */
-static int outside_tag(const char *arg)
-{
-    static const char *const names[] = {
-        "shard",     "partial", "threads",    "out",              "pdf",    "stats",    "passage",
-        "peaks",     "crossings", "checkpoint", "checkpoint-every", "resume", "progress", "quiet"};
-    const char *name = arg + 2;
-    const size_t len = strcspn(name, "=");
-    for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
-        if (strlen(names[k]) == len && strncmp(names[k], name, len) == 0)
-            return 1;
-    return 0;
-}
-
-/* "fracdamp-ensemble 1" and the run's other options, one word per line
- * (a word without "--" is the value of the option before it: cli_parse
- * takes it so). NULL without memory. */
-static char *make_tag(int argc, char **argv)
-{
-    size_t len = strlen(CLI_TAG_HEAD) + 1;
-    for (int i = 2; i < argc; ++i)
-        len += strlen(argv[i]) + 1;
-    char *tag = malloc(len);
-    if (!tag)
-        return NULL;
-    strcpy(tag, CLI_TAG_HEAD);
-    for (int i = 2; i < argc; ++i) {
-        if (strncmp(argv[i], "--", 2) == 0 && outside_tag(argv[i])) {
-            if (!strchr(argv[i], '=') && i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
-                ++i;
-            continue;
-        }
-        strcat(tag, argv[i]);
-        strcat(tag, "\n");
-    }
-    return tag;
-}
-
 static int write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
 {
     size_t size = 0;
@@ -335,6 +263,40 @@ static int write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
                  : -1;
     free(buf);
     return rc;
+}
+
+/* The chunks a checkpoint holds, checked as the data they carry before any
+ * work: merged on their own they must only lack the blocks still to run
+ * (a bad statistic, another configuration or a repeated block is refused
+ * now, not after the last chunk). */
+static int check_resumed(fd_ensemble *ens, const char *tag, const cli_chunks *ch,
+                         const char *path)
+{
+    const size_t done = cli_chunks_done(ch);
+    if (done == 0)
+        return CLI_EXIT_OK;
+    const void **parts = malloc(done * sizeof *parts);
+    size_t *sizes = malloc(done * sizeof *sizes);
+    fd_status st = FD_ENOMEM;
+    size_t n = 0, bad = 0;
+    if (parts && sizes) {
+        for (size_t j = 0; j < ch->count; ++j)
+            if (ch->part[j]) {
+                parts[n] = ch->part[j];
+                sizes[n++] = ch->size[j];
+            }
+        st = fd_ensemble_merge_partials(ens, tag, parts, sizes, n, &bad);
+    }
+    free(parts);
+    free(sizes);
+    if (st == FD_OK || (st == FD_EMISMATCH && bad == n))
+        return CLI_EXIT_OK; /* complete, or only the chunks to run missing */
+    if (st == FD_ENOMEM) {
+        cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
+        return CLI_EXIT_RUNTIME;
+    }
+    return cli_usage_error(CMD, "checkpoint", "'%s' does not hold this run's chunks: %s", path,
+                           cli_status_text(st));
 }
 
 /* --checkpoint: the blocks in chunks (shards of the run), the completed
@@ -355,7 +317,10 @@ static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag
             cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
         return rc;
     }
-    double last = seconds_now();
+    rc = check_resumed(ens, tag, ch, eo->checkpoint);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    double last = cli_seconds_now();
     size_t unsaved = 0;
     *st = FD_OK;
     for (size_t j = 0; j < ch->count && *st == FD_OK && !cli_signals_pending(); ++j) {
@@ -374,11 +339,11 @@ static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag
             *st = fd_ensemble_partial_write(ens, tag, ch->part[j], ch->size[j]);
         ++unsaved;
         if (*st == FD_OK && (eo->checkpoint_every == 0.0 ||
-                             seconds_now() - last >= eo->checkpoint_every)) {
+                             cli_seconds_now() - last >= eo->checkpoint_every)) {
             rc = cli_checkpoint_save(CMD, eo->checkpoint, tag, ch);
             if (rc != CLI_EXIT_OK)
                 return rc;
-            last = seconds_now();
+            last = cli_seconds_now();
             unsaved = 0;
         }
     }
@@ -400,6 +365,28 @@ static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag
 }
 
 
+/* Register every input and output of the run (paths.h). */
+static int check_files(const char *cmd, const cli_run *run, const ensemble_opts *eo,
+                       const cli_merge_input *mi)
+{
+    cli_paths set;
+    cli_paths_init(&set, cmd);
+    int rc = cli_paths_run_inputs(&set, run);
+    for (size_t k = 0; mi && k < mi->count && rc == CLI_EXIT_OK; ++k)
+        rc = cli_paths_operand(&set, "a partial to merge", mi->names[k]);
+    /* A shard writes its partial only; a run its CSV files (--out: standard
+     * output by default). */
+    const char *const outputs[] = {eo->partial ? eo->partial : run->out, eo->pdf, eo->stats,
+                                   eo->passage, eo->peaks, eo->crossings, eo->checkpoint};
+    const char *const names[] = {eo->partial ? "partial" : "out", "pdf", "stats", "passage",
+                                 "peaks", "crossings", "checkpoint"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0] && rc == CLI_EXIT_OK; ++k)
+        if (k == 0 || outputs[k])
+            rc = cli_paths_output(&set, names[k], outputs[k]);
+    cli_paths_free(&set);
+    return rc;
+}
+
 /* fracdamp ensemble, or with `mi` the merge of its partials: the same
  * model, ensemble and files, from the partials instead of a run. */
 static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const cli_runner *runner)
@@ -414,25 +401,40 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
                              "not with fracdamp-mpi (each rank's share is a shard already)");
         return rc;
     }
-    cli_chunks chunks = {0, NULL, NULL}; /* --checkpoint */
-    const int chunked = eo.partial || eo.checkpoint || runner;
-    char *tag = chunked ? make_tag(argc, argv) : NULL;
-    if (chunked && !tag) {
-        cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
-        return CLI_EXIT_RUNTIME;
+    /* Every file resolved before any work: no output may be an input or
+     * another output; a checkpoint is writable, and ours alone. */
+    rc = check_files(mi ? "merge" : CMD, &run, &eo, mi);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    cli_ckpt_lock lock = {-1, -1, ""};
+    if (eo.checkpoint) {
+        rc = cli_checkpoint_check(CMD, eo.checkpoint);
+        if (rc == CLI_EXIT_OK)
+            rc = cli_checkpoint_lock(CMD, eo.checkpoint, &lock);
+        if (rc != CLI_EXIT_OK)
+            return rc;
     }
-
+    cli_chunks chunks = {0, NULL, NULL}; /* --checkpoint */
+    char *tag = NULL;
+    if (eo.partial || eo.checkpoint || runner) {
+        cli_run scratch_run;
+        ensemble_opts scratch_eo;
+        cli_option table[MAX_OPTIONS];
+        const size_t ntable = ensemble_table(&scratch_run, &scratch_eo, table);
+        tag = cli_tag_make(CMD, argc, argv, 2, table, ntable, &rc);
+    }
     fd_duffing *model = NULL;
     fd_system *sys = NULL;
     cli_model desc = {0, 0, 0, NULL, NULL, NULL};
     fd_forcing *load = NULL;
-    rc = run.model ? cli_build_system(CMD, &run, &desc, &sys, &load)
-                   : cli_build(CMD, &run, &model, &load);
-    if (rc != CLI_EXIT_OK)
-        return rc;
     fd_ensemble *ens = NULL;
     cli_outputs outputs;
     cli_outputs_init(&outputs, CMD);
+    if (rc == CLI_EXIT_OK)
+        rc = run.model ? cli_build_system(CMD, &run, &desc, &sys, &load)
+                       : cli_build(CMD, &run, &model, &load);
+    if (rc != CLI_EXIT_OK)
+        goto done;
     fd_status st = model ? fd_ensemble_create(&ens, model, load, run.dt, run.t_end, NULL)
                          : fd_ensemble_create_system(&ens, sys, load, run.dt, run.t_end, NULL);
     if (st == FD_OK)
@@ -451,10 +453,10 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
         if (st == FD_OK)
             st = fd_ensemble_set_peak_window(ens, strcmp(eo.peak_window, "run") == 0);
     }
-    progress_bar bar = {-1, 0, 0.0, 0};
+    cli_progress_bar bar = {-1, 0, 0.0, 0};
     bar.draw = eo.progress || (!eo.quiet && isatty(STDERR_FILENO));
     if (st == FD_OK && !mi && (bar.draw || eo.checkpoint))
-        st = fd_ensemble_set_progress(ens, show_progress, &bar);
+        st = fd_ensemble_set_progress(ens, cli_show_progress, &bar);
     if (st != FD_OK) {
         cli_error(CMD, "%s", cli_status_text(st));
         rc = st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
@@ -580,6 +582,7 @@ failed_run:
         rc = CLI_EXIT_RUNTIME;
     }
 done:
+    cli_checkpoint_unlock(&lock);
     cli_chunks_free(&chunks);
     free(tag);
     cli_outputs_discard(&outputs);
@@ -617,7 +620,33 @@ int cli_ensemble_chunk(fd_ensemble *ens, const char *tag, size_t index, size_t c
     return *st == FD_OK ? CLI_EXIT_OK : *st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_OK;
 }
 
-int cli_ensemble_merge(int argc, char **argv, const cli_merge_input *mi)
+int cli_ensemble_merge(char *program, int nout, char **outputs, const cli_tag_files *files,
+                       const cli_merge_input *mi)
 {
-    return ensemble_main(argc, argv, mi, NULL);
+    cli_run scratch_run;
+    ensemble_opts scratch_eo;
+    cli_option table[MAX_OPTIONS];
+    const size_t ntable = ensemble_table(&scratch_run, &scratch_eo, table);
+    cli_tag_words w;
+    int rc = cli_tag_replay("merge", mi->names[0], mi->tag, strlen(mi->tag), table, ntable,
+                            files, &w);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    char **args = malloc((size_t)(w.n + nout + 2) * sizeof *args);
+    if (!args) {
+        cli_tag_words_free(&w);
+        cli_error("merge", "%s", fd_status_string(FD_ENOMEM));
+        return CLI_EXIT_RUNTIME;
+    }
+    int n = 0;
+    args[n++] = program;
+    args[n++] = (char *)"ensemble";
+    for (int k = 0; k < w.n; ++k)
+        args[n++] = w.word[k];
+    for (int k = 0; k < nout; ++k)
+        args[n++] = outputs[k];
+    rc = ensemble_main(n, args, mi, NULL);
+    free(args);
+    cli_tag_words_free(&w);
+    return rc;
 }

@@ -1,34 +1,50 @@
 /* SPDX-License-Identifier: MIT */
 /* fracdamp merge: the files of one ensemble from its shards' partials
- * (docs/distributed.md); the ensemble itself is rebuilt from the options
- * in the partials' tag by fracdamp ensemble's own code. */
+ * (docs/distributed.md). A partial is data: its tag is checked against
+ * fracdamp ensemble's option table (tag.h) and only then turns into the
+ * run's options; the outputs and the files the run read come from the
+ * merge's own command line. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
+#include "tag.h"
 
 static void merge_help(FILE *to)
 {
-    fprintf(to, "usage: fracdamp merge [outputs] PARTIAL...\n"
+    fprintf(to, "usage: fracdamp merge [outputs] [inputs] PARTIAL...\n"
                 "Combine the partials of 'fracdamp ensemble --shard I/N --partial FILE' - one\n"
                 "per shard, in any order - into the files that one run of the same\n"
-                "ensemble writes, byte for byte. The run's options travel in the partials.\n"
+                "ensemble writes, byte for byte. The run's options travel in the partials;\n"
+                "a file it read travels as the SHA-256 of its content, and the merge\n"
+                "needs that file again (the same content, any name).\n"
                 "Outputs (as for fracdamp ensemble):\n"
                 "  --out F  --pdf F  --stats F  --passage F  --peaks F  --crossings F\n"
-                "Exit status: 0 success, 1 run-time failure, 2 invalid option, or a partial\n"
-                "that is missing, repeated, damaged or from another run (named).\n");
+                "Inputs (when the shards' run read them):\n"
+                "  --model F  --forcing file:F  --psd file:F\n"
+                "Exit status: 0 success, 1 run-time failure, 2 invalid option, an input\n"
+                "that is not the shards' file, or a partial that is missing, repeated,\n"
+                "damaged, not written by this program or from another run (named).\n");
 }
 
-/* The whole file; NULL (errno set) if it cannot be read. */
+/* The whole file; NULL (errno set) if it cannot be read. Regular files
+ * only: a partial is never a device or a FIFO. */
 static void *read_file(const char *path, size_t *size)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return NULL;
+    struct stat st;
+    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(fp);
+        errno = EINVAL;
+        return NULL;
+    }
     size_t cap = 1 << 16, len = 0;
     unsigned char *buf = malloc(cap);
     while (buf) {
@@ -56,90 +72,103 @@ static void *read_file(const char *path, size_t *size)
     return buf;
 }
 
+/* The option of argv word `arg` among `names`, or -1. */
+static int which(const char *arg, const char *const *names, int n)
+{
+    const size_t len = strcspn(arg + 2, "=");
+    for (int k = 0; k < n; ++k)
+        if (strlen(names[k]) == len && strncmp(names[k], arg + 2, len) == 0)
+            return k;
+    return -1;
+}
+
 int cli_merge(int argc, char **argv)
 {
     static const char *const outputs[] = {"out", "pdf", "stats", "passage", "peaks",
                                           "crossings"};
-    const size_t nout = sizeof outputs / sizeof outputs[0];
+    static const char *const inputs[] = {"model", "forcing", "psd"};
+    enum { NOUT = sizeof outputs / sizeof outputs[0], NIN = sizeof inputs / sizeof inputs[0] };
     for (int i = 2; i < argc; ++i)
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             merge_help(stdout);
             return CLI_EXIT_OK;
         }
-    /* Output options (with their values) and the partials' names. */
+    /* Output options (with their values), inputs and the partials' names. */
     char **opt = calloc((size_t)argc + 1, sizeof *opt), **files = calloc((size_t)argc + 1, sizeof *files);
     void **parts = calloc((size_t)argc + 1, sizeof *parts);
     size_t *sizes = calloc((size_t)argc + 1, sizeof *sizes);
-    size_t nopt = 0, nfiles = 0;
+    const char *input[NIN] = {NULL, NULL, NULL};
+    int nopt = 0;
+    size_t nfiles = 0;
     int rc = opt && files && parts && sizes ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
     for (int i = 2; i < argc && rc == CLI_EXIT_OK; ++i) {
         if (strncmp(argv[i], "--", 2) != 0) {
             files[nfiles++] = argv[i];
             continue;
         }
-        const size_t len = strcspn(argv[i] + 2, "=");
-        size_t k = 0;
-        while (k < nout && !(strlen(outputs[k]) == len && !strncmp(outputs[k], argv[i] + 2, len)))
-            ++k;
-        if (k == nout) {
+        const int out = which(argv[i], outputs, NOUT), in = which(argv[i], inputs, NIN);
+        const char *name = out >= 0 ? outputs[out] : in >= 0 ? inputs[in] : NULL;
+        if (!name) {
             cli_error("merge", "unknown option '%s' (see fracdamp merge --help)", argv[i]);
             rc = CLI_EXIT_USAGE;
-        } else {
+            break;
+        }
+        const char *eq = strchr(argv[i], '=');
+        if (!eq && (i + 1 >= argc || strncmp(argv[i + 1], "--", 2) == 0)) {
+            rc = cli_usage_error("merge", name, "needs a value");
+            break;
+        }
+        const char *value = eq ? eq + 1 : argv[i + 1];
+        if (out >= 0) {
             opt[nopt++] = argv[i];
-            if (!strchr(argv[i], '=')) {
-                if (i + 1 >= argc) {
-                    rc = cli_usage_error("merge", outputs[k], "needs a value");
-                    break;
-                }
+            if (!eq)
                 opt[nopt++] = argv[++i];
-            }
+        } else if (input[in]) {
+            rc = cli_usage_error("merge", name, "given twice");
+        } else {
+            input[in] = value;
+            i += !eq;
         }
     }
     if (rc == CLI_EXIT_OK && nfiles == 0)
-        rc = cli_usage_error("merge", "", "needs the partial files to merge") ;
+        rc = cli_usage_error("merge", "", "needs the partial files to merge");
     for (size_t f = 0; f < nfiles && rc == CLI_EXIT_OK; ++f) {
         parts[f] = read_file(files[f], &sizes[f]);
         if (!parts[f]) {
-            cli_error("merge", "%s: cannot read it: %s", files[f], strerror(errno));
+            cli_error("merge", "%s: cannot read it: %s", files[f],
+                      errno == EINVAL ? "not a regular file" : strerror(errno));
             rc = CLI_EXIT_USAGE;
         }
     }
-    /* The run's options, from the first partial's tag. */
+    /* The run, from the first partial's tag (every other must carry the
+     * same: the library's merge checks). */
     const char *tag = NULL;
     size_t tag_len = 0;
-    char *tag_text = NULL, **args = NULL;
-    if (rc == CLI_EXIT_OK) {
-        if (fd_ensemble_partial_tag(parts[0], sizes[0], &tag, &tag_len) != FD_OK ||
-            tag_len < strlen(CLI_TAG_HEAD) || strncmp(tag, CLI_TAG_HEAD, strlen(CLI_TAG_HEAD)) != 0) {
-            cli_error("merge", "%s: not a fracdamp ensemble partial, or damaged", files[0]);
-            rc = CLI_EXIT_USAGE;
-        }
+    char *tag_text = NULL;
+    if (rc == CLI_EXIT_OK && fd_ensemble_partial_tag(parts[0], sizes[0], &tag, &tag_len) != FD_OK) {
+        cli_error("merge", "%s: not a fracdamp ensemble partial, or damaged", files[0]);
+        rc = CLI_EXIT_USAGE;
     }
-    if (rc == CLI_EXIT_OK) {
-        tag_text = malloc(tag_len + 1);
-        args = calloc(tag_len + nopt + 3, sizeof *args);
-        rc = tag_text && args ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
-    }
+    if (rc == CLI_EXIT_OK && (tag_text = malloc(tag_len + 1)) == NULL)
+        rc = CLI_EXIT_RUNTIME;
     if (rc == CLI_EXIT_OK) {
         memcpy(tag_text, tag, tag_len);
         tag_text[tag_len] = '\0';
-        int n = 0;
-        args[n++] = argv[0];
-        args[n++] = (char *)"ensemble";
-        char *copy = strdup(tag_text + strlen(CLI_TAG_HEAD));
-        for (char *w = copy ? strtok(copy, "\n") : NULL; w; w = strtok(NULL, "\n"))
-            args[n++] = w;
-        for (size_t k = 0; k < nopt; ++k)
-            args[n++] = opt[k];
-        const cli_merge_input mi = {nfiles, (const void *const *)parts, sizes, files, tag_text};
-        rc = copy ? cli_ensemble_merge(n, args, &mi) : CLI_EXIT_RUNTIME;
-        free(copy);
+        if (strlen(tag_text) != tag_len) {
+            cli_error("merge", "%s: not a partial of this program (a NUL byte in its tag)",
+                      files[0]);
+            rc = CLI_EXIT_USAGE;
+        }
     }
-    if (rc == CLI_EXIT_RUNTIME && (!opt || !tag_text))
+    if (rc == CLI_EXIT_OK) {
+        const cli_tag_files given = {input[0], input[1], input[2]};
+        const cli_merge_input mi = {nfiles, (const void *const *)parts, sizes, files, tag_text};
+        rc = cli_ensemble_merge(argv[0], nopt, opt, &given, &mi);
+    }
+    if (rc == CLI_EXIT_RUNTIME && (!opt || !files || !parts || !sizes || !tag_text))
         cli_error("merge", "%s", fd_status_string(FD_ENOMEM));
     for (size_t f = 0; f < nfiles; ++f)
         free(parts[f]);
-    free(args);
     free(tag_text);
     free(parts);
     free(sizes);

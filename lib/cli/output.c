@@ -17,11 +17,10 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "paths.h"
 
 /* Rows are small and many: a large buffer keeps writes cheap. */
 #define OUTPUT_BUFFER (1 << 20)
-/* Links followed from the name given to the object itself (as the kernel). */
-#define MAX_LINK_HOPS 40
 
 enum { KIND_STDOUT, KIND_STREAM, KIND_FILE };
 enum { STATE_OPEN, STATE_CLOSED, STATE_RENAMED, STATE_EXCHANGED, STATE_REPLACED };
@@ -38,49 +37,6 @@ static int refuse(const cli_outputs *set, const cli_output *o, const char *what,
         return cli_usage_error(set->cmd, o->option, "'%s': %s: %s", o->shown, what,
                                strerror(err));
     return cli_usage_error(set->cmd, o->option, "'%s': %s", o->shown, what);
-}
-
-/* ---- Where a name leads ---- */
-
-/* Follow the symbolic links of the last component of `path` to the first
- * name that is not a link (it may not exist). Returns a malloc'd path, or
- * NULL with *err set. Directories on the way need no resolving: a rename
- * within the final directory is what matters. */
-static char *follow_links(const char *path, int *err)
-{
-    char *cur = strdup(path);
-    for (int hop = 0; cur && hop <= MAX_LINK_HOPS; ++hop) {
-        struct stat st;
-        if (lstat(cur, &st) != 0) {
-            if (errno == ENOENT)
-                return cur;
-            *err = errno;
-            free(cur);
-            return NULL;
-        }
-        if (!S_ISLNK(st.st_mode))
-            return cur;
-        char target[4096];
-        const ssize_t len = readlink(cur, target, sizeof target - 1);
-        if (len < 0 || (size_t)len >= sizeof target - 1) {
-            *err = len < 0 ? errno : ENAMETOOLONG;
-            free(cur);
-            return NULL;
-        }
-        target[len] = '\0';
-        const char *slash = strrchr(cur, '/');
-        const size_t keep = target[0] == '/' || !slash ? 0 : (size_t)(slash - cur) + 1;
-        char *next = malloc(keep + (size_t)len + 1);
-        if (next) {
-            memcpy(next, cur, keep);
-            memcpy(next + keep, target, (size_t)len + 1);
-        }
-        free(cur);
-        cur = next;
-    }
-    *err = cur ? ELOOP : ENOMEM;
-    free(cur);
-    return NULL;
 }
 
 /* Open the directory of `path` and keep its last component in o->name. */
@@ -204,7 +160,7 @@ static int open_in_place(cli_outputs *set, cli_output *o, const char *path,
 static int open_file(cli_outputs *set, cli_output *o, const char *path, const struct stat *st)
 {
     int err = 0;
-    char *real = follow_links(path, &err);
+    char *real = cli_follow_links(path, &err);
     if (!real)
         return refuse(set, o, "cannot follow the link", err);
     int rc = open_directory(set, o, real);

@@ -19,11 +19,14 @@ cd "$tmp" || exit 1
 
 sdof="--preset paper1 --grid compact --samples 300 --t-end 20 --dt 0.01 --every 10 --barrier 0.5"
 model="--model $src/tests/cli/three-storey.model --samples 140 --t-end 5 --dt 0.005 --every 10 --S0 0.05 --barrier d2=0.2"
+# What a merge needs besides the partials: the model file the shards read.
+input_sdof=""
+input_model="--model $src/tests/cli/three-storey.model"
 outs() { echo "--out $1.csv --pdf $1.pdf --stats $1.stats --peaks $1.peaks --passage $1.pass --crossings $1.cross"; }
 same() { for f in csv pdf stats peaks pass cross; do cmp -s "$1.$f" "$2.$f" || return 1; done; }
 
 for kind in sdof model; do
-    eval "opts=\$$kind"
+    eval "opts=\$$kind inputs=\$input_$kind"
     # shellcheck disable=SC2086
     "$bin" ensemble $opts --threads 2 $(outs whole_$kind) 2>"$tmp/err" ||
         fail "$kind: the whole run" "$(cat "$tmp/err")"
@@ -37,7 +40,7 @@ for kind in sdof model; do
             i=$((i + 1))
         done
         # shellcheck disable=SC2086
-        if [ $ok -eq 1 ] && "$bin" merge $(outs merged_${kind}_$N) $parts 2>"$tmp/err" &&
+        if [ $ok -eq 1 ] && "$bin" merge $(outs merged_${kind}_$N) $inputs $parts 2>"$tmp/err" &&
             same "whole_$kind" "merged_${kind}_$N"; then
             pass "$kind: $N of $N shards merged give the bytes of one run"
         else
