@@ -3,6 +3,7 @@
  * invariance, memory independent of N, progress, cancellation, errors
  * (divergence: test_lanes.c). */
 #include <pthread.h>
+#include <stdatomic.h>
 #include <string.h>
 
 #include "fd_test.h"
@@ -415,6 +416,191 @@ static void setters_after_a_run_invalidate_its_results(void **state)
     rig_free(&r);
 }
 
+/* ---- Calls on an ensemble from callbacks of its own run (issue 26) ----
+ * Every setter, run and free called from the progress callback (on the
+ * merging thread) or from a system's user element (on the workers, several
+ * at once) returned FD_OK and corrupted the run (ASan: heap-use-after-free,
+ * SEGV). They must be refused with FD_ESTATE, the result getters too, and
+ * the run's results must be those of an undisturbed run, bit for bit. */
+
+enum { M_SAMPLES = 130, M_ROWS = 41, M_BINS = 20 }; /* 3 blocks; 2 s every 5 steps */
+
+/* What the callbacks saw, counted atomically (the elements run on several
+ * workers at once). e == NULL: a callback that leaves the ensemble alone. */
+typedef struct meddler {
+    fd_ensemble *e;
+    atomic_int calls, wrong, said;
+} meddler;
+
+/* `call` on m->e must be refused: FD_ESTATE, with a fresh message that
+ * names it and says why. The first wrong one is printed. */
+static void refused(meddler *m, fd_status st, const char *call)
+{
+    const size_t n = fd_test_called_name(call);
+    const char *msg = fd_last_error_message();
+    if (st == FD_ESTATE && strncmp(msg, call, n) == 0 && msg[n] == ':' &&
+        strstr(msg, "a run of this ensemble"))
+        return;
+    atomic_fetch_add(&m->wrong, 1);
+    if (atomic_exchange(&m->said, 1) == 0)
+        print_message("# %s: %s, \"%s\"\n", call, fd_status_string(st), msg);
+}
+#define REFUSED(m, call) refused((m), (fd_test_prime_error(#call), (call)), #call)
+
+static void meddle(meddler *m)
+{
+    fd_ensemble *e = m->e, *h = e;
+    if (!e)
+        return;
+    atomic_fetch_add(&m->calls, 1);
+    double d[M_SAMPLES];
+    uint64_t o1, o2;
+    size_t k;
+    REFUSED(m, fd_ensemble_set_samples(e, 3));
+    REFUSED(m, fd_ensemble_set_seed(e, 9));
+    REFUSED(m, fd_ensemble_set_threads(e, 1));
+    REFUSED(m, fd_ensemble_set_every(e, 2));
+    REFUSED(m, fd_ensemble_set_window(e, 0.5));
+    REFUSED(m, fd_ensemble_set_bins(e, 7));
+    REFUSED(m, fd_ensemble_set_range(e, -1, 1, -1, 1));
+    REFUSED(m, fd_ensemble_set_bound(e, 5.0));
+    REFUSED(m, fd_ensemble_set_newton(e, 3, 1e-9));
+    REFUSED(m, fd_ensemble_set_progress(e, NULL, NULL));
+    REFUSED(m, fd_ensemble_add_barrier(e, 0, 0.25));
+    REFUSED(m, fd_ensemble_clear_barriers(e));
+    REFUSED(m, fd_ensemble_set_one_sided(e, 1));
+    REFUSED(m, fd_ensemble_set_peak_window(e, 1));
+    REFUSED(m, fd_ensemble_run(e));
+    /* The results are being computed: no getter hands them out. */
+    REFUSED(m, fd_ensemble_moments(e, M_ROWS, d, d, NULL, NULL, NULL));
+    REFUSED(m, fd_ensemble_quantity_moments(e, 1, M_ROWS, NULL, d, NULL));
+    REFUSED(m, fd_ensemble_stationary(e, d, NULL, NULL, NULL));
+    REFUSED(m, fd_ensemble_quantity_stationary(e, 1, d, NULL));
+    REFUSED(m, fd_ensemble_pdf(e, M_BINS, d, NULL, NULL, NULL, NULL, NULL));
+    REFUSED(m, fd_ensemble_quantity_pdf(e, 1, M_BINS, d, NULL, NULL));
+    REFUSED(m, fd_ensemble_outside(e, &o1, &o2));
+    REFUSED(m, fd_ensemble_quantity_outside(e, 1, &o1));
+    REFUSED(m, fd_ensemble_failed_sample(e, &k));
+    REFUSED(m, fd_ensemble_passage(e, 0, M_ROWS, d, NULL, NULL));
+    REFUSED(m, fd_ensemble_peaks(e, 0, M_SAMPLES, d, NULL, NULL));
+    REFUSED(m, fd_ensemble_crossings(e, 0, d, NULL, NULL));
+    /* fd_ensemble_free returns nothing: it leaves the handle and says why. */
+    fd_test_prime_error("fd_ensemble_free");
+    fd_ensemble_free(&h);
+    refused(m, h == e ? FD_ESTATE : FD_OK, "fd_ensemble_free(&h)");
+    /* What a run does not change is still answered. */
+    size_t rows = 0, q = 0, b = 0;
+    if (fd_ensemble_rows(e, &rows) != FD_OK || rows != M_ROWS ||
+        fd_ensemble_quantities(e, &q) != FD_OK || q != 2 ||
+        fd_ensemble_barriers(e, &b) != FD_OK || b != 1)
+        atomic_fetch_add(&m->wrong, 1);
+}
+
+static int meddling_progress(size_t done, size_t total, void *user)
+{
+    (void)done;
+    (void)total;
+    meddle(user);
+    return 0;
+}
+
+/* A linear spring k = 0.5 that meddles at each sample's start. */
+static int meddling_element(double d, double ddot, double t, double *force, double *dforce_dd,
+                            double *dforce_dddot, void *user)
+{
+    (void)ddot;
+    if (t == 0.0)
+        meddle(user);
+    *force = 0.5 * d;
+    if (dforce_dd)
+        *dforce_dd = 0.5;
+    if (dforce_dddot)
+        *dforce_dddot = 0.0;
+    return 0;
+}
+
+/* Everything a run reports, for byte comparison. */
+typedef struct outcome {
+    double mom[5][M_ROWS], pdf[6][M_BINS], stat[4], pass[3][M_ROWS], peaks[M_SAMPLES];
+    double fit[2], cross[3];
+    uint64_t outside[2];
+} outcome;
+
+/* how: 0 undisturbed, 1 meddling from the progress callback, 2 from the
+ * system's user element. Frees e. */
+static void run_meddled(fd_ensemble *e, meddler *m, int how, outcome *out)
+{
+    m->e = how ? e : NULL;
+    assert_ok(fd_ensemble_set_samples(e, M_SAMPLES));
+    assert_ok(fd_ensemble_set_threads(e, 2));
+    assert_ok(fd_ensemble_set_every(e, 5));
+    assert_ok(fd_ensemble_set_bins(e, M_BINS));
+    assert_ok(fd_ensemble_set_seed(e, 77));
+    assert_ok(fd_ensemble_add_barrier(e, 0, 0.5));
+    if (how == 1)
+        assert_ok(fd_ensemble_set_progress(e, meddling_progress, m));
+    assert_ok(fd_ensemble_run(e));
+    memset(out, 0, sizeof *out);
+    assert_ok(fd_ensemble_moments(e, M_ROWS, out->mom[0], out->mom[1], out->mom[2],
+                                  out->mom[3], out->mom[4]));
+    assert_ok(fd_ensemble_pdf(e, M_BINS, out->pdf[0], out->pdf[1], out->pdf[2], out->pdf[3],
+                              out->pdf[4], out->pdf[5]));
+    assert_ok(fd_ensemble_stationary(e, &out->stat[0], &out->stat[1], &out->stat[2],
+                                     &out->stat[3]));
+    assert_ok(fd_ensemble_outside(e, &out->outside[0], &out->outside[1]));
+    assert_ok(fd_ensemble_passage(e, 0, M_ROWS, out->pass[0], out->pass[1], out->pass[2]));
+    assert_ok(fd_ensemble_peaks(e, 0, M_SAMPLES, out->peaks, &out->fit[0], &out->fit[1]));
+    assert_ok(fd_ensemble_crossings(e, 0, &out->cross[0], &out->cross[1], &out->cross[2]));
+    /* The handle still works: rerun it without the meddling. */
+    m->e = NULL;
+    assert_ok(fd_ensemble_run(e));
+    fd_ensemble_free(&e);
+}
+
+static void calls_from_the_progress_callback_are_refused(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r, 0, 1.0);
+    static outcome calm, meddled;
+    meddler m = {0};
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 2.0, NULL));
+    run_meddled(e, &m, 0, &calm);
+    assert_ok(fd_ensemble_create(&e, r.model, r.load, 0.01, 2.0, NULL));
+    run_meddled(e, &m, 1, &meddled);
+    assert_int_equal(m.calls, M_SAMPLES);
+    assert_int_equal(m.wrong, 0);
+    assert_int_equal(memcmp(&calm, &meddled, sizeof calm), 0);
+    rig_free(&r);
+}
+
+static void calls_from_a_user_element_are_refused(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r, 0, 1.0);
+    meddler m = {0};
+    fd_system *s = NULL;
+    assert_ok(fd_system_create(&s, 1, NULL));
+    assert_ok(fd_system_add_spring(s, 0, FD_GROUND, 1.0, 0.0));
+    assert_ok(fd_system_add_springpot(s, 0, FD_GROUND, 1.0, r.op));
+    assert_ok(fd_system_add_element(s, 0, FD_GROUND, meddling_element, &m));
+    assert_ok(fd_system_add_load(s, 0, 1.0));
+    static outcome calm, meddled;
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create_system(&e, s, r.load, 0.01, 2.0, NULL));
+    run_meddled(e, &m, 0, &calm);
+    assert_int_equal(m.calls, 0);
+    assert_ok(fd_ensemble_create_system(&e, s, r.load, 0.01, 2.0, NULL));
+    run_meddled(e, &m, 2, &meddled);
+    assert_true(m.calls >= M_SAMPLES);
+    assert_int_equal(m.wrong, 0);
+    assert_int_equal(memcmp(&calm, &meddled, sizeof calm), 0);
+    fd_system_free(&s);
+    rig_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -424,6 +610,8 @@ int main(void)
         cmocka_unit_test(progress_is_reported_in_order_and_can_cancel),
         cmocka_unit_test(ensemble_rejects_bad_input),
         cmocka_unit_test(setters_after_a_run_invalidate_its_results),
+        cmocka_unit_test(calls_from_the_progress_callback_are_refused),
+        cmocka_unit_test(calls_from_a_user_element_are_refused),
     };
     return cmocka_run_group_tests_name("ensemble", tests, NULL, NULL);
 }
