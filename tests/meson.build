@@ -21,6 +21,7 @@ unit_tests = {
   'excitation': 'unit/test_excitation.c',
   'system': 'unit/test_system.c',
   'versions': 'unit/test_versions.c',
+  'moments_finite': 'unit/test_moments_finite.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,

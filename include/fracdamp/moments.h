@@ -27,6 +27,15 @@
  * iterated to a fixed point; the result is the equivalent linear system's
  * variances.
  *
+ * No computation returns FD_OK with a variance that is not finite: an
+ * infinite integral (e.g. a DOF held at low frequency only by springpots
+ * of alpha >= 1/2, dashpots or its mass, under a PSD that stays > 0
+ * there), one beyond the range of a double, or a covariance from rest
+ * that stopped being finite is FD_EDIVERGED, naming the first such
+ * quantity in fd_last_error_message(); the values reached then stay
+ * readable (fd_moments_variances()), NaN or infinite where they diverged,
+ * so that a caller can name it too. The others are not converged values.
+ *
  * Handles are independent; a const handle may be read concurrently.
  */
 #ifndef FRACDAMP_MOMENTS_H
@@ -158,7 +167,8 @@ FD_API fd_status fd_moments_set_linearization(fd_moments *moments, double tol,
  *         no stiffness: var x infinite); FD_ENOCONVERGE (linearisation: no
  *         fixed point within max_iter, or one with k_eq < 0);
  *         FD_ECANCELLED, FD_ENOTFINITE (a user element's callback stopped
- *         or gave a non-finite slope); FD_ENOMEM.
+ *         or gave a non-finite slope); FD_EDIVERGED (a variance is not
+ *         finite: the sum overflows a double); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *load);
 
@@ -183,8 +193,10 @@ FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_fo
  *         FD_EBACKEND (cubic springs or user elements without
  *         linearisation); FD_ENOCONVERGE (the quadrature did not reach
  *         rel_tol with 4000 intervals, or the linearisation did not
- *         converge); FD_ECANCELLED (a user element's callback stopped it);
- *         FD_ENOMEM.
+ *         converge); FD_EDIVERGED (a variance is not finite: the
+ *         integrand overflowed, at w -> 0 for an infinite var x, and the
+ *         message says at which w); FD_ECANCELLED (a user element's
+ *         callback stopped it); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_psd(fd_moments *moments, fd_psd_fn psd, void *user,
                                            double rel_tol);
@@ -227,7 +239,8 @@ FD_API fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter fi
  *         asymptotically stable: no stationary state); FD_EBACKEND (a GL
  *         springpot; cubic springs or user elements without
  *         linearisation); FD_ESIZE (more than 46340 states);
- *         FD_ENOCONVERGE (linearisation); FD_ECANCELLED (a user element's
+ *         FD_ENOCONVERGE (linearisation); FD_EDIVERGED (a variance of the
+ *         solution is not finite); FD_ECANCELLED (a user element's
  *         callback stopped it); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
@@ -261,8 +274,11 @@ FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
  *         step <= 0, or a model that is not asymptotically stable);
  *         FD_ESIZE (steps == 0, or more than 46340 states); FD_EBACKEND (a
  *         GL springpot; cubic springs or user elements without
- *         linearisation); FD_ECANCELLED (fn returned non-zero, or a user
- *         element's callback stopped it); FD_ENOMEM.
+ *         linearisation); FD_EDIVERGED (a row's variance is not finite -
+ *         a badly scaled model: that row is not passed to `fn`, the rows
+ *         before it were, and fd_moments_variances() reads it);
+ *         FD_ECANCELLED (fn returned non-zero, or a user element's
+ *         callback stopped it); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
                                       void *g_user, double step, size_t steps,
@@ -273,13 +289,16 @@ FD_API fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelop
  *
  * A failed computation leaves none, and an earlier one's results are gone
  * too - unless it was refused for its arguments (or for memory before it
- * started), which keeps them.
+ * started), which keeps them. After FD_EDIVERGED they are the values that
+ * computation reached: NaN or infinite for the quantities that diverged
+ * (the first of them named in its message), the others unconverged.
  * @param[in] moments the calculator; not NULL.
  * @param dofs length of the arrays; must equal the system's DOF count.
  * @param[out] var_x receives var x of each DOF, or NULL if not wanted.
  * @param[out] var_v receives var v of each DOF, or NULL.
  * @return FD_OK; FD_ENULL (moments); FD_ESIZE (dofs mismatch); FD_ESTATE
- *         (nothing computed yet, or the last computation failed).
+ *         (nothing computed yet, or the last computation failed other
+ *         than with FD_EDIVERGED).
  */
 FD_API fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *var_x,
                                       double *var_v);

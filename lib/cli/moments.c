@@ -52,8 +52,9 @@ static void moments_help(FILE *to)
             MAX_ITER);
     cli_run_help(to);
     fprintf(to, "Exit status: 0 success, 1 run-time failure (no fixed point, the quadrature\n"
-                "short of --tol), 2 invalid option or value (a load that is not random, a\n"
-                "model without stiffness).\n");
+                "short of --tol, a variance that is not finite: infinite or beyond a double),\n"
+                "2 invalid option or value (a load that is not random, a DOF that nothing but\n"
+                "its mass holds under a continuous spectrum).\n");
 }
 
 /* Parse and check; exit code (-1: help printed). */
@@ -113,6 +114,108 @@ static int is_nonlinear(const cli_run *run, const cli_model *desc)
     return 0;
 }
 
+/* The library's reason after "... is not finite (VALUE): ", or all of it. */
+static const char *diverged_reason(void)
+{
+    const char *detail = fd_last_error_message(), *why = strstr(detail, " is not finite (");
+    why = why ? strstr(why, "): ") : NULL;
+    return why ? why + 3 : detail;
+}
+
+/* Quantity j of fd_moments' layout (x of each DOF, v of each, observed) as
+ * the CSV names it; 0 for the linearised elements' own variances. */
+static int quantity_name(const cli_model *desc, int system, int transient, size_t j, char *buf,
+                         size_t len)
+{
+    const size_t n = system ? desc->dofs : 1, m = system ? desc->observed : 0;
+    if (j >= 2 * n + m)
+        return 0;
+    const char *var = j < n || j >= 2 * n ? "var_x" : "var_v";
+    const char *name = !system ? "x" : j < 2 * n ? desc->dof[j % n].name : desc->obs[j - 2 * n].name;
+    if (transient)
+        snprintf(buf, len, system ? "%s_%s" : "%s", var, name);
+    else if (!system)
+        snprintf(buf, len, "%s of the oscillator", var);
+    else
+        snprintf(buf, len, "%s of %s '%s'", var, j < 2 * n ? "DOF" : "observed quantity", name);
+    return 1;
+}
+
+/* FD_EDIVERGED: one line naming the first variance that is not finite
+ * (fd_moments keeps the values it reached); `t` the transient row's time. */
+static int not_finite(const fd_moments *mo, const cli_model *desc, int system, int transient,
+                      double t)
+{
+    const size_t n = system ? desc->dofs : 1, m = system ? desc->observed : 0;
+    double *buf = malloc((2 * n + m + 1) * sizeof *buf);
+    char name[2 * CLI_MODEL_NAME_MAX + 40] = "";
+    if (buf && fd_moments_variances(mo, n, buf, buf + n) == FD_OK &&
+        fd_moments_observed_variances(mo, m, m ? buf + 2 * n : NULL) == FD_OK) {
+        for (size_t j = 0; j < 2 * n + m && !*name; ++j)
+            if (!isfinite(buf[j]) && quantity_name(desc, system, transient, j, name, sizeof name))
+                snprintf(name + strlen(name), sizeof name - strlen(name), transient ?
+                         " at t = %g is not finite (%g)" : " is not finite (%g)", transient ? t :
+                         buf[j], buf[j]);
+    }
+    free(buf);
+    if (*name)
+        cli_error(CMD, "%s: %s", name, diverged_reason());
+    else
+        cli_error(CMD, "%s", cli_status_text(FD_EDIVERGED));
+    return CLI_EXIT_RUNTIME;
+}
+
+static size_t find_root(size_t *root, size_t i)
+{
+    while (root[i] != i) /* path halving: a long chain stays cheap */
+        i = root[i] = root[root[i]];
+    return i;
+}
+
+/* A DOF held by nothing but its mass: no element with a non-zero
+ * coefficient joins its group to the ground, and the group carries a net
+ * load. Under a PSD with S(w) / w^4 not integrable at 0 (white,
+ * Kanai-Tajimi, the ISO 8608 acceleration) its var x is then infinite, the
+ * input's doing: found here, before any work (a springpot or dashpot that
+ * holds it is left to the computation: finite for alpha < 1/2). */
+static int unheld(const cli_run *run, const cli_specs *specs, const cli_model *desc)
+{
+    const cli_psd_kind k = specs->psd.kind;
+    if (k != CLI_PSD_WHITE && k != CLI_PSD_KANAI_TAJIMI && k != CLI_PSD_ISO8608)
+        return CLI_EXIT_OK;
+    if (!run->model)
+        return run->omega0 == 0.0 && run->c == 0.0 && run->eps == 0.0
+                   ? cli_usage_error(CMD, "omega0", "0 with --c 0: nothing but its mass holds "
+                                                    "x, so its var x under this load is infinite")
+                   : CLI_EXIT_OK;
+    const size_t n = desc->dofs; /* node n: the ground */
+    size_t *root = malloc((n + 1) * sizeof *root), bad = SIZE_MAX;
+    double *load = calloc(n + 1, sizeof *load);
+    if (root && load) { /* without memory the computation finds it (exit 1) */
+        for (size_t i = 0; i <= n; ++i)
+            root[i] = i;
+        for (size_t e = 0; e < desc->elements; ++e) {
+            const cli_model_element *el = &desc->element[e];
+            const int holds = el->kind == CLI_MODEL_SPRING ? el->k != 0.0 || el->e3 != 0.0
+                                                            : el->c != 0.0;
+            if (holds)
+                root[find_root(root, el->a)] = find_root(root, el->b == (size_t)-1 ? n : el->b);
+        }
+        for (size_t i = 0; i < n; ++i)
+            load[find_root(root, i)] += desc->dof[i].load;
+        for (size_t i = 0; i < n && bad == SIZE_MAX; ++i)
+            if (find_root(root, i) != find_root(root, n) && load[find_root(root, i)] != 0.0)
+                bad = i;
+    }
+    free(root);
+    free(load);
+    return bad == SIZE_MAX ? CLI_EXIT_OK
+                           : cli_usage_error(CMD, "model", "DOF '%s' is held by nothing but its "
+                                             "mass (no element joins it, through others, to the "
+                                             "ground): its var x under this load is infinite",
+                                             desc->dof[bad].name);
+}
+
 static int write_rows(FILE *fp, const fd_moments *mo, const cli_model *desc, int system)
 {
     const size_t n = system ? desc->dofs : 1, m = system ? desc->observed : 0;
@@ -138,7 +241,8 @@ static int write_rows(FILE *fp, const fd_moments *mo, const cli_model *desc, int
 typedef struct transient_sink {
     FILE *fp;
     size_t n, m;
-    int failed; /* errno */
+    int failed;  /* errno */
+    size_t rows; /* written */
 } transient_sink;
 
 static int write_transient_row(double t, const double *vx, const double *vv, const double *vo,
@@ -154,6 +258,7 @@ static int write_transient_row(double t, const double *vx, const double *vv, con
         bad = fputc('\n', sink->fp) == EOF;
     if (bad)
         sink->failed = errno ? errno : EIO;
+    sink->rows += !bad;
     return bad;
 }
 
@@ -204,7 +309,8 @@ static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments 
     if (steps == 0)
         return cli_usage_error(CMD, "t-end", "is shorter than one output step --every x --dt = %g",
                                h);
-    transient_sink sink = {out, run->model ? desc->dofs : 1, run->model ? desc->observed : 0, 0};
+    transient_sink sink = {out, run->model ? desc->dofs : 1, run->model ? desc->observed : 0, 0,
+                           0};
     if (write_transient_header(out, desc, run->model != NULL))
         sink.failed = errno ? errno : EIO;
     const int enveloped = specs->envelope.kind != CLI_ENVELOPE_NONE;
@@ -217,6 +323,8 @@ static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments 
         cli_error(CMD, "--out: writing the output failed: %s", strerror(sink.failed));
         return CLI_EXIT_RUNTIME;
     }
+    if (st == FD_EDIVERGED) /* the row after the last one written */
+        return not_finite(mo, desc, run->model != NULL, 1, (double)sink.rows * h);
     if (st == FD_EDOMAIN)
         return cli_usage_error(CMD, run->model ? "model" : "c",
                                "the bank model is not asymptotically stable (no damping?): "
@@ -229,9 +337,12 @@ static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments 
 }
 
 /* A failed computation: the option to blame, or a run-time failure. */
-static int compute_failed(const cli_run *run, const moments_opts *o, fd_status st)
+static int compute_failed(const cli_run *run, const moments_opts *o, const fd_moments *mo,
+                          const cli_model *desc, fd_status st)
 {
     switch (st) {
+    case FD_EDIVERGED:
+        return not_finite(mo, desc, run->model != NULL, 0, 0.0);
     case FD_EDOMAIN:
         return cli_usage_error(CMD, run->model ? "model" : "omega0",
                                "the model is singular at some frequency (no stiffness holds "
@@ -275,6 +386,8 @@ int cli_moments(int argc, char **argv)
                    : cli_build(CMD, &run, &model, &load);
     if (rc == CLI_EXIT_OK && (continuous || o.transient))
         rc = cli_psd_specs(CMD, &run, &specs);
+    if (rc == CLI_EXIT_OK && continuous && !o.transient)
+        rc = unheld(&run, &specs, &desc);
     if (rc != CLI_EXIT_OK)
         goto done;
     if (is_nonlinear(&run, &desc) && !o.linearize) {
@@ -307,7 +420,7 @@ int cli_moments(int argc, char **argv)
     st = continuous ? fd_moments_stationary_psd(mo, cli_psd_value, &specs.psd, o.tol)
                     : fd_moments_stationary_spectral(mo, load);
     if (st != FD_OK) {
-        rc = compute_failed(&run, &o, st);
+        rc = compute_failed(&run, &o, mo, &desc, st);
         goto done;
     }
     if (write_rows(out, mo, &desc, run.model != NULL)) {

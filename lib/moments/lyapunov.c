@@ -390,6 +390,13 @@ static fd_status emit(fd_moments *mo, transient_work *w, double t, fd_moments_ro
 {
     read_variances(mo, w->P, w->N, w->vars, NULL);
     const size_t n = mo->n;
+    const fd_status st = fd__moments_finite(mo, w->vars, t, "the covariance from rest stopped "
+                                            "being finite (a badly scaled model?)", api);
+    if (st != FD_OK) { /* kept, not passed on: fd_moments_variances() reads it */
+        memcpy(mo->result, w->vars, mo->q * sizeof(double));
+        mo->computed = 2;
+        return st;
+    }
     if (fn(t, w->vars, w->vars + n, w->vars + 2 * n, user))
         return fd__fail(FD_ECANCELLED, api, "fn returned non-zero at t = %g", t);
     return FD_OK;
@@ -505,6 +512,8 @@ fd_status fd_moments_transient(fd_moments *moments, double S0, fd_envelope_fn g,
     if (st == FD_OK) {
         memcpy(mo->result, w.vars, mo->q * sizeof(double));
         mo->computed = 1;
+    }
+    if (mo->computed) {
         mo->rel_err = 0.0;
         mo->iterations = 0; /* k_eq follows E[d^2](t): no fixed point to report */
         mo->residual = 0.0;

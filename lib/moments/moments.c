@@ -5,6 +5,7 @@
  * quantity; cubic springs by statistical linearisation around it. */
 #include <complex.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "../forcing/forcing_impl.h"
@@ -182,11 +183,12 @@ typedef struct spectrum {
 typedef struct quad_ctx {
     fd_moments *mo;
     const spectrum *sp;
+    double bad_w; /* the first w whose integrand was not finite; NaN: none */
 } quad_ctx;
 
 static fd_status psd_point(double u, double *out, void *user)
 {
-    const quad_ctx *ctx = user;
+    quad_ctx *ctx = user;
     const double w = ctx->sp->scale * u / (1.0 - u);
     const double jac = ctx->sp->scale / ((1.0 - u) * (1.0 - u));
     memset(out, 0, ctx->mo->q * sizeof(double));
@@ -195,29 +197,67 @@ static fd_status psd_point(double u, double *out, void *user)
         return fd__fail(FD_ENOTFINITE, ctx->sp->fn, "psd(%g) is NaN or infinite (%g)", w, S);
     if (S < 0.0)
         return fd__fail(FD_EDOMAIN, ctx->sp->fn, "psd(%g) = %g must be >= 0", w, S);
-    return S > 0.0 ? add_frequency(ctx->mo, w, S * jac, out, ctx->sp->fn) : FD_OK;
+    const fd_status st = S > 0.0 ? add_frequency(ctx->mo, w, S * jac, out, ctx->sp->fn) : FD_OK;
+    for (size_t j = 0; j < ctx->mo->q && st == FD_OK && isnan(ctx->bad_w); ++j)
+        if (!isfinite(out[j]))
+            ctx->bad_w = w;
+    return st;
+}
+
+fd_status fd__moments_finite(const fd_moments *mo, const double *values, double t,
+                             const char *why, const char *fn)
+{
+    const size_t n = mo->n, m = mo->m, base = 2 * n + m;
+    for (size_t j = 0; j < mo->q; ++j) {
+        if (isfinite(values[j]))
+            continue;
+        char what[96];
+        if (j < 2 * n)
+            snprintf(what, sizeof what, "var %c of dof %zu", j < n ? 'x' : 'v', j % n);
+        else if (j < base)
+            snprintf(what, sizeof what, "the variance of observed quantity %zu", j - 2 * n);
+        else
+            snprintf(what, sizeof what, "var %s of element %zu (linearised)",
+                     (j - base) % 2 ? "d'" : "d", mo->nl_el[(j - base) / 2]);
+        if (!isnan(t))
+            snprintf(what + strlen(what), sizeof what - strlen(what), " at t = %g", t);
+        return fd__fail(FD_EDIVERGED, fn, "%s is not finite (%g): %s", what, values[j], why);
+    }
+    return FD_OK;
 }
 
 /* The variances with the current equivalent elements into out[q]. */
 static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
 {
+    fd_status st = FD_OK;
+    char why[200];
     if (sp->lyapunov_S0 > 0.0) {
         mo->rel_err = 0.0;
-        return fd__lyapunov_stationary(mo, sp->lyapunov_S0, out, sp->fn);
+        st = fd__lyapunov_stationary(mo, sp->lyapunov_S0, out, sp->fn);
+        snprintf(why, sizeof why, "the stationary Lyapunov solve lost it (a badly scaled "
+                                  "model?)");
+    } else if (sp->M == 0) {
+        quad_ctx ctx = {mo, sp, NAN};
+        st = fd__quad_adaptive(psd_point, &ctx, mo->q, sp->rel_tol, QUAD_INTERVALS, &mo->alloc,
+                               out, &mo->rel_err, sp->fn);
+        /* Where it overflowed tells why: near 0, what holds the DOF there. */
+        if (isnan(ctx.bad_w))
+            snprintf(why, sizeof why, "the integral overflows a double");
+        else if (ctx.bad_w < 1e-3 * sp->scale)
+            snprintf(why, sizeof why, "the integrand overflows at w = %.3g, near 0: an infinite "
+                     "variance (a DOF held there only by springpots of alpha >= 1/2, dashpots "
+                     "or its mass)", ctx.bad_w);
+        else
+            snprintf(why, sizeof why, "the integrand overflows at w = %.3g: an infinite "
+                     "variance or one beyond the range of a double", ctx.bad_w);
+    } else {
+        memset(out, 0, mo->q * sizeof(double));
+        for (size_t k = 0; k < sp->M && st == FD_OK; ++k)
+            st = add_frequency(mo, sp->omega[k], sp->power[k], out, sp->fn);
+        mo->rel_err = 0.0;
+        snprintf(why, sizeof why, "the sum over the harmonics overflows a double");
     }
-    if (sp->M == 0) {
-        quad_ctx ctx = {mo, sp};
-        return fd__quad_adaptive(psd_point, &ctx, mo->q, sp->rel_tol, QUAD_INTERVALS,
-                                 &mo->alloc, out, &mo->rel_err, sp->fn);
-    }
-    memset(out, 0, mo->q * sizeof(double));
-    for (size_t k = 0; k < sp->M; ++k) {
-        fd_status st = add_frequency(mo, sp->omega[k], sp->power[k], out, sp->fn);
-        if (st != FD_OK)
-            return st;
-    }
-    mo->rel_err = 0.0;
-    return FD_OK;
+    return st == FD_OK || st == FD_EDIVERGED ? fd__moments_finite(mo, out, NAN, why, sp->fn) : st;
 }
 
 /* The linear part of every element: springs their k, user elements their
@@ -302,7 +342,8 @@ static fd_status compute(fd_moments *mo, const spectrum *sp)
     fd_status st = mo->nonlinear > 0 ? linearize(mo, sp) : linear_elements(mo, sp->fn);
     if (st == FD_OK && mo->nonlinear == 0)
         st = linear_pass(mo, sp, mo->result);
-    mo->computed = st == FD_OK;
+    /* FD_EDIVERGED keeps what was reached: the caller can see which diverged. */
+    mo->computed = st == FD_OK ? 1 : st == FD_EDIVERGED ? 2 : 0;
     return st;
 }
 

@@ -31,7 +31,7 @@ struct fd_moments {
     double *elem_k, *elem_c, *e2, *sums, *result;
     double gh_x[FD_GH_NODES], gh_w[FD_GH_NODES]; /* Gauss-Hermite rule of N(0, 1) */
     int clamped; /* the last closure held a softening spring's k_eq at 0 */
-    int computed;
+    int computed; /* 1: results; 2: FD_EDIVERGED, the values reached; 0: none */
     unsigned iterations;
     double residual, rel_err;
     /* The white noise's filter for the Lyapunov equations. */
@@ -53,6 +53,12 @@ struct fd_moments {
  * Lyapunov equation A P + P A^T + Q = 0 (lyapunov.c). FD_EBACKEND for a GL
  * springpot, FD_EDOMAIN if A is not stable. */
 fd_status fd__lyapunov_stationary(fd_moments *mo, double S0, double *out, const char *fn);
+
+/* FD_EDIVERGED naming the first of the q values (the layout of result[])
+ * that is not finite, at time t (NaN: stationary), `why` appended; FD_OK
+ * if all are (moments.c). */
+fd_status fd__moments_finite(const fd_moments *mo, const double *values, double t,
+                             const char *why, const char *fn);
 
 /* The Gauss-Hermite rule of the standard normal (closure.c, LAPACK's
  * symmetric tridiagonal eigensolver on the Jacobi matrix). */

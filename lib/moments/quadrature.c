@@ -47,11 +47,14 @@ static fd_status rule(fd_quad_fn f, void *user, size_t dim, double a, double b, 
     return FD_OK;
 }
 
-/* The largest relative error over the components. */
+/* The largest relative error over the components; NaN once one is NaN (a
+ * NaN total or error must not pass for a zero error: issue 26). */
 static double worst(size_t dim, const double *total, const double *err)
 {
     double w = 0.0;
     for (size_t j = 0; j < dim; ++j) {
+        if (isnan(total[j]) || isnan(err[j]))
+            return NAN;
         const double scale = fabs(total[j]);
         const double r = scale > 0.0 ? err[j] / scale : (err[j] > 0.0 ? INFINITY : 0.0);
         if (!(r <= w))
@@ -91,6 +94,18 @@ fd_status fd__quad_adaptive(fd_quad_fn f, void *user, size_t dim, double rel_tol
                 result[j] += iv[2 + j];
                 err_total[j] += iv[2 + dim + j];
             }
+        }
+        /* Splitting on cannot make an integral finite once a node's value
+         * overflowed: stop, the totals show which component it was. */
+        size_t bad = dim;
+        for (size_t j = 0; j < dim && bad == dim; ++j)
+            if (!isfinite(result[j]))
+                bad = j;
+        if (bad < dim) {
+            *rel_err = NAN;
+            st = fd__fail(FD_EDIVERGED, fn, "the integral of component %zu is not finite (%g)",
+                          bad, result[bad]);
+            break;
         }
         *rel_err = worst(dim, result, err_total);
         if (*rel_err <= rel_tol)

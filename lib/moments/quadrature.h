@@ -16,7 +16,9 @@ typedef fd_status (*fd_quad_fn)(double u, double *out, void *user);
  * error (|K15 - G7| per component, relative to the component's integral)
  * is largest until every component's summed error is <= rel_tol of it, at
  * most max_intervals intervals. *rel_err: the largest relative error
- * estimate reached. FD_ENOCONVERGE if the tolerance was not reached. Its
+ * estimate reached. FD_ENOCONVERGE if the tolerance was not reached,
+ * FD_EDIVERGED as soon as a component's total is not finite (result[]
+ * then holds the totals so far, *rel_err NaN). Its
  * own failures are reported under `fn` (the public function); f reports
  * its own. */
 fd_status fd__quad_adaptive(fd_quad_fn f, void *user, size_t dim, double rel_tol,

@@ -7,6 +7,15 @@ set -u
 bin=$1 src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# Models of issue 26, finding 7 (docs/structures.md has the format): d2 held
+# only by a springpot of alpha 1/2 (var x infinite under a PSD finite at
+# 0); a springpot-held mass of 2.3e-308 (var v beyond a double); a stiff
+# 1e12 / 1e-6 oscillator whose bank covariance from rest is not finite; a
+# DOF held by nothing but its mass.
+printf 'dof a mass=1\ndof d2 mass=1\nload d2 scale=1\nspring a ground k=1\ndashpot a ground c=0.1\nspringpot d2 a c=0.5 alpha=0.5\n' >"$tmp/springpot.model"
+printf 'dof a mass=2.3e-308\nload a scale=1\nspringpot a ground c=0.5 alpha=0.3\n' >"$tmp/tiny.model"
+printf 'dof a mass=1e-6\nload a scale=1\nspring a ground k=1e12\nspringpot a ground c=1e-3 alpha=0.3\ndashpot a ground c=1e-3\n' >"$tmp/stiff.model"
+printf 'dof a mass=1\ndof b mass=2\nload b scale=1\nspring a ground k=1\ndashpot a ground c=0.1\n' >"$tmp/free.model"
 n=0 failed=0
 pass() { n=$((n + 1)); echo "ok $n - $1"; }
 fail() { n=$((n + 1)); failed=$((failed + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
@@ -160,14 +169,44 @@ expect_usage "no iterations" max-iter --max-iter 0 --linearize
 expect_usage "a harmonic load" forcing --forcing harmonic
 expect_usage "an envelope" envelope --envelope shinozuka-sato:0.1,0.5 --eps 0
 expect_usage "cubic without --linearize" linearize --eps 2
-# No stiffness at all: var x is infinite, the quadrature cannot converge;
-# a run-time failure (exit 1), one line, no file. (A springpot alone holds
-# the mass at low frequency: |H|^2 ~ w^(-2a), finite for a < 1/2.)
-rm -f "$tmp/m.csv"
-"$bin" moments --omega0 0 --c 0 --eps 0 --spectrum continuous --out "$tmp/m.csv" 2>"$tmp/stderr"
-rc=$?
-[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && grep -q -- '--tol' "$tmp/stderr" && [ ! -e "$tmp/m.csv" ] &&
-    pass "no stiffness: exit 1, one line, no file" || fail "no stiffness: exit 1, one line, no file" "exit $rc" "$(cat "$tmp/stderr")"
+# Nothing but its mass holds the oscillator (no stiffness, no springpot):
+# under white noise var x is infinite - the input's doing, so exit 2 naming
+# --omega0 at once. (A springpot alone holds the mass at low frequency:
+# |H|^2 ~ w^(-2a), finite for a < 1/2; its harmonics' sums are finite.)
+expect_usage "no stiffness, nothing holds x: continuous" omega0 --omega0 0 --c 0 --eps 0 --spectrum continuous
+expect_usage "no stiffness, nothing holds the DOF: a model" model --model "$tmp/free.model" --forcing white
+
+# Issue 26, finding 7: an infinite or overflowing variance is exit 1, one
+# line naming the quantity, no file - never 'inf' or 'nan' with exit 0.
+expect_runtime() { # DESC PATTERN ARGS...
+    desc=$1 pattern=$2
+    shift 2
+    rm -f "$tmp/m.csv"
+    "$bin" moments --out "$tmp/m.csv" "$@" >/dev/null 2>"$tmp/stderr"
+    rc=$?
+    if [ $rc -ne 1 ]; then
+        fail "$desc" "exit $rc, expected 1" "$(cat "$tmp/stderr")" "$(cat "$tmp/m.csv" 2>/dev/null)"
+    elif [ "$(wc -l <"$tmp/stderr")" -ne 1 ] || ! grep -q -- "$pattern" "$tmp/stderr"; then
+        fail "$desc" "stderr should be one line matching '$pattern':" "$(cat "$tmp/stderr")"
+    elif [ -e "$tmp/m.csv" ] || ls -A "$tmp" | grep -q '^\.fracdamp-'; then
+        fail "$desc" "an output file was left behind"
+    else
+        pass "$desc"
+    fi
+}
+expect_runtime "finding 7: DOF held by a springpot (alpha 0.5), continuous: exit 1 naming var_x of d2" \
+    "var_x of DOF 'd2' is not finite" --model "$tmp/springpot.model" --spectrum continuous
+expect_runtime "finding 7: DOF held by a springpot (alpha 0.5), --forcing white: exit 1 naming var_x of d2" \
+    "var_x of DOF 'd2' is not finite" --model "$tmp/springpot.model" --forcing white
+expect_runtime "finding 7: a mass of 2.3e-308, continuous: exit 1 naming the variance that overflows" \
+    "of DOF 'a' is not finite" --model "$tmp/tiny.model" --spectrum continuous
+expect_runtime "finding 7: --transient on a stiff 1e12/1e-6 model: exit 1 naming the variance and t" \
+    "var_x_a at t = 0.001 is not finite" --transient --model "$tmp/stiff.model" --dt 0.001 --every 1 --t-end 0.005
+# The springpot-held DOF over the harmonics (w_k >= dw > 0): finite, exit 0.
+"$bin" moments --model "$tmp/springpot.model" --out "$tmp/h.csv" &&
+    [ "$(awk -F, 'NR > 1 && ($2 ~ /[a-z]/ || $3 ~ /[a-z]/)' "$tmp/h.csv")" = "" ] &&
+    pass "the springpot-held DOF over the harmonics: finite, exit 0" ||
+    fail "the springpot-held DOF over the harmonics: finite, exit 0" "$(cat "$tmp/h.csv")"
 expect_usage "a bad --psd" psd --psd kanai-tajimi:0,0.6 --eps 0
 
 # --transient: from rest towards the stationary value of the same bank

@@ -467,11 +467,11 @@ static void bad_input_gets_a_status(void **state)
     assert_string_equal(fd_last_error_message(), "fd_moments_stationary_psd: psd is NULL");
     assert_status(fd_moments_stationary_psd(mo, bad_psd, &nan_value, 1e-6), FD_ENOTFINITE);
     assert_status(fd_moments_stationary_psd(mo, bad_psd, &negative, 1e-6), FD_EDOMAIN);
-    /* Singular at w -> 0: the quadrature cannot converge. */
-    assert_status(fd_moments_stationary_psd(mo, white_psd, &S, 1e-6), FD_ENOCONVERGE);
-    assert_string_equal(fd_last_error_message(),
-                        "fd_moments_stationary_psd: the adaptive quadrature did not converge: "
-                        "the integral is not finite (4000 intervals)");
+    /* Singular at w -> 0: var x infinite, not a result (issue 26). */
+    assert_status(fd_moments_stationary_psd(mo, white_psd, &S, 1e-6), FD_EDIVERGED);
+    assert_non_null(strstr(fd_last_error_message(),
+                           "fd_moments_stationary_psd: var x of dof 0 is not finite (inf): the "
+                           "integrand overflows at w = "));
     fd_forcing *h = NULL, *sp = NULL;
     assert_ok(fd_forcing_create_harmonic(&h, 1.0, 1.0, NULL));
     assert_status(fd_moments_stationary_spectral(mo, h), FD_EBACKEND);
