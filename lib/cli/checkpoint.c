@@ -99,6 +99,14 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
         cli_error(cmd, "--checkpoint: cannot read '%s': %s", path, strerror(errno));
         return CLI_EXIT_USAGE;
     }
+    const int rc = cli_checkpoint_parse(cmd, path, buf, len, tag, c);
+    free(buf);
+    return rc;
+}
+
+int cli_checkpoint_parse(const char *cmd, const char *path, const unsigned char *buf,
+                         size_t len, const char *tag, cli_chunks *c)
+{
     int rc = CLI_EXIT_OK, foreign = 0, layout = 0;
     uint64_t count = 0, done = 0, tag_hash = 0, sum = 0;
     if (len >= 8 && memcmp(buf, magic_01, 8) == 0)
@@ -120,12 +128,10 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
             rc = CLI_EXIT_USAGE;
         }
     }
-    if (layout) {
-        free(buf);
+    if (layout)
         return cli_usage_error(cmd, "checkpoint", "'%s' holds %llu chunks, this run has %zu: "
                                                   "another run's, or damaged",
                                path, (unsigned long long)count, c->count);
-    }
     cli_chunks loaded = {0, NULL, NULL};
     if (rc == CLI_EXIT_OK && cli_chunks_init(&loaded, (size_t)count) != CLI_EXIT_OK)
         rc = CLI_EXIT_RUNTIME;
@@ -162,7 +168,6 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
     }
     if (rc == CLI_EXIT_OK && at != len - 8)
         rc = CLI_EXIT_USAGE;
-    free(buf);
     if (rc == CLI_EXIT_USAGE)
         cli_error(cmd, foreign == 2  ? "--checkpoint: '%s' is an older fracdamp's (format 01); "
                                        "remove it to start afresh"

@@ -33,6 +33,11 @@ size_t cli_chunks_done(const cli_chunks *c);
  * run's); CLI_EXIT_RUNTIME (memory, read error). */
 int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_chunks *c);
 
+/* cli_checkpoint_load's check of the file's bytes `buf` (len of them),
+ * named `path` in messages: what a fuzz target drives. */
+int cli_checkpoint_parse(const char *cmd, const char *path, const unsigned char *buf,
+                         size_t len, const char *tag, cli_chunks *c);
+
 /* Before any work: `path` is a regular file or a free name in a directory
  * where the checkpoint can be written. CLI_EXIT_OK, or CLI_EXIT_USAGE after
  * one line naming --checkpoint. */
