@@ -51,7 +51,9 @@ class FracdampMemoryError(FracdampError, MemoryError):
 class DivergedError(FracdampError):
     """FD_EDIVERGED: the integration (or a sample of an ensemble) diverged.
     .t is the time reached (sample) or .sample the sample that diverged
-    (ensemble); the other is None. The CLI's exit status 3."""
+    (ensemble); the other is None. The CLI's exit status 3. From moments():
+    a variance that is not finite (.t the transient row's time, None when
+    stationary); the CLI's exit status 1 there."""
 
     def __init__(self, status, detail="", function=None, message=None, t=None, sample=None):
         super().__init__(status, detail, function, message)

@@ -5,10 +5,11 @@ import math
 import numpy as np
 
 from . import _options
-from ._errors import FD_EDOMAIN, FD_ENOCONVERGE, FD_ENOTFINITE, call, error_for, invoke, \
-    option_error
+from ._errors import FD_EDIVERGED, FD_EDOMAIN, FD_ENOCONVERGE, FD_ENOTFINITE, FD_OK, call, \
+    error_for, invoke, option_error
 from ._handles import Handles
 from ._lib import ENVELOPE_FN, MOMENTS_ROW_FN, PSD_FN, dbl_p
+from ._model import GROUND
 
 MAX_ITER = 1000
 FD_MOMENTS_BANK = 2
@@ -65,12 +66,81 @@ def _nonlinear(run, desc):
     return any(e.kind == "spring" and e.e3 != 0.0 for e in desc.elements)
 
 
+def _unheld(run, psd, desc):
+    """As fracdamp moments: a DOF that nothing but its mass holds (no element
+    with a non-zero coefficient joins its group to the ground, and the group
+    carries a load) has an infinite var x under a PSD with S(w) / w^4 not
+    integrable at 0 - refused before any work, naming the option."""
+    if psd.kind not in ("white", "kanai-tajimi", "iso8608"):
+        return
+    if desc is None:
+        if run.omega0 == 0.0 and run.c == 0.0 and run.eps == 0.0:
+            raise option_error("moments", "omega0", "0 with c 0: nothing but its mass holds x, "
+                                                    "so its var x under this load is infinite")
+        return
+    n = len(desc.dofs)
+    root = list(range(n + 1))  # n: the ground
+
+    def find(i):
+        while root[i] != i:
+            root[i] = root[root[i]]
+            i = root[i]
+        return i
+    for e in desc.elements:
+        if (e.k != 0.0 or e.e3 != 0.0) if e.kind == "spring" else e.c != 0.0:
+            root[find(e.a)] = find(n if e.b == GROUND else e.b)
+    load = [0.0] * (n + 1)
+    for i, d in enumerate(desc.dofs):
+        load[find(i)] += d.load
+    for i, d in enumerate(desc.dofs):
+        if find(i) != find(n) and load[find(i)] != 0.0:
+            raise option_error("moments", "model", f"DOF '{d.name}' is held by nothing but its "
+                               "mass (no element joins it, through others, to the ground): its "
+                               "var x under this load is infinite")
+
+
+def _diverged(mo, desc, status, detail, t=None):
+    """FD_EDIVERGED: the library keeps the values it reached; the first that
+    is not finite named as the CLI's line names it (a DivergedError, .t the
+    transient row's time)."""
+    exc = error_for(status, "fracdamp.moments", detail, t=t)
+    n = 1 if desc is None else len(desc.dofs)
+    m = 0 if desc is None else len(desc.observed)
+    vx, vv, vo = np.zeros(n), np.zeros(n), np.zeros(m)
+    if invoke("fd_moments_variances", mo, n, vx.ctypes.data_as(dbl_p),
+              vv.ctypes.data_as(dbl_p))[0] != FD_OK or \
+            invoke("fd_moments_observed_variances", mo, m,
+                   vo.ctypes.data_as(dbl_p) if m else None)[0] != FD_OK:
+        return exc
+    names = ["x"] if desc is None else [d.name for d in desc.dofs]
+    quantities = [("var_x", i, v) for i, v in enumerate(vx)] + \
+        [("var_v", i, v) for i, v in enumerate(vv)] + [("obs", k, v) for k, v in enumerate(vo)]
+    for var, i, value in quantities:
+        if math.isfinite(value):
+            continue
+        if var == "obs":
+            what = (f"var_x_{desc.observed[i].name}" if t is not None else
+                    f"var_x of observed quantity '{desc.observed[i].name}'")
+        elif t is not None:
+            what = var if desc is None else f"{var}_{names[i]}"
+        else:
+            what = f"{var} of the oscillator" if desc is None else f"{var} of DOF '{names[i]}'"
+        at = "" if t is None else f" at t = {t:g}"
+        reason = detail.split("): ", 1)[1] if " is not finite (" in detail and \
+            "): " in detail else detail
+        exc.args = (f"fracdamp.moments: {what}{at} is not finite ({value:g}): {reason}",)
+        break
+    return exc
+
+
 def moments(**options):
     run = _options.parse("moments", options, EXTRA)
     _check(run)
     res = MomentsResult()
     with Handles() as hs:
         kind, model, load, (grid, psd, envelope), desc = _options.build("moments", run, hs)
+        if run.spectrum == "continuous" and not run.transient:
+            _unheld(run, psd, desc)
         if _nonlinear(run, desc) and not run.linearize:
             raise option_error("moments", "linearize", "the model has cubic springs (%s); its "
                                "moments need linearize=True"
@@ -86,13 +156,15 @@ def moments(**options):
         res.names = ["x"] if desc is None else [d.name for d in desc.dofs] + \
             [o.name for o in desc.observed]
         if run.transient:
-            _transient(res, run, psd, envelope, mo, n, m, desc is not None, hs)
+            _transient(res, run, psd, envelope, mo, n, m, desc is not None, hs, desc)
             return res
         if run.spectrum == "continuous":
             fn = hs.keep(PSD_FN(lambda w, user: _options.psd_value(psd, w)))
             status, detail = invoke("fd_moments_stationary_psd", mo, fn, None, run.tol)
         else:
             status, detail = invoke("fd_moments_stationary_spectral", mo, load)
+        if status == FD_EDIVERGED:
+            raise _diverged(mo, desc, status, detail)
         if status != 0:
             raise _compute_failed(run, desc, status, detail)
         vx, vv, vo = np.zeros(n), np.zeros(n), np.zeros(m)
@@ -117,7 +189,7 @@ def _compute_failed(run, desc, status, detail):
     return exc
 
 
-def _transient(res, run, psd, envelope, mo, n, m, system, hs):
+def _transient(res, run, psd, envelope, mo, n, m, system, hs, desc=None):
     if psd.kind in FILTERS:
         call("fd_moments_set_filter", mo, FILTERS[psd.kind], psd.wg, psd.zg, psd.wf, psd.zf)
     elif psd.kind != "white":
@@ -137,6 +209,8 @@ def _transient(res, run, psd, envelope, mo, n, m, system, hs):
     g = _options.envelope_fn(envelope)
     g = hs.keep(g) if g is not None else ENVELOPE_FN()  # ENVELOPE_FN(): a NULL pointer
     status, detail = invoke("fd_moments_transient", mo, run.S0, g, None, h, steps, fn, None)
+    if status == FD_EDIVERGED:  # the row after the last one passed on
+        raise _diverged(mo, desc, status, detail, t=len(rows) * h)
     if status == FD_EDOMAIN:
         exc = error_for(status, "fd_moments_transient", detail)
         exc.args = ("the bank model is not asymptotically stable (no damping?): its variance "
