@@ -38,6 +38,7 @@ typedef struct ensemble_opts {
     int one_sided;
     const char *passage, *peaks, *crossings, *peak_window;
     size_t levels;
+    int levels_given, peak_window_given;
     /* --shard I/N --partial FILE: one shard's partial instead of the files. */
     const char *shard, *partial;
     size_t shard_index, shard_count;
@@ -134,8 +135,8 @@ static size_t ensemble_extra(ensemble_opts *eo, cli_option *opts, size_t cap)
         CLI_OPTION("one-sided", CLI_FLAG, &eo->one_sided, NULL),
         CLI_OPTION("passage", CLI_TEXT, &eo->passage, NULL),
         CLI_OPTION("peaks", CLI_TEXT, &eo->peaks, NULL),
-        CLI_OPTION("peak-window", CLI_TEXT, &eo->peak_window, NULL),
-        CLI_OPTION("levels", CLI_COUNT, &eo->levels, NULL),
+        {"peak-window", CLI_TEXT, &eo->peak_window, NULL, &eo->peak_window_given},
+        {"levels", CLI_COUNT, &eo->levels, NULL, &eo->levels_given},
         CLI_OPTION("crossings", CLI_TEXT, &eo->crossings, NULL),
         CLI_OPTION("shard", CLI_TEXT, &eo->shard, NULL),
         CLI_OPTION("partial", CLI_TEXT, &eo->partial, NULL),
@@ -245,6 +246,11 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
                                eo->peak_window);
     if (eo->levels < 2 || eo->levels > MAX_LEVELS)
         return cli_usage_error(CMD, "levels", "must be in 2 .. %d", MAX_LEVELS);
+    /* What only the peaks' file uses is an error without it (a shard's
+     * goes in its tag, for the merge's --peaks). */
+    if (!eo->peaks && !eo->partial && !merging && (eo->levels_given || eo->peak_window_given))
+        return cli_usage_error(CMD, eo->levels_given ? "levels" : "peak-window",
+                               "applies to --peaks only");
     return CLI_EXIT_OK;
 }
 

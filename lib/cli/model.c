@@ -176,10 +176,19 @@ static int parse_line(parser *p, const char *text, size_t len, size_t line)
     while (kw < KEYWORDS && !(strlen(GRAMMAR[kw].word) == flen[0] &&
                               memcmp(GRAMMAR[kw].word, start[0], flen[0]) == 0))
         ++kw;
-    if (kw == KEYWORDS)
-        return bad(p, line, "unknown declaration '%.*s' (dof, spring, dashpot, springpot, load, "
+    if (kw == KEYWORDS) {
+        /* Non-ASCII bytes shown as \xNN: an invisible character (a stray
+         * byte-order mark, a no-break space) must be seen to be found. */
+        char shown[4 * 40 + 1];
+        size_t n = 0;
+        for (size_t k = 0; k < flen[0] && k < 40; ++k) {
+            const unsigned char ch = (unsigned char)start[0][k];
+            n += (size_t)snprintf(shown + n, sizeof shown - n, ch < 0x80 ? "%c" : "\\x%02X", ch);
+        }
+        return bad(p, line, "unknown declaration '%s' (dof, spring, dashpot, springpot, load, "
                             "base, observe)",
-                   (int)(flen[0] < 40 ? flen[0] : 40), start[0]);
+                   shown);
+    }
     if (p->n == p->cap) {
         const size_t cap = p->cap ? 2 * p->cap : 64;
         decl *grown = realloc(p->d, cap * sizeof *grown);
@@ -433,6 +442,9 @@ int cli_model_read(const char *cmd, FILE *fp, const char *path, cli_model *out)
             rc = bad(&p, lines->number, "more than %d lines", CLI_MODEL_MAX_LINES);
         else if (!cli_utf8_valid(lines->text, lines->len))
             rc = bad(&p, lines->number, "not UTF-8 text");
+        else if (lines->number == 1 && lines->len >= 3 && memcmp(lines->text, "\xEF\xBB\xBF", 3) == 0)
+            /* A byte-order mark, as some Windows editors write: not text. */
+            rc = parse_line(&p, lines->text + 3, lines->len - 3, 1);
         else
             rc = parse_line(&p, lines->text, lines->len, lines->number);
     }

@@ -216,6 +216,22 @@ case_ "--shard +1/+1: exit 2 (digits only)" 2 "--shard" "$bin" ensemble $sdof --
 # shellcheck disable=SC2086
 case_ "--shard 1/1 with a trailing space: exit 2" 2 "--shard" "$bin" ensemble $sdof --shard "1/1 " --partial out.p
 
+# --- Minor: what only --peaks uses, a model file's byte-order mark -------
+# shellcheck disable=SC2086
+case_ "--levels without --peaks: exit 2 naming it" 2 "--levels: applies to --peaks only" \
+    "$bin" ensemble $sdof --barrier 0.5 --passage out.p --levels 10
+# shellcheck disable=SC2086
+case_ "--peak-window without --peaks: exit 2 naming it" 2 "--peak-window: applies to --peaks only" \
+    "$bin" ensemble $sdof --barrier 0.5 --passage out.p --peak-window run
+{ printf '\357\273\277'; cat "$src/tests/cli/three-storey.model"; } >bom.model
+"$bin" sample --model bom.model --t-end 1 --out bom.csv 2>err &&
+    "$bin" sample --model "$src/tests/cli/three-storey.model" --t-end 1 --out nobom.csv &&
+    cmp -s bom.csv nobom.csv && pass "a model file with a UTF-8 byte-order mark reads as without it" ||
+    fail "a model file with a UTF-8 byte-order mark reads as without it" "$(cat err)"
+{ head -n 2 "$src/tests/cli/three-storey.model"; printf '\302\240'; tail -n +3 "$src/tests/cli/three-storey.model"; } >nbsp.model
+case_ "an invisible character before a declaration is shown as \\xNN" 2 "unknown declaration '\\\\xC2\\\\xA0" \
+    "$bin" sample --model nbsp.model --t-end 1 --out out.csv
+
 intact && pass "no victim was changed by any case" || fail "no victim was changed by any case" "$(victims_sum)"
 echo "1..$n"
 [ $failed -eq 0 ]
