@@ -246,6 +246,12 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
                                eo->peak_window);
     if (eo->levels < 2 || eo->levels > MAX_LEVELS)
         return cli_usage_error(CMD, "levels", "must be in 2 .. %d", MAX_LEVELS);
+    /* The window's files need a row in it (issue 26, finding 8). */
+    if (cli_check_window(CMD, run, isnan(eo->t_stat) ? 0.5 * run->t_end : eo->t_stat,
+                         eo->stats ? "stats" : eo->pdf ? "pdf" : eo->crossings ? "crossings"
+                         : eo->peaks && strcmp(eo->peak_window, "window") == 0 ? "peaks"
+                                                                              : NULL))
+        return CLI_EXIT_USAGE;
     /* What only the peaks' file uses is an error without it (a shard's
      * goes in its tag, for the merge's --peaks). */
     if (!eo->peaks && !eo->partial && !merging && (eo->levels_given || eo->peak_window_given))
@@ -565,7 +571,8 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
                      : cross && cli_write_crossings(ens, barriers, nb, cross) ? "crossings"
                                                                                : NULL;
         if (failed) {
-            cli_error(CMD, "--%s: writing the output failed: %s", failed, strerror(errno));
+            if (!cli_csv_reported()) /* else a value not finite: its writer said which */
+                cli_error(CMD, "--%s: writing the output failed: %s", failed, strerror(errno));
             rc = CLI_EXIT_RUNTIME;
         } else {
             rc = cli_outputs_commit(&outputs);

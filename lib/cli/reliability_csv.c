@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "ensemble_csv.h"
 #include "number.h"
 #include "reliability_csv.h"
 
@@ -59,6 +60,22 @@ int cli_parse_barriers(const char *cmd, const cli_list *specs, const cli_model *
     return CLI_EXIT_OK;
 }
 
+int cli_check_window(const char *cmd, const cli_run *run, double t_stat, const char *user)
+{
+    if (!user)
+        return CLI_EXIT_OK;
+    /* The library's rows and first window row (lib/ensemble/run.c). */
+    const size_t steps = (size_t)round(run->t_end / run->dt), rows = steps / run->every + 1;
+    const double h = run->dt * (double)run->every, r_stat = ceil(t_stat / h - 1e-9);
+    if (r_stat <= (double)(rows - 1))
+        return CLI_EXIT_OK;
+    return cli_usage_error(cmd, "every", "%zu steps of --dt %g leave no output row in the window "
+                                         "[%g, %g] that --%s needs (the last row is at t = %g): a "
+                                         "smaller --every%s puts one there",
+                           run->every, run->dt, t_stat, run->t_end, user,
+                           (double)(rows - 1) * h, run->every > steps ? "" : " or --t-stat");
+}
+
 int cli_write_passage(const fd_ensemble *ens, const cli_barrier *b, size_t nb, FILE *fp)
 {
     size_t rows = 0;
@@ -71,6 +88,14 @@ int cli_write_passage(const fd_ensemble *ens, const cli_barrier *b, size_t nb, F
     for (size_t j = 0; j < nb; ++j)
         fd_ensemble_passage(ens, j, rows, p + 3 * j * rows, p + (3 * j + 1) * rows,
                             p + (3 * j + 2) * rows);
+    const size_t at = cli_csv_first_bad(p, 3 * nb * rows);
+    if (at < 3 * nb * rows) {
+        const double value = p[at];
+        const size_t j = at / (3 * rows);
+        free(t);
+        return cli_csv_not_finite("passage", value, "the passage of %.*s = %s", (int)b[j].name_len,
+                                  b[j].name, b[j].text);
+    }
     int bad = fputs("t", fp) < 0;
     for (size_t j = 0; j < nb && !bad; ++j) {
         const int nl = (int)b[j].name_len;
@@ -110,6 +135,16 @@ int cli_write_peaks(const fd_ensemble *ens, const cli_barrier *b, size_t nb, siz
             continue;
         double loc = 0.0, scale = 0.0;
         fd_ensemble_peaks(ens, j, samples, peaks, &loc, &scale);
+        const size_t at = cli_csv_first_bad(peaks, samples);
+        const int nl = (int)b[j].name_len;
+        if (at < samples || !isfinite(loc) || !isfinite(scale)) {
+            const double value = at < samples ? peaks[at] : isfinite(loc) ? scale : loc;
+            free(peaks);
+            return at < samples ? cli_csv_not_finite("peaks", value, "the peak of %.*s in "
+                                                     "sample %zu", nl, b[j].name, at)
+                                : cli_csv_not_finite("peaks", value, "the Gumbel fit of %.*s",
+                                                     nl, b[j].name);
+        }
         qsort(peaks, samples, sizeof *peaks, ascending);
         const double lo = peaks[0], hi = peaks[samples - 1];
         size_t below = 0;
@@ -118,6 +153,7 @@ int cli_write_peaks(const fd_ensemble *ens, const cli_barrier *b, size_t nb, siz
                 levels > 1 ? lo + (hi - lo) * (double)k / (double)(levels - 1) : hi;
             while (below < samples && peaks[below] <= level)
                 ++below;
+            /* Empty only where the fit is undefined: all peaks equal. */
             const double gumbel = scale > 0.0 ? exp(-exp(-(level - loc) / scale)) : NAN;
             bad = fprintf(fp, "%.*s,%.17g,%.17g,", (int)b[j].name_len, b[j].name, level,
                           (double)below / (double)samples) < 0;
@@ -133,8 +169,20 @@ int cli_write_crossings(const fd_ensemble *ens, const cli_barrier *b, size_t nb,
 {
     int bad = fputs("quantity,barrier,rate,stderr,rice_rate\n", fp) < 0;
     for (size_t j = 0; j < nb && !bad; ++j) {
-        double rate = 0.0, se = 0.0, rice = 0.0;
+        double rate = 0.0, se = 0.0, rice = 0.0, var = 0.0;
         fd_ensemble_crossings(ens, j, &rate, &se, &rice);
+        fd_ensemble_quantity_stationary(ens, b[j].q, NULL, &var);
+        /* Empty fields mean undefined - one sample's stderr, Rice's rate of
+         * a quantity that never moved - never a value lost to overflow. */
+        const int nl = (int)b[j].name_len;
+        if (!isfinite(rate) || isinf(se))
+            return cli_csv_not_finite("crossings", isfinite(rate) ? se : rate, "the %s of %.*s "
+                                      "at %s", isfinite(rate) ? "stderr" : "rate", nl, b[j].name,
+                                      b[j].text);
+        if (isinf(rice) || (isnan(rice) && !(var == 0.0)))
+            return cli_csv_not_finite("crossings", isinf(rice) ? rice : var, "%s of %.*s "
+                                      "(Rice's rate at %s)", isinf(rice) ? "rice_rate" :
+                                      "the window variance", nl, b[j].name, b[j].text);
         bad = fprintf(fp, "%.*s,%s,%.17g,", (int)b[j].name_len, b[j].name, b[j].text, rate) < 0;
         if (!bad)
             bad = (isnan(se) ? fputs(",", fp) : fprintf(fp, "%.17g,", se)) < 0;

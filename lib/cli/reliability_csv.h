@@ -26,6 +26,14 @@ typedef struct cli_barrier {
 int cli_parse_barriers(const char *cmd, const cli_list *specs, const cli_model *desc,
                        int system, cli_barrier *out);
 
+/* Exit 2 naming --every when no output row falls in the window [t_stat,
+ * t-end] that the file of option `user` needs (NULL: none does): its
+ * statistics would be of no data (NaN) - issue 26, finding 8. */
+int cli_check_window(const char *cmd, const cli_run *run, double t_stat, const char *user);
+
+/* The writers return as those of ensemble_csv.h (CLI_CSV_NOT_FINITE: a
+ * value not finite, its line printed). */
+
 /* "t" then "p_NAME_B,lo_NAME_B,hi_NAME_B" per barrier, a row per output row. */
 int cli_write_passage(const fd_ensemble *ens, const cli_barrier *b, size_t nb, FILE *fp);
 

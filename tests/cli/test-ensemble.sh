@@ -170,5 +170,73 @@ rc=$?
 [ $rc -eq 2 ] && grep -q -- '--quiet' "$tmp/both.err" && [ ! -e "$tmp/both.csv" ] &&
     pass "--progress with --quiet: exit 2" || fail "--progress with --quiet: exit 2" "exit $rc"
 
+# Issue 26, finding 8 and item 4: no file with inf or nan, and exit 0, ever.
+# A refusal is one line naming what, and no file is left (all under nf/).
+expect_none() { # DESC STATUS PATTERN ARGS...
+    desc=$1 want=$2 pattern=$3
+    shift 3
+    rm -rf "$tmp/nf" && mkdir "$tmp/nf"
+    "$bin" ensemble --quiet "$@" >/dev/null 2>"$tmp/stderr"
+    rc=$?
+    if [ $rc -ne "$want" ]; then
+        fail "$desc" "exit $rc, expected $want" "$(cat "$tmp/stderr")" \
+            "$(grep -il 'nan\|inf' "$tmp"/nf/* 2>/dev/null)"
+    elif [ "$(wc -l <"$tmp/stderr")" -ne 1 ] || ! grep -q -- "$pattern" "$tmp/stderr"; then
+        fail "$desc" "stderr should be one line matching '$pattern':" "$(cat "$tmp/stderr")"
+    elif [ -n "$(ls -A "$tmp/nf")" ]; then
+        fail "$desc" "files left behind: $(ls -A "$tmp/nf")"
+    else
+        pass "$desc"
+    fi
+}
+# 1000 steps, --every 1001: the only row is t = 0, before the window [1, 2].
+few="--samples 4 --t-end 2 --every 1001"
+expect_none "finding 8: --peaks with no output row in the window: exit 2 naming --every" 2 \
+    "--every: .*no output row in the window" --barrier 0.001 --peaks "$tmp/nf/k.csv" --every 100001 \
+    --samples 4 --out "$tmp/nf/o.csv"
+# shellcheck disable=SC2086
+expect_none "no output row in the window, --stats: exit 2 naming --every" 2 "--every: .*--stats" $few \
+    --stats "$tmp/nf/s.csv" --out "$tmp/nf/o.csv"
+# shellcheck disable=SC2086
+expect_none "no output row in the window, --pdf: exit 2 naming --every" 2 "--every: .*--pdf" $few \
+    --pdf "$tmp/nf/p.csv" --out "$tmp/nf/o.csv"
+# shellcheck disable=SC2086
+expect_none "no output row in the window, --crossings: exit 2 naming --every" 2 \
+    "--every: .*--crossings" $few --barrier 1 --crossings "$tmp/nf/c.csv" --out "$tmp/nf/o.csv"
+# shellcheck disable=SC2086
+expect_none "no output row in the window, a model's --stats: exit 2 naming --every" 2 \
+    "--every: .*--stats" $few --model "$src/tests/cli/three-storey.model" --stats "$tmp/nf/s.csv" \
+    --out "$tmp/nf/o.csv"
+# The peaks over the whole run need no window; only --out needs no row.
+# shellcheck disable=SC2086
+"$bin" ensemble --quiet $few --barrier 0.001 --peaks "$tmp/kr.csv" --peak-window run --passage "$tmp/pr.csv" \
+    --out "$tmp/or.csv" 2>"$tmp/stderr"
+rc=$?
+[ $rc -eq 0 ] && ! grep -qi 'nan\|inf' "$tmp/kr.csv" "$tmp/pr.csv" "$tmp/or.csv" &&
+    pass "no row in the window, --peak-window run and --passage: exit 0, finite" ||
+    fail "no row in the window, --peak-window run and --passage: exit 0, finite" "exit $rc" "$(cat "$tmp/stderr")"
+# A window of one row (t-stat = t-end): every file finite.
+"$bin" ensemble --quiet --samples 4 --t-end 2 --every 100 --t-stat 2 --barrier 0.001 --peaks "$tmp/k1.csv" \
+    --passage "$tmp/p1w.csv" --crossings "$tmp/c1.csv" --stats "$tmp/s1.csv" --pdf "$tmp/d1.csv" \
+    --out "$tmp/o1.csv" 2>"$tmp/stderr"
+rc=$?
+[ $rc -eq 0 ] && ! grep -qi 'nan\|inf' "$tmp/k1.csv" "$tmp/p1w.csv" "$tmp/c1.csv" "$tmp/s1.csv" "$tmp/d1.csv" \
+    "$tmp/o1.csv" && pass "a window of one row: exit 0, every file finite" ||
+    fail "a window of one row: exit 0, every file finite" "exit $rc" "$(cat "$tmp/stderr")"
+# |x| ~ 1e153 under --bound 1e308: the pooled window variance overflows.
+huge="--S0 1e305 --bound 1e308 --samples 64 --t-end 5 --eps 0"
+# shellcheck disable=SC2086
+expect_none "an overflowing variance, --stats: exit 1 naming --stats and var_x" 1 "--stats: var_x .*not finite" \
+    $huge --stats "$tmp/nf/s.csv" --out "$tmp/nf/o.csv"
+# shellcheck disable=SC2086
+expect_none "an overflowing variance, --crossings' Rice rate: exit 1 naming --crossings" 1 \
+    "--crossings: .*not finite" $huge --barrier 1 --crossings "$tmp/nf/c.csv" --out "$tmp/nf/o.csv"
+printf 'dof a mass=1\nload a scale=1\nspring a ground k=1\ndashpot a ground c=0.5\nobserve d a ground\n' \
+    >"$tmp/one.model"
+# shellcheck disable=SC2086
+expect_none "an overflowing variance, a model's --stats: exit 1 naming DOF a" 1 \
+    "--stats: var_x of 'a' is not finite" --S0 1e305 --bound 1e308 --samples 64 --t-end 5 \
+    --model "$tmp/one.model" --stats "$tmp/nf/s.csv" --out "$tmp/nf/o.csv"
+
 echo "1..$n"
 [ $failed -eq 0 ]
