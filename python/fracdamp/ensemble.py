@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: MIT
 """Monte Carlo ensembles, as `fracdamp ensemble`."""
 import ctypes
+import math
 
 import numpy as np
 
 from . import _barriers, _options
-from ._errors import FD_EDIVERGED, call, error_for, invoke, option_error
+from ._errors import FD_EDIVERGED, DivergedError, call, error_for, invoke, option_error
 from ._handles import Handles
 from ._lib import dbl_p, lib
 
@@ -61,6 +62,66 @@ def _check(run):
                                                       "(window | run)")
     if not 2 <= run.levels <= _barriers.MAX_LEVELS:
         raise option_error("ensemble", "levels", f"must be in 2 .. {_barriers.MAX_LEVELS}")
+    # The window's pdf, stats, peaks and crossings (always returned here)
+    # need an output row in it, as the CLI's files do (issue 26, finding 8).
+    steps = round(run.t_end / run.dt)
+    rows, h = steps // run.every + 1, run.dt * run.every
+    t_stat = 0.5 * run.t_end if run.t_stat is None else run.t_stat
+    if math.ceil(t_stat / h - 1e-9) > rows - 1:
+        raise option_error("ensemble", "every", f"{run.every} steps of dt {run.dt:g} leave no "
+                           f"output row in the window [{t_stat:g}, {run.t_end:g}] that its pdf, "
+                           f"stats, peaks and crossings need (the last row is at t = "
+                           f"{(rows - 1) * h:g}): a smaller every"
+                           f"{'' if run.every > steps else ' or t_stat'} puts one there")
+
+
+def _finite(what, values, undefined=None):
+    """As the CLI's writers: a value that is not finite is never returned
+    (exit 1 there). `undefined`: a mask of the NaNs that mean "not defined"
+    (the CLI's empty fields)."""
+    a = np.asarray(values, dtype=np.float64)
+    bad = ~np.isfinite(a)
+    if undefined is not None:
+        bad &= ~(np.isnan(a) & np.asarray(undefined, dtype=bool))
+    if bad.any():
+        value = float(a.flat[int(np.argmax(bad))])
+        raise DivergedError(FD_EDIVERGED, "", "fracdamp.ensemble",
+                            message=f"fracdamp.ensemble: {what} is not finite ({value:g}): the "
+                                    "samples' values overflow a double (a smaller bound stops "
+                                    "such a sample)")
+
+
+def _check_results(res, barriers, window_var):
+    if res.stats is not None and "mean_x" in res.stats:  # the oscillator
+        for name in ("mean_x", "var_x", "mean_v", "var_v"):
+            _finite(f"stats: {name}", res.stats[name])
+        for name in ("mean_x", "var_x", "mean_v", "var_v"):
+            _finite(f"out: {name}", getattr(res, name))
+        for name, col in res.pdf.items():
+            _finite(f"pdf: {name}", col)
+    else:
+        for name, st in res.stats.items():
+            _finite(f"stats: mean of {name}", st["mean"])
+            _finite(f"stats: var of {name}", st["var"])
+            for col, a in res.pdf[name].items():
+                _finite(f"pdf: {col} of {name}", a)
+        _finite("out: mean", res.mean)
+        _finite("out: var", res.var)
+    if not barriers:
+        return
+    for key, col in res.passage.items():
+        _finite(f"passage: {key}", col)
+    for name, pk in res.peaks.items():
+        for key in ("level", "cdf", "peaks", "gumbel_location", "gumbel_scale"):
+            _finite(f"peaks: {key} of {name}", pk[key])
+        _finite(f"peaks: gumbel_cdf of {name}", pk["gumbel_cdf"],
+                undefined=np.full(len(pk["level"]), pk["gumbel_scale"] == 0.0))
+    for row, var in zip(res.crossings, window_var):
+        what = f"crossings: {{}} of {row['quantity']} at {row['barrier']}"
+        _finite(what.format("rate"), row["rate"])
+        _finite(what.format("stderr"), row["stderr"], undefined=res.samples <= 1)
+        # Rice's rate is undefined only where the quantity never moved.
+        _finite(what.format("rice_rate"), row["rice_rate"], undefined=var == 0.0)
 
 
 def ensemble(**options):
@@ -111,6 +172,12 @@ def ensemble(**options):
             res.passage = _barriers.passage(ens, barriers, rows.value)
             res.peaks = _barriers.peaks(ens, barriers, run.samples, run.levels)
             res.crossings = _barriers.crossings(ens, barriers)
+        window_var = []
+        for b in barriers:
+            var = ctypes.c_double()
+            call("fd_ensemble_quantity_stationary", ens, b.q, None, ctypes.byref(var))
+            window_var.append(var.value)
+        _check_results(res, barriers, window_var)
     return res
 
 
@@ -164,4 +231,7 @@ CLI's --out, --pdf and --stats files, bit for bit, and with barrier (a
 level B, "NAME=B" with model, or a list of them) those of --passage,
 --peaks and --crossings. Shards and checkpoints are the CLI's alone for
 now. Raises DivergedError (.sample)
-when a sample diverges, FracdampValueError for a refused option."""
+when a sample diverges (.sample None: a statistic overflowed a double, where
+the CLI exits 1), FracdampValueError for a refused option (every: no output
+row in the window [t_stat, t_end], as the CLI refuses it for its window's
+files)."""
