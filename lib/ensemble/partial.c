@@ -1,24 +1,14 @@
 /* SPDX-License-Identifier: MIT */
 /* Shards and partial results (ensemble.h): a run's tree nodes and
- * per-sample values in a versioned binary image with a checksum, and the
- * merge of a complete set of them. Layout (docs/distributed.md): 8-byte
- * words in the writer's byte order (a marker word says which):
- *   magic "FDPARTL", version, byte-order marker, block size,
- *   the configuration (sizes, grid, seed, window, ranges, barriers),
- *   the shard and its samples [s0, s1), node count, tag length, the tag
- *   (padded to 8), per node its level, index and accumulators, per
- *   barrier the peaks and rates of samples s0 .. s1 - 1, and last the
- *   FNV-1a hash of everything before it. */
-#include <math.h>
+ * per-sample values in a versioned binary image with a checksum (the
+ * layout: partial.h, docs/distributed.md), and the merge of a complete
+ * set of them, each read (partial_read.c) and checked as data
+ * (partial_check.c) before any is used. */
 #include <stdlib.h>
 #include <string.h>
 
-#include "ensemble_impl.h"
+#include "partial.h"
 #include "../core/error.h"
-
-#define PARTIAL_VERSION 1
-#define BYTE_ORDER_MARK 0x0102030405060708ull
-static const char magic[8] = "FDPARTL";
 
 fd_status fd_ensemble_set_shard(fd_ensemble *e, size_t index, size_t count)
 {
@@ -37,10 +27,8 @@ fd_status fd_ensemble_set_shard(fd_ensemble *e, size_t index, size_t count)
 /* ---- The image, word by word ---- */
 
 typedef struct cursor {
-    unsigned char *w;       /* writing, or NULL */
-    const unsigned char *r; /* reading */
+    unsigned char *w; /* NULL: only count the bytes */
     size_t at, size;
-    int bad;
 } cursor;
 
 static void put(cursor *c, const void *src, size_t bytes)
@@ -53,54 +41,7 @@ static void put(cursor *c, const void *src, size_t bytes)
 static void put_u64(cursor *c, uint64_t v) { put(c, &v, sizeof v); }
 static void put_f64(cursor *c, double v) { put(c, &v, sizeof v); }
 
-static const void *take(cursor *c, size_t bytes)
-{
-    if (c->bad || bytes > c->size - c->at) {
-        c->bad = 1;
-        return NULL;
-    }
-    const void *p = c->r + c->at;
-    c->at += bytes;
-    return p;
-}
-
-static uint64_t take_u64(cursor *c)
-{
-    uint64_t v = 0;
-    const void *p = take(c, sizeof v);
-    if (p)
-        memcpy(&v, p, sizeof v);
-    return v;
-}
-
-/* A double's 8 bytes, as written by put_f64. */
-static double take_f64(cursor *c)
-{
-    const uint64_t bits = take_u64(c);
-    double v;
-    memcpy(&v, &bits, sizeof v);
-    return v;
-}
-
-static uint64_t fnv1a(const unsigned char *p, size_t n)
-{
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (size_t i = 0; i < n; ++i) {
-        h ^= p[i];
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
-/* The configuration words, written and compared alike: counts, then
- * reals. */
-enum { C_SAMPLES, C_ROWS, C_QUANTITIES, C_BINS, C_BARRIERS, C_EVERY, C_SEED, C_ONE_SIDED,
-       C_WHOLE_RUN, C_COUNTS };
-enum { C_DT, C_T_END, C_T_STAT, C_WINDOW, C_REALS };
-typedef struct config {
-    uint64_t u[C_COUNTS];
-    double f[C_REALS];
-} config;
+typedef fd_partial_config config;
 
 static config config_of(const fd_ensemble *e)
 {
@@ -111,29 +52,19 @@ static config config_of(const fd_ensemble *e)
 
 static void put_config(cursor *c, const config *g)
 {
-    for (size_t k = 0; k < C_COUNTS; ++k)
+    for (size_t k = 0; k < FD_PC_COUNTS; ++k)
         put_u64(c, g->u[k]);
-    for (size_t k = 0; k < C_REALS; ++k)
+    for (size_t k = 0; k < FD_PC_REALS; ++k)
         put_f64(c, g->f[k]);
-}
-
-static config take_config(cursor *c)
-{
-    config g;
-    for (size_t k = 0; k < C_COUNTS; ++k)
-        g.u[k] = take_u64(c);
-    for (size_t k = 0; k < C_REALS; ++k)
-        g.f[k] = take_f64(c);
-    return g;
 }
 
 /* Equal words (the reals compared as numbers: the same bits here). */
 static int same_config(const config *a, const config *b)
 {
-    for (size_t k = 0; k < C_COUNTS; ++k)
+    for (size_t k = 0; k < FD_PC_COUNTS; ++k)
         if (a->u[k] != b->u[k])
             return 0;
-    for (size_t k = 0; k < C_REALS; ++k)
+    for (size_t k = 0; k < FD_PC_REALS; ++k)
         if (a->f[k] != b->f[k])
             return 0;
     return 1;
@@ -157,9 +88,10 @@ static void write_image(const fd_ensemble *e, const char *tag, size_t tag_len, c
     const size_t Q = e->quantities, B = e->barriers;
     size_t s0, s1;
     shard_samples(e, &s0, &s1);
+    static const char magic[8] = FD_PARTIAL_MAGIC;
     put(c, magic, sizeof magic);
-    put_u64(c, PARTIAL_VERSION);
-    put_u64(c, BYTE_ORDER_MARK);
+    put_u64(c, FD_PARTIAL_VERSION);
+    put_u64(c, FD_PARTIAL_BYTE_ORDER);
     put_u64(c, FD_ENSEMBLE_BLOCK);
     const config g = config_of(e);
     put_config(c, &g);
@@ -192,7 +124,7 @@ static void write_image(const fd_ensemble *e, const char *tag, size_t tag_len, c
         put(c, e->rates + j * e->samples + s0, (s1 - s0) * sizeof(double));
     }
     /* The checksum of what is written: computed once the bytes exist. */
-    put_u64(c, c->w && c->at <= c->size ? fnv1a(c->w, c->at) : 0);
+    put_u64(c, c->w && c->at <= c->size ? fd__partial_fnv1a(c->w, c->at) : 0);
 }
 
 fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size_t *bytes)
@@ -208,7 +140,7 @@ fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size
                                               : "call fd_ensemble_set_shard before the run");
     if (tag_length > ((size_t)1 << 30))
         return FD_FAIL(FD_ESIZE, "tag_length = %zu exceeds 2^30", tag_length);
-    cursor c = {NULL, NULL, 0, 0, 0};
+    cursor c = {NULL, 0, 0};
     write_image(e, "", 0, &c);
     *bytes = c.at + tag_length + (8 - tag_length % 8) % 8;
     return FD_OK;
@@ -228,90 +160,21 @@ fd_status fd_ensemble_partial_write(const fd_ensemble *e, const char *tag, void 
         return fd__fail_as(st, __func__);
     if (size < need)
         return FD_FAIL(FD_ESIZE, "size = %zu below the %zu bytes needed", size, need);
-    cursor c = {buf, NULL, 0, size, 0};
+    cursor c = {buf, 0, size};
     write_image(e, tag, tag_len, &c);
     return FD_OK;
 }
 
 /* ---- Reading and merging ---- */
 
-/* A partial's header, checked for format; its nodes and values located. */
-typedef struct partial {
-    config g;
-    const double *lo, *hi;
-    const unsigned char *barriers; /* B x (u64 q, f64 b) */
-    uint64_t shard_index, shard_count, s0, s1, nodes;
-    const char *tag;
-    uint64_t tag_len;
-    const unsigned char *node; /* nodes x (3 words + accumulators) */
-    const double *values;      /* B x 2 x (s1 - s0) */
-} partial;
-
-/* FD_EFORMAT, with what is wrong in *why. */
-static fd_status bad_format(const char **why, const char *what)
-{
-    *why = what;
-    return FD_EFORMAT;
-}
-
-/* FD_OK or FD_EFORMAT, with *why saying what is wrong. */
-static fd_status parse(const void *buf, size_t size, partial *p, const char **why)
-{
-    cursor c = {NULL, buf, 0, size, 0};
-    const char *corrupt = "its checksum holds but its layout is corrupt";
-    if (size < sizeof magic + 8 || memcmp(buf, magic, sizeof magic) != 0)
-        return bad_format(why, "too short or no FDPARTL magic");
-    take(&c, sizeof magic);
-    if (take_u64(&c) != PARTIAL_VERSION || take_u64(&c) != BYTE_ORDER_MARK ||
-        take_u64(&c) != FD_ENSEMBLE_BLOCK)
-        return bad_format(why, "another version, byte order or block size");
-    /* The checksum first: nothing below trusts an unchecked byte. */
-    uint64_t sum = 0;
-    memcpy(&sum, (const unsigned char *)buf + size - 8, 8);
-    if (size % 8 != 0 || fnv1a(buf, size - 8) != sum)
-        return bad_format(why, "checksum mismatch (damaged or truncated)");
-    c.size = size - 8;
-    p->g = take_config(&c);
-    const uint64_t Q = p->g.u[C_QUANTITIES], B = p->g.u[C_BARRIERS];
-    if (Q == 0 || Q > c.size / 16 || B > c.size / 16)
-        return bad_format(why, corrupt);
-    p->lo = take(&c, Q * 8);
-    p->hi = take(&c, Q * 8);
-    p->barriers = take(&c, B * 16);
-    p->shard_index = take_u64(&c);
-    p->shard_count = take_u64(&c);
-    p->s0 = take_u64(&c);
-    p->s1 = take_u64(&c);
-    p->nodes = take_u64(&c);
-    p->tag_len = take_u64(&c);
-    if (c.bad || p->tag_len > c.size || p->s0 > p->s1 || p->s1 > p->g.u[C_SAMPLES] ||
-        p->nodes > FD_ACCUM_DEPTH)
-        return bad_format(why, corrupt);
-    p->tag = take(&c, (size_t)p->tag_len);
-    take(&c, (size_t)((8 - p->tag_len % 8) % 8));
-    const uint64_t rows = p->g.u[C_ROWS], bins = p->g.u[C_BINS];
-    const fd_accum_shape shape = {(size_t)rows, (size_t)Q, (size_t)bins, (size_t)B};
-    if (rows == 0 || rows > c.size || bins > c.size)
-        return bad_format(why, corrupt);
-    const size_t node_bytes = 24 + fd__accum_bytes(&shape);
-    if (p->nodes > (c.size - c.at) / node_bytes)
-        return bad_format(why, corrupt);
-    p->node = take(&c, (size_t)p->nodes * node_bytes);
-    const uint64_t n = p->s1 - p->s0;
-    if (B && n > (c.size - c.at) / (16 * B))
-        return bad_format(why, corrupt);
-    p->values = take(&c, (size_t)(2 * B * n) * 8);
-    return c.bad || c.at != c.size ? bad_format(why, corrupt) : FD_OK;
-}
-
 fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const char **tag,
                                   size_t *length)
 {
     if (!buf || !tag || !length)
         return FD_FAIL_NULLS(buf, tag, length);
-    partial p;
+    fd_partial p;
     const char *why = NULL;
-    const fd_status st = parse(buf, size, &p, &why);
+    const fd_status st = fd__partial_parse(buf, size, &p, &why);
     if (st != FD_OK)
         return FD_FAIL(st, "buf is not a partial: %s", why);
     *tag = p.tag;
@@ -333,10 +196,12 @@ static int by_start(const void *a, const void *b)
     return x->start < y->start ? -1 : x->start > y->start ? 1 : x->part < y->part ? -1 : x->part > y->part;
 }
 
-/* Every partial against e and the first one; *bad at fault; fn: the
- * public caller, for the message. */
-static fd_status check_all(fd_ensemble *e, const char *tag, const partial *p, size_t count,
-                           size_t *bad, const char *fn)
+/* Every partial against e, in order: its configuration, tag and
+ * barriers (FD_EMISMATCH), then its data as a run of e writes it
+ * (FD_EFORMAT), then its ranges against the first one's; *bad at fault;
+ * fn: the public caller, for the message. */
+static fd_status check_all(fd_ensemble *e, size_t first_row, const char *tag,
+                           const fd_partial *p, size_t count, size_t *bad, const char *fn)
 {
     const config mine = config_of(e);
     const size_t tag_len = strlen(tag);
@@ -346,10 +211,6 @@ static fd_status check_all(fd_ensemble *e, const char *tag, const partial *p, si
             return fd__fail(FD_EMISMATCH, fn, "parts[%zu] has another configuration", i);
         if (p[i].tag_len != tag_len || memcmp(p[i].tag, tag, tag_len) != 0)
             return fd__fail(FD_EMISMATCH, fn, "parts[%zu] has another tag", i);
-        if (memcmp(p[i].lo, p[0].lo, e->quantities * 8) != 0 ||
-            memcmp(p[i].hi, p[0].hi, e->quantities * 8) != 0)
-            return fd__fail(FD_EMISMATCH, fn, "parts[%zu]'s histogram ranges are not parts[0]'s",
-                            i);
         for (size_t j = 0; j < e->barriers; ++j) {
             uint64_t q;
             double b;
@@ -358,6 +219,48 @@ static fd_status check_all(fd_ensemble *e, const char *tag, const partial *p, si
             if (q != e->barrier_q[j] || b != e->barrier_b[j])
                 return fd__fail(FD_EMISMATCH, fn, "parts[%zu] has other barriers", i);
         }
+        const fd_status st = fd__partial_check(e, first_row, &p[i], i, fn);
+        if (st != FD_OK)
+            return st;
+        if (memcmp(p[i].lo, p[0].lo, e->quantities * 8) != 0 ||
+            memcmp(p[i].hi, p[0].hi, e->quantities * 8) != 0)
+            return fd__fail(FD_EMISMATCH, fn, "parts[%zu]'s histogram ranges are not parts[0]'s",
+                            i);
+    }
+    return FD_OK;
+}
+
+/* The nodes of every partial (checked: each tiles its own blocks) in
+ * block order, which must tile [0, blocks) once; *bad at fault. */
+static fd_status tile(const fd_ensemble *e, const fd_partial *p, size_t count, node_ref *ref,
+                      size_t nodes, size_t *bad, const char *fn)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < count; ++i)
+        for (uint64_t m = 0; m < p[i].nodes; ++m, ++k) {
+            const unsigned char *at = p[i].node + m * p[i].node_bytes;
+            uint64_t level, index;
+            memcpy(&level, at, 8);
+            memcpy(&index, at + 8, 8);
+            ref[k] = (node_ref){index << level, (unsigned)level, index, i, at};
+        }
+    qsort(ref, nodes, sizeof *ref, by_start);
+    const uint64_t blocks = fd__ensemble_blocks(e);
+    uint64_t next = 0;
+    for (size_t r = 0; r < nodes; ++r) {
+        *bad = ref[r].part;
+        if (ref[r].start < next) /* a block twice */
+            return fd__fail(FD_EMISMATCH, fn,
+                            "parts[%zu] repeats a block or is past the %llu blocks", ref[r].part,
+                            (unsigned long long)blocks);
+        if (ref[r].start > next)
+            break;
+        next = (ref[r].index + 1) << ref[r].level;
+    }
+    if (next != blocks) {
+        *bad = count;
+        return fd__fail(FD_EMISMATCH, fn, "no part holds block %llu (of %llu)",
+                        (unsigned long long)next, (unsigned long long)blocks);
     }
     return FD_OK;
 }
@@ -376,8 +279,8 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
     if (count == 0)
         return FD_FAIL(FD_ESIZE, "count = 0 must be >= 1");
     fd__ensemble_release_results(e);
-    fd__ensemble_first_row(e);
-    partial *p = fd__alloc_array(&e->alloc, count, sizeof *p);
+    const size_t first_row = fd__ensemble_first_row(e);
+    fd_partial *p = fd__alloc_array(&e->alloc, count, sizeof *p);
     if (!p)
         return FD_FAIL_NOMEM();
     fd_status st = FD_OK;
@@ -385,7 +288,7 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
     for (size_t i = 0; i < count && st == FD_OK; ++i) {
         *bad = i;
         const char *why = NULL;
-        st = parts[i] ? parse(parts[i], sizes[i], &p[i], &why) : FD_ENULL;
+        st = parts[i] ? fd__partial_parse(parts[i], sizes[i], &p[i], &why) : FD_ENULL;
         if (st == FD_ENULL)
             (void)FD_FAIL(st, "parts[%zu] is NULL", i);
         else if (st != FD_OK)
@@ -393,52 +296,12 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
         nodes += st == FD_OK ? (size_t)p[i].nodes : 0;
     }
     if (st == FD_OK)
-        st = check_all(e, tag, p, count, bad, __func__);
+        st = check_all(e, first_row, tag, p, count, bad, __func__);
     node_ref *ref = st == FD_OK ? fd__alloc_array(&e->alloc, nodes ? nodes : 1, sizeof *ref) : NULL;
     if (st == FD_OK && !ref)
         st = FD_ENOMEM;
-    if (st == FD_OK) {
-        const fd_accum_shape shape = {e->rows, e->quantities, e->bins, e->barriers};
-        const size_t node_bytes = 24 + fd__accum_bytes(&shape);
-        size_t k = 0;
-        for (size_t i = 0; i < count; ++i)
-            for (uint64_t m = 0; m < p[i].nodes; ++m, ++k) {
-                const unsigned char *at = p[i].node + m * node_bytes;
-                uint64_t level, index;
-                memcpy(&level, at, 8);
-                memcpy(&index, at + 8, 8);
-                ref[k] = (node_ref){level < 64 ? index << level : UINT64_MAX, (unsigned)level,
-                                    index, i, at};
-                if (level >= 64) {
-                    st = FD_FAIL(FD_EFORMAT, "parts[%zu] has a node of level %llu >= 64", i,
-                                 (unsigned long long)level);
-                    *bad = i;
-                }
-            }
-        if (st == FD_OK)
-            qsort(ref, nodes, sizeof *ref, by_start);
-        /* The nodes must tile the blocks [0, blocks) exactly. */
-        const uint64_t blocks = fd__ensemble_blocks(e);
-        uint64_t next = 0;
-        for (size_t r = 0; r < nodes && st == FD_OK; ++r) {
-            const uint64_t end = (ref[r].index + 1) << ref[r].level;
-            *bad = ref[r].part;
-            if (ref[r].start < next || end > blocks) { /* a block twice, or beyond the run */
-                st = FD_FAIL(FD_EMISMATCH, "parts[%zu] repeats a block or is past the %llu blocks",
-                             ref[r].part, (unsigned long long)blocks);
-            } else if (ref[r].start > next) { /* blocks missing */
-                st = FD_FAIL(FD_EMISMATCH, "no part holds block %llu (of %llu)",
-                             (unsigned long long)next, (unsigned long long)blocks);
-                *bad = count;
-            }
-            next = end;
-        }
-        if (st == FD_OK && next != blocks) {
-            st = FD_FAIL(FD_EMISMATCH, "no part holds block %llu (of %llu)",
-                         (unsigned long long)next, (unsigned long long)blocks);
-            *bad = count;
-        }
-    }
+    if (st == FD_OK)
+        st = tile(e, p, count, ref, nodes, bad, __func__);
     /* The ranges of the run, then its results. */
     if (st == FD_OK) {
         memcpy(e->lo, p[0].lo, e->quantities * 8);
@@ -464,11 +327,14 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
         fd__free(&e->alloc, mem);
     }
     if (st == FD_OK) {
+        /* Each partial's samples are its nodes' (checked): every peak and
+         * rate is written once. */
         for (size_t i = 0; i < count; ++i) {
             const size_t n = (size_t)(p[i].s1 - p[i].s0);
             for (size_t j = 0; j < e->barriers; ++j) {
-                memcpy(e->peaks + j * e->samples + p[i].s0, p[i].values + 2 * j * n, n * 8);
-                memcpy(e->rates + j * e->samples + p[i].s0, p[i].values + (2 * j + 1) * n, n * 8);
+                memcpy(e->peaks + j * e->samples + p[i].s0, p[i].values + 16 * j * n, n * 8);
+                memcpy(e->rates + j * e->samples + p[i].s0, p[i].values + (16 * j + 8) * n,
+                       n * 8);
             }
         }
         st = fd__ensemble_finish(e);
