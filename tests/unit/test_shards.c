@@ -235,12 +235,350 @@ static void shard_arguments_are_checked(void **state)
     rig_free(&r);
 }
 
+/* ---- Issue 26: empty shards, and partials checked as data ---- */
+
+/* samples of the rig on 1001 rows (every step: a partial's nodes are
+ * larger than an empty shard's whole file), with a two-sided barrier on
+ * x and one on x' (whose rate is not recorded). */
+static fd_ensemble *configured_rows(const rig *r, size_t samples, size_t every)
+{
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create(&e, r->model, r->load, 0.01, 10.0, NULL));
+    assert_ok(fd_ensemble_set_samples(e, samples));
+    assert_ok(fd_ensemble_set_seed(e, 7));
+    assert_ok(fd_ensemble_set_every(e, every));
+    assert_ok(fd_ensemble_set_bins(e, 20));
+    assert_ok(fd_ensemble_add_barrier(e, 0, 0.3));
+    assert_ok(fd_ensemble_add_barrier(e, 1, 0.5));
+    return e;
+}
+
+/* Every getter's arrays, one after the other, as one block of doubles. */
+typedef struct snapshot {
+    double *v;
+    size_t n;
+} snapshot;
+
+static double *grab(snapshot *s, size_t n)
+{
+    s->v = realloc(s->v, (s->n + n) * sizeof *s->v);
+    assert_non_null(s->v);
+    memset(s->v + s->n, 0, n * sizeof *s->v);
+    s->n += n;
+    return s->v + s->n - n;
+}
+
+static snapshot take_snapshot(const fd_ensemble *e, size_t samples)
+{
+    snapshot s = {NULL, 0};
+    size_t rows = 0, Q = 0, B = 0;
+    const size_t bins = 20;
+    assert_ok(fd_ensemble_rows(e, &rows));
+    assert_ok(fd_ensemble_quantities(e, &Q));
+    assert_ok(fd_ensemble_barriers(e, &B));
+    double *m = grab(&s, 5 * rows);
+    assert_ok(fd_ensemble_moments(e, rows, m, m + rows, m + 2 * rows, m + 3 * rows, m + 4 * rows));
+    double *d = grab(&s, 6 * bins + 4);
+    assert_ok(fd_ensemble_pdf(e, bins, d, d + bins, d + 2 * bins, d + 3 * bins, d + 4 * bins,
+                              d + 5 * bins));
+    assert_ok(fd_ensemble_stationary(e, d + 6 * bins, d + 6 * bins + 1, d + 6 * bins + 2,
+                                     d + 6 * bins + 3));
+    for (size_t q = 0; q < Q; ++q) {
+        double *v = grab(&s, 3 * rows + 2 + 3 * bins + 1);
+        assert_ok(fd_ensemble_quantity_moments(e, q, rows, v, v + rows, v + 2 * rows));
+        v += 3 * rows;
+        assert_ok(fd_ensemble_quantity_stationary(e, q, v, v + 1));
+        assert_ok(fd_ensemble_quantity_pdf(e, q, bins, v + 2, v + 2 + bins, v + 2 + 2 * bins));
+        uint64_t outside = 0;
+        assert_ok(fd_ensemble_quantity_outside(e, q, &outside));
+        v[2 + 3 * bins] = (double)outside;
+    }
+    for (size_t j = 0; j < B; ++j) {
+        double *v = grab(&s, 3 * rows + samples + 5);
+        assert_ok(fd_ensemble_passage(e, j, rows, v, v + rows, v + 2 * rows));
+        v += 3 * rows;
+        assert_ok(fd_ensemble_peaks(e, j, samples, v, v + samples, v + samples + 1));
+        assert_ok(fd_ensemble_crossings(e, j, v + samples + 2, v + samples + 3, v + samples + 4));
+    }
+    return s;
+}
+
+/* Shard `index` of `count` of configured_rows, as a partial image. */
+static void *shard_rows(const rig *r, size_t samples, size_t every, size_t index, size_t count,
+                        size_t *size)
+{
+    fd_ensemble *e = configured_rows(r, samples, every);
+    assert_ok(fd_ensemble_set_threads(e, 1 + index % 2));
+    assert_ok(fd_ensemble_set_shard(e, index, count));
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_partial_size(e, 3, size));
+    void *buf = malloc(*size);
+    assert_non_null(buf);
+    assert_ok(fd_ensemble_partial_write(e, "cfg", buf, *size));
+    fd_ensemble_free(&e);
+    return buf;
+}
+
+static void empty_shards_merge_to_the_whole_run(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r);
+    static const size_t samples[] = {37, 130}, counts[] = {1, 3, 10};
+    for (size_t k = 0; k < 2; ++k) {
+        fd_ensemble *e = configured_rows(&r, samples[k], 1);
+        assert_ok(fd_ensemble_run(e));
+        snapshot whole = take_snapshot(e, samples[k]);
+        fd_ensemble_free(&e);
+        for (size_t c = 0; c < 3; ++c) {
+            void *parts[10];
+            size_t sizes[10], bad = 99;
+            for (size_t i = 0; i < counts[c]; ++i) {
+                parts[i] = shard_rows(&r, samples[k], 1, i, counts[c], &sizes[i]);
+                const char *tag = NULL;
+                size_t len = 0;
+                assert_ok(fd_ensemble_partial_tag(parts[i], sizes[i], &tag, &len));
+                assert_int_equal(len, 3);
+            }
+            e = configured_rows(&r, samples[k], 1);
+            assert_ok(fd_ensemble_merge_partials(e, "cfg", (const void *const *)parts, sizes,
+                                                 counts[c], &bad));
+            snapshot merged = take_snapshot(e, samples[k]);
+            fd_ensemble_free(&e);
+            assert_int_equal(merged.n, whole.n);
+            if (memcmp(merged.v, whole.v, whole.n * sizeof *whole.v) != 0)
+                fail_msg("%zu shards of %zu samples merged differ from the whole run", counts[c],
+                         samples[k]);
+            free(merged.v);
+            for (size_t i = 0; i < counts[c]; ++i)
+                free(parts[i]);
+        }
+        free(whole.v);
+    }
+    print_message("# 1, 3 and 10 shards of 37 and 130 samples (empty shards among them) merged: "
+                  "the bytes of the whole run\n");
+    rig_free(&r);
+}
+
+/* The layout of configured_rows' partials with the tag "cfg", as
+ * docs/distributed.md has it: byte offsets. */
+enum { ROWS_C = 101, Q_C = 2, BINS_C = 20, B_C = 2 };
+#define HEAD_WORDS 17 /* magic, version, byte order, block, 9 counts, 4 reals */
+#define SHARD_AT (8 * (HEAD_WORDS + 2 * Q_C + 2 * B_C)) /* index, count, s0, s1, nodes, tag */
+#define WELFORDS_C (ROWS_C * Q_C + Q_C + B_C)
+#define NODE_BYTES (8 * (3 + 3 * WELFORDS_C + Q_C * BINS_C + Q_C + B_C * ROWS_C))
+#define NODE_AT (SHARD_AT + 8 * 6 + 8) /* node 0: after the tag's one word */
+#define ROW_AT(k) (NODE_AT + 24 + 24 * (k))                       /* Welford (n, mean, m2) */
+#define WIN_AT(q) ROW_AT(ROWS_C * Q_C + (q))
+#define DOT_AT(j) ROW_AT(ROWS_C * Q_C + Q_C + (j))
+#define COUNT_AT(q, b) (ROW_AT(WELFORDS_C) + 8 * ((q) * BINS_C + (b)))
+#define OUTSIDE_AT(q) (COUNT_AT(Q_C, 0) + 8 * (q))
+#define PASSAGE_AT(j, r) (OUTSIDE_AT(Q_C) + 8 * ((j) * ROWS_C + (r)))
+/* Shards of one node each: its n samples' peaks, then rates, per barrier. */
+#define PEAK_AT(n, j, s) (NODE_AT + NODE_BYTES + 8 * (2 * (j) * (n) + (s)))
+#define RATE_AT(n, j, s) (PEAK_AT(n, j, s) + 8 * (n))
+
+static void put_word(void *buf, size_t at, const void *v) { memcpy((char *)buf + at, v, 8); }
+
+/* The checksum of a crafted partial, recomputed: FNV-1a 64 of every byte
+ * before its last word. */
+static void reseal(void *buf, size_t size)
+{
+    const unsigned char *p = buf;
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i + 8 < size; ++i) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    put_word(buf, size - 8, &h);
+}
+
+typedef struct craft {
+    size_t part; /* 0 .. 2: the shards of 130 samples (64, 64 and 2) */
+    size_t at;
+    int is_u64;
+    double f;
+    uint64_t u;
+    const char *message; /* after "fd_ensemble_merge_partials: " */
+} craft;
+
+static void crafted_statistics_are_refused(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r);
+    void *parts[3];
+    size_t sizes[3], bad = 99;
+    for (size_t i = 0; i < 3; ++i)
+        parts[i] = shard_rows(&r, 130, 10, i, 3, &sizes[i]);
+    /* The test's reading of the layout: shard 1 is node (0, 1) of 64
+     * samples, its peaks and rates the file's end. */
+    double n;
+    uint64_t level, index;
+    memcpy(&level, (char *)parts[1] + NODE_AT, 8);
+    memcpy(&index, (char *)parts[1] + NODE_AT + 8, 8);
+    memcpy(&n, (char *)parts[1] + NODE_AT + 16, 8);
+    assert_true(level == 0 && index == 1 && n == 64.0);
+    assert_int_equal(RATE_AT(64, 1, 64) + 8, sizes[1]);
+    assert_int_equal(RATE_AT(2, 1, 2) + 8, sizes[2]);
+    fd_ensemble *e = configured_rows(&r, 130, 10);
+    const double nan = NAN;
+    const craft cases[] = {
+        {1, NODE_AT + 16, 0, -5.0, 0, "parts[1]: node 0 (level 0, index 1): sample count -5, "
+                                      "not the 64 of its blocks"},
+        {2, NODE_AT + 16, 0, nan, 0, "parts[2]: node 0 (level 0, index 2): sample count nan, "
+                                     "not the 2 of its blocks"},
+        {0, ROW_AT(0), 0, -64.0, 0, "parts[0]: node 0: row 0, quantity 0: count -64, not 64"},
+        {1, ROW_AT(5) + 8, 0, nan, 0, "parts[1]: node 0: row 2, quantity 1: mean nan and M2 "},
+        {1, WIN_AT(1) + 16, 0, -1.0, 0, NULL},
+        {0, WIN_AT(0), 0, 64.0 * 51 + 1, 0, "parts[0]: node 0: window of quantity 0: count 3265, "
+                                            "not 3264"},
+        {0, DOT_AT(1), 0, 64.0, 0, "parts[0]: node 0: rate moments of barrier 1: count 64, not 0"},
+        {2, COUNT_AT(0, 3), 1, 0, UINT64_MAX, "parts[2]: node 0: quantity 0: the histogram's counts "
+                                             "(outside included) are not its 102 window values"},
+        {1, OUTSIDE_AT(1), 1, 0, 1, "parts[1]: node 0: quantity 1: the histogram's counts "
+                                    "(outside included) are not its 3264 window values"},
+        {0, PASSAGE_AT(0, 100), 1, 0, 65, "parts[0]: node 0: barrier 0: more first passages than "
+                                          "its 64 samples"},
+        {1, PEAK_AT(64, 0, 3), 0, nan, 0, "parts[1]: barrier 0, sample 67: peak nan, not finite"},
+        {1, PEAK_AT(64, 1, 0), 0, INFINITY, 0, "parts[1]: barrier 1, sample 64: peak inf, not finite"},
+        {2, PEAK_AT(2, 0, 1), 0, -INFINITY, 0, "parts[2]: barrier 0, sample 129: peak -inf, not "
+                                               "finite"},
+        {0, PEAK_AT(64, 0, 0), 0, -1.0, 0, "parts[0]: barrier 0, sample 0: peak -1, below 0 (a "
+                                           "two-sided barrier)"},
+        {0, RATE_AT(64, 0, 9), 0, -0.5, 0, NULL},
+        {2, RATE_AT(2, 1, 0), 0, 1e300, 0, NULL},
+        {1, NODE_AT, 1, 0, 70, "parts[1]: node 0 (level 70, index 1) is not the one after block 1 "
+                               "of its blocks [1, 2)"},
+        {1, NODE_AT + 8, 1, 0, 2, "parts[1]: node 0 (level 0, index 2) is not the one after block "
+                                  "1 of its blocks [1, 2)"},
+        {1, SHARD_AT, 1, 0, 3, "parts[1]: shard 3 of 3"},
+        {1, SHARD_AT + 16, 1, 0, 65, NULL}, /* s0: changes the values' length too */
+        {0, 8 * HEAD_WORDS, 0, nan, 0, "parts[0]: quantity 0: histogram range [nan, "},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; ++c) {
+        const craft *k = &cases[c];
+        void *copy = malloc(sizes[k->part]);
+        assert_non_null(copy);
+        memcpy(copy, parts[k->part], sizes[k->part]);
+        if (k->is_u64)
+            put_word(copy, k->at, &k->u);
+        else
+            put_word(copy, k->at, &k->f);
+        reseal(copy, sizes[k->part]);
+        const void *set[3] = {parts[0], parts[1], parts[2]};
+        set[k->part] = copy;
+        assert_status(fd_ensemble_merge_partials(e, "cfg", set, sizes, 3, &bad), FD_EFORMAT);
+        const char *msg = fd_last_error_message();
+        if (bad != k->part ||
+            (k->message && strncmp(msg + strlen("fd_ensemble_merge_partials: "), k->message,
+                                   strlen(k->message)) != 0))
+            fail_msg("case %zu: bad %zu, \"%s\"", c, bad, msg);
+        print_message("# refused: %s\n", msg);
+        free(copy);
+    }
+    /* Resealed but unchanged: merged, to the bytes of the whole run. */
+    for (size_t i = 0; i < 3; ++i)
+        reseal(parts[i], sizes[i]);
+    assert_ok(fd_ensemble_merge_partials(e, "cfg", (const void *const *)parts, sizes, 3, &bad));
+    fd_ensemble *whole = configured_rows(&r, 130, 10);
+    assert_ok(fd_ensemble_run(whole));
+    snapshot a = take_snapshot(e, 130), b = take_snapshot(whole, 130);
+    assert_int_equal(a.n, b.n);
+    assert_memory_equal(a.v, b.v, a.n * sizeof *a.v);
+    free(a.v);
+    free(b.v);
+    fd_ensemble_free(&whole);
+    fd_ensemble_free(&e);
+    for (size_t i = 0; i < 3; ++i)
+        free(parts[i]);
+    rig_free(&r);
+}
+
+/* Headers whose sizes are huge, wrap around or name more than the
+ * buffer: FD_EFORMAT from the tag reader and the merge, no read outside
+ * the buffer (the sanitizer builds), whatever the counts. */
+static void crafted_sizes_are_refused(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r);
+    size_t size = 0, bad = 99;
+    void *part = shard_rows(&r, 130, 10, 1, 3, &size);
+    fd_ensemble *e = configured_rows(&r, 130, 10);
+    static const struct {
+        size_t at;
+        uint64_t value;
+    } cases[] = {
+        {8 * 5, UINT64_MAX},                 /* rows */
+        {8 * 5, (UINT64_C(1) << 62) + 1},    /* rows: 24 rows Q wraps */
+        {8 * 6, UINT64_C(1) << 61},          /* quantities */
+        {8 * 6, UINT64_MAX / 8 + 2},         /* quantities: 8 Q wraps */
+        {8 * 7, UINT64_C(1) << 63},          /* bins */
+        {8 * 8, UINT64_MAX / 16 + 1},        /* barriers: 16 B wraps to 0 */
+        {8 * 7, 0},                          /* bins */
+        {SHARD_AT + 24, UINT64_MAX},         /* s1 */
+        {SHARD_AT + 16, 64 + (UINT64_C(1) << 62)}, /* s0 > s1 */
+        {SHARD_AT + 32, 66},                 /* nodes */
+        {SHARD_AT + 32, UINT64_C(1) << 60},  /* nodes */
+        {SHARD_AT + 40, UINT64_MAX},         /* tag length */
+        {SHARD_AT + 40, UINT64_MAX - 6},     /* tag length: its padding wraps */
+        {SHARD_AT + 40, 9},                  /* tag length: into the nodes */
+        {SHARD_AT + 40, 2},                  /* tag length: "g" is no padding */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; ++c) {
+        unsigned char *copy = malloc(size);
+        assert_non_null(copy);
+        memcpy(copy, part, size);
+        put_word(copy, cases[c].at, &cases[c].value);
+        reseal(copy, size);
+        const char *tag = NULL;
+        size_t len = 0;
+        assert_status(fd_ensemble_partial_tag(copy, size, &tag, &len), FD_EFORMAT);
+        assert_string_equal(fd_last_error_message(), "fd_ensemble_partial_tag: buf is not a "
+                                                     "partial: its checksum holds but its "
+                                                     "layout is corrupt");
+        const void *set[1] = {copy};
+        assert_status(fd_ensemble_merge_partials(e, "cfg", set, &size, 1, &bad), FD_EFORMAT);
+        assert_int_equal(bad, 0);
+        free(copy);
+    }
+    /* Cut short, or one word longer, resealed; and sizes below a header. */
+    unsigned char *copy = malloc(size + 8);
+    assert_non_null(copy);
+    memcpy(copy, part, size);
+    memset(copy + size, 0, 8);
+    const size_t cuts[] = {size - 8, size + 8, 8 * HEAD_WORDS, 40, 32};
+    for (size_t c = 0; c < sizeof cuts / sizeof cuts[0]; ++c) {
+        unsigned char *cut = malloc(cuts[c]);
+        assert_non_null(cut);
+        memcpy(cut, copy, cuts[c]);
+        reseal(cut, cuts[c]);
+        const char *tag = NULL;
+        size_t len = 0;
+        assert_status(fd_ensemble_partial_tag(cut, cuts[c], &tag, &len), FD_EFORMAT);
+        free(cut);
+    }
+    for (size_t n = 0; n < 24; ++n) { /* below magic and the words after it */
+        const char *tag = NULL;
+        size_t len = 0;
+        assert_status(fd_ensemble_partial_tag(copy, n, &tag, &len), FD_EFORMAT);
+    }
+    free(copy);
+    fd_ensemble_free(&e);
+    free(part);
+    rig_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(merged_shards_give_the_bytes_of_one_run),
         cmocka_unit_test(a_merge_refuses_what_does_not_belong),
         cmocka_unit_test(shard_arguments_are_checked),
+        cmocka_unit_test(empty_shards_merge_to_the_whole_run),
+        cmocka_unit_test(crafted_statistics_are_refused),
+        cmocka_unit_test(crafted_sizes_are_refused),
     };
     return cmocka_run_group_tests_name("shards", tests, NULL, NULL);
 }
