@@ -49,6 +49,43 @@ for kind in sdof model; do
     done
 done
 
+# --- More shards than blocks: empty shards are valid and merge (issue 26) --
+# 37 samples are one block, 130 three: 3 and 10 shards leave some empty
+# (shard 1 of 10 among them), with barriers and without.
+plain_outs() { echo "--out $1.csv --pdf $1.pdf --stats $1.stats"; }
+plain_same() { for f in csv pdf stats; do cmp -s "$1.$f" "$2.$f" || return 1; done; }
+# The issue's own case, the defaults' short tag, too: the old size check
+# refused an empty partial only when its tag was short.
+for spec in "37:--preset paper1 --grid compact --t-end 30 --dt 0.01 --every 20" \
+    "130:--preset paper1 --grid compact --t-end 5 --dt 0.01 --every 10" "130d:--t-end 5"; do
+    S=${spec%%:*} extra=${spec#*:}
+    for with in barrier plain; do
+        base="--samples ${S%d} $extra"
+        o=plain_outs cmp_=plain_same
+        [ $with = barrier ] && base="$base --barrier 0.5" o=outs cmp_=same
+        # shellcheck disable=SC2086
+        "$bin" ensemble $base $($o whole_$S$with) 2>"$tmp/err" ||
+            fail "$S samples ($with): the whole run" "$(cat "$tmp/err")"
+        for N in 1 3 10; do
+            i=1 ok=1 parts=""
+            while [ $i -le $N ]; do
+                # shellcheck disable=SC2086
+                "$bin" ensemble $base --shard $i/$N --partial "e${S}${with}_${N}_$i.part" 2>"$tmp/err" || ok=0
+                parts="$parts e${S}${with}_${N}_$i.part"
+                i=$((i + 1))
+            done
+            d="$S samples ($with): $N of $N shards (empty ones included) merge to the bytes of one run"
+            # shellcheck disable=SC2086
+            if [ $ok -eq 1 ] && "$bin" merge $($o merged_e${S}${with}_$N) $parts 2>"$tmp/err" &&
+                $cmp_ "whole_$S$with" "merged_e${S}${with}_$N"; then
+                pass "$d"
+            else
+                fail "$d" "$(cat "$tmp/err")"
+            fi
+        done
+    done
+done
+
 # --- Refusals: exit 2, one line naming the file, no output ---------------
 refuse() { # DESC PATTERN PARTIAL...
     desc=$1 pattern=$2
