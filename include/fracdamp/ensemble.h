@@ -553,7 +553,7 @@ FD_API fd_status fd_ensemble_crossings(const fd_ensemble *ensemble, size_t barri
  * @param index the shard, 0 .. count - 1.
  * @param count number of shards, >= 1.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESIZE (count 0, or
- *         index >= count).
+ *         index >= count); FD_ESTATE (during a run).
  */
 FD_API fd_status fd_ensemble_set_shard(fd_ensemble *ensemble, size_t index, size_t count);
 
@@ -564,7 +564,8 @@ FD_API fd_status fd_ensemble_set_shard(fd_ensemble *ensemble, size_t index, size
  * @param[out] bytes receives the size; not NULL.
  * @return FD_OK; FD_ENULL (ensemble or bytes); FD_ESTATE (no shard run
  *         since the last change, or it failed: an unsharded run or a merge
- *         keeps no partial); FD_ESIZE (tag_length > 2^30).
+ *         keeps no partial; or during a run); FD_ESIZE (tag_length >
+ *         2^30).
  */
 FD_API fd_status fd_ensemble_partial_size(const fd_ensemble *ensemble, size_t tag_length,
                                           size_t *bytes);
@@ -628,8 +629,8 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
  * fd_last_error_message() ("fd_ensemble_merge_partials: parts[2]: node 0
  * (level 0, index 2): sample count -5, not the 2 of its blocks"). The
  * checks only read: valid partials merge to the same bits with them.
- * Earlier results are discarded, also on failure (but not for FD_ENULL or
- * count 0).
+ * Earlier results are discarded, also on failure (but not for FD_ENULL,
+ * count 0 or FD_ESTATE).
  * @param[in,out] ensemble the ensemble; not NULL.
  * @param[in] tag the tag every partial must carry, NUL-terminated; not
  *        NULL.
@@ -645,7 +646,7 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
  *         fd_ensemble_partial_tag(), or data no run of this configuration
  *         writes, above); FD_EMISMATCH (another configuration, tag,
  *         barriers or histogram ranges, a block repeated, blocks missing);
- *         FD_ENOMEM.
+ *         FD_ESTATE (during a run: nothing changed); FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_merge_partials(fd_ensemble *ensemble, const char *tag,
                                             const void *const *parts, const size_t *sizes,

@@ -14,6 +14,8 @@ fd_status fd_ensemble_set_shard(fd_ensemble *e, size_t index, size_t count)
 {
     if (!e)
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
+    if (e->running) /* the run is filling the results this would free */
+        return fd__ensemble_busy(__func__);
     if (count == 0)
         return FD_FAIL(FD_ESIZE, "count = 0 must be >= 1");
     if (index >= count)
@@ -133,6 +135,8 @@ fd_status fd_ensemble_partial_size(const fd_ensemble *e, size_t tag_length, size
         return FD_FAIL(FD_ENULL, "ensemble is NULL");
     if (!bytes)
         return FD_FAIL_NULLS(bytes);
+    if (e->running) /* its tree is being built */
+        return fd__ensemble_busy(__func__);
     if (e->have_results <= 0 || !e->tree)
         return FD_FAIL(FD_ESTATE, "no partial: %s",
                        e->have_results == -1 ? "the last run diverged"
@@ -278,6 +282,8 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
         return FD_FAIL_NULLS(tag, parts, sizes);
     if (count == 0)
         return FD_FAIL(FD_ESIZE, "count = 0 must be >= 1");
+    if (e->running) /* the run is filling the results this would replace */
+        return fd__ensemble_busy(__func__);
     fd__ensemble_release_results(e);
     const size_t first_row = fd__ensemble_first_row(e);
     fd_partial *p = fd__alloc_array(&e->alloc, count, sizeof *p);

@@ -570,6 +570,57 @@ static void crafted_sizes_are_refused(void **state)
     rig_free(&r);
 }
 
+/* From the progress callback of its own run: a shard, a merge or a
+ * partial of the ensemble being run is FD_ESTATE and changes nothing (a
+ * new shard freed the peaks the run was writing: SEGV in merge_sample). */
+typedef struct busy {
+    fd_ensemble *e;
+    const void *part;
+    size_t size;
+    int calls;
+} busy;
+
+static int call_back_in(size_t done, size_t total, void *user)
+{
+    (void)total;
+    busy *b = user;
+    if (done != 70)
+        return 0;
+    size_t bytes = 0, bad = 0;
+    const fd_status st[3] = {
+        fd_ensemble_set_shard(b->e, 0, 2), fd_ensemble_partial_size(b->e, 0, &bytes),
+        fd_ensemble_merge_partials(b->e, "cfg", &b->part, &b->size, 1, &bad)};
+    for (size_t k = 0; k < 3; ++k)
+        b->calls += st[k] == FD_ESTATE;
+    if (strstr(fd_last_error_message(), "fd_ensemble_merge_partials: called during a run") != NULL)
+        ++b->calls;
+    return 0;
+}
+
+static void shards_and_merges_wait_for_the_run(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r);
+    size_t size = 0;
+    void *part = shard_rows(&r, 130, 10, 0, 1, &size);
+    fd_ensemble *plain = configured_rows(&r, 130, 10), *e = configured_rows(&r, 130, 10);
+    busy b = {e, part, size, 0};
+    assert_ok(fd_ensemble_set_progress(e, call_back_in, &b));
+    assert_ok(fd_ensemble_run(plain));
+    assert_ok(fd_ensemble_run(e));
+    assert_int_equal(b.calls, 4);
+    snapshot x = take_snapshot(plain, 130), y = take_snapshot(e, 130);
+    assert_int_equal(x.n, y.n);
+    assert_memory_equal(x.v, y.v, x.n * sizeof *x.v);
+    free(x.v);
+    free(y.v);
+    fd_ensemble_free(&plain);
+    fd_ensemble_free(&e);
+    free(part);
+    rig_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -579,6 +630,7 @@ int main(void)
         cmocka_unit_test(empty_shards_merge_to_the_whole_run),
         cmocka_unit_test(crafted_statistics_are_refused),
         cmocka_unit_test(crafted_sizes_are_refused),
+        cmocka_unit_test(shards_and_merges_wait_for_the_run),
     };
     return cmocka_run_group_tests_name("shards", tests, NULL, NULL);
 }
