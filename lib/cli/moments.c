@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "model.h"
 #include "output.h"
+#include "paths.h"
 
 #define CMD "moments"
 #define MAX_ITER 1000
@@ -372,6 +373,9 @@ int cli_moments(int argc, char **argv)
     int rc = moments_options(argc, argv, &run, &o);
     if (rc != CLI_EXIT_OK)
         return rc < 0 ? CLI_EXIT_OK : rc;
+    rc = cli_paths_check_run(CMD, &run); /* before any work */
+    if (rc != CLI_EXIT_OK)
+        return rc;
     const int continuous = strcmp(o.spectrum, "continuous") == 0;
     cli_specs specs;
     memset(&specs, 0, sizeof specs);

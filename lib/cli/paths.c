@@ -173,3 +173,14 @@ int cli_paths_run_inputs(cli_paths *set, const cli_run *run)
         rc = cli_paths_input(set, "psd", run->psd + 5);
     return rc;
 }
+
+int cli_paths_check_run(const char *cmd, const cli_run *run)
+{
+    cli_paths set;
+    cli_paths_init(&set, cmd);
+    int rc = cli_paths_run_inputs(&set, run);
+    if (rc == CLI_EXIT_OK)
+        rc = cli_paths_output(&set, "out", run->out);
+    cli_paths_free(&set);
+    return rc;
+}

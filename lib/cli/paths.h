@@ -50,6 +50,10 @@ int cli_paths_output(cli_paths *set, const char *option, const char *path);
 struct cli_run;
 int cli_paths_run_inputs(cli_paths *set, const struct cli_run *run);
 
+/* A command whose one output is --out: it may not be one of the run's
+ * input files. CLI_EXIT_OK, or CLI_EXIT_USAGE after one line. */
+int cli_paths_check_run(const char *cmd, const struct cli_run *run);
+
 /* Follow the symbolic links of the last component of `path` to the first
  * name that is not a link (it may not exist). Returns a malloc'd path, or
  * NULL with *err set. */

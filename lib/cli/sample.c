@@ -87,13 +87,7 @@ int cli_sample(int argc, char **argv)
     int rc = cli_parse_run(CMD, argc, argv, &run, extra, 1, sample_help);
     if (rc != CLI_EXIT_OK)
         return rc < 0 ? CLI_EXIT_OK : rc;
-    /* Before any work: --out may not be a file the run reads. */
-    cli_paths paths;
-    cli_paths_init(&paths, CMD);
-    rc = cli_paths_run_inputs(&paths, &run);
-    if (rc == CLI_EXIT_OK)
-        rc = cli_paths_output(&paths, "out", run.out);
-    cli_paths_free(&paths);
+    rc = cli_paths_check_run(CMD, &run); /* before any work */
     if (rc != CLI_EXIT_OK)
         return rc;
 

@@ -140,6 +140,10 @@ same_file "ensemble --model M --shard 1/1 --partial M: refused" "--partial: 'm.m
     "$bin" ensemble --model m.model --samples 10 --t-end 1 --shard 1/1 --partial m.model
 same_file "sample --forcing file:R --out R: refused" "--out: 'rec.csv' is also the input of --forcing" \
     "$bin" sample --forcing file:rec.csv --t-end 5 --out rec.csv
+same_file "moments --model M --out M: refused" "--out: 'm.model' is also the input of --model" \
+    "$bin" moments --model m.model --out m.model
+same_file "moments --psd file:R --spectrum continuous --out R: refused" "--out: 'rec.csv' is also the input of --psd" \
+    "$bin" moments --psd file:rec.csv --spectrum continuous --out rec.csv
 same_file "ensemble --psd file:R --stats R: refused" "--stats: 'rec.csv' is also the input of --psd" \
     "$bin" ensemble --psd file:rec.csv --samples 10 --t-end 1 --stats rec.csv
 
