@@ -76,7 +76,7 @@ fd_cli_sources = files(
   'cli/build.c', 'cli/checkpoint.c', 'cli/csv.c', 'cli/lines.c', 'cli/model.c', 'cli/number.c', 'cli/output.c', 'cli/parse.c', 'cli/run.c',
   'cli/paths.c', 'cli/sha256.c', 'cli/signals.c', 'cli/spec.c',
 )
-fd_cli_command_sources = files('cli/bench.c', 'cli/bench_ensemble.c',
+fd_cli_command_sources = files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/chunked.c',
   'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/merge.c', 'cli/progress.c', 'cli/tag.c', 'cli/moments.c', 'cli/reliability_csv.c', 'cli/sample.c')
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,

@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "checkpoint.h"
+#include "chunked.h"
 #include "cli.h"
 #include "ensemble_csv.h"
 #include "model.h"
@@ -260,123 +261,6 @@ static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *
     return CLI_EXIT_OK;
 }
 
-/* ---- Shards: the tag that identifies a run, and the partial file ---- */
-
-
-static int write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
-{
-    size_t size = 0;
-    if (fd_ensemble_partial_size(ens, strlen(tag), &size) != FD_OK)
-        return -1;
-    void *buf = malloc(size);
-    int rc = buf && fd_ensemble_partial_write(ens, tag, buf, size) == FD_OK &&
-                     fwrite(buf, 1, size, fp) == size
-                 ? 0
-                 : -1;
-    free(buf);
-    return rc;
-}
-
-/* The chunks a checkpoint holds, checked as the data they carry before any
- * work: merged on their own they must only lack the blocks still to run
- * (a bad statistic, another configuration or a repeated block is refused
- * now, not after the last chunk). */
-static int check_resumed(fd_ensemble *ens, const char *tag, const cli_chunks *ch,
-                         const char *path)
-{
-    const size_t done = cli_chunks_done(ch);
-    if (done == 0)
-        return CLI_EXIT_OK;
-    const void **parts = malloc(done * sizeof *parts);
-    size_t *sizes = malloc(done * sizeof *sizes);
-    fd_status st = FD_ENOMEM;
-    size_t n = 0, bad = 0;
-    if (parts && sizes) {
-        for (size_t j = 0; j < ch->count; ++j)
-            if (ch->part[j]) {
-                parts[n] = ch->part[j];
-                sizes[n++] = ch->size[j];
-            }
-        st = fd_ensemble_merge_partials(ens, tag, parts, sizes, n, &bad);
-    }
-    free(parts);
-    free(sizes);
-    if (st == FD_OK || (st == FD_EMISMATCH && bad == n))
-        return CLI_EXIT_OK; /* complete, or only the chunks to run missing */
-    if (st == FD_ENOMEM) {
-        cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
-        return CLI_EXIT_RUNTIME;
-    }
-    return cli_usage_error(CMD, "checkpoint", "'%s' does not hold this run's chunks: %s", path,
-                           cli_status_text(st));
-}
-
-/* --checkpoint: the blocks in chunks (shards of the run), the completed
- * ones saved as they come, resumed from the file with --resume; then the
- * chunks merged into ens, with *st the status of that (or of the failed
- * chunk). CLI_EXIT_OK to go on to the files; otherwise the exit code
- * after one line (a signal: 128 + it, with a final checkpoint). */
-static int run_chunks(const ensemble_opts *eo, fd_ensemble *ens, const char *tag,
-                      cli_chunks *ch, fd_status *st)
-{
-    cli_signals_defer();
-    const size_t blocks = (eo->samples + 63) / 64;
-    int rc = cli_chunks_init(ch, blocks < 32 ? blocks : 32);
-    if (rc == CLI_EXIT_OK && eo->resume)
-        rc = cli_checkpoint_load(CMD, eo->checkpoint, tag, ch);
-    if (rc != CLI_EXIT_OK) {
-        if (rc == CLI_EXIT_RUNTIME && ch->count == 0)
-            cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
-        return rc;
-    }
-    rc = check_resumed(ens, tag, ch, eo->checkpoint);
-    if (rc != CLI_EXIT_OK)
-        return rc;
-    double last = cli_seconds_now();
-    size_t unsaved = 0;
-    *st = FD_OK;
-    for (size_t j = 0; j < ch->count && *st == FD_OK && !cli_signals_pending(); ++j) {
-        if (ch->part[j])
-            continue;
-        *st = fd_ensemble_set_shard(ens, j, ch->count);
-        if (*st == FD_OK)
-            *st = fd_ensemble_run(ens);
-        if (*st != FD_OK)
-            break;
-        *st = fd_ensemble_partial_size(ens, strlen(tag), &ch->size[j]);
-        ch->part[j] = *st == FD_OK ? malloc(ch->size[j]) : NULL;
-        if (*st == FD_OK && !ch->part[j])
-            *st = FD_ENOMEM;
-        if (*st == FD_OK)
-            *st = fd_ensemble_partial_write(ens, tag, ch->part[j], ch->size[j]);
-        ++unsaved;
-        if (*st == FD_OK && (eo->checkpoint_every == 0.0 ||
-                             cli_seconds_now() - last >= eo->checkpoint_every)) {
-            rc = cli_checkpoint_save(CMD, eo->checkpoint, tag, ch);
-            if (rc != CLI_EXIT_OK)
-                return rc;
-            last = cli_seconds_now();
-            unsaved = 0;
-        }
-    }
-    const int sig = cli_signals_pending();
-    if (sig) {
-        /* Always a final one, even with no chunk done: the file says so. */
-        (void)unsaved;
-        cli_checkpoint_save(CMD, eo->checkpoint, tag, ch);
-        cli_error(CMD, "interrupted by %s; '%s' holds %zu of %zu chunks (--resume continues); "
-                       "no output file written",
-                  sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP",
-                  eo->checkpoint, cli_chunks_done(ch), ch->count);
-        return 128 + sig;
-    }
-    if (*st == FD_OK)
-        *st = fd_ensemble_merge_partials(ens, tag, (const void *const *)ch->part, ch->size,
-                                         ch->count, NULL);
-    return CLI_EXIT_OK;
-}
-
-
 /* Register every input and output of the run (paths.h). */
 static int check_files(const char *cmd, const cli_run *run, const ensemble_opts *eo,
                        const cli_merge_input *mi)
@@ -478,7 +362,8 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
     /* A checkpointed run first (its outputs then: a SIGKILL during the
      * long part leaves no temporary output behind). */
     if (eo.checkpoint) {
-        rc = run_chunks(&eo, ens, tag, &chunks, &st);
+        const cli_chunked how = {eo.checkpoint, eo.checkpoint_every, eo.resume, eo.samples};
+        rc = cli_run_chunked(&how, ens, tag, &chunks, &st);
         if (rc != CLI_EXIT_OK)
             goto done;
     } else if (runner) {
@@ -501,7 +386,7 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
         if (rc != CLI_EXIT_OK)
             goto done;
         st = fd_ensemble_run(ens);
-        if (st == FD_OK && write_partial(ens, tag, part) != 0) {
+        if (st == FD_OK && cli_write_partial(ens, tag, part) != 0) {
             cli_error(CMD, "--partial: writing the output failed: %s", strerror(errno));
             rc = CLI_EXIT_RUNTIME;
             goto done;
@@ -615,22 +500,6 @@ int cli_ensemble(int argc, char **argv)
 int cli_ensemble_with(int argc, char **argv, const cli_runner *runner)
 {
     return ensemble_main(argc, argv, NULL, runner);
-}
-
-int cli_ensemble_chunk(fd_ensemble *ens, const char *tag, size_t index, size_t count,
-                       void **part, size_t *size, fd_status *st)
-{
-    *part = NULL;
-    *st = fd_ensemble_set_shard(ens, index, count);
-    if (*st == FD_OK)
-        *st = fd_ensemble_run(ens);
-    if (*st == FD_OK)
-        *st = fd_ensemble_partial_size(ens, strlen(tag), size);
-    if (*st == FD_OK) {
-        *part = malloc(*size);
-        *st = *part ? fd_ensemble_partial_write(ens, tag, *part, *size) : FD_ENOMEM;
-    }
-    return *st == FD_OK ? CLI_EXIT_OK : *st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_OK;
 }
 
 int cli_ensemble_merge(char *program, int nout, char **outputs, const cli_tag_files *files,
