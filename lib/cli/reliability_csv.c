@@ -56,6 +56,12 @@ int cli_parse_barriers(const char *cmd, const cli_list *specs, const cli_model *
                                    cli_num_reason(why));
         if (!(b->level > 0.0))
             return cli_usage_error(cmd, "barrier", "'%s': the level must be > 0", spec);
+        /* The same barrier twice would give two columns of one name. */
+        for (size_t j = 0; j < k; ++j)
+            if (out[j].q == b->q && out[j].level == b->level)
+                return cli_usage_error(cmd, "barrier", "'%s' repeats '%s' (the same quantity "
+                                                       "and level)",
+                                       spec, specs->item[j]);
     }
     return CLI_EXIT_OK;
 }

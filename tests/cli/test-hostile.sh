@@ -220,6 +220,16 @@ case_ "--shard +1/+1: exit 2 (digits only)" 2 "--shard" "$bin" ensemble $sdof --
 # shellcheck disable=SC2086
 case_ "--shard 1/1 with a trailing space: exit 2" 2 "--shard" "$bin" ensemble $sdof --shard "1/1 " --partial out.p
 
+# --- Minor: a barrier given twice ----------------------------------------
+# shellcheck disable=SC2086
+case_ "--barrier 1 --barrier 1.0: exit 2 (one column name twice)" 2 "--barrier: '1.0' repeats '1'" \
+    "$bin" ensemble $sdof --barrier 1 --barrier 1.0 --passage out.p
+case_ "--barrier d2=0.1 --barrier d2=1e-1 on a model: exit 2" 2 "--barrier: 'd2=1e-1' repeats 'd2=0.1'" \
+    "$bin" ensemble --model m.model --samples 10 --t-end 1 --barrier d2=0.1 --barrier d2=1e-1 --passage out.p
+# shellcheck disable=SC2086
+"$bin" ensemble $sdof --barrier 1 --barrier 1.5 --passage out.p >/dev/null 2>err && rm -f out.p &&
+    pass "two barriers of one quantity at two levels are fine" || fail "two barriers of one quantity at two levels are fine" "$(cat err)"
+
 # --- Minor: what only --peaks uses, a model file's byte-order mark -------
 # shellcheck disable=SC2086
 case_ "--levels without --peaks: exit 2 naming it" 2 "--levels: applies to --peaks only" \
