@@ -470,7 +470,12 @@ static void meddle(meddler *m)
     REFUSED(m, fd_ensemble_clear_barriers(e));
     REFUSED(m, fd_ensemble_set_one_sided(e, 1));
     REFUSED(m, fd_ensemble_set_peak_window(e, 1));
+    REFUSED(m, fd_ensemble_set_shard(e, 0, 1));
     REFUSED(m, fd_ensemble_run(e));
+    static const unsigned char junk[64];
+    const void *part = junk;
+    const size_t size = sizeof junk;
+    REFUSED(m, fd_ensemble_merge_partials(e, "", &part, &size, 1, NULL));
     /* The results are being computed: no getter hands them out. */
     REFUSED(m, fd_ensemble_moments(e, M_ROWS, d, d, NULL, NULL, NULL));
     REFUSED(m, fd_ensemble_quantity_moments(e, 1, M_ROWS, NULL, d, NULL));
@@ -484,6 +489,8 @@ static void meddle(meddler *m)
     REFUSED(m, fd_ensemble_passage(e, 0, M_ROWS, d, NULL, NULL));
     REFUSED(m, fd_ensemble_peaks(e, 0, M_SAMPLES, d, NULL, NULL));
     REFUSED(m, fd_ensemble_crossings(e, 0, d, NULL, NULL));
+    REFUSED(m, fd_ensemble_partial_size(e, 0, &k));
+    REFUSED(m, fd_ensemble_partial_write(e, "", d, sizeof d));
     /* fd_ensemble_free returns nothing: it leaves the handle and says why. */
     fd_test_prime_error("fd_ensemble_free");
     fd_ensemble_free(&h);
