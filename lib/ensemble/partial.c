@@ -235,7 +235,9 @@ static fd_status check_all(fd_ensemble *e, size_t first_row, const char *tag,
 }
 
 /* The nodes of every partial (checked: each tiles its own blocks) in
- * block order, which must tile [0, blocks) once; *bad at fault. */
+ * block order, which must tile [0, blocks) once; *bad at fault. A block
+ * twice is found past a gap too: "blocks missing" (*bad = count) says the
+ * set can be completed, which --resume relies on. */
 static fd_status tile(const fd_ensemble *e, const fd_partial *p, size_t count, node_ref *ref,
                       size_t nodes, size_t *bad, const char *fn)
 {
@@ -250,21 +252,23 @@ static fd_status tile(const fd_ensemble *e, const fd_partial *p, size_t count, n
         }
     qsort(ref, nodes, sizeof *ref, by_start);
     const uint64_t blocks = fd__ensemble_blocks(e);
-    uint64_t next = 0;
+    uint64_t next = 0, missing = UINT64_MAX; /* the first block no node holds */
     for (size_t r = 0; r < nodes; ++r) {
         *bad = ref[r].part;
         if (ref[r].start < next) /* a block twice */
             return fd__fail(FD_EMISMATCH, fn,
                             "parts[%zu] repeats a block or is past the %llu blocks", ref[r].part,
                             (unsigned long long)blocks);
-        if (ref[r].start > next)
-            break;
+        if (ref[r].start > next && missing == UINT64_MAX)
+            missing = next;
         next = (ref[r].index + 1) << ref[r].level;
     }
-    if (next != blocks) {
+    if (missing == UINT64_MAX && next != blocks)
+        missing = next;
+    if (missing != UINT64_MAX) {
         *bad = count;
         return fd__fail(FD_EMISMATCH, fn, "no part holds block %llu (of %llu)",
-                        (unsigned long long)next, (unsigned long long)blocks);
+                        (unsigned long long)missing, (unsigned long long)blocks);
     }
     return FD_OK;
 }

@@ -211,6 +211,32 @@ static void a_merge_refuses_what_does_not_belong(void **state)
     rig_free(&r);
 }
 
+/* A block twice is a partial's fault even where blocks are missing too:
+ * "blocks missing" (bad = count) must mean that the set can be completed,
+ * as fracdamp ensemble --resume takes it. Shard 1 of 3 twice was read as
+ * only block 0 missing (found by fuzz_partial). */
+static void a_repeat_is_found_past_a_gap(void **state)
+{
+    (void)state;
+    rig r;
+    rig_make(&r);
+    size_t sizes[2], bad = 99;
+    void *p = shard(&r, 1, 3, 1, 7, "cfg", &sizes[0]);
+    sizes[1] = sizes[0];
+    void *twice[2] = {p, p};
+    assert_status(merge(&r, 7, "cfg", twice, sizes, 2, &bad, NULL), FD_EMISMATCH);
+    assert_int_equal(bad, 1);
+    assert_string_equal(fd_last_error_message(), "fd_ensemble_merge_partials: parts[1] repeats a "
+                                                 "block or is past the 5 blocks");
+    /* Alone it only lacks blocks: the first one missing is named. */
+    assert_status(merge(&r, 7, "cfg", twice, sizes, 1, &bad, NULL), FD_EMISMATCH);
+    assert_int_equal(bad, 1);
+    assert_string_equal(fd_last_error_message(),
+                        "fd_ensemble_merge_partials: no part holds block 0 (of 5)");
+    free(p);
+    rig_free(&r);
+}
+
 static void shard_arguments_are_checked(void **state)
 {
     (void)state;
@@ -626,6 +652,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(merged_shards_give_the_bytes_of_one_run),
         cmocka_unit_test(a_merge_refuses_what_does_not_belong),
+        cmocka_unit_test(a_repeat_is_found_past_a_gap),
         cmocka_unit_test(shard_arguments_are_checked),
         cmocka_unit_test(empty_shards_merge_to_the_whole_run),
         cmocka_unit_test(crafted_statistics_are_refused),
