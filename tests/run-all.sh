@@ -1,6 +1,6 @@
 #!/bin/sh
 # The whole test suite, from a fresh Debian 12 machine: installs what is
-# missing, then builds and tests four ways, all with warnings as errors:
+# missing, then builds and tests these ways, all with warnings as errors:
 #   build/gcc    gcc, debugoptimized: every suite (unit, abi, install, examples)
 #   build/asan   gcc with AddressSanitizer + UndefinedBehaviorSanitizer: the
 #                library's suites (the examples, plain API users, the docs
