@@ -3,9 +3,12 @@
 # then fuzzes from the committed seed corpus for fuzz_seconds with a fixed
 # seed; any crash, leak, sanitizer report or timeout fails it. New inputs
 # go to a work corpus in the build tree, never into the source tree.
+# partial and checkpoint: the files of one fixed run (fuzz_partial.c),
+# larger than the text formats' inputs.
 fuzz_cli_inc = include_directories('../../lib/cli')
 fuzz_runner = files('run-fuzz.sh')
-foreach name : ['numbers', 'specs', 'csv', 'options', 'model']
+foreach name : ['numbers', 'specs', 'csv', 'options', 'model', 'partial', 'checkpoint']
+  max_len = name in ['partial', 'checkpoint'] ? '16384' : '4096'
   exe = executable('fuzz_' + name, 'fuzz_' + name + '.c', fd_cli_sources,
     include_directories: [fd_public_inc, fuzz_cli_inc],
     c_args: ['-fsanitize=fuzzer'],
@@ -16,6 +19,7 @@ foreach name : ['numbers', 'specs', 'csv', 'options', 'model']
   test('fuzz_' + name, find_program('sh'),
     args: [fuzz_runner, exe, meson.current_source_dir() / 'corpus' / name,
            meson.current_source_dir() / 'regressions' / name,
-           meson.current_build_dir() / 'work-' + name, get_option('fuzz_seconds').to_string()],
+           meson.current_build_dir() / 'work-' + name, get_option('fuzz_seconds').to_string(),
+           max_len],
     suite: 'fuzz', timeout: 3 * get_option('fuzz_seconds') + 120)
 endforeach
