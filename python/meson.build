@@ -7,6 +7,7 @@ fracdamp_python_sources = files(
   'fracdamp/_barriers.py',
   'fracdamp/_errors.py',
   'fracdamp/_handles.py',
+  'fracdamp/_interrupt.py',
   'fracdamp/_lib.py',
   'fracdamp/_model.py',
   'fracdamp/_options.py',

@@ -16,8 +16,9 @@ MAX_BARRIERS, MAX_LEVELS = 64, 100000
 
 
 class Barrier:
-    def __init__(self, q, name, text, level):
+    def __init__(self, q, name, text, level, spec=None):
         self.q, self.name, self.text, self.level = q, name, text, level
+        self.spec = text if spec is None else spec  # as given (a number: its repr)
 
 
 def parse(barriers, desc):
@@ -56,7 +57,14 @@ def parse(barriers, desc):
             raise option_error("ensemble", "barrier", f"'{spec}': '{text}' {why}")
         if not level > 0.0:
             raise option_error("ensemble", "barrier", f"'{spec}': the level must be > 0")
-        out.append(Barrier(q, name, text, level))
+        # The same quantity at the same level as a number (1, 1.0 and "1e0"
+        # are one) is refused, as the CLI refuses a repeated --barrier: its
+        # columns would be there twice (here: one key, silently collapsed).
+        for b in out:
+            if b.q == q and b.level == level:
+                raise option_error("ensemble", "barrier", f"'{spec}' is the same barrier as "
+                                   f"'{b.spec}' ({name} at level {level:g}): give each once")
+        out.append(Barrier(q, name, text, level, spec))
     return out
 
 

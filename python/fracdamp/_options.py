@@ -35,6 +35,8 @@ RUN_OPTIONS = [
     ("seed", "u64", 1), ("bound", "real", 1e10), ("newton", "count", 0),
     ("model", "path", None),
 ]
+# The columns of the files that a "load" keyword's two arrays stand for.
+LOAD_COLUMNS = {"forcing": ("t", "f"), "psd": ("w", "S")}
 # Keywords that --model excludes (the model file gives the structure).
 OSCILLATOR_ONLY = ["preset", "alpha", "c", "omega0", "eps", "x0", "v0"]
 
@@ -52,20 +54,59 @@ def signature(extra):
     return inspect.Signature(params)
 
 
+def number(cmd, name, value):
+    """The one rule of every numeric keyword of every function (issue 26): a
+    real number - int, float, a NumPy integer or floating scalar - as a
+    float. Anything else is a TypeError naming the keyword: a string (the
+    CLI's text is Python's float()), bool, complex, None, an array."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"fracdamp.{cmd}: {name} must be a number, got {value!r}")
+    return float(value)
+
+
+def real_array(cmd, name, value, what=None):
+    """`value` as a contiguous float64 array, one-dimensional. The
+    same rule as number() for its elements: integer or floating arrays
+    (and sequences of such numbers); complex, bool, strings or objects are
+    a TypeError naming the argument, never cast. A shape of other than one
+    dimension is a FracdampValueError naming it and the expected shape.
+    `what` names the array within the argument ("t" of forcing's (t, f))."""
+    label = name if what is None else f"{name}: {what}"
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError) as exc:  # ragged nesting and the like
+        raise TypeError(f"fracdamp.{cmd}: {label} must be an array of real numbers: "
+                        f"{exc}") from None
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"fracdamp.{cmd}: {label} must be an array of real numbers, got "
+                        f"dtype {a.dtype} (nothing is cast)")
+    if a.ndim != 1:
+        raise option_error(cmd, name, f"{'the array' if what is None else what} has shape "
+                                      f"{a.shape}: expected a one-dimensional array, shape "
+                                      "(n,)")
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def no_nul(cmd, name, path):
+    """A path goes to the C library as a string: a NUL character would end
+    it there (and open() refuses it with a plain ValueError)."""
+    if "\0" in path:
+        raise option_error(cmd, name, f"{path!r}: a path cannot hold a NUL character")
+    return path
+
+
 def _convert(cmd, name, kind, value):
     if kind in ("real", "real?"):
         if value is None and kind == "real?":
             return None
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise TypeError(f"fracdamp.{cmd}: {name} must be a number, got {value!r}")
-        value = float(value)
+        value = number(cmd, name, value)
         if not math.isfinite(value):
             raise option_error(cmd, name, f"must be a finite number, got {value!r}")
         return value
     if kind in ("count", "u64", "count?"):
         if value is None and kind == "count?":
             return None
-        if isinstance(value, bool):
+        if isinstance(value, (bool, np.bool_)):
             raise TypeError(f"fracdamp.{cmd}: {name} must be a whole number, got {value!r}")
         try:
             value = _op.index(value)
@@ -83,14 +124,14 @@ def _convert(cmd, name, kind, value):
         return bool(value)
     if kind == "load":  # a spec, or (x, y) arrays standing for a file's rows
         if isinstance(value, str):
-            return value
+            return no_nul(cmd, name, value) if value.startswith("file:") else value
         try:
             x, y = value
         except (TypeError, ValueError):
             raise TypeError(f"fracdamp.{cmd}: {name} must be a spec string or a pair of "
                             "arrays") from None
-        return (np.ascontiguousarray(x, dtype=np.float64).ravel(),
-                np.ascontiguousarray(y, dtype=np.float64).ravel())
+        columns = LOAD_COLUMNS[name]
+        return real_array(cmd, name, x, columns[0]), real_array(cmd, name, y, columns[1])
     if kind == "path":
         if value is None:
             return None
@@ -98,7 +139,7 @@ def _convert(cmd, name, kind, value):
             value = value.__fspath__()
         if not isinstance(value, str):
             raise TypeError(f"fracdamp.{cmd}: {name} must be a path, got {value!r}")
-        return value
+        return no_nul(cmd, name, value)
     if kind == "any":  # checked by its command
         return value
     if kind == "text?" and value is None:

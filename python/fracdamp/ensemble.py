@@ -6,9 +6,10 @@ import math
 import numpy as np
 
 from . import _barriers, _options
-from ._errors import FD_EDIVERGED, DivergedError, call, error_for, invoke, option_error
+from ._errors import FD_EDIVERGED, DivergedError, call, error_for, option_error
 from ._handles import Handles
-from ._lib import dbl_p, lib
+from ._interrupt import Call
+from ._lib import PROGRESS_FN, dbl_p, lib
 
 MAX_THREADS, MAX_BINS = 4096, 1000000
 EXTRA = [("samples", "count", 1000), ("threads", "count?", None), ("t_stat", "real?", None),
@@ -149,7 +150,12 @@ def ensemble(**options):
         if barriers:
             call("fd_ensemble_set_one_sided", ens, int(run.one_sided))
             call("fd_ensemble_set_peak_window", ens, int(run.peak_window == "run"))
-        status, detail = invoke("fd_ensemble_run", ens)  # ctypes lets go of the GIL meanwhile
+        # Ctrl-C: the progress callback (on the run's threads, one call at a
+        # time) cancels the run, and KeyboardInterrupt is raised (_interrupt).
+        run_call = Call()
+        progress = hs.keep(PROGRESS_FN(lambda done, total, user: run_call.stop))
+        call("fd_ensemble_set_progress", ens, progress, None)
+        status, detail = run_call.invoke("fd_ensemble_run", ens)
         if status == FD_EDIVERGED:
             failed = ctypes.c_size_t()
             lib.fd_ensemble_failed_sample(ens, ctypes.byref(failed))

@@ -20,16 +20,22 @@ def frac_apply(x, *, alpha=0.3, dt=0.002, backend="maxwell", grid="paper"):
     plus ~TOL), "compact-tail[:TOL]" or "log[:N[:YMIN:YMAX]]".
     The defaults are the CLI's (--alpha 0.3 --dt 0.002 --method maxwell
     --grid paper). Errors: ValueError (a FracdampValueError carrying the
-    library's status and detail) for a refused value.
+    library's status and detail) for a refused value or an x of another
+    shape than (n,); TypeError for a value of the wrong type (alpha, dt:
+    numbers, not strings or bools; x: real numbers, not complex - nothing
+    is cast).
     """
+    # The package's one rule for arguments: numbers are numbers (a string
+    # is a TypeError, as for sample()'s keywords), arrays are real and 1-D.
+    alpha = _options.number("frac_apply", "alpha", alpha)
+    dt = _options.number("frac_apply", "dt", dt)
+    for name, value in (("backend", backend), ("grid", grid)):
+        if not isinstance(value, str):
+            raise TypeError(f"fracdamp.frac_apply: {name} must be a string, got {value!r}")
     if backend not in ("maxwell", "gl"):
         raise option_error("frac_apply", "backend", f"unknown backend '{backend}' "
                                                     "(maxwell | gl)")
-    samples = np.ascontiguousarray(x, dtype=np.float64)
-    if samples.ndim != 1:
-        raise option_error("frac_apply", "x", f"must be one-dimensional, got shape "
-                                              f"{samples.shape}")
-    alpha, dt = float(alpha), float(dt)
+    samples = _options.real_array("frac_apply", "x", x)
     n = samples.size
     spec = _specs.parse_grid("frac_apply", grid)
     out = np.zeros(n, dtype=np.float64)

@@ -8,6 +8,7 @@ from . import _options
 from ._errors import FD_EDIVERGED, FD_EDOMAIN, FD_ENOCONVERGE, FD_ENOTFINITE, FD_OK, call, \
     error_for, invoke, option_error
 from ._handles import Handles
+from ._interrupt import Call
 from ._lib import ENVELOPE_FN, MOMENTS_ROW_FN, PSD_FN, dbl_p
 from ._model import GROUND
 
@@ -158,11 +159,16 @@ def moments(**options):
         if run.transient:
             _transient(res, run, psd, envelope, mo, n, m, desc is not None, hs, desc)
             return res
+        # Ctrl-C: the PSD returns NaN once asked to stop, and KeyboardInterrupt
+        # is raised (_interrupt); the harmonics' sum has no callback: it is
+        # raised when the call returns.
+        run_call = Call()
         if run.spectrum == "continuous":
-            fn = hs.keep(PSD_FN(lambda w, user: _options.psd_value(psd, w)))
-            status, detail = invoke("fd_moments_stationary_psd", mo, fn, None, run.tol)
+            fn = hs.keep(PSD_FN(lambda w, user: math.nan if run_call.stop else
+                                _options.psd_value(psd, w)))
+            status, detail = run_call.invoke("fd_moments_stationary_psd", mo, fn, None, run.tol)
         else:
-            status, detail = invoke("fd_moments_stationary_spectral", mo, load)
+            status, detail = run_call.invoke("fd_moments_stationary_spectral", mo, load)
         if status == FD_EDIVERGED:
             raise _diverged(mo, desc, status, detail)
         if status != 0:
@@ -201,14 +207,16 @@ def _transient(res, run, psd, envelope, mo, n, m, system, hs, desc=None):
         raise option_error("moments", "t_end", f"is shorter than one output step every x dt "
                                                f"= {h:g}")
     rows = []
+    run_call = Call()  # Ctrl-C: the row callback stops the computation
 
     def row(t, vx, vv, vo, user):
         rows.append((t, vx[:n], vv[:n], vo[:m] if m else []))
-        return 0
+        return run_call.stop
     fn = hs.keep(MOMENTS_ROW_FN(row))
     g = _options.envelope_fn(envelope)
     g = hs.keep(g) if g is not None else ENVELOPE_FN()  # ENVELOPE_FN(): a NULL pointer
-    status, detail = invoke("fd_moments_transient", mo, run.S0, g, None, h, steps, fn, None)
+    status, detail = run_call.invoke("fd_moments_transient", mo, run.S0, g, None, h, steps, fn,
+                                     None)
     if status == FD_EDIVERGED:  # the row after the last one passed on
         raise _diverged(mo, desc, status, detail, t=len(rows) * h)
     if status == FD_EDOMAIN:

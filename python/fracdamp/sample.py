@@ -5,8 +5,9 @@ import ctypes
 import numpy as np
 
 from . import _options
-from ._errors import FD_ECANCELLED, FD_EDIVERGED, call, error_for, invoke
+from ._errors import FD_ECANCELLED, FD_EDIVERGED, call, error_for
 from ._handles import Handles
+from ._interrupt import Call
 from ._lib import OUTPUT_FN, SYSTEM_OUTPUT_FN, lib
 
 EXTRA = [("sample_index", "u64", 0)]
@@ -40,12 +41,13 @@ def sample(**options):
         if run.newton > 0:
             call("fd_driver_set_newton", driver, run.newton, 1e-12)
         rows = []
+        run_call = Call()  # Ctrl-C: the row callback stops the run
         if kind == "duffing":
             # One Python call per output row: the rows are the driver's own
             # doubles, so they equal the CLI's %.17g bit for bit.
             def row(t, x, v, user):
                 rows.append((t, x, v))
-                return 0
+                return run_call.stop
             fn = hs.keep(OUTPUT_FN(row))
             call("fd_driver_set_output", driver, run.every, fn, None)
         else:
@@ -53,10 +55,10 @@ def sample(**options):
 
             def row(t, x, v, obs, user):
                 rows.append((t, x[:n], v[:n], obs[:m] if m else []))
-                return 0
+                return run_call.stop
             fn = hs.keep(SYSTEM_OUTPUT_FN(row))
             call("fd_driver_set_system_output", driver, run.every, fn, None)
-        status, detail = invoke("fd_driver_run", driver, load, run.t_end)
+        status, detail = run_call.invoke("fd_driver_run", driver, load, run.t_end)
         if status != 0:
             t = ctypes.c_double()
             lib.fd_driver_state(driver, ctypes.byref(t), None, None)
