@@ -20,6 +20,7 @@ fd_sources = files(
   'ensemble/blocks.c',
   'ensemble/engine.c',
   'ensemble/ensemble.c',
+  'ensemble/merge.c',
   'ensemble/partial.c',
   'ensemble/partial_check.c',
   'ensemble/partial_read.c',

@@ -43,6 +43,7 @@ numerics_tests = {
   'reliability': 'unit/test_reliability.c',
   'lanes': 'unit/test_lanes.c',
   'shards': 'unit/test_shards.c',
+  'merge_stream': 'unit/test_merge_stream.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.

@@ -604,6 +604,44 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
                                          size_t *length);
 
 /**
+ * @brief A partial's header: its run's samples, its own samples and its
+ *        tag, from the first bytes of the file.
+ *
+ * For planning a merge before any partial is read whole: a caller reads
+ * the first few KB of each file, checks that their samples tile the run
+ * and that their tags agree, then merges them in block order
+ * (fd_ensemble_merge_add()), one at a time. Only the header is read -
+ * the words up to the end of the tag, never the nodes, nor the checksum
+ * (the file's last word): a damaged header may pass, and the merge then
+ * refuses the partial. Any bytes are safe to pass.
+ * @param[in] buf the first `size` bytes of a partial (all of it or a
+ *        prefix); not NULL.
+ * @param size bytes at `buf`.
+ * @param[out] header_bytes receives the header's length in bytes (FD_OK),
+ *        or on FD_ESIZE the bytes needed to read further: call again with
+ *        at least that many (the header's sizes are read in three steps,
+ *        so a second FD_ESIZE may ask for more; 4096 bytes usually hold a
+ *        header); not NULL.
+ * @param[out] samples receives the run's sample count; not NULL.
+ * @param[out] first_sample receives the partial's first sample s0 (a
+ *        multiple of 64); not NULL.
+ * @param[out] end_sample receives the end s1 of its samples [s0, s1) (s0
+ *        for an empty shard, which holds no block); not NULL.
+ * @param[out] tag receives a pointer to the tag in `buf` (not
+ *        NUL-terminated; valid while `buf` is); not NULL.
+ * @param[out] tag_length receives the tag's length; not NULL.
+ * @return FD_OK; FD_ENULL (any pointer); FD_ESIZE (`size` below the
+ *         header: *header_bytes says how many bytes it needs; nothing else
+ *         is written); FD_EFORMAT (not a partial's header: magic, version,
+ *         byte order or block size, sizes no run writes, a shard index not
+ *         below its count, samples that are not whole blocks of the run).
+ */
+FD_API fd_status fd_ensemble_partial_span(const void *buf, size_t size, size_t *header_bytes,
+                                          uint64_t *samples, uint64_t *first_sample,
+                                          uint64_t *end_sample, const char **tag,
+                                          size_t *tag_length);
+
+/**
  * @brief Merge partials into the results of the whole run.
  *
  * `ensemble` must be configured as the runs that wrote them (the same
@@ -611,7 +649,9 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
  * options; nothing is run): afterwards the getters give the bytes a whole
  * fd_ensemble_run() gives. Every partial must carry `tag` and together
  * they must hold every block once, in any order; a shard that holds no
- * block (fd_ensemble_set_shard()) is one of them like any other.
+ * block (fd_ensemble_set_shard()) is one of them like any other. Every
+ * partial is in memory at once here; fd_ensemble_merge_begin() merges
+ * them one at a time instead, to the same bytes.
  *
  * The checksum only detects damage: anyone can recompute it. So each
  * partial is also checked as the data a run of this configuration writes
@@ -651,6 +691,65 @@ FD_API fd_status fd_ensemble_partial_tag(const void *buf, size_t size, const cha
 FD_API fd_status fd_ensemble_merge_partials(fd_ensemble *ensemble, const char *tag,
                                             const void *const *parts, const size_t *sizes,
                                             size_t count, size_t *bad);
+
+/**
+ * @brief Start a merge of partials added one at a time.
+ *
+ * fd_ensemble_merge_partials() needs every partial in memory at once. This
+ * merge takes them one by one, in block order (fd_ensemble_merge_add()),
+ * so a caller may read each, add it and free it: the merge holds the
+ * results, O(log blocks) tree nodes and nothing of the partials added.
+ * The results, after fd_ensemble_merge_end(), are the same bytes as
+ * fd_ensemble_merge_partials() gives. `ensemble` must be configured as
+ * the runs that wrote the partials. Earlier results are discarded; a
+ * setter that changes the results' configuration, fd_ensemble_run(), a
+ * new merge or a failure for lack of memory ends the merge under way.
+ * @param[in,out] ensemble the ensemble; not NULL.
+ * @param[in] tag the tag every partial must carry, NUL-terminated (copied);
+ *        not NULL.
+ * @return FD_OK; FD_ENULL (ensemble or tag); FD_ESTATE (during a run:
+ *         nothing changed); FD_ENOMEM.
+ */
+FD_API fd_status fd_ensemble_merge_begin(fd_ensemble *ensemble, const char *tag);
+
+/**
+ * @brief Add the next partial to the merge under way.
+ *
+ * The partial is checked in full as fd_ensemble_merge_partials() checks
+ * each (format and checksum; configuration, tag and barriers; its data;
+ * histogram ranges equal to the first partial added's) and must hold the
+ * blocks that follow those added before it: partials go in block order,
+ * each starting at the sample where the previous one ended (the order of
+ * fd_ensemble_partial_span()'s first_sample). An empty shard, holding no
+ * block, may come anywhere. A refused partial changes nothing: the merge
+ * goes on, and another partial may be added in its place. Messages name
+ * the partial parts[k], k the number of partials added before it.
+ * @param[in,out] ensemble the ensemble, with a merge under way; not NULL.
+ * @param[in] part the partial; not NULL; read during the call only (free
+ *        it afterwards).
+ * @param size its size in bytes.
+ * @return FD_OK; FD_ENULL (ensemble or part); FD_ESTATE (no merge under
+ *         way, or during a run: nothing changed); FD_EFORMAT (not a
+ *         valid partial, as for fd_ensemble_merge_partials()); FD_EMISMATCH
+ *         (another configuration, tag, barriers or histogram ranges; or
+ *         out of block order: it repeats blocks already added, or blocks
+ *         before it are missing); FD_ENOMEM (the merge is ended).
+ */
+FD_API fd_status fd_ensemble_merge_add(fd_ensemble *ensemble, const void *part, size_t size);
+
+/**
+ * @brief Finish the merge under way: the results of the whole run.
+ *
+ * Once every block is added, the getters give the bytes of a whole
+ * fd_ensemble_run() and the merge is over. With blocks missing, nothing
+ * changes: the merge stays under way (add the missing partials, then call
+ * again).
+ * @param[in,out] ensemble the ensemble, with a merge under way; not NULL.
+ * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no merge under way, or
+ *         during a run); FD_EMISMATCH (blocks missing: the message names
+ *         the first one); FD_ENOMEM (the merge is ended).
+ */
+FD_API fd_status fd_ensemble_merge_end(fd_ensemble *ensemble);
 /** @} */
 
 FD_END_DECLS

@@ -105,6 +105,7 @@ void fd__ensemble_release_results(fd_ensemble *e)
     e->hist = NULL;
     fd__reliability_release(e);
     fd__ensemble_tree_free(e);
+    fd__merge_free(e);
     e->have_results = 0;
 }
 

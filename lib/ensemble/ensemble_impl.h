@@ -55,6 +55,9 @@ struct fd_ensemble {
      * whole run, finished into the results), and the blocks' tree. */
     size_t shard_index, shard_count;
     fd_accum_tree *tree;
+    /* A merge under way (merge.c): fd_ensemble_merge_begin to _end. Any
+     * change of the results' configuration ends it (release_results). */
+    struct fd_merge *merge;
     /* Inside fd_ensemble_run: its callbacks (progress, a sample's user
      * elements, loads, the allocator hook) may call this handle's functions,
      * which must then refuse (fd__ensemble_busy). A plain int is race-free:
@@ -73,8 +76,11 @@ fd_status fd__reliability_alloc(fd_ensemble *e);
 void fd__reliability_release(fd_ensemble *e);
 void fd__reliability_clear(fd_ensemble *e); /* the barrier list itself */
 
-/* Drop the results of the last run (the getters return FD_ESTATE). */
+/* Drop the results of the last run (the getters return FD_ESTATE), and
+ * any merge under way. */
 void fd__ensemble_release_results(fd_ensemble *e);
+/* End the merge under way (if any), keeping the results (merge.c). */
+void fd__merge_free(fd_ensemble *e);
 
 /* Output rows per sample: every K-th of round(t_end / dt) steps, and t = 0. */
 size_t fd__ensemble_rows(const fd_ensemble *e);

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* Private: the partial-file format (ensemble.h, docs/distributed.md),
- * shared by its writer and merge (partial.c), its reader (partial_read.c)
- * and the check of the data it carries (partial_check.c).
+ * shared by its writer (partial.c), its merge (merge.c), its reader
+ * (partial_read.c) and the check of the data it carries (partial_check.c).
  *
  * 8-byte words in the writer's byte order, in this order:
  *   header   "FDPARTL\0", version 1, byte-order mark 0x0102030405060708,
@@ -56,10 +56,23 @@ typedef struct fd_partial {
 
 uint64_t fd__partial_fnv1a(const unsigned char *p, size_t n);
 
+/* The header alone, from the first `size` bytes of a partial: magic,
+ * version, byte order, block size, the sizes it names (at least one
+ * quantity, row and bin; s0 <= s1 <= samples; at most FD_ACCUM_DEPTH
+ * nodes; a tag of at most 2^30 bytes, zero-padded), up to the tag's end.
+ * No checksum: it is the file's last word. FD_OK with *need the header's
+ * bytes; FD_ESIZE with *need (> size) the bytes to read before asking
+ * again (the sizes are read in three steps); FD_EFORMAT with *why. */
+fd_status fd__partial_head(const void *buf, size_t size, fd_partial *p, size_t *need,
+                           const char **why);
+
 /* The format only: magic, version, byte order, block size, checksum, and
  * a layout whose every size fits `size` exactly (overflow-checked: any
  * bytes are safe). FD_OK, or FD_EFORMAT with *why saying what is wrong. */
 fd_status fd__partial_parse(const void *buf, size_t size, fd_partial *p, const char **why);
+
+/* The configuration words a run of e writes (and a merge compares). */
+fd_partial_config fd__partial_config(const fd_ensemble *e);
 
 /* The data of partial `i` (parsed, of e's configuration and barriers;
  * first_row: the window's, fd__ensemble_first_row) as a run of e can
