@@ -156,13 +156,16 @@ int cli_merge(int argc, char **argv);
 /* A shard's tag (fd_ensemble_partial_write) starts with this line; the
  * run's options follow, one word per line. */
 #define CLI_TAG_HEAD "fracdamp-ensemble 1\n"
-/* The partials `fracdamp merge` read: their bytes, names and tag. */
+/* The partials `fracdamp merge` was given: their names, the first one's
+ * tag, and their merge into the ensemble of that tag (merge.c: every
+ * header checked first, then one partial at a time). merge() returns
+ * CLI_EXIT_OK with *st the merge's status (FD_OK, or a failure for the
+ * caller to report), or exit 2 after one line naming the file at fault. */
 typedef struct cli_merge_input {
     size_t count;
-    const void *const *parts;
-    const size_t *sizes;
     char *const *names;
     const char *tag;
+    int (*merge)(const struct cli_merge_input *mi, fd_ensemble *ens, fd_status *st);
 } cli_merge_input;
 /* The ensemble of mi's partials (their tag, checked: tag.h) with the
  * files it read from `files` and its outputs from the merge's own output

@@ -413,22 +413,9 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
     if (eo.checkpoint || runner) {
         /* already run, above */
     } else if (mi) {
-        size_t bad = 0;
-        st = fd_ensemble_merge_partials(ens, mi->tag, mi->parts, mi->sizes, mi->count, &bad);
-        if (st == FD_EFORMAT || st == FD_EMISMATCH) {
-            if (st == FD_EFORMAT)
-                cli_error("merge", "%s: not a fracdamp partial, or damaged (format, size or "
-                                   "checksum)",
-                          mi->names[bad]);
-            else if (bad < mi->count)
-                cli_error("merge", "%s: from another run, or it repeats blocks of another "
-                                   "partial",
-                          mi->names[bad]);
-            else
-                cli_error("merge", "blocks missing: a shard's partial is not among the inputs");
-            rc = CLI_EXIT_USAGE;
+        rc = mi->merge(mi, ens, &st); /* a refused partial: exit 2, said */
+        if (rc != CLI_EXIT_OK)
             goto done;
-        }
     } else {
         st = fd_ensemble_run(ens);
     }

@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,44 +33,138 @@ static void merge_help(FILE *to)
                 "damaged, not written by this program or from another run (named).\n");
 }
 
-/* The whole file; NULL (errno set) if it cannot be read. Regular files
- * only: a partial is never a device or a FIFO. */
-static void *read_file(const char *path, size_t *size)
+/* A partial file opened for reading, with its size; NULL (errno set)
+ * if it cannot be. Regular files only: a partial is never a device or a
+ * FIFO. */
+static FILE *open_partial(const char *path, size_t *size)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return NULL;
     struct stat st;
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < 0 ||
+        (uintmax_t)st.st_size > SIZE_MAX) {
         fclose(fp);
         errno = EINVAL;
         return NULL;
     }
-    size_t cap = 1 << 16, len = 0;
-    unsigned char *buf = malloc(cap);
-    while (buf) {
-        len += fread(buf + len, 1, cap - len, fp);
-        if (len < cap)
-            break;
-        unsigned char *more = cap < ((size_t)1 << 40) ? realloc(buf, 2 * cap) : NULL;
-        if (!more) {
-            free(buf);
-            buf = NULL;
-            errno = ENOMEM;
+    *size = (size_t)st.st_size;
+    return fp;
+}
+
+static int cannot_read(const char *path)
+{
+    cli_error("merge", "%s: cannot read it: %s", path,
+              errno == EINVAL ? "not a regular file" : strerror(errno));
+    return CLI_EXIT_USAGE;
+}
+
+static int damaged(const char *path)
+{
+    cli_error("merge", "%s: not a fracdamp partial, or damaged (format, size or checksum)", path);
+    return CLI_EXIT_USAGE;
+}
+
+/* The whole file into *buf (free() it): 0, or an errno value (EAGAIN:
+ * its size changed since it was opened). */
+static int load(const char *path, void **buf, size_t *size)
+{
+    *buf = NULL;
+    FILE *fp = open_partial(path, size);
+    if (!fp)
+        return errno;
+    unsigned char *b = malloc(*size ? *size : 1);
+    const size_t got = b ? fread(b, 1, *size, fp) : 0;
+    const int err = ferror(fp), more = b && !err && fgetc(fp) != EOF;
+    fclose(fp);
+    if (!b || err || got != *size || more) {
+        free(b);
+        return !b ? ENOMEM : err ? EIO : EAGAIN;
+    }
+    *buf = b;
+    return 0;
+}
+
+/* load(), said: CLI_EXIT_OK, exit 2 after one line naming the file, or
+ * CLI_EXIT_RUNTIME for memory (nothing said). */
+static int read_whole(const char *path, void **buf, size_t *size)
+{
+    const int err = load(path, buf, size);
+    if (err == 0 || err == ENOMEM)
+        return err ? CLI_EXIT_RUNTIME : CLI_EXIT_OK;
+    if (err == EAGAIN) /* it changed while read: not the file checked */
+        return damaged(path);
+    errno = err;
+    return cannot_read(path);
+}
+
+/* A partial's header: what a merge plans with before it reads any file
+ * whole (fd_ensemble_partial_span). */
+typedef struct head {
+    uint64_t samples, s0, s1; /* the run's samples; the file's [s0, s1) */
+} head;
+
+typedef struct head_buf {
+    unsigned char *b;
+    size_t cap;
+} head_buf;
+
+/* The header of `path` into *h, its tag (in hb) into tag, len: the first
+ * 4 KB, then as many bytes as the header asks for. CLI_EXIT_OK, exit 2
+ * after one line, or CLI_EXIT_RUNTIME for memory (nothing said). */
+static int read_header(const char *path, head_buf *hb, head *h, const char **tag, size_t *len)
+{
+    size_t size = 0, have = 0, want = 4096, need = 0;
+    FILE *fp = open_partial(path, &size);
+    if (!fp)
+        return cannot_read(path);
+    int rc = CLI_EXIT_OK;
+    for (;;) {
+        want = want < size ? want : size;
+        if (want > hb->cap || !hb->b) { /* never NULL, even for an empty file */
+            unsigned char *more = realloc(hb->b, want ? want : 1);
+            if (!more) {
+                rc = CLI_EXIT_RUNTIME;
+                break;
+            }
+            hb->b = more;
+            hb->cap = want ? want : 1;
+        }
+        have += fread(hb->b + have, 1, want - have, fp);
+        if (ferror(fp)) {
+            errno = EIO;
+            rc = cannot_read(path);
             break;
         }
-        buf = more;
-        cap *= 2;
+        const fd_status st =
+            fd_ensemble_partial_span(hb->b, have, &need, &h->samples, &h->s0, &h->s1, tag, len);
+        if (st == FD_OK)
+            break;
+        /* A header longer than the file: truncated, or not a partial. */
+        if (st != FD_ESIZE || need > size || have < want) {
+            rc = damaged(path);
+            break;
+        }
+        want = need;
     }
-    const int err = ferror(fp);
     fclose(fp);
-    if (buf && err) {
-        free(buf);
-        errno = EIO;
-        return NULL;
-    }
-    *size = len;
-    return buf;
+    return rc;
+}
+
+/* Whether `path` reads as a partial whose checksum holds (1 where it
+ * cannot tell for lack of memory): a refusal that the headers alone
+ * suggest names a damaged file as damaged, as a merge of whole files did.
+ * One file in memory at a time. */
+static int intact(const char *path)
+{
+    void *buf = NULL;
+    size_t size = 0, len = 0;
+    const char *tag = NULL;
+    const int err = load(path, &buf, &size);
+    const int ok = err == ENOMEM || (err == 0 && fd_ensemble_partial_tag(buf, size, &tag, &len) ==
+                                                     FD_OK);
+    free(buf);
+    return ok;
 }
 
 /* The option of argv word `arg` among `names`, or -1. */
@@ -80,6 +175,128 @@ static int which(const char *arg, const char *const *names, int n)
         if (strlen(names[k]) == len && strncmp(names[k], arg + 2, len) == 0)
             return k;
     return -1;
+}
+
+/* ---- The merge: every header first, then one partial at a time ---- */
+
+static int foreign(const char *path)
+{
+    cli_error("merge", "%s: from another run, or it repeats blocks of another partial", path);
+    return CLI_EXIT_USAGE;
+}
+
+/* Refuse names[f], which the headers show in conflict with names[other]
+ * (SIZE_MAX: none): a damaged file among the two is named as such. */
+static int refuse(const cli_merge_input *mi, size_t other, size_t f)
+{
+    if (other != SIZE_MAX && !intact(mi->names[other]))
+        return damaged(mi->names[other]);
+    return intact(mi->names[f]) ? foreign(mi->names[f]) : damaged(mi->names[f]);
+}
+
+/* Blocks missing: said only once every file is whole, since a damaged
+ * header can hide blocks (each checked and freed in turn). */
+static int missing(const cli_merge_input *mi)
+{
+    for (size_t f = 0; f < mi->count; ++f)
+        if (!intact(mi->names[f]))
+            return damaged(mi->names[f]);
+    cli_error("merge", "blocks missing: a shard's partial is not among the inputs");
+    return CLI_EXIT_USAGE;
+}
+
+typedef struct slot {
+    uint64_t s0, s1;
+    size_t f;
+} slot;
+
+/* The files holding samples by first sample (then as given), then the
+ * empty shards, which hold none. */
+static int by_start(const void *a, const void *b)
+{
+    const slot *x = a, *y = b;
+    const int ex = x->s0 == x->s1, ey = y->s0 == y->s1;
+    if (ex != ey)
+        return ex - ey;
+    return x->s0 < y->s0 ? -1 : x->s0 > y->s0 ? 1 : x->f < y->f ? -1 : x->f > y->f;
+}
+
+/* Every file's header: the first one's tag and samples in each, their
+ * samples tiling the run once; s: the order to add them in. CLI_EXIT_OK,
+ * exit 2 after one line naming the file, or CLI_EXIT_RUNTIME (memory). */
+static int plan(const cli_merge_input *mi, slot *s)
+{
+    const size_t tag_len = strlen(mi->tag);
+    head_buf hb = {NULL, 0};
+    uint64_t samples = 0;
+    int rc = CLI_EXIT_OK;
+    for (size_t f = 0; f < mi->count && rc == CLI_EXIT_OK; ++f) {
+        head h;
+        const char *tag = NULL;
+        size_t len = 0;
+        rc = read_header(mi->names[f], &hb, &h, &tag, &len);
+        if (rc != CLI_EXIT_OK)
+            break;
+        samples = f == 0 ? h.samples : samples;
+        if (len != tag_len || memcmp(tag, mi->tag, len) != 0 || h.samples != samples)
+            rc = refuse(mi, f == 0 ? SIZE_MAX : 0, f);
+        s[f] = (slot){h.s0, h.s1, f};
+    }
+    free(hb.b);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    qsort(s, mi->count, sizeof *s, by_start);
+    /* A sample twice is found past a gap too: "missing" then means that
+     * the set can be completed. */
+    uint64_t next = 0;
+    int gap = 0;
+    for (size_t r = 0; r < mi->count && s[r].s0 != s[r].s1; ++r) {
+        if (s[r].s0 < next)
+            return refuse(mi, s[r - 1].f, s[r].f);
+        gap |= s[r].s0 > next;
+        next = s[r].s1;
+    }
+    return gap || next != samples ? missing(mi) : CLI_EXIT_OK;
+}
+
+/* cli_merge_input's merge: planned from the headers, then each partial
+ * read, added and freed in block order - a merge holds one at a time. */
+static int merge_files(const cli_merge_input *mi, fd_ensemble *ens, fd_status *st)
+{
+    *st = FD_OK;
+    slot *s = malloc(mi->count * sizeof *s);
+    int rc = s ? plan(mi, s) : CLI_EXIT_RUNTIME;
+    if (rc == CLI_EXIT_OK)
+        *st = fd_ensemble_merge_begin(ens, mi->tag);
+    for (size_t r = 0; r < mi->count && rc == CLI_EXIT_OK && *st == FD_OK; ++r) {
+        const char *name = mi->names[s[r].f];
+        void *part = NULL;
+        size_t size = 0;
+        rc = read_whole(name, &part, &size);
+        if (rc != CLI_EXIT_OK)
+            break;
+        const fd_status added = fd_ensemble_merge_add(ens, part, size);
+        free(part);
+        if (added == FD_EFORMAT)
+            rc = damaged(name);
+        else if (added == FD_EMISMATCH)
+            rc = foreign(name);
+        else
+            *st = added;
+    }
+    if (rc == CLI_EXIT_OK && *st == FD_OK) {
+        *st = fd_ensemble_merge_end(ens);
+        if (*st == FD_EMISMATCH) { /* a file changed since its header was read */
+            cli_error("merge", "blocks missing: a shard's partial is not among the inputs");
+            rc = CLI_EXIT_USAGE;
+        }
+    }
+    free(s);
+    if (rc == CLI_EXIT_RUNTIME) { /* memory: said by the run's caller */
+        *st = FD_ENOMEM;
+        rc = CLI_EXIT_OK;
+    }
+    return rc;
 }
 
 int cli_merge(int argc, char **argv)
@@ -95,12 +312,10 @@ int cli_merge(int argc, char **argv)
         }
     /* Output options (with their values), inputs and the partials' names. */
     char **opt = calloc((size_t)argc + 1, sizeof *opt), **files = calloc((size_t)argc + 1, sizeof *files);
-    void **parts = calloc((size_t)argc + 1, sizeof *parts);
-    size_t *sizes = calloc((size_t)argc + 1, sizeof *sizes);
     const char *input[NIN] = {NULL, NULL, NULL};
     int nopt = 0;
     size_t nfiles = 0;
-    int rc = opt && files && parts && sizes ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
+    int rc = opt && files ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
     for (int i = 2; i < argc && rc == CLI_EXIT_OK; ++i) {
         if (strncmp(argv[i], "--", 2) != 0) {
             files[nfiles++] = argv[i];
@@ -132,23 +347,16 @@ int cli_merge(int argc, char **argv)
     }
     if (rc == CLI_EXIT_OK && nfiles == 0)
         rc = cli_usage_error("merge", "", "needs the partial files to merge");
-    for (size_t f = 0; f < nfiles && rc == CLI_EXIT_OK; ++f) {
-        parts[f] = read_file(files[f], &sizes[f]);
-        if (!parts[f]) {
-            cli_error("merge", "%s: cannot read it: %s", files[f],
-                      errno == EINVAL ? "not a regular file" : strerror(errno));
-            rc = CLI_EXIT_USAGE;
-        }
-    }
-    /* The run, from the first partial's tag (every other must carry the
-     * same: the library's merge checks). */
+    /* The run, from the first partial's tag, read from its header: the
+     * tag is checked (tag.h) before anything it names is read, and before
+     * any partial is read whole. Every other must carry the same. */
+    head_buf hb = {NULL, 0};
+    head first;
     const char *tag = NULL;
     size_t tag_len = 0;
     char *tag_text = NULL;
-    if (rc == CLI_EXIT_OK && fd_ensemble_partial_tag(parts[0], sizes[0], &tag, &tag_len) != FD_OK) {
-        cli_error("merge", "%s: not a fracdamp ensemble partial, or damaged", files[0]);
-        rc = CLI_EXIT_USAGE;
-    }
+    if (rc == CLI_EXIT_OK)
+        rc = read_header(files[0], &hb, &first, &tag, &tag_len);
     if (rc == CLI_EXIT_OK && (tag_text = malloc(tag_len + 1)) == NULL)
         rc = CLI_EXIT_RUNTIME;
     if (rc == CLI_EXIT_OK) {
@@ -160,18 +368,16 @@ int cli_merge(int argc, char **argv)
             rc = CLI_EXIT_USAGE;
         }
     }
+    free(hb.b);
+    const int no_memory = rc == CLI_EXIT_RUNTIME;
     if (rc == CLI_EXIT_OK) {
         const cli_tag_files given = {input[0], input[1], input[2]};
-        const cli_merge_input mi = {nfiles, (const void *const *)parts, sizes, files, tag_text};
+        const cli_merge_input mi = {nfiles, files, tag_text, merge_files};
         rc = cli_ensemble_merge(argv[0], nopt, opt, &given, &mi);
     }
-    if (rc == CLI_EXIT_RUNTIME && (!opt || !files || !parts || !sizes || !tag_text))
+    if (no_memory)
         cli_error("merge", "%s", fd_status_string(FD_ENOMEM));
-    for (size_t f = 0; f < nfiles; ++f)
-        free(parts[f]);
     free(tag_text);
-    free(parts);
-    free(sizes);
     free(files);
     free(opt);
     return rc;

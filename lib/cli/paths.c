@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,7 +65,9 @@ void cli_paths_free(cli_paths *set)
 {
     for (size_t k = 0; k < set->n; ++k)
         free(set->item[k].name);
-    set->n = 0;
+    free(set->item);
+    set->item = NULL;
+    set->n = set->cap = 0;
 }
 
 /* A name that does not exist: its directory and last component. */
@@ -106,8 +109,14 @@ static void describe(const cli_path *p, char *buf, size_t size)
 
 static int add(cli_paths *set, const char *option, const char *path, int output, int operand)
 {
-    if (set->n == CLI_MAX_PATHS)
-        return cli_usage_error(set->cmd, option, "too many files");
+    if (set->n == set->cap) {
+        const size_t cap = set->cap ? 2 * set->cap : 16;
+        cli_path *more = cap < SIZE_MAX / sizeof *more ? realloc(set->item, cap * sizeof *more) : NULL;
+        if (!more)
+            return cli_usage_error(set->cmd, option, "too many files (out of memory)");
+        set->item = more;
+        set->cap = cap;
+    }
     cli_path *p = &set->item[set->n];
     memset(p, 0, sizeof *p);
     p->option = option;
@@ -132,7 +141,7 @@ static int add(cli_paths *set, const char *option, const char *path, int output,
     }
     for (size_t k = 0; k < set->n; ++k) {
         const cli_path *q = &set->item[k];
-        if (!same(p, q) || (!output && !q->output))
+        if ((!output && !q->output) || !same(p, q)) /* two inputs may be one file */
             continue;
         /* Two streams (a terminal, /dev/null) may be both an input and an
          * output; only a file would be overwritten. */

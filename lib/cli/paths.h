@@ -13,8 +13,6 @@
 
 #include <sys/types.h>
 
-#define CLI_MAX_PATHS 80
-
 typedef struct cli_path {
     const char *option; /* for messages: "out", "model", "a partial", ... */
     const char *shown;  /* the name as given */
@@ -26,10 +24,11 @@ typedef struct cli_path {
     char *name; /* a new name's last component (its directory is dev, ino) */
 } cli_path;
 
+/* As many as the command names: a merge may take thousands of partials. */
 typedef struct cli_paths {
     const char *cmd;
-    size_t n;
-    cli_path item[CLI_MAX_PATHS];
+    size_t n, cap;
+    cli_path *item;
 } cli_paths;
 
 void cli_paths_init(cli_paths *set, const char *cmd);

@@ -147,5 +147,44 @@ bad_option "--shard 1/2x: exit 2" shard --shard 1/2x --partial x.part
 bad_option "--shard with --pdf: exit 2 (merge writes it)" pdf --shard 1/2 --partial x.part --pdf x.pdf
 [ ! -e x.part ] && pass "no partial is left by a refused shard run" || fail "no partial is left by a refused shard run"
 
+# --- Many partials: every header first, then one partial at a time -------
+# (issue 26: merge read every file whole before checking any - 2000 copies
+# of 600 kB took 1.2 GB). 300 copies of one partial, as distinct files, are
+# refused from their headers, a copy named; 100 genuine shards (90 of them
+# empty) merge to the whole run's bytes. The peak memory is printed, not
+# checked (docs/distributed.md has the measurements).
+mkdir many
+i=1
+while [ $i -le 300 ]; do cp sdof_5_3.part "many/c$i.part"; i=$((i + 1)); done
+refuse "300 copies of one partial: exit 2, a copy named" "many/c[0-9]*\.part: from another run, or it repeats" \
+    many/c*.part
+small="--preset paper1 --grid compact --samples 640 --t-end 1 --dt 0.01 --every 10 --barrier 0.5"
+# shellcheck disable=SC2086
+"$bin" ensemble $small --out whole_small.csv --peaks whole_small.peaks 2>"$tmp/err" ||
+    fail "640 samples: the whole run" "$(cat "$tmp/err")"
+i=1 ok=1
+while [ $i -le 100 ]; do
+    # shellcheck disable=SC2086
+    "$bin" ensemble $small --shard $i/100 --partial "many/s$i.part" 2>"$tmp/err" || ok=0
+    i=$((i + 1))
+done
+rss=""
+if [ -x /usr/bin/time ]; then
+    /usr/bin/time -f "%M" -o "$tmp/rss" "$bin" merge --out merged_small.csv --peaks merged_small.peaks \
+        many/s*.part 2>"$tmp/err"
+    rc=$?
+    rss=$(tail -n 1 "$tmp/rss")
+else
+    "$bin" merge --out merged_small.csv --peaks merged_small.peaks many/s*.part 2>"$tmp/err"
+    rc=$?
+fi
+if [ $ok -eq 1 ] && [ $rc -eq 0 ] && cmp -s whole_small.csv merged_small.csv &&
+    cmp -s whole_small.peaks merged_small.peaks; then
+    pass "100 shards of 640 samples (90 empty) merge to the bytes of one run"
+else
+    fail "100 shards of 640 samples (90 empty) merge to the bytes of one run" "exit $rc" "$(cat "$tmp/err")"
+fi
+[ -n "$rss" ] && echo "# the merge of 100 partials: peak RSS $rss kB"
+
 echo "1..$n"
 [ $failed -eq 0 ]
