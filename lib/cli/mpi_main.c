@@ -12,11 +12,13 @@
  * nothing if any rank dies (mpirun ends the job before the gather). */
 #define _POSIX_C_SOURCE 200809L
 
+#include <fcntl.h>
 #include <mpi.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "checkpoint.h"
 #include "cli.h"
@@ -26,7 +28,37 @@
 
 typedef struct mpi_ctx {
     int rank, size;
+    int saved_stderr; /* ranks > 0: stderr while the options are checked */
 } mpi_ctx;
+
+/* Every rank checks the same options and would print the same refusal:
+ * only rank 0 speaks until the work starts (a rank's own failure after
+ * that is its own to report). Standard output is rank 0's alone. */
+static void quiet_until_run(mpi_ctx *m)
+{
+    m->saved_stderr = -1;
+    if (m->rank == 0)
+        return;
+    const int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null < 0)
+        return;
+    fflush(stdout);
+    fflush(stderr);
+    m->saved_stderr = dup(STDERR_FILENO);
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    close(null);
+}
+
+static void speak_again(mpi_ctx *m)
+{
+    if (m->saved_stderr < 0)
+        return;
+    fflush(stderr);
+    dup2(m->saved_stderr, STDERR_FILENO);
+    close(m->saved_stderr);
+    m->saved_stderr = -1;
+}
 
 /* The next chunk index from rank 0's counter. */
 static long next_chunk(MPI_Win win)
@@ -42,7 +74,8 @@ static long next_chunk(MPI_Win win)
 static int mpi_run(void *user, fd_ensemble *ens, const char *tag, size_t blocks,
                    struct cli_chunks *ch, fd_status *st, int *writer)
 {
-    const mpi_ctx *m = user;
+    mpi_ctx *m = user;
+    speak_again(m);
     const size_t per = (size_t)m->size * CHUNKS_PER_RANK;
     int rc = cli_chunks_init(ch, blocks < per ? blocks : per);
     long *counter = NULL;
@@ -162,6 +195,7 @@ int main(int argc, char **argv)
     MPI_Comm_size(MPI_COMM_WORLD, &m.size);
     int rc;
     if (argc >= 2 && strcmp(argv[1], "ensemble") == 0) {
+        quiet_until_run(&m);
         cli_signals_install("ensemble");
         const cli_runner runner = {mpi_run, &m};
         rc = cli_ensemble_with(argc, argv, &runner);

@@ -57,6 +57,15 @@ run_mpi 2 ensemble --samples 0 --out x.csv
 rc=$?
 [ $rc -eq 2 ] && [ ! -e x.csv ] && grep -q -- '--samples' err && pass "a bad option: exit 2, named, no output" ||
     fail "a bad option: exit 2, named, no output" "exit $rc" "$(cat err)"
+# Every rank finds the same fault; rank 0 alone says it (issue 26's pass: one
+# line per rank, interleaved), and --help is printed once.
+run_mpi 3 ensemble --samples 10 --out same.csv --pdf same.csv
+rc=$?
+[ $rc -eq 2 ] && [ "$(grep -c '^fracdamp ensemble:' err)" -eq 1 ] && pass "a refusal is one line from 3 ranks" ||
+    fail "a refusal is one line from 3 ranks" "exit $rc" "$(cat err)"
+run_mpi 3 ensemble --help
+[ "$(grep -c '^usage: fracdamp ensemble' mpi.out)" -eq 1 ] && pass "--help is printed once by 3 ranks" ||
+    fail "--help is printed once by 3 ranks" "$(head -3 mpi.out)"
 run_mpi 2 ensemble --preset paper1 --samples 10 --partial x.part --shard 1/2
 rc=$?
 [ $rc -eq 2 ] && [ ! -e x.part ] && pass "--partial is fracdamp's, not fracdamp-mpi's: exit 2" ||
