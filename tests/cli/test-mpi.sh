@@ -61,7 +61,7 @@ rc=$?
 # line per rank, interleaved), and --help is printed once.
 run_mpi 3 ensemble --samples 10 --out same.csv --pdf same.csv
 rc=$?
-[ $rc -eq 2 ] && [ "$(grep -c '^fracdamp ensemble:' err)" -eq 1 ] && pass "a refusal is one line from 3 ranks" ||
+[ $rc -eq 2 ] && [ "$(grep -o 'fracdamp ensemble:' err | wc -l)" -eq 1 ] && pass "a refusal is one line from 3 ranks" ||
     fail "a refusal is one line from 3 ranks" "exit $rc" "$(cat err)"
 run_mpi 3 ensemble --help
 [ "$(grep -c '^usage: fracdamp ensemble' mpi.out)" -eq 1 ] && pass "--help is printed once by 3 ranks" ||
