@@ -59,7 +59,7 @@ rc=$?
     fail "a bad option: exit 2, named, no output" "exit $rc" "$(cat err)"
 # Every rank finds the same fault; rank 0 alone says it (issue 26's pass: one
 # line per rank, interleaved), and --help is printed once.
-run_mpi 3 ensemble --samples 10 --out same.csv --pdf same.csv
+run_mpi 3 ensemble --samples 0 --out same.csv
 rc=$?
 [ $rc -eq 2 ] && [ "$(grep -o 'fracdamp ensemble:' err | wc -l)" -eq 1 ] && pass "a refusal is one line from 3 ranks" ||
     fail "a refusal is one line from 3 ranks" "exit $rc" "$(cat err)"
