@@ -185,6 +185,58 @@ int cli_checkpoint_parse(const char *cmd, const char *path, const unsigned char 
     return CLI_EXIT_OK;
 }
 
+/* The chunks a checkpoint holds, checked as the data they carry before any
+ * work: merged on their own they must only lack the blocks still to run
+ * (a bad statistic, another configuration or a repeated block is refused
+ * now, not after the last chunk). */
+int cli_checkpoint_check_chunks(const char *cmd, const char *path, fd_ensemble *ens,
+                                const char *tag, const cli_chunks *ch)
+{
+    const size_t done = cli_chunks_done(ch);
+    if (done == 0)
+        return CLI_EXIT_OK;
+    /* Chunk j must be shard j of the chunks (the run computes the others
+     * by their slots): its samples are those blocks'. */
+    for (size_t j = 0; j < ch->count; ++j) {
+        uint64_t samples = 0, s0 = 0, s1 = 0;
+        size_t need = 0, tag_len = 0;
+        const char *t = NULL;
+        if (!ch->part[j])
+            continue;
+        const fd_status span =
+            fd_ensemble_partial_span(ch->part[j], ch->size[j], &need, &samples, &s0, &s1, &t,
+                                     &tag_len);
+        const uint64_t blocks = (samples + 63) / 64, lo = j * blocks / ch->count * 64,
+                       hi = (j + 1) * blocks / ch->count * 64;
+        if (span != FD_OK || s0 != lo || s1 != (hi < samples ? hi : samples))
+            return cli_usage_error(cmd, "checkpoint", "'%s': its chunk %zu does not hold that "
+                                                      "chunk's samples: damaged",
+                                   path, j);
+    }
+    const void **parts = malloc(done * sizeof *parts);
+    size_t *sizes = malloc(done * sizeof *sizes);
+    fd_status st = FD_ENOMEM;
+    size_t n = 0, bad = 0;
+    if (parts && sizes) {
+        for (size_t j = 0; j < ch->count; ++j)
+            if (ch->part[j]) {
+                parts[n] = ch->part[j];
+                sizes[n++] = ch->size[j];
+            }
+        st = fd_ensemble_merge_partials(ens, tag, parts, sizes, n, &bad);
+    }
+    free(parts);
+    free(sizes);
+    if (st == FD_OK || (st == FD_EMISMATCH && bad == n))
+        return CLI_EXIT_OK; /* complete, or only the chunks to run missing */
+    if (st == FD_ENOMEM) {
+        cli_error(cmd, "%s", fd_status_string(FD_ENOMEM));
+        return CLI_EXIT_RUNTIME;
+    }
+    return cli_usage_error(cmd, "checkpoint", "'%s' does not hold this run's chunks: %s", path,
+                           cli_status_text(st));
+}
+
 static int put(FILE *fp, const void *p, size_t n, uint64_t *h)
 {
     *h = fnv1a(p, n, *h);

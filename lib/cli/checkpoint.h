@@ -38,6 +38,16 @@ int cli_checkpoint_load(const char *cmd, const char *path, const char *tag, cli_
 int cli_checkpoint_parse(const char *cmd, const char *path, const unsigned char *buf,
                          size_t len, const char *tag, cli_chunks *c);
 
+/* The chunks a checkpoint held (loaded into *ch), checked against the run
+ * of `ens` (configured, nothing run) before any work: chunk j must hold
+ * the samples of shard j of ch->count, and the chunks, merged on their
+ * own, may lack only the blocks still to run (ens's results are replaced).
+ * CLI_EXIT_OK, or CLI_EXIT_USAGE after one line naming --checkpoint, or
+ * CLI_EXIT_RUNTIME (memory). */
+struct fd_ensemble;
+int cli_checkpoint_check_chunks(const char *cmd, const char *path, struct fd_ensemble *ens,
+                                const char *tag, const cli_chunks *ch);
+
 /* Before any work: `path` is a regular file or a free name in a directory
  * where the checkpoint can be written. CLI_EXIT_OK, or CLI_EXIT_USAGE after
  * one line naming --checkpoint. */

@@ -49,40 +49,6 @@ int cli_write_partial(const fd_ensemble *ens, const char *tag, FILE *fp)
     return rc;
 }
 
-/* The chunks a checkpoint holds, checked as the data they carry before any
- * work: merged on their own they must only lack the blocks still to run
- * (a bad statistic, another configuration or a repeated block is refused
- * now, not after the last chunk). */
-static int check_resumed(fd_ensemble *ens, const char *tag, const cli_chunks *ch,
-                         const char *path)
-{
-    const size_t done = cli_chunks_done(ch);
-    if (done == 0)
-        return CLI_EXIT_OK;
-    const void **parts = malloc(done * sizeof *parts);
-    size_t *sizes = malloc(done * sizeof *sizes);
-    fd_status st = FD_ENOMEM;
-    size_t n = 0, bad = 0;
-    if (parts && sizes) {
-        for (size_t j = 0; j < ch->count; ++j)
-            if (ch->part[j]) {
-                parts[n] = ch->part[j];
-                sizes[n++] = ch->size[j];
-            }
-        st = fd_ensemble_merge_partials(ens, tag, parts, sizes, n, &bad);
-    }
-    free(parts);
-    free(sizes);
-    if (st == FD_OK || (st == FD_EMISMATCH && bad == n))
-        return CLI_EXIT_OK; /* complete, or only the chunks to run missing */
-    if (st == FD_ENOMEM) {
-        cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
-        return CLI_EXIT_RUNTIME;
-    }
-    return cli_usage_error(CMD, "checkpoint", "'%s' does not hold this run's chunks: %s", path,
-                           cli_status_text(st));
-}
-
 /* --checkpoint: the blocks in chunks (shards of the run), the completed
  * ones saved as they come, resumed from the file with --resume; then the
  * chunks merged into ens, with *st the status of that (or of the failed
@@ -101,7 +67,7 @@ int cli_run_chunked(const cli_chunked *eo, fd_ensemble *ens, const char *tag, cl
             cli_error(CMD, "%s", fd_status_string(FD_ENOMEM));
         return rc;
     }
-    rc = check_resumed(ens, tag, ch, eo->checkpoint);
+    rc = cli_checkpoint_check_chunks(CMD, eo->checkpoint, ens, tag, ch);
     if (rc != CLI_EXIT_OK)
         return rc;
     double last = cli_seconds_now();

@@ -7,6 +7,7 @@ usage: craft.py tag IN OUT TEXT      replace a partial's tag by TEXT
                                      (\\n, \\x1b: escapes; the head is kept)
        craft.py tag-append IN OUT TEXT   append TEXT to a partial's tag
        craft.py count IN OUT N       set a checkpoint's chunk count to N
+       craft.py slot IN OUT N        move a checkpoint's first chunk to slot N
 """
 import struct
 import sys
@@ -48,6 +49,8 @@ def main():
         out = retag(data, lambda old: old + text)
     elif kind == "count":
         out = seal(data[:8] + struct.pack("=Q", int(arg)) + data[16:-8])
+    elif kind == "slot":  # header of 4 words, then (index, size, partial) per chunk
+        out = seal(data[:32] + struct.pack("=Q", int(arg)) + data[40:-8])
     else:
         sys.exit("unknown kind " + kind)
     open(dst, "wb").write(out)

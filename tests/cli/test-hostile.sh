@@ -176,6 +176,24 @@ if [ -f ck.keep ]; then
 else
     fail "a checkpoint was saved at SIGTERM"
 fi
+# A checkpoint with its first chunk done (saved after each chunk), then
+# that chunk moved to another slot: refused at once, not after the others.
+# shellcheck disable=SC2086
+"$bin" ensemble $sdof --t-end 400 --dt 0.005 --threads 1 --checkpoint ck.one --out out.csv >/dev/null 2>&1 &
+pid=$!
+i=0
+while [ $i -lt 400 ] && [ ! -s ck.one ]; do sleep 0.05; i=$((i + 1)); done
+kill -TERM $pid 2>/dev/null
+wait $pid
+rm -f out.csv
+if [ -s ck.one ] && $craft slot ck.one ck.slot 2; then
+    # shellcheck disable=SC2086
+    case_ "a checkpoint whose chunk sits in another chunk's slot: exit 2 at once" 2 \
+        "--checkpoint: 'ck.slot': its chunk 2 does not hold that chunk's samples" \
+        "$bin" ensemble $sdof --t-end 400 --dt 0.005 --checkpoint ck.slot --resume --out out.csv
+else
+    fail "a checkpoint was saved after the first chunk"
+fi
 cp "$src/tests/cli/three-storey.model" mc.model
 mrun="--model mc.model --samples 200 --t-end 2 --dt 0.005 --every 10 --S0 0.05"
 # shellcheck disable=SC2086

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the checkpoint reader of fracdamp ensemble --checkpoint
  * --resume (cli_checkpoint_parse, lib/cli/checkpoint.h) for one fixed run -
- * fuzz_partial.c's, 3 chunks - then, as check_resumed in lib/cli/chunked.c
+ * fuzz_partial.c's, 3 chunks - then, as a resumed run does, cli_checkpoint_check_chunks
  * does before any work, the merge of the chunks it loaded into that run's
  * ensemble.
  *
@@ -43,9 +43,9 @@ static fd_ensemble *ens;
 static fd_duffing *model;
 static fd_forcing *load;
 
-/* FD_FUZZ_VERBOSE set: each merge's status on stderr (for a look at what
- * the seeds reach); FD_FUZZ_SLOTS: the check of the chunks' slots below. */
-static int verbose, slots;
+/* FD_FUZZ_VERBOSE set: each check's status on stderr (for a look at what
+ * the seeds reach). */
+static int verbose;
 
 static void no_help(FILE *to) { (void)to; }
 
@@ -78,7 +78,6 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argc;
     (void)argv;
     verbose = getenv("FD_FUZZ_VERBOSE") != NULL;
-    slots = getenv("FD_FUZZ_SLOTS") != NULL;
     make_ensemble();
     return 0;
 }
@@ -99,40 +98,33 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     if (c.count != CHUNKS)
         abort();
-    const void *parts[CHUNKS];
-    size_t sizes[CHUNKS], n = 0;
     for (size_t k = 0; k < CHUNKS; ++k) {
-        if (!c.part[k])
-            continue;
         const char *t = NULL;
         size_t tl = 0;
-        if (rc != CLI_EXIT_OK ||
-            fd_ensemble_partial_tag(c.part[k], c.size[k], &t, &tl) != FD_OK ||
-            tl != strlen(tag) || memcmp(t, tag, tl) != 0)
+        if (c.part[k] && (rc != CLI_EXIT_OK ||
+                          fd_ensemble_partial_tag(c.part[k], c.size[k], &t, &tl) != FD_OK ||
+                          tl != strlen(tag) || memcmp(t, tag, tl) != 0))
             abort(); /* a refusal loads nothing; what is loaded has the tag */
-        parts[n] = c.part[k];
-        sizes[n++] = c.size[k];
     }
-    if (n > 0) {
-        size_t bad = SIZE_MAX;
-        const fd_status st = fd_ensemble_merge_partials(ens, tag, parts, sizes, n, &bad);
+    if (rc == CLI_EXIT_OK) {
+        /* The check a resumed run makes before any work (lib/cli/chunked.c). */
+        const int checked = cli_checkpoint_check_chunks("ensemble", "fuzz.ckpt", ens, tag, &c);
         if (verbose)
-            fprintf(stderr, "merge of %zu: %s, bad %zu: %s\n", n, fd_status_string(st), bad,
-                    st == FD_OK ? "" : fd_last_error_message());
-        if ((st != FD_OK && st != FD_EFORMAT && st != FD_EMISMATCH && st != FD_ENOMEM) ||
-            bad > n || (st == FD_OK && n != CHUNKS))
+            fprintf(stderr, "check: exit %d: %s\n", checked, fd_last_error_message());
+        if (checked != CLI_EXIT_OK && checked != CLI_EXIT_USAGE && checked != CLI_EXIT_RUNTIME)
             abort();
-        /* What check_resumed takes, the run completes: chunk k must be
-         * shard k of CHUNKS, or the chunks still to run repeat blocks and
-         * the final merge fails after all the work. Not yet checked by the
-         * reader: FD_FUZZ_SLOTS turns this on. */
-        if (slots && (st == FD_OK || (st == FD_EMISMATCH && bad == n)))
-            for (size_t k = 0; k < CHUNKS; ++k) {
-                const uint8_t *p = c.part[k];
-                if (p && (fz_get(p + 8 * WORD_SHARD) != k ||
-                          fz_get(p + 8 * (WORD_SHARD + 1)) != CHUNKS))
-                    abort();
-            }
+        /* What it takes, the run completes: chunk k holds the samples of
+         * shard k of CHUNKS (the words s0, s1 after the shard's index and
+         * count; another split's shard with those blocks is the same data),
+         * else the chunks still to run would repeat blocks and the final
+         * merge fail after all the work. 130 samples: 3 blocks, 1 a chunk. */
+        for (size_t k = 0; checked == CLI_EXIT_OK && k < CHUNKS; ++k) {
+            const uint8_t *p = c.part[k];
+            const uint64_t s0 = 64 * k, s1 = k + 1 < CHUNKS ? 64 * (k + 1) : 130;
+            if (p && (fz_get(p + 8 * (WORD_SHARD + 2)) != s0 ||
+                      fz_get(p + 8 * (WORD_SHARD + 3)) != s1))
+                abort();
+        }
     }
     cli_chunks_free(&c);
     return 0;
