@@ -41,6 +41,8 @@ case_() {
 }
 
 sdof="--preset paper1 --grid compact --samples 130 --t-end 5 --dt 0.01 --every 10"
+# The same 3 blocks, long enough (~1 s a chunk) to be interrupted.
+sdof_long="--preset paper1 --grid compact --samples 130 --t-end 400 --dt 0.005 --every 10"
 # shellcheck disable=SC2086
 "$bin" ensemble $sdof --shard 1/2 --partial p1.fdp && "$bin" ensemble $sdof --shard 2/2 --partial p2.fdp ||
     fail "the shards of the cases ran"
@@ -153,6 +155,7 @@ same_file "ensemble --psd file:R --stats R: refused" "--stats: 'rec.csv' is also
 interrupted() { # CHECKPOINT RUN_OPTIONS...
     ck=$1
     shift
+    rm -f progress.err # an earlier run's bar would pass for this one's
     "$bin" ensemble "$@" --threads 1 --checkpoint "$ck" --checkpoint-every 1e9 --progress \
         --out out.csv >/dev/null 2>progress.err &
     pid=$!
@@ -163,7 +166,7 @@ interrupted() { # CHECKPOINT RUN_OPTIONS...
     rm -f out.csv
 }
 # shellcheck disable=SC2086
-interrupted ck.keep $sdof --t-end 400 --dt 0.005
+interrupted ck.keep $sdof_long
 if [ -f ck.keep ]; then
     $craft count ck.keep ck.crafted 1000
     cp ck.crafted ck.try
@@ -179,7 +182,7 @@ fi
 # A checkpoint with its first chunk done (saved after each chunk), then
 # that chunk moved to another slot: refused at once, not after the others.
 # shellcheck disable=SC2086
-"$bin" ensemble $sdof --t-end 400 --dt 0.005 --threads 1 --checkpoint ck.one --out out.csv >/dev/null 2>&1 &
+"$bin" ensemble $sdof_long --threads 1 --checkpoint ck.one --out out.csv >/dev/null 2>&1 &
 pid=$!
 i=0
 while [ $i -lt 400 ] && [ ! -s ck.one ]; do sleep 0.05; i=$((i + 1)); done
@@ -190,14 +193,14 @@ if [ -s ck.one ] && $craft slot ck.one ck.slot 2; then
     # shellcheck disable=SC2086
     case_ "a checkpoint whose chunk sits in another chunk's slot: exit 2 at once" 2 \
         "--checkpoint: 'ck.slot': its chunk 2 does not hold that chunk's samples" \
-        "$bin" ensemble $sdof --t-end 400 --dt 0.005 --checkpoint ck.slot --resume --out out.csv
+        "$bin" ensemble $sdof_long --checkpoint ck.slot --resume --out out.csv
 else
     fail "a checkpoint was saved after the first chunk"
 fi
 cp "$src/tests/cli/three-storey.model" mc.model
-mrun="--model mc.model --samples 200 --t-end 2 --dt 0.005 --every 10 --S0 0.05"
+mrun="--model mc.model --samples 200 --t-end 50 --dt 0.005 --every 10 --S0 0.05"
 # shellcheck disable=SC2086
-interrupted ck.m $mrun --t-end 50
+interrupted ck.m $mrun
 echo "# changed" >>mc.model
 # shellcheck disable=SC2086
 case_ "a resume after the model file changed: exit 2 at once, naming --checkpoint" 2 \
@@ -226,7 +229,7 @@ else
     fail "a second run on a checkpoint in use: exit 2, nothing written" "exit $rc" "$(cat err)"
 fi
 # shellcheck disable=SC2086
-"$bin" ensemble $slow --samples 200 --checkpoint ck.shared2 --out out.third 2>err &&
+"$bin" ensemble --preset paper1 --grid compact --samples 200 --t-end 40 --dt 0.01 --every 100 --checkpoint ck.shared2 --out out.third 2>err &&
     [ -z "$(ls -A | grep '^\.fracdamp-lock')" ] && pass "a finished run leaves no lock file" ||
     fail "a finished run leaves no lock file" "$(ls -A)"
 
