@@ -679,14 +679,17 @@ FD_API fd_status fd_ensemble_partial_span(const void *buf, size_t size, size_t *
  * @param[in] sizes their sizes in bytes; not NULL.
  * @param count number of partials, >= 1.
  * @param[out] bad on failure, the index of the partial at fault, or
- *        `count` when blocks are missing; may be NULL.
+ *        `count` when no one is: blocks missing (FD_EMISMATCH), or
+ *        partials that pass one by one but whose statistics are not finite
+ *        once combined (FD_EFORMAT); may be NULL.
  * @return FD_OK; FD_ENULL (ensemble, tag, parts, sizes, or a part);
  *         FD_ESIZE (count 0); FD_EFORMAT (a partial is not valid: magic,
  *         version, byte order, size, checksum, layout as for
  *         fd_ensemble_partial_tag(), or data no run of this configuration
- *         writes, above); FD_EMISMATCH (another configuration, tag,
- *         barriers or histogram ranges, a block repeated, blocks missing);
- *         FD_ESTATE (during a run: nothing changed); FD_ENOMEM.
+ *         writes, above, or statistics not finite once combined);
+ *         FD_EMISMATCH (another configuration, tag, barriers or histogram
+ *         ranges, a block repeated, blocks missing); FD_ESTATE (during a
+ *         run: nothing changed); FD_ENOMEM.
  */
 FD_API fd_status fd_ensemble_merge_partials(fd_ensemble *ensemble, const char *tag,
                                             const void *const *parts, const size_t *sizes,
@@ -747,7 +750,9 @@ FD_API fd_status fd_ensemble_merge_add(fd_ensemble *ensemble, const void *part, 
  * @param[in,out] ensemble the ensemble, with a merge under way; not NULL.
  * @return FD_OK; FD_ENULL (ensemble); FD_ESTATE (no merge under way, or
  *         during a run); FD_EMISMATCH (blocks missing: the message names
- *         the first one); FD_ENOMEM (the merge is ended).
+ *         the first one); FD_EFORMAT (each partial passed, but their
+ *         statistics are not finite once combined: no run writes such
+ *         partials; the merge is ended); FD_ENOMEM (the merge is ended).
  */
 FD_API fd_status fd_ensemble_merge_end(fd_ensemble *ensemble);
 /** @} */

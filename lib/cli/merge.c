@@ -289,6 +289,10 @@ static int merge_files(const cli_merge_input *mi, fd_ensemble *ens, fd_status *s
         if (*st == FD_EMISMATCH) { /* a file changed since its header was read */
             cli_error("merge", "blocks missing: a shard's partial is not among the inputs");
             rc = CLI_EXIT_USAGE;
+        } else if (*st == FD_EFORMAT) { /* each partial fine, their sum not a run's */
+            cli_error("merge", "the partials do not combine into a run's statistics: %s",
+                      fd_last_error_message());
+            rc = CLI_EXIT_USAGE;
         }
     }
     free(s);

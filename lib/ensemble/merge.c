@@ -7,6 +7,7 @@
  * one by one. fd_ensemble_merge_partials is that merge over a set in
  * memory, in any order: checked whole first, then added in block order. */
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 
 #include "partial.h"
@@ -153,6 +154,23 @@ static fd_status merge_close(fd_ensemble *e, const char *fn)
     const fd_status st = fd__ensemble_finish(e);
     if (st != FD_OK)
         return st;
+    /* Each partial passed its checks; their sum must still be a run's:
+     * means of +1e308 and -1e308, each finite, combine into inf and NaN. */
+    const size_t nw = e->rows * e->quantities;
+    for (size_t k = 0; k < nw + e->quantities + 2 * e->barriers; ++k) {
+        const fd_welford *w = k < nw                    ? &e->row[k]
+                              : k < nw + e->quantities ? &e->win[k - nw]
+                              : k < nw + e->quantities + e->barriers
+                                  ? &e->rate_w[k - nw - e->quantities]
+                                  : &e->dot_w[k - nw - e->quantities - e->barriers];
+        if (!isfinite(w->mean) || !isfinite(w->m2)) {
+            fd__merge_free(e);
+            fd__ensemble_release_results(e);
+            return fd__fail(FD_EFORMAT, fn, "the partials' statistics are not finite once "
+                                            "combined (%s %zu): no run writes such partials",
+                            k < nw ? "row statistic" : "window or rate statistic", k);
+        }
+    }
     fd__merge_free(e);
     e->have_results = 1;
     return FD_OK;
@@ -320,8 +338,10 @@ fd_status fd_ensemble_merge_partials(fd_ensemble *e, const char *tag, const void
         *bad = order[r].part;
         st = push_one(e, e->merge, &p[order[r].part], order[r].part, __func__);
     }
-    if (st == FD_OK)
+    if (st == FD_OK) {
+        *bad = count; /* no one partial at fault for the sum */
         st = merge_close(e, __func__);
+    }
     fd__free(&e->alloc, order);
     fd__free(&e->alloc, p);
     if (st != FD_OK) {

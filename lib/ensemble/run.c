@@ -507,8 +507,11 @@ size_t fd__ensemble_first_row(fd_ensemble *e)
     /* First row r with r K dt >= t_stat (up to rounding of the grid). */
     const double r_stat = ceil(e->t_stat / (e->dt * (double)e->every) - 1e-9);
     const size_t first_row = r_stat > 0.0 ? (size_t)r_stat : 0;
-    /* Up-crossings are counted between consecutive rows of the window. */
-    e->window = (double)(e->rows - 1 - first_row) * (double)e->every * e->dt;
+    /* Up-crossings are counted between consecutive rows of the window; a
+     * window past the last row has none (rows - 1 - first_row wrapped). */
+    e->window = first_row + 1 < e->rows
+                    ? (double)(e->rows - 1 - first_row) * (double)e->every * e->dt
+                    : 0.0;
     return first_row;
 }
 

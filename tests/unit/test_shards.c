@@ -503,6 +503,25 @@ static void crafted_statistics_are_refused(void **state)
         print_message("# refused: %s\n", msg);
         free(copy);
     }
+    /* Each partial valid, their sum not a run's: means of +1e308 and -1e308
+     * combine into inf/NaN (found by fuzz_partial) - FD_EFORMAT, bad = 3. */
+    {
+        void *a = malloc(sizes[0]), *b = malloc(sizes[1]);
+        assert_true(a && b);
+        memcpy(a, parts[0], sizes[0]);
+        memcpy(b, parts[1], sizes[1]);
+        const double big = 1e308, small = -1e308;
+        put_word(a, ROW_AT(5) + 8, &big);
+        put_word(b, ROW_AT(5) + 8, &small);
+        reseal(a, sizes[0]);
+        reseal(b, sizes[1]);
+        const void *set[3] = {a, b, parts[2]};
+        assert_status(fd_ensemble_merge_partials(e, "cfg", set, sizes, 3, &bad), FD_EFORMAT);
+        assert_int_equal(bad, 3);
+        assert_non_null(strstr(fd_last_error_message(), "not finite once combined"));
+        free(a);
+        free(b);
+    }
     /* Resealed but unchanged: merged, to the bytes of the whole run. */
     for (size_t i = 0; i < 3; ++i)
         reseal(parts[i], sizes[i]);
