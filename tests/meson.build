@@ -22,6 +22,7 @@ unit_tests = {
   'system': 'unit/test_system.c',
   'versions': 'unit/test_versions.c',
   'moments_finite': 'unit/test_moments_finite.c',
+  'moments_linearize': 'unit/test_moments_linearize.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,

@@ -136,15 +136,23 @@ FD_API fd_status fd_moments_set_operator(fd_moments *moments, fd_moments_operato
  *        elements.
  *
  * Iterate until the relative change of every linearised element's E[d^2]
- * (and a user element's E[d'^2]) is <= tol, at most max_iter times
- * (default: not allowed, and a model with e3 != 0 or a user element gives
- * FD_EBACKEND). The iteration is relaxed on the variances (halved steps
- * while the change grows); a softening spring's k_eq is kept >= 0, and a
- * fixed point that needs k_eq < 0 is reported as FD_ENOCONVERGE.
+ * (and a user element's E[d'^2]) is <= tol, at most max_iter passes, each
+ * pass one solve of the equivalent linear system (default: not allowed,
+ * and a model with e3 != 0 or a user element gives FD_EBACKEND). From the
+ * linear system's variances, one unknown (one cubic spring) is found by a
+ * secant step kept inside a bracket of the root, bisected when it leaves
+ * it or does not halve the residual - it converges wherever the variance
+ * is continuous in k_eq, also over a spectral load's harmonics, where a
+ * lightly damped resonance makes it ripple with slopes beyond -1 (the
+ * plain substitution then cycles); several unknowns by the substitution
+ * relaxed (its step halved for good whenever the change grows), then
+ * Newton steps (finite differences, backtracking) once the change is
+ * below 0.1. A softening spring's k_eq is kept >= 0, and a fixed point
+ * that needs k_eq < 0 is reported as FD_ENOCONVERGE.
  * @param[in,out] moments the calculator; not NULL.
  * @param tol relative tolerance, 0 < tol < 1 (checked also when max_iter
  *        is 0).
- * @param max_iter most iterations, >= 1; 0 turns the linearisation off
+ * @param max_iter most passes, >= 1; 0 turns the linearisation off
  *        again.
  * @return FD_OK; FD_ENULL (moments); FD_ENOTFINITE (tol); FD_EDOMAIN
  *         (tol <= 0 or >= 1).
@@ -167,8 +175,10 @@ FD_API fd_status fd_moments_set_linearization(fd_moments *moments, double tol,
  *         no stiffness: var x infinite); FD_ENOCONVERGE (linearisation: no
  *         fixed point within max_iter, or one with k_eq < 0);
  *         FD_ECANCELLED, FD_ENOTFINITE (a user element's callback stopped
- *         or gave a non-finite slope); FD_EDIVERGED (a variance is not
- *         finite: the sum overflows a double); FD_ENOMEM.
+ *         or gave a non-finite slope; a cubic spring's k_eq = k + 3 e3
+ *         E[d^2] overflows a double, the message naming the element);
+ *         FD_EDIVERGED (a variance is not finite: the sum overflows a
+ *         double); FD_ENOMEM.
  */
 FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_forcing *load);
 
@@ -188,7 +198,8 @@ FD_API fd_status fd_moments_stationary_spectral(fd_moments *moments, const fd_fo
  * @param user passed to `psd`; may be NULL.
  * @param rel_tol relative tolerance, 1e-13 <= rel_tol < 0.1.
  * @return FD_OK; FD_ENULL (moments or psd); FD_ENOTFINITE (rel_tol, psd
- *         returned NaN/inf, or a user element's slope); FD_EDOMAIN
+ *         returned NaN/inf, a user element's slope, or a cubic spring's
+ *         k_eq overflowing a double); FD_EDOMAIN
  *         (rel_tol out of range, psd < 0, or a singular system);
  *         FD_EBACKEND (cubic springs or user elements without
  *         linearisation); FD_ENOCONVERGE (the quadrature did not reach
@@ -234,8 +245,9 @@ FD_API fd_status fd_moments_set_filter(fd_moments *moments, fd_moments_filter fi
  * fd_moments_stationary_spectral.
  * @param[in,out] moments the calculator; not NULL.
  * @param S0 two-sided white-noise level, > 0.
- * @return FD_OK; FD_ENULL (moments); FD_ENOTFINITE (S0, or a user
- *         element's slope); FD_EDOMAIN (S0 <= 0, or the model is not
+ * @return FD_OK; FD_ENULL (moments); FD_ENOTFINITE (S0, a user
+ *         element's slope, or a cubic spring's k_eq overflowing a
+ *         double); FD_EDOMAIN (S0 <= 0, or the model is not
  *         asymptotically stable: no stationary state); FD_EBACKEND (a GL
  *         springpot; cubic springs or user elements without
  *         linearisation); FD_ESIZE (more than 46340 states);
@@ -259,7 +271,11 @@ FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
  * fd_moments_set_linearization(): their k_eq = k + 3 e3 E[d^2](t) follows
  * the covariance, each step taken with k_eq at its start and again at the
  * mean of start and prediction (second order in h). Afterwards
- * fd_moments_variances() reads the last row.
+ * fd_moments_variances() reads the last row. The matrices are dense, N x N
+ * for N states: a step costs two N x N products (4 N^3 flops), the setup
+ * (Schur form, e^(A h)) and a linearised step's two rebuilds tens of
+ * those; no limit here beyond 46340 states (`fracdamp moments --transient`
+ * refuses more than about 4e11 flops: minutes with the reference BLAS).
  * @param[in,out] moments the calculator; not NULL.
  * @param S0 two-sided white-noise level, > 0.
  * @param g the envelope (fd_envelope_fn), called at the steps' midpoints
@@ -270,7 +286,8 @@ FD_API fd_status fd_moments_stationary_lyapunov(fd_moments *moments, double S0);
  * @param fn receives each row; not NULL; called during the call only.
  * @param user passed to `fn`; may be NULL.
  * @return FD_OK; FD_ENULL (moments or fn); FD_ENOTFINITE (S0, step, a
- *         value of g, or a user element's slope); FD_EDOMAIN (S0 <= 0,
+ *         value of g, a user element's slope, or a cubic spring's k_eq
+ *         overflowing a double); FD_EDOMAIN (S0 <= 0,
  *         step <= 0, or a model that is not asymptotically stable);
  *         FD_ESIZE (steps == 0, or more than 46340 states); FD_EBACKEND (a
  *         GL springpot; cubic springs or user elements without
@@ -318,8 +335,9 @@ FD_API fd_status fd_moments_observed_variances(const fd_moments *moments, size_t
 /**
  * @brief The last computation's linearisation.
  * @param[in] moments the calculator; not NULL.
- * @param[out] iterations receives the iterations taken (0 for a linear
- *        model and for fd_moments_transient()), or NULL if not wanted.
+ * @param[out] iterations receives the passes taken
+ *        (fd_moments_set_linearization(); 0 for a linear model and for
+ *        fd_moments_transient()), or NULL if not wanted.
  * @param[out] residual receives the final relative change of E[d^2] of
  *        the last computation (0 for a linear model and for
  *        fd_moments_transient()), or NULL.

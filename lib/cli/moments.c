@@ -3,15 +3,19 @@
  * of a linear model, or by statistical linearisation of its cubic springs
  * (moments.h). CSV "dof,var_x,var_v": one row per DOF ("x" for the
  * oscillator), then one per observed quantity with var_v empty. */
+#define _POSIX_C_SOURCE 200809L /* isatty */
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "model.h"
 #include "output.h"
 #include "paths.h"
+#include "progress.h"
 
 #define CMD "moments"
 #define MAX_ITER 1000
@@ -21,6 +25,7 @@ typedef struct moments_opts {
     int spectrum_given, linearize, transient;
     double tol;
     size_t max_iter;
+    int progress, quiet; /* --transient's progress bar forced on or off */
 } moments_opts;
 
 static void moments_help(FILE *to)
@@ -42,27 +47,34 @@ static void moments_help(FILE *to)
                 "               when --eps or a spring's e3 is not 0)\n"
                 "  --tol        relative tolerance of the quadrature and of the\n"
                 "               linearisation's fixed point, in [1e-13, 0.1) (default 1e-10)\n"
-                "  --max-iter   linearisation iterations, 1 .. %d (default 200)\n"
+                "  --max-iter   linearisation passes (solves of the equivalent linear\n"
+                "               system), 1 .. %d (default 200)\n"
                 "  --transient  the variances from rest over [0, t-end] instead, every K dt\n"
                 "               (--every), by the Lyapunov equation of the --grid bank's ODE\n"
                 "               model under white noise (--S0), through a --psd\n"
                 "               kanai-tajimi or clough-penzien filter and --envelope if given;\n"
                 "               cubic springs (--linearize) with k_eq following E[d^2](t).\n"
                 "               CSV 't,var_x,var_v' (with --model\n"
-                "               't,var_x_A,var_v_A,...' per DOF, then 'var_x_O' per observed)\n",
+                "               't,var_x_A,var_v_A,...' per DOF, then 'var_x_O' per observed).\n"
+                "               Dense N x N matrices for N states: refused beyond about 4e11\n"
+                "               flops (minutes), e.g. the paper grid over 100000 steps\n"
+                "  --progress   --transient: the progress bar (rows done, time left) on\n"
+                "               stderr even when it is not a terminal\n"
+                "  --quiet      --transient: no progress bar even when stderr is a terminal\n",
             MAX_ITER);
     cli_run_help(to);
     fprintf(to, "Exit status: 0 success, 1 run-time failure (no fixed point, the quadrature\n"
                 "short of --tol, a variance that is not finite: infinite or beyond a double),\n"
                 "2 invalid option or value (a load that is not random, a DOF that nothing but\n"
-                "its mass holds under a continuous spectrum).\n");
+                "its mass holds under a continuous spectrum, a cubic spring whose k_eq =\n"
+                "k + 3 e3 E[d^2] overflows a double, a --transient beyond the limit).\n");
 }
 
 /* Parse and check; exit code (-1: help printed). */
 static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo)
 {
     cli_run_defaults(run);
-    *mo = (moments_opts){"harmonics", "exact", 0, 0, 0, 1e-10, 200};
+    *mo = (moments_opts){"harmonics", "exact", 0, 0, 0, 1e-10, 200, 0, 0};
     const cli_option extra[] = {
         {"spectrum", CLI_TEXT, &mo->spectrum, NULL, &mo->spectrum_given},
         CLI_OPTION("operator", CLI_TEXT, &mo->op, NULL),
@@ -70,6 +82,8 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
         CLI_OPTION("tol", CLI_DOUBLE, &mo->tol, NULL),
         CLI_OPTION("max-iter", CLI_COUNT, &mo->max_iter, NULL),
         CLI_OPTION("transient", CLI_FLAG, &mo->transient, NULL),
+        CLI_OPTION("progress", CLI_FLAG, &mo->progress, NULL),
+        CLI_OPTION("quiet", CLI_FLAG, &mo->quiet, NULL),
     };
     const int rc =
         cli_parse_run(CMD, argc, argv, run, extra, sizeof extra / sizeof extra[0], moments_help);
@@ -95,6 +109,12 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
     if (strcmp(run->envelope, "none") != 0 && !mo->transient)
         return cli_usage_error(CMD, "envelope", "the stationary moments have no envelope (it "
                                                 "applies with --transient)");
+    if ((mo->progress || mo->quiet) && !mo->transient)
+        return cli_usage_error(CMD, mo->progress ? "progress" : "quiet",
+                               "applies with --transient only (the stationary moments take "
+                               "milliseconds)");
+    if (mo->progress && mo->quiet)
+        return cli_usage_error(CMD, "quiet", "contradicts --progress");
     if (mo->transient && strcmp(run->method, "gl") == 0)
         return cli_usage_error(CMD, "method", "--transient uses the bank's ODE model: --method "
                                               "maxwell");
@@ -244,6 +264,8 @@ typedef struct transient_sink {
     size_t n, m;
     int failed;  /* errno */
     size_t rows; /* written */
+    size_t total;          /* rows to write */
+    cli_progress_bar *bar; /* or NULL */
 } transient_sink;
 
 static int write_transient_row(double t, const double *vx, const double *vv, const double *vo,
@@ -260,6 +282,8 @@ static int write_transient_row(double t, const double *vx, const double *vv, con
     if (bad)
         sink->failed = errno ? errno : EIO;
     sink->rows += !bad;
+    if (!bad && sink->bar)
+        cli_show_progress_of(sink->rows, sink->total, "rows", sink->bar);
     return bad;
 }
 
@@ -299,8 +323,61 @@ static int set_filter(const cli_specs *specs, fd_moments *mo)
     return st == FD_OK ? CLI_EXIT_OK : cli_usage_error(CMD, "psd", "%s", cli_status_text(st));
 }
 
-static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments *mo,
-                         const cli_model *desc, FILE *out)
+/* FD_ENOTFINITE from a cubic spring whose k_eq = k + 3 e3 E[d^2] overflowed
+ * (issue 26): exit 2 naming the spring's line of --model, or --eps. The
+ * input decides it - e3 times the linear model's variance beyond a double -
+ * so no --tol or --max-iter helps, only a rescaled model; -1 for another
+ * FD_ENOTFINITE. */
+static int keq_overflow(const cli_run *run, const cli_model *desc)
+{
+    const char *msg = fd_last_error_message(), *at = strstr(msg, "element ");
+    const char *why = at ? strstr(at, " (a cubic spring): ") : NULL;
+    size_t e = 0;
+    if (!why || sscanf(at, "element %zu", &e) != 1)
+        return -1;
+    why += strlen(" (a cubic spring): ");
+    if (!run->model)
+        return cli_usage_error(CMD, "eps", "%g: the oscillator's cubic spring: %s (rescale "
+                               "the model)", run->eps, why);
+    const size_t line = e < desc->elements ? desc->element[e].line : 0;
+    return cli_file_error(CMD, "model", run->model, line, "spring (e3 = %g): %s (rescale the "
+                          "model)", e < desc->elements ? desc->element[e].e3 : 0.0, why);
+}
+
+/* The covariance from rest is dense: P <- Phi P Phi^T costs two N x N
+ * products a step (4 N^3 flops), N the bank model's states, and the setup
+ * (real Schur form, Lyapunov solve, e^(A h)) or a linearised step's two
+ * rebuilds far more. In units of a linear step, measured with the
+ * reference BLAS on one core of this project's 2-core VM (a linear step
+ * 1.1 .. 2.1 ns N^3): the setup 11 .. 29 (the paper grid's banks the
+ * dearest, 43 ns N^3), a linearised step 16 (compact), about twice that on
+ * the paper grid; counted as 30 and 60. The limit, 4e11 flops (1e11 such
+ * units), is 2 .. 3 minutes there: a 5-DOF chain of paper-grid springpots
+ * (1510 states) took 149 s for 5 steps and is refused; a 200-springpot
+ * chain on the compact bank (2800 states) is refused at once instead of
+ * running for minutes before its first row. */
+#define TRANSIENT_FLOPS_MAX 4e11
+
+/* The bank model's states: the integrator's state less a split bank's 4
+ * values of the previous step (system.h), plus the filter's. */
+static size_t transient_states(const cli_specs *specs, const fd_duffing *model,
+                               const fd_system *sys, const cli_model *desc)
+{
+    size_t N = 0;
+    const fd_frac *op = NULL;
+    if (model && fd_duffing_operator(model, &op) == FD_OK && fd_frac_states(op, &N) == FD_OK)
+        N += 2;
+    if (sys && fd_system_state_size(sys, &N) == FD_OK && specs->grid.kind == CLI_GRID_COMPACT &&
+        !specs->grid.tail)
+        for (size_t e = 0; e < desc->elements; ++e)
+            N -= desc->element[e].kind == CLI_MODEL_SPRINGPOT ? 4 : 0;
+    const cli_psd_kind k = specs->psd.kind;
+    return N + (k == CLI_PSD_KANAI_TAJIMI ? 2 : k == CLI_PSD_CLOUGH_PENZIEN ? 4 : 0);
+}
+
+static int run_transient(const cli_run *run, const moments_opts *o, const cli_specs *specs,
+                         fd_moments *mo, const cli_model *desc, FILE *out, size_t states,
+                         int nonlinear)
 {
     int rc = set_filter(specs, mo);
     if (rc != CLI_EXIT_OK)
@@ -310,8 +387,22 @@ static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments 
     if (steps == 0)
         return cli_usage_error(CMD, "t-end", "is shorter than one output step --every x --dt = %g",
                                h);
-    transient_sink sink = {out, run->model ? desc->dofs : 1, run->model ? desc->observed : 0, 0,
-                           0};
+    const double N = (double)states;
+    const double flops = 4.0 * N * N * N * (30.0 + (double)steps * (nonlinear ? 60.0 : 1.0));
+    if (flops > TRANSIENT_FLOPS_MAX)
+        return cli_usage_error(CMD, "transient", "%zu states, %zu%s steps: the dense covariance "
+                               "from rest would take about %.1e flops (O(N^3) a step, more to "
+                               "set up), over the limit of %.0e (minutes); use %s, a larger "
+                               "--every or a shorter --t-end",
+                               states, steps, nonlinear ? " linearised" : "", flops,
+                               TRANSIENT_FLOPS_MAX,
+                               specs->grid.kind == CLI_GRID_COMPACT
+                                   ? "a smaller model"
+                                   : "--grid compact (fewer bank states)");
+    cli_progress_bar bar = {-1, 0, 0.0, 0};
+    bar.draw = o->progress || (!o->quiet && isatty(STDERR_FILENO));
+    transient_sink sink = {out, run->model ? desc->dofs : 1, run->model ? desc->observed : 0,
+                           0, 0, steps + 1, bar.draw ? &bar : NULL};
     if (write_transient_header(out, desc, run->model != NULL))
         sink.failed = errno ? errno : EIO;
     const int enveloped = specs->envelope.kind != CLI_ENVELOPE_NONE;
@@ -326,10 +417,18 @@ static int run_transient(const cli_run *run, const cli_specs *specs, fd_moments 
     }
     if (st == FD_EDIVERGED) /* the row after the last one written */
         return not_finite(mo, desc, run->model != NULL, 1, (double)sink.rows * h);
+    if (st == FD_EDOMAIN && nonlinear && sink.rows > 0) /* k_eq(t), not the model at rest */
+        return cli_usage_error(CMD, run->model ? "model" : "eps",
+                               "the linearised bank model at t = %g is not asymptotically stable "
+                               "in doubles (k_eq = k + 3 e3 E[d^2] too stiff?); rescale the model",
+                               (double)sink.rows * h);
     if (st == FD_EDOMAIN)
         return cli_usage_error(CMD, run->model ? "model" : "c",
                                "the bank model is not asymptotically stable (no damping?): "
                                "its variance from rest grows without bound");
+    const int overflow = st == FD_ENOTFINITE ? keq_overflow(run, desc) : -1;
+    if (overflow >= 0)
+        return overflow;
     if (st != FD_OK) {
         cli_error(CMD, "%s", cli_status_text(st));
         return st == FD_ENOMEM ? CLI_EXIT_RUNTIME : CLI_EXIT_USAGE;
@@ -358,8 +457,11 @@ static int compute_failed(const cli_run *run, const moments_opts *o, const fd_mo
                            "a DOF without stiffness has var x infinite)",
                       o->tol);
         return CLI_EXIT_RUNTIME;
-    case FD_ENOTFINITE:
-        return cli_usage_error(CMD, "psd", "the PSD is not finite somewhere on (0, inf)");
+    case FD_ENOTFINITE: {
+        const int rc = keq_overflow(run, desc);
+        return rc >= 0 ? rc
+                       : cli_usage_error(CMD, "psd", "the PSD is not finite somewhere on (0, inf)");
+    }
     default:
         cli_error(CMD, "%s", cli_status_text(st));
         return CLI_EXIT_RUNTIME;
@@ -416,7 +518,9 @@ int cli_moments(int argc, char **argv)
     if (rc != CLI_EXIT_OK)
         goto done;
     if (o.transient) {
-        rc = run_transient(&run, &specs, mo, &desc, out);
+        rc = run_transient(&run, &o, &specs, mo, &desc, out,
+                           transient_states(&specs, model, sys, &desc),
+                           is_nonlinear(&run, &desc));
         if (rc == CLI_EXIT_OK)
             rc = cli_outputs_commit(&outputs);
         goto done;

@@ -21,7 +21,11 @@ double cli_seconds_now(void)
 /* Also the checkpointed run's way to stop at a signal (cli_signals_defer). */
 int cli_show_progress(size_t done, size_t total, void *user)
 {
-    cli_progress_bar *bar = user;
+    return cli_show_progress_of(done, total, "samples", user);
+}
+
+int cli_show_progress_of(size_t done, size_t total, const char *unit, cli_progress_bar *bar)
+{
     if (cli_signals_pending())
         return 1;
     if (!bar->draw)
@@ -50,7 +54,7 @@ int cli_show_progress(size_t done, size_t total, void *user)
             snprintf(eta, sizeof eta, "%ldm%02lds", secs / 60, secs % 60);
         else
             snprintf(eta, sizeof eta, "%lds", secs);
-        fprintf(stderr, "\r[%s] %3d%% %zu/%zu samples, ETA %-7s", fill, percent, done, total,
+        fprintf(stderr, "\r[%s] %3d%% %zu/%zu %s, ETA %-7s", fill, percent, done, total, unit,
                 eta);
         if (done == total)
             fputc('\n', stderr);

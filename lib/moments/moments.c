@@ -226,9 +226,11 @@ fd_status fd__moments_finite(const fd_moments *mo, const double *values, double 
     return FD_OK;
 }
 
-/* The variances with the current equivalent elements into out[q]. */
-static fd_status linear_pass(fd_moments *mo, const spectrum *sp, double *out)
+/* The variances with the current equivalent elements into out[q]; an
+ * fd__moments_pass (sp: a spectrum). */
+static fd_status linear_pass(fd_moments *mo, const void *spv, double *out)
 {
+    const spectrum *sp = spv;
     fd_status st = FD_OK;
     char why[200];
     if (sp->lyapunov_S0 > 0.0) {
@@ -272,64 +274,14 @@ static fd_status linear_elements(fd_moments *mo, const char *fn)
     return mo->nonlinear ? fd__closure(mo, mo->e2, 0.0, fn) : FD_OK;
 }
 
-/* The fixed point of the Gaussian closure, by relaxed iteration on the
- * deformations' variances s = (var d, var d') of the linearised elements:
- * s <- s + r (g(s) - s), g the equivalent linear system's variances, r
- * halved while the change grows and doubled back towards 1 while it
- * shrinks. Stops when max |g(s) - s| / g(s) <= lin_tol (over var d of
- * every element and var d' of user elements). */
+/* The closure's fixed point (closure.c), from the linear system. */
 static fd_status linearize(fd_moments *mo, const spectrum *sp)
 {
-    const fd_system *s = mo->sys;
-    const size_t base = 2 * mo->n + mo->m;
-    double *g = mo->result, *var = mo->e2; /* var: 3 per element, cov = 0 */
     fd_status st = linear_elements(mo, sp->fn);
     if (st == FD_OK)
-        st = linear_pass(mo, sp, g);
-    for (size_t c = 0; c < mo->nonlinear && st == FD_OK; ++c) {
-        var[3 * c] = g[base + 2 * c];
-        var[3 * c + 1] = g[base + 2 * c + 1];
-    }
-    double relax = 1.0, last_change = INFINITY;
+        st = linear_pass(mo, sp, mo->result);
     mo->iterations = 0;
-    while (st == FD_OK) {
-        st = fd__closure(mo, var, 0.0, sp->fn);
-        if (st == FD_OK)
-            st = linear_pass(mo, sp, g);
-        if (st != FD_OK)
-            break;
-        ++mo->iterations;
-        double change = 0.0;
-        for (size_t c = 0; c < mo->nonlinear; ++c) {
-            const int user = s->element[mo->nl_el[c]].kind == FD_ELEMENT_USER;
-            for (int k = 0; k < (user ? 2 : 1); ++k) {
-                const double now = g[base + 2 * c + k];
-                change = fmax(change, fabs(now - var[3 * c + k]) / fabs(now));
-            }
-        }
-        mo->residual = change;
-        if (!(change == change))
-            return fd__fail(FD_ENOCONVERGE, sp->fn,
-                            "statistical linearisation diverged: residual NaN at iteration %u",
-                            mo->iterations);
-        if (change <= mo->lin_tol) /* k_eq < 0: no fixed point */
-            return mo->clamped ? fd__fail(FD_ENOCONVERGE, sp->fn,
-                                          "statistical linearisation: no fixed point (a softening "
-                                          "spring's k_eq < 0, held at 0; residual %g)",
-                                          change)
-                               : FD_OK;
-        if (mo->iterations >= mo->lin_max)
-            return fd__fail(FD_ENOCONVERGE, sp->fn,
-                            "statistical linearisation did not converge: residual %g > tol = %g "
-                            "after max_iter = %u iterations",
-                            change, mo->lin_tol, mo->lin_max);
-        relax = change < last_change ? fmin(1.0, 2.0 * relax) : 0.5 * relax;
-        last_change = change;
-        for (size_t c = 0; c < mo->nonlinear; ++c)
-            for (int k = 0; k < 2; ++k)
-                var[3 * c + k] += relax * (g[base + 2 * c + k] - var[3 * c + k]);
-    }
-    return st;
+    return st == FD_OK ? fd__fixed_point(mo, linear_pass, sp, sp->fn) : st;
 }
 
 static fd_status compute(fd_moments *mo, const spectrum *sp)

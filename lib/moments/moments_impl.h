@@ -69,8 +69,22 @@ fd_status fd__gauss_hermite(size_t n, double *x, double *w, const char *fn);
  * springs k + 3 e3 var d; user elements E[df/dd], E[df/dd'] over the
  * joint Gaussian (at time t); a softening spring's k_eq is held at 0 (and
  * `clamped` set: no real fixed point there). FD_ECANCELLED if a callback stopped,
- * FD_ENOTFINITE if it returned a non-finite slope. Failures are reported
- * under `fn`, the public function (as in the other helpers here). */
+ * FD_ENOTFINITE if it returned a non-finite slope or a cubic spring's k_eq
+ * overflowed. Failures are reported under `fn`, the public function (as in
+ * the other helpers here). */
 fd_status fd__closure(fd_moments *mo, const double *var, double t, const char *fn);
+
+/* One pass of the equivalent linear system with the current elem_k /
+ * elem_c: the variances in the layout of result[] into out (moments.c). */
+typedef fd_status (*fd__moments_pass)(fd_moments *mo, const void *spectrum, double *out);
+
+/* The fixed point of the closure from the linear system's variances in
+ * result[] (its first pass): on FD_OK result[] holds the last pass, whose
+ * var d (and var d' of user elements) is within lin_tol of what went in,
+ * and iterations / residual say how it went. FD_ENOCONVERGE when max_iter
+ * passes fall short, or at a softening spring held at k_eq = 0
+ * (closure.c). */
+fd_status fd__fixed_point(fd_moments *mo, fd__moments_pass pass, const void *spectrum,
+                          const char *fn);
 
 #endif /* FD_MOMENTS_IMPL_H */

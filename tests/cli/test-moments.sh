@@ -236,5 +236,92 @@ expect_usage "transient with --spectrum" spectrum --transient --spectrum continu
 expect_usage "transient shorter than a row" t-end --transient --eps 0 --t-end 0.001 --every 10
 expect_usage "transient undamped" c --transient --eps 0 --c 0 --grid compact-tail
 
+# Issue 26, minors. expect_usage, and the one line says PATTERN; 60 s at
+# most (a run that is refused must be refused before any work).
+expect_refusal() { # DESC OPTION PATTERN ARGS...
+    desc=$1 opt=$2 pattern=$3
+    shift 3
+    rm -f "$tmp/m.csv"
+    timeout 60 "$bin" moments --out "$tmp/m.csv" "$@" >/dev/null 2>"$tmp/stderr"
+    rc=$?
+    if [ $rc -ne 2 ]; then
+        fail "$desc" "exit $rc, expected 2" "$(cat "$tmp/stderr")"
+    elif [ "$(wc -l <"$tmp/stderr")" -ne 1 ] || ! grep -q -- "--$opt" "$tmp/stderr" ||
+        ! grep -q -- "$pattern" "$tmp/stderr"; then
+        fail "$desc" "stderr should be one line naming --$opt, saying '$pattern':" "$(cat "$tmp/stderr")"
+    elif [ -e "$tmp/m.csv" ] || ls -A "$tmp" | grep -q '^\.fracdamp-'; then
+        fail "$desc" "an output file was left behind"
+    else
+        pass "$desc"
+    fi
+}
+# k + 3 e3 E[d^2] beyond a double: that, naming the spring's line (it said
+# "singular ... no stiffness holds a DOF").
+printf 'dof a mass=1\nload a scale=1\nspring a ground k=1 e3=1e308\ndashpot a ground c=0.1\n' >"$tmp/keq.model"
+expect_refusal "minor: spring e3=1e308 --linearize: exit 2 naming the spring, k_eq overflows" model \
+    "keq.model:3: spring (e3 = 1e+308): its equivalent stiffness k + 3 e3 E\[d^2\] = .* overflows a double" \
+    --model "$tmp/keq.model" --linearize
+expect_refusal "minor: the same, continuous" model "its equivalent stiffness .* overflows a double" \
+    --model "$tmp/keq.model" --linearize --spectrum continuous
+expect_refusal "minor: --eps 1e308 --linearize: exit 2 naming --eps, k_eq overflows" eps \
+    "cubic spring: its equivalent stiffness .* overflows a double" --eps 1e308 --linearize
+
+# A lightly damped hardening spring over the harmonics: g(s) ripples with
+# slope -2.3 at the fixed point, where the relaxed iteration cycled for
+# --max-iter 1000. Converged in 20 passes (9 measured), and the linear
+# model at its own k_eq = 1 + 0.3 var x gives var x back (measured 3.4e-13;
+# bound 1e-8: a residual <= --tol moves it by (1 + |g'|) --tol).
+own_fixed_point() { # DESC CSV CSV_OF_THE_LINEAR_MODEL
+    vx=$(awk -F, 'NR == 2 { print $2 }' "$2") lx=$(awk -F, 'NR == 2 { print $2 }' "$3")
+    e=$(rel "$lx" "$vx")
+    below "$e" 1e-8 && pass "$1 (its own fixed point to $e)" || fail "$1" "var x $vx, at its k_eq $lx"
+}
+keq() { awk -F, 'NR == 2 { printf "%.17g", 1 + 0.3 * $2 }' "$1"; }
+if "$bin" moments --linearize --eps 0.1 --c 0.1 --alpha 0.5 --max-iter 20 --out "$tmp/fp.csv" 2>"$tmp/stderr" &&
+    "$bin" moments --eps 0 --c 0.1 --alpha 0.5 --omega0 "$(awk -v k="$(keq "$tmp/fp.csv")" 'BEGIN { printf "%.17g", sqrt(k) }')" \
+        --out "$tmp/fpl.csv"; then
+    own_fixed_point "minor: oscillator e3 0.1, c 0.1, a 0.5 over the paper's harmonics" "$tmp/fp.csv" "$tmp/fpl.csv"
+else
+    fail "minor: oscillator e3 0.1, c 0.1, a 0.5 over the paper's harmonics" "$(cat "$tmp/stderr")"
+fi
+hard() { printf 'dof a mass=1\nload a scale=1\nspring a ground k=%s\nspringpot a ground c=0.1 alpha=0.5\n' "$1"; }
+hard "1 e3=0.1" >"$tmp/hard.model"
+if "$bin" moments --model "$tmp/hard.model" --linearize --max-iter 20 --out "$tmp/fp.csv" 2>"$tmp/stderr"; then
+    hard "$(keq "$tmp/fp.csv")" >"$tmp/lin.model"
+    "$bin" moments --model "$tmp/lin.model" --out "$tmp/fpl.csv"
+    own_fixed_point "minor: a model, spring e3 0.1 beside a springpot of c 0.1" "$tmp/fp.csv" "$tmp/fpl.csv"
+else
+    fail "minor: a model, spring e3 0.1 beside a springpot of c 0.1" "$(cat "$tmp/stderr")"
+fi
+# Three storeys, springs e3 0.1, springpots of c 0.02: three unknowns.
+sed 's/\(spring [a-z]* [a-z]* k=[0-9.]*\)$/\1 e3=0.1/; s/c=0\.[0-9]* alpha/c=0.02 alpha/; s/dashpot c b c=0.1/dashpot c b c=0.01/' \
+    "$src/tests/cli/three-storey.model" >"$tmp/h3.model"
+"$bin" moments --model "$tmp/h3.model" --linearize --max-iter 100 --out "$tmp/h3.csv" 2>"$tmp/stderr" &&
+    [ "$(grep -c 'e3=0.1' "$tmp/h3.model")" -eq 3 ] && [ "$(grep -c 'c=0.02 alpha' "$tmp/h3.model")" -eq 3 ] &&
+    [ "$(wc -l <"$tmp/h3.csv")" -eq 6 ] &&
+    pass "minor: three lightly damped cubic storeys over the harmonics: within --max-iter 100" ||
+    fail "minor: three lightly damped cubic storeys over the harmonics" "$(cat "$tmp/stderr")"
+
+# --transient with absurd work is refused at once, naming --transient and
+# the states: a 200-springpot chain on the compact bank (2800 states: it
+# ran for minutes before its first row), the paper grid's 302 states over
+# the default 100000 steps.
+awk 'BEGIN { n = 200; for (i = 0; i < n; i++) print "dof d" i " mass=1"; print "load d" n - 1 " scale=1"
+    for (i = 0; i < n; i++) { b = i ? "d" i - 1 : "ground"; print "spring d" i " " b " k=1"
+        print "springpot d" i " " b " c=0.5 alpha=0.5" } }' >"$tmp/chain.model"
+expect_refusal "minor: --transient of a 200-springpot chain: exit 2 at once, naming --transient" transient \
+    "2800 states, 5 steps: .* flops" --transient --model "$tmp/chain.model" --grid compact --t-end 0.1 --every 10
+expect_refusal "minor: --transient on the paper grid over 100000 steps: exit 2 at once" transient \
+    "302 states, 100000 steps" --transient --eps 0
+# And a progress bar, as ensemble's: --progress draws it on a stderr that is
+# not a terminal (rows done of t = 0 .. t-end), the CSV unchanged.
+"$bin" moments --transient --eps 0 --grid compact-tail --every 500 --t-end 300 --progress \
+    --out "$tmp/trp.csv" 2>"$tmp/stderr" && cmp -s "$tmp/trp.csv" "$tmp/tr.csv" &&
+    grep -q '\] 100% 301/301 rows, ETA' "$tmp/stderr" &&
+    pass "minor: --transient --progress: the bar to 301/301 rows, the same CSV" ||
+    fail "minor: --transient --progress" "$(tr '\r' '\n' <"$tmp/stderr" | tail -2)"
+expect_usage "--progress without --transient" progress --progress --eps 0
+expect_usage "--progress with --quiet" quiet --transient --progress --quiet --eps 0 --grid compact-tail
+
 echo "1..$n"
 [ $failed -eq 0 ]
