@@ -190,6 +190,12 @@ def _compute_failed(run, desc, status, detail):
         exc.args = ((f"the linearisation found no fixed point to tol {run.tol:g} within "
                      f"max_iter {run.max_iter}" if run.linearize else
                      f"the quadrature did not reach tol {run.tol:g}") + f": {exc}",)
+    elif status == FD_ENOTFINITE and "equivalent stiffness" in (detail or ""):
+        # The input alone decides it (e3 times the linear variance), as the
+        # CLI's exit 2 naming --model or --eps.
+        exc = option_error("moments", "model" if desc else "eps",
+                           f"a cubic spring's equivalent stiffness overflows a double "
+                           f"(rescale the model): {detail}")
     elif status == FD_ENOTFINITE:
         exc.args = (f"the PSD is not finite somewhere on (0, inf): {exc}",)
     return exc

@@ -19,6 +19,9 @@ MODELS = {
     # k / m = 1e18: the bank model's covariance from rest is NaN from t = 0.001.
     "stiff": "dof a mass=1e-6\nload a scale=1\nspring a ground k=1e12\n"
              "springpot a ground c=1e-3 alpha=0.3\ndashpot a ground c=1e-3\n",
+    # e3 times the linear variance is beyond a double (issue 26, minor).
+    "keq": "dof a mass=1\nload a scale=1\nspring a ground k=1 e3=1e308\n"
+           "dashpot a ground c=0.1\n",
     # b: nothing but its mass holds it.
     "free": "dof a mass=1\ndof b mass=2\nload b scale=1\nspring a ground k=1\n"
             "dashpot a ground c=0.1\n",
@@ -75,6 +78,17 @@ class Moments(unittest.TestCase):
             status, err = cli_status("moments", options)
             self.assertEqual(status, 2, err)
             self.assertIn(f"--{name}:", err)
+
+    def test_an_overflowing_equivalent_stiffness_names_the_model(self):
+        options = {"model": self.path["keq"], "linearize": True}
+        with self.assertRaises(fracdamp.FracdampValueError) as cm:
+            fracdamp.moments(**options)
+        self.assertIn(": model: ", str(cm.exception))
+        self.assertIn("equivalent stiffness", str(cm.exception))
+        self.assertNotIn("PSD", str(cm.exception))
+        status, err = cli_status("moments", options)
+        self.assertEqual(status, 2, err)
+        self.assertIn("--model:", err)
 
     def test_harmonics_of_the_springpot_held_dof_are_finite(self):
         r = fracdamp.moments(model=self.path["springpot"])
