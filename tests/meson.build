@@ -107,6 +107,12 @@ if cmake_prog.found() and get_option('b_sanitize') == 'none'
     args: [files('install/cmake-test.sh'), meson.project_build_root(), meson.project_source_root(),
            cmake_prog.full_path()],
     suite: 'install', timeout: 300, is_parallel: false)
+  if find_program('meson', required: false).found()
+    test('install_cmake_libdir', sh,
+      args: [files('install/cmake-libdir-test.sh'), meson.project_source_root(),
+             cmake_prog.full_path(), find_program('meson').full_path()],
+      suite: 'install', timeout: 600)
+  endif
 endif
 
 # `meson test --setup valgrind --suite unit` runs the unit tests under
