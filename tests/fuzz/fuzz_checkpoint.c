@@ -28,44 +28,15 @@
 
 #include "checkpoint.h"
 #include "cli.h"
+#include "fuzz_run.h"
 #include "fuzz_words.h"
 
 #define CHUNKS 3     /* the run's: 130 samples, 3 blocks */
 #define MAX_SEEN 8   /* chunks the mutator takes apart */
 
-static char *run_argv[] = {"fracdamp", "ensemble", "--preset", "paper1", "--grid", "compact",
-                           "--t-end", "400", "--dt", "0.005", "--every", "20000", NULL};
-static const char tag[] = "fracdamp-ensemble 1\n--preset\npaper1\n--grid\ncompact\n--samples\n"
-                          "130\n--t-end\n400\n--dt\n0.005\n--every\n20000\n--bins\n4\n"
-                          "--barrier\n0.5\n";
-
-static fd_ensemble *ens;
-static fd_duffing *model;
-static fd_forcing *load;
-
 /* FD_FUZZ_VERBOSE set: each check's status on stderr (for a look at what
  * the seeds reach). */
 static int verbose;
-
-static void no_help(FILE *to) { (void)to; }
-
-/* The ensemble as lib/cli/ensemble.c configures it for these options. */
-static void make_ensemble(void)
-{
-    cli_run run;
-    cli_run_defaults(&run);
-    const int argc = (int)(sizeof run_argv / sizeof run_argv[0]) - 1;
-    if (cli_parse_run("fuzz", argc, run_argv, &run, NULL, 0, no_help) != CLI_EXIT_OK ||
-        cli_build("fuzz", &run, &model, &load) != CLI_EXIT_OK ||
-        fd_ensemble_create(&ens, model, load, run.dt, run.t_end, NULL) != FD_OK ||
-        fd_ensemble_set_samples(ens, 130) != FD_OK || fd_ensemble_set_threads(ens, 1) != FD_OK ||
-        fd_ensemble_set_every(ens, run.every) != FD_OK || fd_ensemble_set_bins(ens, 4) != FD_OK ||
-        fd_ensemble_set_seed(ens, run.seed) != FD_OK ||
-        fd_ensemble_set_bound(ens, run.bound) != FD_OK ||
-        fd_ensemble_add_barrier(ens, 0, 0.5) != FD_OK ||
-        fd_ensemble_set_one_sided(ens, 0) != FD_OK || fd_ensemble_set_peak_window(ens, 0) != FD_OK)
-        abort();
-}
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
