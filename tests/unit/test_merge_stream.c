@@ -10,42 +10,14 @@
  * refused during a run and survives every allocation failure. */
 #include <string.h>
 
-#include "fd_test.h"
+#include "shard_rig.h"
 
 #define SAMPLES 130 /* 3 blocks: 64 + 64 + 2 */
-
-typedef struct rig {
-    fd_frac *op;
-    fd_duffing *model;
-    fd_forcing *load;
-} rig;
-
-static void rig_make(rig *r)
-{
-    assert_ok(fd_frac_create_maxwell_log(&r->op, 0.5, 16, 1e-3, 15.0, NULL));
-    assert_ok(fd_duffing_create(&r->model, 1.0, 1.0, 1.0, r->op, NULL));
-    assert_ok(fd_forcing_create_spectral(&r->load, 0.05, 0.2, 80, 0, 0, NULL));
-}
-
-static void rig_free(rig *r)
-{
-    fd_forcing_free(&r->load);
-    fd_duffing_free(&r->model);
-    fd_frac_free(&r->op);
-}
 
 /* 130 samples on 101 rows, a barrier on x and one on x'. */
 static fd_ensemble *configured_with(const rig *r, uint64_t seed, const fd_allocator *alloc)
 {
-    fd_ensemble *e = NULL;
-    assert_ok(fd_ensemble_create(&e, r->model, r->load, 0.01, 10.0, alloc));
-    assert_ok(fd_ensemble_set_samples(e, SAMPLES));
-    assert_ok(fd_ensemble_set_seed(e, seed));
-    assert_ok(fd_ensemble_set_every(e, 10));
-    assert_ok(fd_ensemble_set_bins(e, 20));
-    assert_ok(fd_ensemble_add_barrier(e, 0, 0.3));
-    assert_ok(fd_ensemble_add_barrier(e, 1, 0.5));
-    return e;
+    return rig_ensemble(r, SAMPLES, seed, 10, 2, alloc);
 }
 
 static fd_ensemble *configured(const rig *r, uint64_t seed)
@@ -57,62 +29,11 @@ static fd_ensemble *configured(const rig *r, uint64_t seed)
 static void *shard(const rig *r, uint64_t seed, size_t index, size_t count, const char *tag,
                    size_t *size)
 {
-    fd_ensemble *e = configured(r, seed);
-    assert_ok(fd_ensemble_set_threads(e, 1 + index % 2));
-    assert_ok(fd_ensemble_set_shard(e, index, count));
-    assert_ok(fd_ensemble_run(e));
-    assert_ok(fd_ensemble_partial_size(e, strlen(tag), size));
-    void *buf = malloc(*size);
-    assert_non_null(buf);
-    assert_ok(fd_ensemble_partial_write(e, tag, buf, *size));
-    fd_ensemble_free(&e);
-    return buf;
+    return rig_partial(configured(r, seed), index, count, 1 + index % 2, tag, 0, size);
 }
 
 /* Every getter's numbers, one after the other. */
-typedef struct snapshot {
-    double *v;
-    size_t n;
-} snapshot;
-
-static double *grab(snapshot *s, size_t n)
-{
-    s->v = realloc(s->v, (s->n + n) * sizeof *s->v);
-    assert_non_null(s->v);
-    memset(s->v + s->n, 0, n * sizeof *s->v);
-    s->n += n;
-    return s->v + s->n - n;
-}
-
-static snapshot take_snapshot(const fd_ensemble *e)
-{
-    snapshot s = {NULL, 0};
-    size_t rows = 0, Q = 0, B = 0;
-    const size_t bins = 20;
-    assert_ok(fd_ensemble_rows(e, &rows));
-    assert_ok(fd_ensemble_quantities(e, &Q));
-    assert_ok(fd_ensemble_barriers(e, &B));
-    double *st = grab(&s, 4);
-    assert_ok(fd_ensemble_stationary(e, st, st + 1, st + 2, st + 3));
-    for (size_t q = 0; q < Q; ++q) {
-        double *v = grab(&s, 3 * rows + 2 + 3 * bins + 1);
-        assert_ok(fd_ensemble_quantity_moments(e, q, rows, v, v + rows, v + 2 * rows));
-        v += 3 * rows;
-        assert_ok(fd_ensemble_quantity_stationary(e, q, v, v + 1));
-        assert_ok(fd_ensemble_quantity_pdf(e, q, bins, v + 2, v + 2 + bins, v + 2 + 2 * bins));
-        uint64_t outside = 0;
-        assert_ok(fd_ensemble_quantity_outside(e, q, &outside));
-        v[2 + 3 * bins] = (double)outside;
-    }
-    for (size_t j = 0; j < B; ++j) {
-        double *v = grab(&s, 3 * rows + SAMPLES + 5);
-        assert_ok(fd_ensemble_passage(e, j, rows, v, v + rows, v + 2 * rows));
-        v += 3 * rows;
-        assert_ok(fd_ensemble_peaks(e, j, SAMPLES, v, v + SAMPLES, v + SAMPLES + 1));
-        assert_ok(fd_ensemble_crossings(e, j, v + SAMPLES + 2, v + SAMPLES + 3, v + SAMPLES + 4));
-    }
-    return s;
-}
+static snapshot take_snapshot(const fd_ensemble *e) { return rig_snapshot(e, SAMPLES, 0); }
 
 static void assert_same(const snapshot *a, const snapshot *b, const char *what)
 {
@@ -289,8 +210,6 @@ static void a_streamed_merge_refuses_what_does_not_fit(void **state)
     rig_free(&r);
 }
 
-static void put_word(void *buf, size_t at, uint64_t v) { memcpy((char *)buf + at, &v, 8); }
-
 /* The header's layout (docs/distributed.md) for this rig: 17 words, the
  * ranges (2 Q), the barriers (2 B), the shard's 6 words, the tag "cfg"
  * in one word. */
@@ -360,7 +279,7 @@ static void span_reads_a_header_from_a_prefix(void **state)
         unsigned char *copy = malloc(size);
         assert_non_null(copy);
         memcpy(copy, part, size);
-        put_word(copy, cases[c].at, cases[c].value);
+        put_word(copy, cases[c].at, &cases[c].value);
         assert_status(fd_ensemble_partial_span(copy, size, &need, &samples, &s0, &s1, &tag, &len),
                       FD_EFORMAT);
         const char *msg = fd_last_error_message();
@@ -379,24 +298,12 @@ static void span_reads_a_header_from_a_prefix(void **state)
 
 /* From the progress callback of its own run: no merge starts, adds or
  * ends, and the run's results are those of an undisturbed one. */
-typedef struct busy {
-    fd_ensemble *e;
-    const void *part;
-    size_t size;
-    int refused;
-} busy;
-
-static int call_back_in(size_t done, size_t total, void *user)
+static void try_in_run(busy *b)
 {
-    (void)total;
-    busy *b = user;
-    if (done != 70)
-        return 0;
     b->refused += fd_ensemble_merge_begin(b->e, "cfg") == FD_ESTATE;
     b->refused += fd_ensemble_merge_add(b->e, b->part, b->size) == FD_ESTATE;
     b->refused += fd_ensemble_merge_end(b->e) == FD_ESTATE;
     b->refused += contains(fd_last_error_message(), "fd_ensemble_merge_end: called during a run");
-    return 0;
 }
 
 static void merges_wait_for_the_run(void **state)
@@ -407,7 +314,7 @@ static void merges_wait_for_the_run(void **state)
     size_t size = 0;
     void *part = shard(&r, 7, 0, 1, "cfg", &size);
     fd_ensemble *plain = configured(&r, 7), *e = configured(&r, 7);
-    busy b = {e, part, size, 0};
+    busy b = {e, part, size, 0, try_in_run};
     assert_ok(fd_ensemble_set_progress(e, call_back_in, &b));
     assert_ok(fd_ensemble_run(plain));
     assert_ok(fd_ensemble_merge_begin(e, "cfg")); /* the run ends it */

@@ -6,7 +6,7 @@
  * corrupt, truncated or foreign partial with its own status. */
 #include <string.h>
 
-#include "fd_test.h"
+#include "shard_rig.h"
 
 #define SAMPLES 300 /* 5 blocks: 4 x 64 + 44 */
 #define ROWS 101
@@ -20,36 +20,9 @@ typedef struct report {
     double peaks[SAMPLES], gumbel[2], crossings[3];
 } report;
 
-typedef struct rig {
-    fd_frac *op;
-    fd_duffing *model;
-    fd_forcing *load;
-} rig;
-
-static void rig_make(rig *r)
-{
-    assert_ok(fd_frac_create_maxwell_log(&r->op, 0.5, 16, 1e-3, 15.0, NULL));
-    assert_ok(fd_duffing_create(&r->model, 1.0, 1.0, 1.0, r->op, NULL));
-    assert_ok(fd_forcing_create_spectral(&r->load, 0.05, 0.2, 80, 0, 0, NULL));
-}
-
-static void rig_free(rig *r)
-{
-    fd_forcing_free(&r->load);
-    fd_duffing_free(&r->model);
-    fd_frac_free(&r->op);
-}
-
 static fd_ensemble *configured(const rig *r, uint64_t seed)
 {
-    fd_ensemble *e = NULL;
-    assert_ok(fd_ensemble_create(&e, r->model, r->load, 0.01, 10.0, NULL));
-    assert_ok(fd_ensemble_set_samples(e, SAMPLES));
-    assert_ok(fd_ensemble_set_seed(e, seed));
-    assert_ok(fd_ensemble_set_every(e, 10));
-    assert_ok(fd_ensemble_set_bins(e, 20));
-    assert_ok(fd_ensemble_add_barrier(e, 0, 0.3));
-    return e;
+    return rig_ensemble(r, SAMPLES, seed, 10, 1, NULL);
 }
 
 static void read_report(const fd_ensemble *e, report *out)
@@ -73,21 +46,7 @@ static void read_report(const fd_ensemble *e, report *out)
 static void *shard(const rig *r, size_t index, size_t count, size_t threads, uint64_t seed,
                    const char *tag, size_t *size)
 {
-    fd_ensemble *e = configured(r, seed);
-    assert_ok(fd_ensemble_set_threads(e, threads));
-    assert_ok(fd_ensemble_set_shard(e, index, count));
-    assert_ok(fd_ensemble_run(e));
-    double mean;
-    assert_status(fd_ensemble_stationary(e, &mean, NULL, NULL, NULL), FD_ESTATE);
-    assert_string_equal(fd_last_error_message(), "fd_ensemble_stationary: a shard's run: see "
-                                                 "fd_ensemble_partial_write");
-    assert_ok(fd_ensemble_partial_size(e, strlen(tag), size));
-    void *buf = malloc(*size);
-    assert_non_null(buf);
-    assert_status(fd_ensemble_partial_write(e, tag, buf, *size - 1), FD_ESIZE);
-    assert_ok(fd_ensemble_partial_write(e, tag, buf, *size));
-    fd_ensemble_free(&e);
-    return buf;
+    return rig_partial(configured(r, seed), index, count, threads, tag, 1, size);
 }
 
 static fd_status merge(const rig *r, uint64_t seed, const char *tag, void **parts,
@@ -268,81 +227,21 @@ static void shard_arguments_are_checked(void **state)
  * x and one on x' (whose rate is not recorded). */
 static fd_ensemble *configured_rows(const rig *r, size_t samples, size_t every)
 {
-    fd_ensemble *e = NULL;
-    assert_ok(fd_ensemble_create(&e, r->model, r->load, 0.01, 10.0, NULL));
-    assert_ok(fd_ensemble_set_samples(e, samples));
-    assert_ok(fd_ensemble_set_seed(e, 7));
-    assert_ok(fd_ensemble_set_every(e, every));
-    assert_ok(fd_ensemble_set_bins(e, 20));
-    assert_ok(fd_ensemble_add_barrier(e, 0, 0.3));
-    assert_ok(fd_ensemble_add_barrier(e, 1, 0.5));
-    return e;
+    return rig_ensemble(r, samples, 7, every, 2, NULL);
 }
 
-/* Every getter's arrays, one after the other, as one block of doubles. */
-typedef struct snapshot {
-    double *v;
-    size_t n;
-} snapshot;
-
-static double *grab(snapshot *s, size_t n)
-{
-    s->v = realloc(s->v, (s->n + n) * sizeof *s->v);
-    assert_non_null(s->v);
-    memset(s->v + s->n, 0, n * sizeof *s->v);
-    s->n += n;
-    return s->v + s->n - n;
-}
-
+/* Every getter's arrays, fd_ensemble_moments and fd_ensemble_pdf included. */
 static snapshot take_snapshot(const fd_ensemble *e, size_t samples)
 {
-    snapshot s = {NULL, 0};
-    size_t rows = 0, Q = 0, B = 0;
-    const size_t bins = 20;
-    assert_ok(fd_ensemble_rows(e, &rows));
-    assert_ok(fd_ensemble_quantities(e, &Q));
-    assert_ok(fd_ensemble_barriers(e, &B));
-    double *m = grab(&s, 5 * rows);
-    assert_ok(fd_ensemble_moments(e, rows, m, m + rows, m + 2 * rows, m + 3 * rows, m + 4 * rows));
-    double *d = grab(&s, 6 * bins + 4);
-    assert_ok(fd_ensemble_pdf(e, bins, d, d + bins, d + 2 * bins, d + 3 * bins, d + 4 * bins,
-                              d + 5 * bins));
-    assert_ok(fd_ensemble_stationary(e, d + 6 * bins, d + 6 * bins + 1, d + 6 * bins + 2,
-                                     d + 6 * bins + 3));
-    for (size_t q = 0; q < Q; ++q) {
-        double *v = grab(&s, 3 * rows + 2 + 3 * bins + 1);
-        assert_ok(fd_ensemble_quantity_moments(e, q, rows, v, v + rows, v + 2 * rows));
-        v += 3 * rows;
-        assert_ok(fd_ensemble_quantity_stationary(e, q, v, v + 1));
-        assert_ok(fd_ensemble_quantity_pdf(e, q, bins, v + 2, v + 2 + bins, v + 2 + 2 * bins));
-        uint64_t outside = 0;
-        assert_ok(fd_ensemble_quantity_outside(e, q, &outside));
-        v[2 + 3 * bins] = (double)outside;
-    }
-    for (size_t j = 0; j < B; ++j) {
-        double *v = grab(&s, 3 * rows + samples + 5);
-        assert_ok(fd_ensemble_passage(e, j, rows, v, v + rows, v + 2 * rows));
-        v += 3 * rows;
-        assert_ok(fd_ensemble_peaks(e, j, samples, v, v + samples, v + samples + 1));
-        assert_ok(fd_ensemble_crossings(e, j, v + samples + 2, v + samples + 3, v + samples + 4));
-    }
-    return s;
+    return rig_snapshot(e, samples, 1);
 }
 
 /* Shard `index` of `count` of configured_rows, as a partial image. */
 static void *shard_rows(const rig *r, size_t samples, size_t every, size_t index, size_t count,
                         size_t *size)
 {
-    fd_ensemble *e = configured_rows(r, samples, every);
-    assert_ok(fd_ensemble_set_threads(e, 1 + index % 2));
-    assert_ok(fd_ensemble_set_shard(e, index, count));
-    assert_ok(fd_ensemble_run(e));
-    assert_ok(fd_ensemble_partial_size(e, 3, size));
-    void *buf = malloc(*size);
-    assert_non_null(buf);
-    assert_ok(fd_ensemble_partial_write(e, "cfg", buf, *size));
-    fd_ensemble_free(&e);
-    return buf;
+    return rig_partial(configured_rows(r, samples, every), index, count, 1 + index % 2, "cfg", 0,
+                       size);
 }
 
 static void empty_shards_merge_to_the_whole_run(void **state)
@@ -403,21 +302,6 @@ enum { ROWS_C = 101, Q_C = 2, BINS_C = 20, B_C = 2 };
 /* Shards of one node each: its n samples' peaks, then rates, per barrier. */
 #define PEAK_AT(n, j, s) (NODE_AT + NODE_BYTES + 8 * (2 * (j) * (n) + (s)))
 #define RATE_AT(n, j, s) (PEAK_AT(n, j, s) + 8 * (n))
-
-static void put_word(void *buf, size_t at, const void *v) { memcpy((char *)buf + at, v, 8); }
-
-/* The checksum of a crafted partial, recomputed: FNV-1a 64 of every byte
- * before its last word. */
-static void reseal(void *buf, size_t size)
-{
-    const unsigned char *p = buf;
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (size_t i = 0; i + 8 < size; ++i) {
-        h ^= p[i];
-        h *= 0x100000001b3ull;
-    }
-    put_word(buf, size - 8, &h);
-}
 
 typedef struct craft {
     size_t part; /* 0 .. 2: the shards of 130 samples (64, 64 and 2) */
@@ -618,28 +502,16 @@ static void crafted_sizes_are_refused(void **state)
 /* From the progress callback of its own run: a shard, a merge or a
  * partial of the ensemble being run is FD_ESTATE and changes nothing (a
  * new shard freed the peaks the run was writing: SEGV in merge_sample). */
-typedef struct busy {
-    fd_ensemble *e;
-    const void *part;
-    size_t size;
-    int calls;
-} busy;
-
-static int call_back_in(size_t done, size_t total, void *user)
+static void try_in_run(busy *b)
 {
-    (void)total;
-    busy *b = user;
-    if (done != 70)
-        return 0;
     size_t bytes = 0, bad = 0;
     const fd_status st[3] = {
         fd_ensemble_set_shard(b->e, 0, 2), fd_ensemble_partial_size(b->e, 0, &bytes),
         fd_ensemble_merge_partials(b->e, "cfg", &b->part, &b->size, 1, &bad)};
     for (size_t k = 0; k < 3; ++k)
-        b->calls += st[k] == FD_ESTATE;
+        b->refused += st[k] == FD_ESTATE;
     if (strstr(fd_last_error_message(), "fd_ensemble_merge_partials: called during a run") != NULL)
-        ++b->calls;
-    return 0;
+        ++b->refused;
 }
 
 static void shards_and_merges_wait_for_the_run(void **state)
@@ -650,11 +522,11 @@ static void shards_and_merges_wait_for_the_run(void **state)
     size_t size = 0;
     void *part = shard_rows(&r, 130, 10, 0, 1, &size);
     fd_ensemble *plain = configured_rows(&r, 130, 10), *e = configured_rows(&r, 130, 10);
-    busy b = {e, part, size, 0};
+    busy b = {e, part, size, 0, try_in_run};
     assert_ok(fd_ensemble_set_progress(e, call_back_in, &b));
     assert_ok(fd_ensemble_run(plain));
     assert_ok(fd_ensemble_run(e));
-    assert_int_equal(b.calls, 4);
+    assert_int_equal(b.refused, 4);
     snapshot x = take_snapshot(plain, 130), y = take_snapshot(e, 130);
     assert_int_equal(x.n, y.n);
     assert_memory_equal(x.v, y.v, x.n * sizeof *x.v);
