@@ -112,5 +112,15 @@ summary({
   'tests': build_tests,
   'examples': build_examples,
   'fuzz targets': get_option('fuzz'),
-  'Python package': fracdamp_python.found(),
+  'Python package': fracdamp_python_installed,
+  'rpath of the programs': fd_install_rpath == '' ? 'none (a system dir, or -Drpath=false)' : fd_install_rpath,
 }, section: 'libfracdamp')
+if fracdamp_python_installed
+  # For this interpreter only: another Python does not search this dir and
+  # may lack NumPy (-Dpython_interpreter=... picks another; docs/python.md).
+  summary({
+    'interpreter': fracdamp_python.full_path(),
+    'installed into': fracdamp_python_dir,
+    'NumPy': fracdamp_python_numpy,
+  }, section: 'Python package')
+endif

@@ -70,6 +70,20 @@ libfracdamp = library('fracdamp', fd_sources,
   install: true,
 )
 
+# The installed programs find the installed library by an rpath (RUNPATH)
+# to its install dir, unless that is one of the dynamic loader's own dirs
+# (/lib, /usr/lib, /lib64, /usr/lib64, /lib32, /usr/lib32 and their
+# multiarch dirs such as /usr/lib/x86_64-linux-gnu): a custom prefix
+# (/opt/fracdamp, $HOME/.local) then runs without LD_LIBRARY_PATH. /usr/local
+# gets one too, since only some distributions search /usr/local/lib.
+# -Drpath=false leaves them without (README, "Using it").
+fd_fs = import('fs')
+fd_install_libdir = get_option('prefix') / get_option('libdir')
+fd_loader_dirs = ['/lib', '/usr/lib', '/lib64', '/usr/lib64', '/lib32', '/usr/lib32']
+fd_system_libdir = fd_install_libdir in fd_loader_dirs or (
+  fd_fs.parent(fd_install_libdir) in ['/lib', '/usr/lib'] and fd_fs.name(fd_install_libdir).contains('-linux-'))
+fd_install_rpath = get_option('rpath') and not fd_system_libdir ? fd_install_libdir : ''
+
 # The fracdamp program. It sees only the public headers and links the shared
 # library, so it can use nothing but the public API. Its parsers and its
 # writer are a static library of their own, which the fuzz targets link too.
@@ -86,6 +100,7 @@ fracdamp_exe = executable('fracdamp',
   link_with: libfracdamp.get_shared_lib(),
   dependencies: [m_dep, threads_dep],
   install: true,
+  install_rpath: fd_install_rpath,
 )
 
 # fracdamp-mpi: the same commands' code with an MPI main; the library gets
@@ -98,5 +113,6 @@ if mpi_dep.found()
     link_with: libfracdamp.get_shared_lib(),
     dependencies: [m_dep, threads_dep, mpi_dep],
     install: true,
+    install_rpath: fd_install_rpath,
   )
 endif

@@ -251,11 +251,25 @@ endif
 
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')
 
+# Every option of every command given twice: exit 2 naming it (issue 27).
+cli_repeat_args = [files('cli/test-repeat.sh'), fracdamp_exe]
+if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize') == 'none'
+  cli_repeat_args += [fracdamp_mpi_exe, mpirun.full_path()]
+endif
+test('cli_repeat', sh, args: cli_repeat_args, suite: 'cli', protocol: 'tap', timeout: 120)
+
 meson_prog = find_program('meson', required: false)
 if meson_prog.found() and get_option('b_sanitize') == 'none'
   test('subproject', sh,
     args: [files('subproject/test-subproject.sh'), meson.project_source_root(), meson_prog.full_path()],
     suite: 'install', timeout: 600, is_parallel: false)
+  # A real custom prefix: the programs' rpath, the Python package for
+  # meson's interpreter (issue 27, finding 5).
+  test('install_prefix', sh,
+    args: [files('install/prefix-test.sh'), meson.project_source_root(), meson_prog.full_path(),
+           get_option('python_interpreter'),
+           fracdamp_python_installed ? fracdamp_python.full_path() : ''],
+    suite: 'install', timeout: 600)
 endif
 
 subdir('python')

@@ -3,8 +3,7 @@
 # library and program, the tutorial, and the installed package. Not in a
 # sanitized build: its library cannot be loaded into an interpreter that
 # was not started with the sanitizer's runtime first.
-have_numpy = fracdamp_python.found() and run_command(fracdamp_python, '-c', 'import numpy',
-                                                    check: false).returncode() == 0
+have_numpy = fracdamp_python_installed and fracdamp_python_numpy
 if get_option('b_sanitize') == 'none' and have_numpy
   python_env = environment({
     'FRACDAMP_LIBRARY': libfracdamp.get_shared_lib().full_path(),
