@@ -182,7 +182,9 @@ static int load_inputs(const char *cmd, const cli_run *run, cli_specs *specs, fd
 {
     int rc = CLI_EXIT_OK;
     if (strncmp(run->forcing, "file:", 5) == 0)
-        rc = cli_load_record(cmd, run->forcing + 5, run->scale, run->base, run->t_end, record);
+        rc = cli_load_record(cmd, run->forcing + 5, run->scale, run->base, run->t_end,
+                             run->after_record && strcmp(run->after_record, "zero") == 0,
+                             record);
     if (rc == CLI_EXIT_OK && specs->psd.kind == CLI_PSD_FILE)
         rc = load_spectrum(cmd, run, &specs->psd);
     if (rc == CLI_EXIT_OK && strcmp(run->forcing, "spectral") == 0)

@@ -105,6 +105,7 @@ typedef struct cli_run {
     uint64_t seed;
     uint64_t sample_index; /* sample --sample-index: the ensemble's sample I */
     int base; /* --base: the record is a ground acceleration; load = -a_g */
+    const char *after_record; /* --after-record refuse | zero; NULL: refuse */
     struct {  /* options that appeared (those --model excludes) */
         int preset, alpha, c, omega0, eps, x0, v0, base;
     } given;

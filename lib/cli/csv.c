@@ -173,14 +173,19 @@ int cli_csv_load(const char *cmd, const cli_csv_kind *kind, const char *path, do
 }
 
 int cli_load_record(const char *cmd, const char *path, double scale, int base, double t_end,
-                    fd_forcing **forcing)
+                    int after_zero, fd_forcing **forcing)
 {
     cli_columns c;
     int rc = cli_csv_load(cmd, &CLI_CSV_RECORD, path, base ? -scale : scale, &c);
     if (rc != CLI_EXIT_OK)
         return rc;
-    if (c.x[0] > 0.0 || c.x[c.n - 1] < t_end) {
+    if (c.x[0] > 0.0) {
         rc = cli_usage_error(cmd, "forcing", "%s: the record covers [%g, %g], not [0, t-end = %g]",
+                             path, c.x[0], c.x[c.n - 1], t_end);
+    } else if (c.x[c.n - 1] < t_end && !after_zero) {
+        rc = cli_usage_error(cmd, "forcing",
+                             "%s: the record covers [%g, %g], not [0, t-end = %g] "
+                             "(--after-record zero: the load is 0 after it)",
                              path, c.x[0], c.x[c.n - 1], t_end);
     } else {
         const fd_status st =

@@ -46,8 +46,11 @@ int cli_csv_load(const char *cmd, const cli_csv_kind *kind, const char *path, do
                  cli_columns *out);
 
 /* --forcing file:PATH as a load (--base: the record is a ground
- * acceleration, load = -scale a_g); it must cover [0, t_end]. */
+ * acceleration, load = -scale a_g). It must start at 0 or before, and end
+ * at t_end or after unless `after_zero` (--after-record zero): then the
+ * load is 0 after its last sample (the table is 0 outside its samples), a
+ * step from the last value. */
 int cli_load_record(const char *cmd, const char *path, double scale, int base, double t_end,
-                    fd_forcing **forcing);
+                    int after_zero, fd_forcing **forcing);
 
 #endif /* FRACDAMP_CLI_CSV_H */

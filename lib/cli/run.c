@@ -68,12 +68,17 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         CLI_OPTION("forcing", CLI_TEXT, &run->forcing,
                    "harmonic | spectral (eq. 29: S0, dw, M) | white (variance 2 pi S0 / dt) |\n"
                    "             file:PATH (CSV 't,f', linear interpolation, must cover "
-                   "[0, t-end])"),
+                   "[0, t-end]\n"
+                   "             unless --after-record zero)"),
         CLI_OPTION("scale", CLI_DOUBLE, &run->scale,
                    "file loads: multiply the values (e.g. 9.81: g to m/s^2)"),
         {"base", CLI_FLAG, &run->base,
                    "file loads: the record is a ground acceleration; load = -a_g",
                    &run->given.base},
+        CLI_OPTION("after-record", CLI_TEXT, &run->after_record,
+                   "file loads after the last sample t_n: refuse (default: exit 2\n"
+                   "             if t-end > t_n) | zero (the load is 0 for t > t_n: a step\n"
+                   "             from the last value; t-end may pass t_n)"),
         CLI_OPTION("amp", CLI_DOUBLE, &run->amp, "harmonic amplitude A of A cos(W t)"),
         CLI_OPTION("omega", CLI_DOUBLE, &run->omega, "harmonic frequency W, >= 0"),
         CLI_OPTION("S0", CLI_DOUBLE, &run->S0,
@@ -115,7 +120,8 @@ void cli_run_help(FILE *to)
     cli_run_defaults(&defaults);
     const size_t n = cli_run_options(&defaults, opts, 32);
     for (size_t i = 0; i < n; ++i)
-        fprintf(to, "  --%-8s %s\n", opts[i].name, opts[i].help);
+        fprintf(to, "  --%-8s %s%s\n", opts[i].name, strlen(opts[i].name) >= 8 ? " " : "",
+                opts[i].help); /* two blanks after a long name: help-to-man.py's entry */
     fprintf(to, "Defaults (preset paper1): --alpha 0.3 --c 1 --omega0 1 --eps 2 --x0 0 --v0 0\n"
                 "  --method maxwell --grid paper --dt 0.002 --t-end 200 --every 1\n"
                 "  --forcing spectral --S0 1/(2 pi) --dw 0.05 --M 500 --seed 1\n"
@@ -240,6 +246,12 @@ int cli_check(const char *cmd, const cli_run *run, cli_specs *specs)
     if ((run->base || run->scale != 1.0) && !from_file)
         return cli_usage_error(cmd, run->base ? "base" : "scale",
                                "applies to --forcing file:PATH only");
+    if (run->after_record && strcmp(run->after_record, "refuse") != 0 &&
+        strcmp(run->after_record, "zero") != 0)
+        return cli_usage_error(cmd, "after-record", "unknown value '%s' (refuse | zero)",
+                               run->after_record);
+    if (run->after_record && !from_file)
+        return cli_usage_error(cmd, "after-record", "applies to --forcing file:PATH only");
     if (spectral && run->M > CLI_MAX_HARMONICS)
         return cli_usage_error(cmd, "M", "at most %d harmonics, got %zu", CLI_MAX_HARMONICS,
                                run->M);

@@ -28,6 +28,89 @@ gap=$(paste -d, "$tmp/file.csv" "$tmp/base.csv" | awk -F, 'NR > 1 { d = -9.81 * 
 awk -v g="$gap" 'BEGIN { exit !(g < 1e-12) }' && pass "--base --scale 9.81 makes the load -9.81 a_g" ||
     fail "--base --scale 9.81 makes the load -9.81 a_g" "max difference $gap"
 
+# --after-record zero (issue 27, item 3): the load is 0 after the record's
+# last sample - a step from its last value to 0, no ramp - so --t-end may
+# pass it. A 10 s record of sin(1.3 t) (its last value sin 13 = 0.42, so a
+# real step) run to 20 s: the rows up to 10 s are the 10 s run's bytes, and
+# after it the vibration is free. --grid paper is named: a compact bank is
+# fitted on [dt, t-end], so its states depend on t-end.
+awk 'BEGIN { print "t,f"; for (i = 0; i <= 1000; i++) printf "%.2f,%.10f\n", i * 0.01, sin(1.3 * i * 0.01) }' >"$tmp/rec10.csv"
+rec() { "$bin" sample --eps 0 --grid paper --every 10 --forcing "file:$tmp/rec10.csv" "$@"; }
+rows10=$(awk 'BEGIN { print 10 / 0.02 + 2 }') # the header, t = 0, 0.02, ..., 10
+rm -f "$tmp/r20.csv"
+if rec --t-end 10 --out "$tmp/r10.csv" && rec --t-end 20 --after-record zero --out "$tmp/r20.csv" &&
+    [ "$(wc -l <"$tmp/r10.csv")" -eq "$rows10" ] && [ "$(wc -l <"$tmp/r20.csv")" -eq $((2 * rows10 - 2)) ] &&
+    head -n "$rows10" "$tmp/r20.csv" | cmp -s - "$tmp/r10.csv"; then
+    pass "--after-record zero: a 10 s record run to 20 s, its rows up to 10 s are the 10 s run's bytes"
+else
+    fail "--after-record zero: a 10 s record run to 20 s, its rows up to 10 s are the 10 s run's bytes" \
+        "$(wc -l "$tmp/r10.csv" "$tmp/r20.csv" 2>&1)"
+fi
+# The same record padded with explicit zeros from just after its end (a
+# step within 1e-6 s, shorter than any RK4 stage of --dt 0.002) is the same
+# load: the same bytes all the way to 20 s.
+{ cat "$tmp/rec10.csv"; printf '10.000001,0\n20,0\n'; } >"$tmp/padded10.csv"
+"$bin" sample --eps 0 --grid paper --every 10 --forcing "file:$tmp/padded10.csv" --t-end 20 --out "$tmp/p20.csv" &&
+    cmp -s "$tmp/p20.csv" "$tmp/r20.csv" &&
+    pass "--after-record zero is the record padded with zeros from its last sample on, bit for bit" ||
+    fail "--after-record zero is the record padded with zeros from its last sample on, bit for bit" \
+        "$(cmp "$tmp/p20.csv" "$tmp/r20.csv" 2>&1)"
+# Free vibration: the damped linear oscillator's amplitude decays after 10 s.
+ratio=$(awk -F, 'NR > 1 { a = $2 < 0 ? -$2 : $2; if ($1 >= 10 && $1 <= 12 && a > p) p = a; if ($1 >= 18 && a > q) q = a }
+                 END { print (p > 0 ? q / p : 1) }' "$tmp/r20.csv")
+awk -v r="$ratio" 'BEGIN { exit !(r != "" && r + 0 < 0.5) }' && pass "after the record the vibration is free: it decays ($ratio)" ||
+    fail "after the record the vibration is free: it decays" "max |x| on [18, 20] / on [10, 12] = $ratio"
+# Without it: the present refusal, one line naming --forcing and
+# --after-record, exit 2, no output.
+rm -f "$tmp/out.csv"
+rec --t-end 20 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- '--forcing.*covers' "$tmp/err" &&
+    grep -q -- '--after-record zero' "$tmp/err" && [ ! -e "$tmp/out.csv" ] &&
+    pass "a record shorter than t-end without --after-record: exit 2 naming --after-record, no output" ||
+    fail "a record shorter than t-end without --after-record: exit 2 naming --after-record" "exit $rc" "$(cat "$tmp/err")"
+rec --t-end 20 --after-record refuse --out "$tmp/out.csv" >/dev/null 2>"$tmp/err2"
+[ $? -eq 2 ] && cmp -s "$tmp/err" "$tmp/err2" && [ ! -e "$tmp/out.csv" ] &&
+    pass "--after-record refuse is the default" || fail "--after-record refuse is the default" "$(cat "$tmp/err2")"
+# A record that covers t-end: --after-record changes nothing.
+rec --t-end 10 --after-record zero --out "$tmp/r10z.csv" && cmp -s "$tmp/r10z.csv" "$tmp/r10.csv" &&
+    pass "--after-record zero with a record covering t-end: the same bytes" ||
+    fail "--after-record zero with a record covering t-end: the same bytes"
+# bad_after DESC ARGS...: exit 2, one line naming --after-record, no output.
+bad_after() {
+    desc=$1
+    shift
+    rm -f "$tmp/out.csv"
+    "$bin" sample --t-end 20 --out "$tmp/out.csv" "$@" >/dev/null 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q -- '--after-record' "$tmp/err" &&
+        [ ! -e "$tmp/out.csv" ] && pass "$desc" || fail "$desc" "exit $rc" "$(cat "$tmp/err")"
+}
+bad_after "--after-record: an unknown value" --forcing "file:$tmp/rec10.csv" --after-record hold
+bad_after "--after-record: an empty value" --forcing "file:$tmp/rec10.csv" --after-record ''
+bad_after "--after-record without a file load" --forcing harmonic --after-record zero
+# Before the record there is no such choice: a record starting after 0 is
+# refused with or without it.
+printf 't,f\n0.5,1\n2,1\n' >"$tmp/late.csv"
+"$bin" sample --forcing "file:$tmp/late.csv" --after-record zero --t-end 1 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--forcing.*covers' "$tmp/err" && pass "--after-record zero: a record starting after 0 is still refused" ||
+    fail "--after-record zero: a record starting after 0 is still refused" "$(cat "$tmp/err")"
+# An ensemble takes it too (its tag carries it): one run, and two shards
+# merged, give the same bytes; the rows up to 10 s are the 10 s run's.
+ens() { "$bin" ensemble --eps 0 --grid paper --every 10 --samples 3 --forcing "file:$tmp/rec10.csv" "$@"; }
+ok=1
+ens --t-end 10 --out "$tmp/e10.csv" 2>"$tmp/err" &&
+    ens --t-end 20 --after-record zero --out "$tmp/e20.csv" 2>>"$tmp/err" &&
+    ens --t-end 20 --after-record zero --shard 1/2 --partial "$tmp/e1.part" 2>>"$tmp/err" &&
+    ens --t-end 20 --after-record zero --shard 2/2 --partial "$tmp/e2.part" 2>>"$tmp/err" &&
+    "$bin" merge --forcing "file:$tmp/rec10.csv" --out "$tmp/em.csv" "$tmp/e2.part" "$tmp/e1.part" 2>>"$tmp/err" || ok=0
+[ $ok -eq 1 ] && head -n "$rows10" "$tmp/e20.csv" | cmp -s - "$tmp/e10.csv" && cmp -s "$tmp/em.csv" "$tmp/e20.csv" &&
+    pass "ensemble --after-record zero: rows up to 10 s as the 10 s run's; two shards merge to its bytes" ||
+    fail "ensemble --after-record zero: rows up to 10 s as the 10 s run's; two shards merge to its bytes" "$(cat "$tmp/err")"
+ens --t-end 20 --out "$tmp/out.csv" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q -- '--after-record' "$tmp/err" && pass "ensemble: a short record without --after-record, exit 2 naming it" ||
+    fail "ensemble: a short record without --after-record, exit 2 naming it" "$(cat "$tmp/err")"
+
 # bad_file DESC LINE-PATTERN CONTENT-COMMAND: the file, then the checks.
 bad_file() {
     desc=$1 pattern=$2
