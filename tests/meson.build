@@ -251,6 +251,13 @@ endif
 
 test('cli_help', sh, args: [files('cli/test-help.sh'), fracdamp_exe], suite: 'cli', protocol: 'tap')
 
+# Every option of every command given twice: exit 2 naming it (issue 27).
+cli_repeat_args = [files('cli/test-repeat.sh'), fracdamp_exe]
+if is_variable('fracdamp_mpi_exe') and mpirun.found() and get_option('b_sanitize') == 'none'
+  cli_repeat_args += [fracdamp_mpi_exe, mpirun.full_path()]
+endif
+test('cli_repeat', sh, args: cli_repeat_args, suite: 'cli', protocol: 'tap', timeout: 120)
+
 meson_prog = find_program('meson', required: false)
 if meson_prog.found() and get_option('b_sanitize') == 'none'
   test('subproject', sh,

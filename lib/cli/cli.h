@@ -57,6 +57,11 @@ typedef struct cli_option {
 int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_option *opts,
               size_t nopts);
 
+/* "fracdamp CMD: --NAME: given twice (it is not repeatable)"; returns
+ * CLI_EXIT_USAGE. cli_parse refuses any option but a CLI_LIST given twice
+ * (as --NAME VALUE or --NAME=VALUE alike). */
+int cli_repeated(const char *cmd, const char *name);
+
 /* Print "fracdamp CMD: --NAME: MESSAGE" as one line (control characters in
  * the values shown as '?', long messages cut) and return CLI_EXIT_USAGE. */
 int cli_usage_error(const char *cmd, const char *name, const char *fmt, ...)

@@ -317,6 +317,7 @@ int cli_merge(int argc, char **argv)
     /* Output options (with their values), inputs and the partials' names. */
     char **opt = calloc((size_t)argc + 1, sizeof *opt), **files = calloc((size_t)argc + 1, sizeof *files);
     const char *input[NIN] = {NULL, NULL, NULL};
+    int seen[NOUT] = {0}; /* an output option given: twice is refused */
     int nopt = 0;
     size_t nfiles = 0;
     int rc = opt && files ? CLI_EXIT_OK : CLI_EXIT_RUNTIME;
@@ -338,12 +339,15 @@ int cli_merge(int argc, char **argv)
             break;
         }
         const char *value = eq ? eq + 1 : argv[i + 1];
-        if (out >= 0) {
+        if (out >= 0 && seen[out]) {
+            rc = cli_repeated("merge", name);
+        } else if (out >= 0) {
+            seen[out] = 1;
             opt[nopt++] = argv[i];
             if (!eq)
                 opt[nopt++] = argv[++i];
         } else if (input[in]) {
-            rc = cli_usage_error("merge", name, "given twice");
+            rc = cli_repeated("merge", name);
         } else {
             input[in] = value;
             i += !eq;

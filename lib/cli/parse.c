@@ -121,6 +121,25 @@ static const cli_option *find_option(const char *name, size_t len, const cli_opt
     return NULL;
 }
 
+int cli_repeated(const char *cmd, const char *name)
+{
+    return cli_usage_error(cmd, name, "given twice (it is not repeatable)");
+}
+
+/* Whether option `name` (len characters) stands in argv[first..i-1], as
+ * --name or --name=VALUE. A separate value never starts with "--" (the
+ * parse refuses it), so every such word there is an option. */
+static int given_before(const char *name, size_t len, char **argv, int first, int i)
+{
+    for (int j = first; j < i; ++j) {
+        const char *w = argv[j];
+        if (strncmp(w, "--", 2) == 0 && strncmp(w + 2, name, len) == 0 &&
+            (w[2 + len] == '\0' || w[2 + len] == '='))
+            return 1;
+    }
+    return 0;
+}
+
 int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_option *opts,
               size_t nopts)
 {
@@ -138,6 +157,10 @@ int cli_parse(const char *cmd, int argc, char **argv, int first, const cli_optio
             cli_error(cmd, "unknown option '--%.*s' (see fracdamp %s --help)", (int)len, name, cmd);
             return CLI_EXIT_USAGE;
         }
+        /* Only a list is repeatable: the last of two values does not
+         * silently win (issue 27). */
+        if (opt->kind != CLI_LIST && given_before(name, len, argv, first, i))
+            return cli_repeated(cmd, opt->name);
         if (opt->given)
             *opt->given = 1;
         if (opt->kind == CLI_FLAG) {

@@ -135,21 +135,28 @@ void cli_run_help(FILE *to)
                 "  N = 48, YMIN = 1e-4, YMAX = sqrt(2.5 / dt) (RK4-stable).\n");
 }
 
-static const char *preset_value(int argc, char **argv, int first)
+/* --preset's value, or NULL; twice is refused, as by cli_parse. */
+static const char *preset_value(int argc, char **argv, int first, int *twice)
 {
     const char *value = NULL;
-    for (int i = first; i < argc; ++i) {
+    for (int i = first; i < argc && !*twice; ++i) {
+        const char *v = NULL;
         if (strcmp(argv[i], "--preset") == 0 && i + 1 < argc)
-            value = argv[++i];
+            v = argv[++i];
         else if (strncmp(argv[i], "--preset=", 9) == 0)
-            value = argv[i] + 9;
+            v = argv[i] + 9;
+        *twice = v && value;
+        value = v ? v : value;
     }
     return value;
 }
 
 int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run *run)
 {
-    const char *p = preset_value(argc, argv, first);
+    int twice = 0;
+    const char *p = preset_value(argc, argv, first, &twice);
+    if (twice)
+        return cli_repeated(cmd, "preset");
     if (!p || strcmp(p, "paper1") == 0)
         return CLI_EXIT_OK; /* the defaults are paper1 */
     if (strcmp(p, "paper2") == 0) {
