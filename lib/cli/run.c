@@ -73,7 +73,8 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         CLI_OPTION("scale", CLI_DOUBLE, &run->scale,
                    "file loads: multiply the values (e.g. 9.81: g to m/s^2)"),
         {"base", CLI_FLAG, &run->base,
-                   "file loads: the record is a ground acceleration; load = -a_g",
+                   "file loads: the record is a ground acceleration; load = -a_g\n"
+                   "             (the oscillator; a structure: a base line in its --model file)",
                    &run->given.base},
         CLI_OPTION("after-record", CLI_TEXT, &run->after_record,
                    "file loads after the last sample t_n: refuse (default: exit 2\n"
