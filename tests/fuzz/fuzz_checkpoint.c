@@ -34,25 +34,6 @@
 #define CHUNKS 3     /* the run's: 130 samples, 3 blocks */
 #define MAX_SEEN 8   /* chunks the mutator takes apart */
 
-/* FD_FUZZ_VERBOSE set: each check's status on stderr (for a look at what
- * the seeds reach). */
-static int verbose;
-
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-size_t LLVMFuzzerCustomMutator(uint8_t *data, size_t size, size_t max_size, unsigned seed);
-size_t LLVMFuzzerCustomCrossOver(const uint8_t *data1, size_t size1, const uint8_t *data2,
-                                 size_t size2, uint8_t *out, size_t max_out, unsigned seed);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    verbose = getenv("FD_FUZZ_VERBOSE") != NULL;
-    make_ensemble();
-    return 0;
-}
-
 /* Where the shard (index, count) is in a partial of the run's
  * configuration (2 quantities, 1 barrier: lib/ensemble/partial.h). */
 enum { WORD_SHARD = 4 + 9 + 4 + 2 * 2 + 2 * 1 };

@@ -39,25 +39,6 @@
 
 #define MAX_PARTS 16
 
-/* FD_FUZZ_VERBOSE set: each merge's status on stderr (for a look at what
- * the seeds reach). */
-static int verbose;
-
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-size_t LLVMFuzzerCustomMutator(uint8_t *data, size_t size, size_t max_size, unsigned seed);
-size_t LLVMFuzzerCustomCrossOver(const uint8_t *data1, size_t size1, const uint8_t *data2,
-                                 size_t size2, uint8_t *out, size_t max_out, unsigned seed);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    verbose = getenv("FD_FUZZ_VERBOSE") != NULL;
-    make_ensemble();
-    return 0;
-}
-
 /* ---- The input's partials ---- */
 
 typedef struct piece {

@@ -5,6 +5,8 @@
 #ifndef FD_FUZZ_RUN_H
 #define FD_FUZZ_RUN_H
 
+#include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -43,6 +45,25 @@ static void make_ensemble(void)
         fd_ensemble_add_barrier(ens, 0, 0.5) != FD_OK ||
         fd_ensemble_set_one_sided(ens, 0) != FD_OK || fd_ensemble_set_peak_window(ens, 0) != FD_OK)
         abort();
+}
+
+/* FD_FUZZ_VERBOSE set: each input's statuses on stderr (for a look at
+ * what the seeds reach). */
+static int verbose;
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+size_t LLVMFuzzerCustomMutator(uint8_t *data, size_t size, size_t max_size, unsigned seed);
+size_t LLVMFuzzerCustomCrossOver(const uint8_t *data1, size_t size1, const uint8_t *data2,
+                                 size_t size2, uint8_t *out, size_t max_out, unsigned seed);
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc;
+    (void)argv;
+    verbose = getenv("FD_FUZZ_VERBOSE") != NULL;
+    make_ensemble();
+    return 0;
 }
 
 #endif /* FD_FUZZ_RUN_H */
