@@ -333,6 +333,30 @@ FD_API fd_status fd_moments_observed_variances(const fd_moments *moments, size_t
                                                double *var);
 
 /**
+ * @brief The observed quantities' rate variances from the last
+ *        computation: var of d/dt (x_a - x_b).
+ *
+ * From the same transfer functions as fd_moments_observed_variances()
+ * (w^2 |X_a - X_b|^2 under S: over a spectral load's harmonics
+ * sum_k S(w_k) dw w_k^2 |X_a(w_k) - X_b(w_k)|^2, over a PSD its integral)
+ * or, for fd_moments_stationary_lyapunov() and fd_moments_transient(), from
+ * the covariance P of the bank model: P_vava + P_vbvb - 2 P_vavb (P_vava
+ * for a quantity against the ground). With Rice's formula the mean rate of
+ * up-crossings of a level u by a zero-mean Gaussian quantity is
+ * sqrt(var_v / var) / (2 pi) exp(-u^2 / (2 var)).
+ * May also be called from the row function of fd_moments_transient(),
+ * where it reads that row's values.
+ * @param[in] moments the calculator; not NULL.
+ * @param count length of `var`; must equal the number of observed
+ *        quantities (fd_system_add_observed), 0 for none.
+ * @param[out] var receives the rate variances; not NULL unless count is 0.
+ * @return FD_OK; FD_ENULL (moments, or var with count > 0); FD_ESIZE
+ *         (count mismatch); FD_ESTATE (as fd_moments_variances()).
+ */
+FD_API fd_status fd_moments_observed_rate_variances(const fd_moments *moments, size_t count,
+                                                    double *var);
+
+/**
  * @brief The last computation's linearisation.
  * @param[in] moments the calculator; not NULL.
  * @param[out] iterations receives the passes taken

@@ -162,6 +162,27 @@ static size_t ensemble_table(cli_run *run, ensemble_opts *eo, cli_option *opts)
 }
 
 /* Parse and check the options; exit code. */
+/* --crossings under a load that is not stationary over the window [t_stat,
+ * t_end] (issue 27): one line on stderr, the files still written. Its
+ * rice_rate uses the variances pooled over the window, which are a rate of
+ * no process there. The load is stationary in the window when there is no
+ * envelope, or a trapezoid's hold holds it: T1 <= t_stat and t_end <= T2; a
+ * Shinozuka-Sato envelope never is (docs/reliability.md). */
+static void warn_unstationary_crossings(const cli_run *run, double t_stat)
+{
+    cli_envelope e;
+    if (!run->envelope || cli_spec_envelope(CMD, run->envelope, &e) != CLI_EXIT_OK ||
+        e.kind == CLI_ENVELOPE_NONE)
+        return;
+    if (e.kind == CLI_ENVELOPE_TRAPEZOID && t_stat >= e.prm[0] && run->t_end <= e.prm[1])
+        return;
+    cli_error(CMD, "warning: --crossings: the window [%g, %g] is not stationary (--envelope %s "
+                   "varies in it), so its rice_rate, from the variances pooled over the window, "
+                   "is not the rate of the process; use --t-stat and --t-end inside a "
+                   "trapezoid's hold [T1, T2], or fracdamp moments --transient "
+                   "(docs/reliability.md)", t_stat, run->t_end, run->envelope);
+}
+
 static int ensemble_options(int argc, char **argv, cli_run *run, ensemble_opts *eo,
                             int merging)
 {
@@ -442,6 +463,8 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
                          ? "peaks"
                      : cross && cli_write_crossings(ens, barriers, nb, cross) ? "crossings"
                                                                                : NULL;
+        if (!failed && cross)
+            warn_unstationary_crossings(&run, t_stat);
         if (failed) {
             if (!cli_csv_reported()) /* else a value not finite: its writer said which */
                 cli_error(CMD, "--%s: writing the output failed: %s", failed, strerror(errno));

@@ -2,7 +2,7 @@
 /* fracdamp moments: stationary variances without sampling - the exact ones
  * of a linear model, or by statistical linearisation of its cubic springs
  * (moments.h). CSV "dof,var_x,var_v": one row per DOF ("x" for the
- * oscillator), then one per observed quantity with var_v empty. */
+ * oscillator), then one per observed quantity (var_v its rate's). */
 #define _POSIX_C_SOURCE 200809L /* isatty */
 
 #include <errno.h>
@@ -35,7 +35,7 @@ static void moments_help(FILE *to)
                 "--model, and of its observed quantities, without sampling: exact for a\n"
                 "linear model, by statistical linearisation (Gaussian closure) of cubic\n"
                 "springs with --linearize. CSV 'dof,var_x,var_v' (the oscillator's one row\n"
-                "is 'x'; observed quantities follow the DOFs, var_v empty) to --out.\n"
+                "is 'x'; observed quantities follow the DOFs, var_v their rate's) to --out.\n"
                 "Options (the sample options, of which the load's apply, and):\n"
                 "  --spectrum   harmonics: sum over the spectral load's M harmonics, what its\n"
                 "               Monte Carlo estimates (default for --forcing spectral) |\n"
@@ -55,7 +55,8 @@ static void moments_help(FILE *to)
                 "               kanai-tajimi or clough-penzien filter and --envelope if given;\n"
                 "               cubic springs (--linearize) with k_eq following E[d^2](t).\n"
                 "               CSV 't,var_x,var_v' (with --model\n"
-                "               't,var_x_A,var_v_A,...' per DOF, then 'var_x_O' per observed).\n"
+                "               't,var_x_A,var_v_A,...' per DOF, then 'var_x_O,var_v_O' per\n"
+                "               observed quantity).\n"
                 "               Dense N x N matrices for N states: refused beyond about 4e11\n"
                 "               flops (minutes), e.g. the paper grid over 100000 steps\n"
                 "  --progress   --transient: the progress bar (rows done, time left) on\n"
@@ -240,19 +241,20 @@ static int unheld(const cli_run *run, const cli_specs *specs, const cli_model *d
 static int write_rows(FILE *fp, const fd_moments *mo, const cli_model *desc, int system)
 {
     const size_t n = system ? desc->dofs : 1, m = system ? desc->observed : 0;
-    double *buf = malloc((2 * n + m + 1) * sizeof *buf);
+    double *buf = malloc((2 * n + 2 * m + 1) * sizeof *buf);
     if (!buf) {
         errno = ENOMEM;
         return 1;
     }
-    double *vx = buf, *vv = buf + n, *vo = buf + 2 * n;
+    double *vx = buf, *vv = buf + n, *vo = buf + 2 * n, *vr = vo + m;
     fd_moments_variances(mo, n, vx, vv);
     fd_moments_observed_variances(mo, m, m ? vo : NULL);
+    fd_moments_observed_rate_variances(mo, m, m ? vr : NULL);
     int bad = fputs("dof,var_x,var_v\n", fp) < 0;
     for (size_t i = 0; i < n && !bad; ++i)
         bad = fprintf(fp, "%s,%.17g,%.17g\n", system ? desc->dof[i].name : "x", vx[i], vv[i]) < 0;
     for (size_t k = 0; k < m && !bad; ++k)
-        bad = fprintf(fp, "%s,%.17g,\n", desc->obs[k].name, vo[k]) < 0;
+        bad = fprintf(fp, "%s,%.17g,%.17g\n", desc->obs[k].name, vo[k], vr[k]) < 0;
     free(buf);
     return bad;
 }
@@ -262,6 +264,8 @@ static int write_rows(FILE *fp, const fd_moments *mo, const cli_model *desc, int
 typedef struct transient_sink {
     FILE *fp;
     size_t n, m;
+    const fd_moments *mo; /* the row's observed rates (fd_moments_observed_rate_variances) */
+    double *rate;         /* m of them */
     int failed;  /* errno */
     size_t rows; /* written */
     size_t total;          /* rows to write */
@@ -275,8 +279,13 @@ static int write_transient_row(double t, const double *vx, const double *vv, con
     int bad = fprintf(sink->fp, "%.17g", t) < 0;
     for (size_t i = 0; i < sink->n && !bad; ++i)
         bad = fprintf(sink->fp, ",%.17g,%.17g", vx[i], vv[i]) < 0;
+    /* The row's rates: the calculator keeps them readable during the call. */
+    if (sink->m && fd_moments_observed_rate_variances(sink->mo, sink->m, sink->rate) != FD_OK) {
+        sink->failed = EIO;
+        return 1;
+    }
     for (size_t k = 0; k < sink->m && !bad; ++k)
-        bad = fprintf(sink->fp, ",%.17g", vo[k]) < 0;
+        bad = fprintf(sink->fp, ",%.17g,%.17g", vo[k], sink->rate[k]) < 0;
     if (!bad)
         bad = fputc('\n', sink->fp) == EOF;
     if (bad)
@@ -295,7 +304,7 @@ static int write_transient_header(FILE *fp, const cli_model *desc, int system)
     for (size_t i = 0; i < desc->dofs && !bad; ++i)
         bad = fprintf(fp, ",var_x_%s,var_v_%s", desc->dof[i].name, desc->dof[i].name) < 0;
     for (size_t k = 0; k < desc->observed && !bad; ++k)
-        bad = fprintf(fp, ",var_x_%s", desc->obs[k].name) < 0;
+        bad = fprintf(fp, ",var_x_%s,var_v_%s", desc->obs[k].name, desc->obs[k].name) < 0;
     return bad || fputc('\n', fp) == EOF;
 }
 
@@ -401,7 +410,13 @@ static int run_transient(const cli_run *run, const moments_opts *o, const cli_sp
                                    : "--grid compact (fewer bank states)");
     cli_progress_bar bar = {-1, 0, 0.0, 0};
     bar.draw = o->progress || (!o->quiet && isatty(STDERR_FILENO));
-    transient_sink sink = {out, run->model ? desc->dofs : 1, run->model ? desc->observed : 0,
+    const size_t m = run->model ? desc->observed : 0;
+    double *rate = malloc((m + 1) * sizeof *rate);
+    if (!rate) {
+        cli_error(CMD, "%s", cli_status_text(FD_ENOMEM));
+        return CLI_EXIT_RUNTIME;
+    }
+    transient_sink sink = {out, run->model ? desc->dofs : 1, m, mo, rate,
                            0, 0, steps + 1, bar.draw ? &bar : NULL};
     if (write_transient_header(out, desc, run->model != NULL))
         sink.failed = errno ? errno : EIO;
@@ -411,6 +426,7 @@ static int run_transient(const cli_run *run, const moments_opts *o, const cli_sp
                     : fd_moments_transient(mo, run->S0, enveloped ? envelope_of : NULL,
                                            (void *)&specs->envelope, h, steps,
                                            write_transient_row, &sink);
+    free(rate);
     if (sink.failed) {
         cli_error(CMD, "--out: writing the output failed: %s", strerror(sink.failed));
         return CLI_EXIT_RUNTIME;

@@ -191,7 +191,9 @@ static void read_variances(const fd_moments *mo, const double *P, size_t N, doub
      ((pb) == SIZE_MAX || (qb) == SIZE_MAX ? 0.0 : AT(P, N, pb, qb)))
     for (size_t o = 0; o < mo->m; ++o) {
         const size_t a = s->observed[2 * o], b = s->observed[2 * o + 1];
+        const size_t vb = b == FD_GROUND ? SIZE_MAX : n + b;
         out[2 * n + o] = COV(a, b, a, b);
+        out[FD__MOMENTS_RATES(mo) + o] = COV(n + a, vb, n + a, vb); /* var(v_a - v_b) */
     }
     for (size_t c = 0; c < mo->nonlinear; ++c) {
         const fd_element *el = &s->element[mo->nl_el[c]];
@@ -397,7 +399,12 @@ static fd_status emit(fd_moments *mo, transient_work *w, double t, fd_moments_ro
         mo->computed = 2;
         return st;
     }
-    if (fn(t, w->vars, w->vars + n, w->vars + 2 * n, user))
+    /* The row is readable by the getters during fn (moments.h): that row's. */
+    memcpy(mo->result, w->vars, mo->q * sizeof(double));
+    mo->computed = 1;
+    const int stop = fn(t, w->vars, w->vars + n, w->vars + 2 * n, user);
+    mo->computed = 0;
+    if (stop)
         return fd__fail(FD_ECANCELLED, api, "fn returned non-zero at t = %g", t);
     return FD_OK;
 }

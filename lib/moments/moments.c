@@ -40,7 +40,7 @@ static fd_status moments_new(fd_moments **out, const fd_system *sys, fd_system *
     mo->m = sys->observed_count;
     for (size_t e = 0; e < sys->elements; ++e)
         mo->nonlinear += is_nonlinear(&sys->element[e]);
-    mo->q = 2 * mo->n + mo->m + 2 * mo->nonlinear;
+    mo->q = 2 * mo->n + 2 * mo->m + 2 * mo->nonlinear; /* observed rates last */
     const size_t n = mo->n, E = sys->elements ? sys->elements : 1;
     mo->Z = n <= SIZE_MAX / 4 / n ? fd__alloc_array(fns, n * n + n, sizeof *mo->Z) : NULL;
     double *block = fd__alloc_array(fns, 5 * E + 3 * mo->q, sizeof(double));
@@ -154,7 +154,9 @@ static fd_status add_frequency(fd_moments *mo, double omega, double weight, doub
     for (size_t o = 0; o < mo->m; ++o) {
         const size_t a = s->observed[2 * o], b = s->observed[2 * o + 1];
         const double complex d = b == FD_GROUND ? X[a] : X[a] - X[b];
-        sums[2 * n + o] += weight * (creal(d) * creal(d) + cimag(d) * cimag(d));
+        const double d2 = creal(d) * creal(d) + cimag(d) * cimag(d);
+        sums[2 * n + o] += weight * d2;
+        sums[FD__MOMENTS_RATES(mo) + o] += weight * (omega * omega * d2);
     }
     double *nl = sums + 2 * n + mo->m;
     for (size_t c = 0; c < mo->nonlinear; ++c) {
@@ -216,6 +218,9 @@ fd_status fd__moments_finite(const fd_moments *mo, const double *values, double 
             snprintf(what, sizeof what, "var %c of dof %zu", j < n ? 'x' : 'v', j % n);
         else if (j < base)
             snprintf(what, sizeof what, "the variance of observed quantity %zu", j - 2 * n);
+        else if (j >= FD__MOMENTS_RATES(mo))
+            snprintf(what, sizeof what, "the rate variance of observed quantity %zu",
+                     j - FD__MOMENTS_RATES(mo));
         else
             snprintf(what, sizeof what, "var %s of element %zu (linearised)",
                      (j - base) % 2 ? "d'" : "d", mo->nl_el[(j - base) / 2]);
@@ -418,6 +423,23 @@ fd_status fd_moments_observed_variances(const fd_moments *moments, size_t count,
         return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
     for (size_t o = 0; o < count; ++o)
         var[o] = moments->result[2 * moments->n + o];
+    return FD_OK;
+}
+
+fd_status fd_moments_observed_rate_variances(const fd_moments *moments, size_t count,
+                                             double *var)
+{
+    if (!moments)
+        return FD_FAIL_NULLS(moments);
+    if (!var && count > 0)
+        return FD_FAIL(FD_ENULL, "var is NULL with count = %zu", count);
+    if (count != moments->m)
+        return FD_FAIL(FD_ESIZE, "count = %zu must be the system's %zu observed quantities", count,
+                       moments->m);
+    if (!moments->computed)
+        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
+    for (size_t o = 0; o < count; ++o)
+        var[o] = moments->result[FD__MOMENTS_RATES(moments) + o];
     return FD_OK;
 }
 

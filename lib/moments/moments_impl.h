@@ -19,7 +19,7 @@ struct fd_moments {
     fd_moments_operator op;
     double lin_tol;
     unsigned lin_max; /* 0: linearisation not allowed */
-    size_t n, m, q; /* DOFs, observed, quantities 2 n + m + 2 nonlinear */
+    size_t n, m, q; /* DOFs, observed, quantities 2 n + m + 2 nonlinear + m rates */
     /* Elements linearised: cubic springs and user elements; the results
      * hold var d and var d' of each after the observed quantities. */
     size_t nonlinear;
@@ -38,6 +38,11 @@ struct fd_moments {
     fd_moments_filter filter;
     double filter_prm[4]; /* wg, zg, wf, zf */
 };
+
+/* Where the observed quantities' rate variances (var of d/dt (x_a - x_b))
+ * start in result[] and every pass's out[]: after x, v, observed and the
+ * linearised elements' deformations, so that those keep their places. */
+#define FD__MOMENTS_RATES(mo) (2 * (mo)->n + (mo)->m + 2 * (mo)->nonlinear)
 
 /* Messages shared by moments.c and lyapunov.c (printf formats). */
 #define FD__MOMENTS_NOTHING_COMPUTED                                                      \

@@ -140,6 +140,7 @@ PROTOTYPES = {
     "fd_moments_transient": (_S, [_V, _D, ENVELOPE_FN, _V, _D, _Z, MOMENTS_ROW_FN, _V]),
     "fd_moments_variances": (_S, [_V, _Z, dbl_p, dbl_p]),
     "fd_moments_observed_variances": (_S, [_V, _Z, dbl_p]),
+    "fd_moments_observed_rate_variances": (_S, [_V, _Z, dbl_p]),
 }
 
 

@@ -23,9 +23,10 @@ EXTRA = [("spectrum", "text?", None), ("operator", "text", "exact"),
 class MomentsResult:
     """Stationary: names (the CSV's "dof" column: "x" for the oscillator,
     then the DOFs and observed quantities of model=FILE), var_x and var_v
-    (arrays by name order; var_v is NaN for an observed quantity, whose CSV
-    field is empty). transient=True: t, and var_x, var_v as arrays over t
-    (2-D, one column per DOF, and var_observed, with model=FILE)."""
+    (arrays by name order; var_v of an observed quantity is its rate's, the
+    CSV's var_v). transient=True: t, and var_x, var_v as arrays over t
+    (2-D, one column per DOF, and var_observed, var_v_observed - the
+    observed quantities' rates - with model=FILE)."""
 
     def __repr__(self):
         return f"<fracdamp.MomentsResult: {', '.join(self.names)}>"
@@ -176,8 +177,10 @@ def moments(**options):
         vx, vv, vo = np.zeros(n), np.zeros(n), np.zeros(m)
         call("fd_moments_variances", mo, n, vx.ctypes.data_as(dbl_p), vv.ctypes.data_as(dbl_p))
         call("fd_moments_observed_variances", mo, m, vo.ctypes.data_as(dbl_p) if m else None)
+        vr = np.zeros(m)
+        call("fd_moments_observed_rate_variances", mo, m, vr.ctypes.data_as(dbl_p) if m else None)
         res.var_x = np.concatenate([vx, vo])
-        res.var_v = np.concatenate([vv, np.full(m, math.nan)])
+        res.var_v = np.concatenate([vv, vr])
     return res
 
 
@@ -216,7 +219,10 @@ def _transient(res, run, psd, envelope, mo, n, m, system, hs, desc=None):
     run_call = Call()  # Ctrl-C: the row callback stops the computation
 
     def row(t, vx, vv, vo, user):
-        rows.append((t, vx[:n], vv[:n], vo[:m] if m else []))
+        vr = np.zeros(m)  # the row's observed rates: readable during the call
+        if m:
+            call("fd_moments_observed_rate_variances", mo, m, vr.ctypes.data_as(dbl_p))
+        rows.append((t, vx[:n], vv[:n], vo[:m] if m else [], vr))
         return run_call.stop
     fn = hs.keep(MOMENTS_ROW_FN(row))
     g = _options.envelope_fn(envelope)
@@ -238,6 +244,7 @@ def _transient(res, run, psd, envelope, mo, n, m, system, hs, desc=None):
     if system:
         res.var_x, res.var_v = vx, vv
         res.var_observed = np.array([r[3] for r in rows]).reshape(len(rows), m)
+        res.var_v_observed = np.array([r[4] for r in rows]).reshape(len(rows), m)
     else:
         res.var_x, res.var_v = vx[:, 0].copy(), vv[:, 0].copy()
 

@@ -94,7 +94,9 @@ v2=$(awk -F, 'NR == 2 { printf "%.5f", $2 }' "$tmp/s2.csv")
 
 # A 3-DOF chain with two alphas (tests/cli/three-storey.model): every row
 # against Python's own sum (complex arithmetic, Cramer's rule), to 1e-10;
-# with --operator bank --grid compact within 2e-4 of it.
+# with --operator bank --grid compact within 2e-4 of it. The observed drifts'
+# var_v (issue 27) is their rate's, sum 2 S0 dw w^2 |X_a - X_b|^2: filled
+# and within 1e-10 too (an empty field fails float()).
 "$bin" moments --model "$src/tests/cli/three-storey.model" --S0 0.05 --dw 0.1 --M 300 --out "$tmp/3.csv" &&
     "$bin" moments --model "$src/tests/cli/three-storey.model" --S0 0.05 --dw 0.1 --M 300 \
         --operator bank --grid compact --out "$tmp/3b.csv"
@@ -108,7 +110,7 @@ def det(Z):
     return (Z[0][0] * (Z[1][1] * Z[2][2] - Z[1][2] * Z[2][1])
             - Z[0][1] * (Z[1][0] * Z[2][2] - Z[1][2] * Z[2][0])
             + Z[0][2] * (Z[1][0] * Z[2][1] - Z[1][1] * Z[2][0]))
-vx = [0.0] * 3; vv = [0.0] * 3; vo = [0.0] * 2
+vx = [0.0] * 3; vv = [0.0] * 3; vo = [0.0] * 2; vr = [0.0] * 2
 for q in range(1, M + 1):
     w = q * dw
     Z = [[0j] * 3 for _ in range(3)]
@@ -126,7 +128,9 @@ for q in range(1, M + 1):
     for i in range(3):
         vx[i] += 2 * S0 * dw * abs(x[i]) ** 2; vv[i] += 2 * S0 * dw * w * w * abs(x[i]) ** 2
     vo[0] += 2 * S0 * dw * abs(x[1] - x[0]) ** 2; vo[1] += 2 * S0 * dw * abs(x[2] - x[1]) ** 2
-want = [(vx[i], vv[i]) for i in range(3)] + [(vo[0], None), (vo[1], None)]
+    vr[0] += 2 * S0 * dw * w * w * abs(x[1] - x[0]) ** 2
+    vr[1] += 2 * S0 * dw * w * w * abs(x[2] - x[1]) ** 2
+want = [(vx[i], vv[i]) for i in range(3)] + [(vo[0], vr[0]), (vo[1], vr[1])]
 def worst(path):
     rows = [l.strip().split(",") for l in open(path)][1:]
     e = 0.0
@@ -141,18 +145,20 @@ PY
 )
 set -- $check
 if [ $rc -eq 0 ] && [ "${3:-0}" -eq 5 ] && below "$1" 1e-10 && below "$2" 2e-4; then
-    pass "3-DOF, two alphas: exact within 1e-10 of Python's sum ($1), bank within 2e-4 ($2)"
+    pass "3-DOF, two alphas: exact within 1e-10 of Python's sum, the drifts' var_v too ($1), bank within 2e-4 ($2)"
 else
     fail "3-DOF, two alphas, against Python's sum" "exit $rc" "check: $check" "$(cat "$tmp/3.csv")"
 fi
 
-# A structure: one row per DOF in order, then the observed drifts.
+# A structure: one row per DOF in order, then the observed drifts (their
+# var_v filled: the rate's, issue 27).
 "$bin" moments --model "$src/examples/building10.model" --psd kanai-tajimi:15.6,0.6 --out "$tmp/b.csv"
 rc=$?
-rows=$(awk -F, 'NR > 1 && $3 != "" { d++ } NR > 1 && $3 == "" { o++ } END { print d + 0, o + 0 }' "$tmp/b.csv")
+rows=$(awk -F, 'NR > 1 && $1 ~ /^f/ && $3 > 0 { d++ } NR > 1 && $1 ~ /^d/ && $3 > 0 { o++ } END { print d + 0, o + 0 }' "$tmp/b.csv")
 dofs=$(grep -c '^dof ' "$src/examples/building10.model")
 obs=$(grep -c '^observe ' "$src/examples/building10.model")
-[ $rc -eq 0 ] && [ "$rows" = "$dofs $obs" ] && pass "10-storey model: $dofs DOF rows, then $obs observed" ||
+[ $rc -eq 0 ] && [ "$rows" = "$dofs $obs" ] && [ "$(wc -l <"$tmp/b.csv")" -eq $((1 + dofs + obs)) ] &&
+    pass "10-storey model: $dofs DOF rows, then $obs observed, var_v filled" ||
     fail "10-storey model rows" "exit $rc" "rows $rows, model $dofs $obs" "$(head -3 "$tmp/b.csv")"
 
 # White noise: the continuous spectrum; harmonics refused.
@@ -226,8 +232,8 @@ fi
 "$bin" moments --transient --model "$src/examples/building10.model" --grid compact --psd kanai-tajimi:15.6,0.6 \
     --envelope shinozuka-sato:0.13,0.5 --dt 0.01 --every 50 --t-end 5 --out "$tmp/tb.csv"
 cols=$(head -1 "$tmp/tb.csv" | awk -F, '{ print NF }')
-[ "$cols" -eq $((1 + 2 * dofs + obs)) ] && [ "$(wc -l <"$tmp/tb.csv")" -eq 12 ] &&
-    pass "--transient --model: t, var_x_/var_v_ per DOF, var_x_ per observed ($cols columns)" ||
+[ "$cols" -eq $((1 + 2 * dofs + 2 * obs)) ] && [ "$(wc -l <"$tmp/tb.csv")" -eq 12 ] &&
+    pass "--transient --model: t, var_x_/var_v_ per DOF and per observed ($cols columns)" ||
     fail "--transient --model columns" "$(head -1 "$tmp/tb.csv")"
 expect_usage "transient with GL" method --transient --method gl --eps 0
 expect_usage "transient cubic without --linearize" linearize --transient --eps 2
@@ -312,7 +318,7 @@ awk 'BEGIN { n = 200; for (i = 0; i < n; i++) print "dof d" i " mass=1"; print "
 expect_refusal "minor: --transient of a 200-springpot chain: exit 2 at once, naming --transient" transient \
     "2800 states, 5 steps: .* flops" --transient --model "$tmp/chain.model" --grid compact --t-end 0.1 --every 10
 expect_refusal "minor: --transient on the paper grid over 100000 steps: exit 2 at once" transient \
-    "302 states, 100000 steps" --transient --eps 0
+    "302 states, 100000 steps" --transient --eps 0 --grid paper
 # And a progress bar, as ensemble's: --progress draws it on a stderr that is
 # not a terminal (rows done of t = 0 .. t-end), the CSV unchanged.
 "$bin" moments --transient --eps 0 --grid compact-tail --every 500 --t-end 300 --progress \

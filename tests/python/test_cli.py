@@ -172,6 +172,42 @@ class Moments(unittest.TestCase):
         for name in ("t", "var_x", "var_v"):
             self.assertTrue(same_bits(cols[name], getattr(m, name)), name)
 
+    def test_observed_rates(self):
+        # Issue 27: var_v of an observed drift is its rate's, the exact sum
+        # sum_k 2 S0 dw w_k^2 |X_a - X_b|^2 (NumPy's solve of Z(w) X = p
+        # here), equal bit for bit to the CLI's; transient rows have them too.
+        model = os.path.join(SOURCE, "tests", "cli", "three-storey.model")
+        S0, dw, M = 0.05, 0.1, 300
+        opts = {"model": model, "S0": S0, "dw": dw, "M": M}
+        m = fracdamp.moments(**opts)
+        _, cols = run_cli("moments", opts)["out"]
+        self.assertTrue(same_bits(cols["var_v"], m.var_v))
+        mass, k = [1.0, 1.5, 0.8], [3.0, 2.0, 1.0]
+        c, a = [0.8, 0.6, 0.5], [0.4, 0.4, 0.7]
+        want = np.zeros(2)
+        for q in range(1, M + 1):
+            w = q * dw
+            Z = np.diag([-w * w * mi for mi in mass]).astype(complex)
+            for i in range(3):
+                kk = k[i] + c[i] * (1j * w) ** a[i] + (1j * w * 0.1 if i == 2 else 0)
+                Z[i, i] += kk
+                if i > 0:
+                    Z[i - 1, i - 1] += kk
+                    Z[i, i - 1] -= kk
+                    Z[i - 1, i] -= kk
+            x = np.linalg.solve(Z, [0.0, 0.0, 1.0])
+            want += 2 * S0 * dw * w * w * np.abs([x[1] - x[0], x[2] - x[1]]) ** 2
+        self.assertEqual(m.names[3:], ["d2", "d3"])
+        np.testing.assert_allclose(m.var_v[3:], want, rtol=1e-10, atol=0)
+        tr = {"model": model, "transient": True, "t_end": 2.0, "dt": 0.01, "every": 20,
+              "grid": "compact"}
+        t = fracdamp.moments(**tr)
+        _, cols = run_cli("moments", tr)["out"]
+        self.assertEqual(t.var_v_observed.shape, (11, 2))
+        for q, name in enumerate(("d2", "d3")):
+            self.assertTrue(same_bits(cols["var_v_" + name], t.var_v_observed[:, q]), name)
+        self.assertTrue(np.all(t.var_v_observed[1:] > 0))
+
 
 if __name__ == "__main__":
     unittest.main()

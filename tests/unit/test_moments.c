@@ -126,7 +126,8 @@ static void three_dofs_match_an_independent_sum(void **state)
     assert_ok(fd_system_add_load(s, 2, 1.0));
     assert_ok(fd_system_add_observed(s, 1, 0));
     assert_ok(fd_system_add_observed(s, 2, 1));
-    double ex[3] = {0}, ev[3] = {0}, eo[2] = {0};
+    assert_ok(fd_system_add_observed(s, 2, FD_GROUND)); /* its rate is v of DOF 2 */
+    double ex[3] = {0}, ev[3] = {0}, eo[3] = {0}, er[3] = {0};
     for (size_t q = 1; q <= 300; ++q) {
         const double w = (double)q * dw;
         double complex Z[3][3] = {{0}}, p[3] = {0, 0, 1.0}, x[3];
@@ -148,15 +149,29 @@ static void three_dofs_match_an_independent_sum(void **state)
         }
         eo[0] += 2.0 * S0 * dw * creal((x[1] - x[0]) * conj(x[1] - x[0]));
         eo[1] += 2.0 * S0 * dw * creal((x[2] - x[1]) * conj(x[2] - x[1]));
+        eo[2] += 2.0 * S0 * dw * creal(x[2] * conj(x[2]));
+        /* The drifts' rates (issue 27): sum 2 S0 dw w^2 |X_a - X_b|^2. */
+        er[0] += 2.0 * S0 * dw * w * w * creal((x[1] - x[0]) * conj(x[1] - x[0]));
+        er[1] += 2.0 * S0 * dw * w * w * creal((x[2] - x[1]) * conj(x[2] - x[1]));
+        er[2] += 2.0 * S0 * dw * w * w * creal(x[2] * conj(x[2]));
     }
     fd_forcing *load = NULL;
     assert_ok(fd_forcing_create_spectral(&load, S0, dw, 300, 9, 4, NULL));
     fd_moments *mo = NULL;
     assert_ok(fd_moments_create(&mo, s, NULL));
     assert_ok(fd_moments_stationary_spectral(mo, load));
-    double vx[3], vv[3], vo[2];
+    double vx[3], vv[3], vo[3], vr[3];
     assert_ok(fd_moments_variances(mo, 3, vx, vv));
-    assert_ok(fd_moments_observed_variances(mo, 2, vo));
+    assert_ok(fd_moments_observed_variances(mo, 3, vo));
+    assert_ok(fd_moments_observed_rate_variances(mo, 3, vr));
+    assert_status(fd_moments_observed_rate_variances(mo, 2, vr), FD_ESIZE);
+    assert_status(fd_moments_observed_rate_variances(mo, 3, NULL), FD_ENULL);
+    for (int o = 0; o < 3; ++o) {
+        print_message("# observed %d: var_v %.15e vs the exact sum %.15e (%+.1e)\n", o, vr[o],
+                      er[o], vr[o] / er[o] - 1.0);
+        assert_close(vr[o], er[o], 0.0, 1e-9);
+    }
+    assert_close(vo[2], eo[2], 0.0, 1e-12);
     for (int i = 0; i < 3; ++i) {
         assert_close(vx[i], ex[i], 0.0, 1e-12);
         assert_close(vv[i], ev[i], 0.0, 1e-12);
@@ -576,10 +591,15 @@ static void lyapunov_equals_the_banks_frequency_response(void **state)
     double lx[2], lv[2], lo, fx[2], fv[2], fo, S = 2.0 * S0;
     assert_ok(fd_moments_variances(mo, 2, lx, lv));
     assert_ok(fd_moments_observed_variances(mo, 1, &lo));
+    double lr, fr; /* the drift's rate: P_v1v1 + P_v0v0 - 2 P_v1v0 against w^2 |X1 - X0|^2 */
+    assert_ok(fd_moments_observed_rate_variances(mo, 1, &lr));
     assert_ok(fd_moments_set_operator(mo, FD_MOMENTS_BANK));
     assert_ok(fd_moments_stationary_psd(mo, white_psd, &S, 1e-12));
     assert_ok(fd_moments_variances(mo, 2, fx, fv));
     assert_ok(fd_moments_observed_variances(mo, 1, &fo));
+    assert_ok(fd_moments_observed_rate_variances(mo, 1, &fr));
+    print_message("# drift rate: Lyapunov vs frequency domain %+.1e\n", lr / fr - 1.0);
+    assert_close(lr, fr, 0.0, 1e-8);
     for (int i = 0; i < 2; ++i) {
         assert_close(lx[i], fx[i], 0.0, 1e-8);
         assert_close(lv[i], fv[i], 0.0, 1e-8);
