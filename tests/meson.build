@@ -168,6 +168,10 @@ test('cli_sample', sh,
   args: [files('cli/test-sample.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
+test('cli_default_grid', sh,
+  args: [files('cli/test-default-grid.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
 test('cli_moments', sh,
   args: [files('cli/test-moments.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)

@@ -3,7 +3,8 @@
 # Figs. 3-14): the fractionally damped Duffing oscillator under the spectral
 # white-noise load of eq. (29), by the Maxwell bank with RK4 on the paper's
 # grid and by the GL-Newmark reference on the same samples, plus a control
-# run at e0 = 0 against the exact linear variances.
+# run at e0 = 0 against the exact linear variances. Every Maxwell run names
+# its grid (--grid paper | compact): the default is compact since 1.2.
 #
 # usage: examples/paper/reproduce.sh [--samples N] [--gl-samples N]
 #            [--threads N] [--out DIR]
@@ -90,10 +91,10 @@ for s in "${sets[@]}"; do
     a=${alpha[$s]} e=${eps[$s]}
     p=(--alpha "$a" --eps "$e" "${common[@]}")
     log "set $s (a = $a, e0 = $e): one sample with each method"
-    run_timed "set${s}_sample_maxwell" "$fracdamp" sample "${p[@]}" --every "$every" --out "$data/set${s}_sample_maxwell.csv"
+    run_timed "set${s}_sample_maxwell" "$fracdamp" sample "${p[@]}" --grid paper --every "$every" --out "$data/set${s}_sample_maxwell.csv"
     run_timed "set${s}_sample_gl" "$fracdamp" sample "${p[@]}" --method gl --every "$every" --out "$data/set${s}_sample_gl.csv"
     log "set $s: Maxwell bank, paper grid, $samples samples"
-    run_timed "set${s}_maxwell" "$fracdamp" ensemble "${p[@]}" --samples "$samples" "${thread_opt[@]}" \
+    run_timed "set${s}_maxwell" "$fracdamp" ensemble "${p[@]}" --grid paper --samples "$samples" "${thread_opt[@]}" \
         --every "$every" --out "$data/set${s}_moments_maxwell.csv" --pdf "$data/set${s}_pdf_maxwell.csv" \
         --stats "$data/set${s}_stats_maxwell.csv"
     if [ "$gl_samples" -eq "$samples" ]; then # the GL samples are all of them
@@ -101,8 +102,8 @@ for s in "${sets[@]}"; do
         cp "$data/set${s}_stats_maxwell.csv" "$data/set${s}_stats_maxwell_sub.csv"
     else
         log "set $s: Maxwell bank on the GL samples ($gl_samples)"
-        "$fracdamp" ensemble "${p[@]}" --samples "$gl_samples" "${thread_opt[@]}" --every "$every" \
-            --out "$data/set${s}_moments_maxwell_sub.csv" --stats "$data/set${s}_stats_maxwell_sub.csv"
+        "$fracdamp" ensemble "${p[@]}" --grid paper --samples "$gl_samples" "${thread_opt[@]}" \
+            --every "$every" --out "$data/set${s}_moments_maxwell_sub.csv" --stats "$data/set${s}_stats_maxwell_sub.csv"
     fi
     log "set $s: compact Maxwell bank (tol 1e-6), $samples samples"
     run_timed "set${s}_compact" "$fracdamp" ensemble "${p[@]}" --grid compact --samples "$samples" "${thread_opt[@]}" \
@@ -126,6 +127,7 @@ for s in "${sets[@]}"; do
     log "set $s: control run at e0 = 0"
     for m in maxwell gl compact; do
         how=(--method "$m")
+        [ $m = maxwell ] && how=(--method maxwell --grid paper)
         [ $m = compact ] && how=(--method maxwell --grid compact)
         "$fracdamp" ensemble --alpha "$a" --eps 0 "${common[@]}" "${how[@]}" --samples 4 "${thread_opt[@]}" \
             --every 5 --t-stat "$t_stat" --out "$unused" --stats "$data/set${s}_control_$m.csv"

@@ -286,9 +286,11 @@ static int springpot_operator(const char *cmd, const cli_run *run, const cli_spe
         }
     if (specs->grid.kind == CLI_GRID_COMPACT && strcmp(run->method, "gl") != 0 &&
         !(el->alpha >= FD_FRAC_COMPACT_MIN_ALPHA && el->alpha <= FD_FRAC_COMPACT_MAX_ALPHA))
-        return cli_usage_error(cmd, "model", "%s:%zu: a compact bank (--grid %s) needs %g <= "
-                                             "alpha <= %g, got %g",
-                               run->model, el->line, run->grid, FD_FRAC_COMPACT_MIN_ALPHA,
+        return cli_usage_error(cmd, "model", "%s:%zu: a compact bank (--grid %s%s) needs %g <= "
+                                             "alpha <= %g, got %g (give --grid paper | log or "
+                                             "--method gl)",
+                               run->model, el->line, run->grid,
+                               run->given.grid ? "" : ", the default", FD_FRAC_COMPACT_MIN_ALPHA,
                                FD_FRAC_COMPACT_MAX_ALPHA, el->alpha);
     const int rc = build_operator(cmd, run, &specs->grid, el->alpha, op);
     if (rc != CLI_EXIT_OK)

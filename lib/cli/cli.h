@@ -113,6 +113,7 @@ typedef struct cli_run {
     const char *after_record; /* --after-record refuse | zero; NULL: refuse */
     struct {  /* options that appeared (those --model excludes) */
         int preset, alpha, c, omega0, eps, x0, v0, base;
+        int grid; /* --grid appeared (else the default compact, or --preset's paper) */
     } given;
 } cli_run;
 

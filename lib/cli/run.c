@@ -23,7 +23,7 @@ void cli_run_defaults(cli_run *run)
     *run = (cli_run){
         .preset = "paper1",
         .method = "maxwell",
-        .grid = "paper",
+        .grid = "compact", /* 1.2: was "paper" (issue 27); --preset names it */
         .forcing = "spectral",
         .psd = "white",
         .envelope = "none",
@@ -59,9 +59,11 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
         {"v0", CLI_DOUBLE, &run->v0, "initial velocity", &run->given.v0},
         CLI_OPTION("method", CLI_TEXT, &run->method,
                    "maxwell (RK4 on a Maxwell bank) | gl (GL-Newmark)"),
-        CLI_OPTION("grid", CLI_TEXT, &run->grid,
-                   "paper | compact[:TOL] | compact-tail[:TOL] | log[:N[:YMIN:YMAX]]\n"
-                   "             (Maxwell bank nodes)"),
+        {"grid", CLI_TEXT, &run->grid,
+         "compact[:TOL] (default; TOL 1e-6) | paper (the seed paper's 300 states,\n"
+         "             biased; the default of --preset and of 1.0/1.1) | compact-tail[:TOL] |\n"
+         "             log[:N[:YMIN:YMAX]] (Maxwell bank nodes)",
+         &run->given.grid},
         CLI_OPTION("dt", CLI_DOUBLE, &run->dt, "time step, > 0"),
         CLI_OPTION("t-end", CLI_DOUBLE, &run->t_end, "end time, >= 0"),
         CLI_OPTION("every", CLI_COUNT, &run->every, "write every K-th step, >= 1"),
@@ -123,10 +125,14 @@ void cli_run_help(FILE *to)
     for (size_t i = 0; i < n; ++i)
         fprintf(to, "  --%-8s %s%s\n", opts[i].name, strlen(opts[i].name) >= 8 ? " " : "",
                 opts[i].help); /* two blanks after a long name: help-to-man.py's entry */
-    fprintf(to, "Defaults (preset paper1): --alpha 0.3 --c 1 --omega0 1 --eps 2 --x0 0 --v0 0\n"
-                "  --method maxwell --grid paper --dt 0.002 --t-end 200 --every 1\n"
+    fprintf(to, "Defaults (preset paper1's values): --alpha 0.3 --c 1 --omega0 1 --eps 2 --x0 0\n"
+                "  --v0 0 --method maxwell --grid compact --dt 0.002 --t-end 200 --every 1\n"
                 "  --forcing spectral --S0 1/(2 pi) --dw 0.05 --M 500 --seed 1\n"
                 "  --amp 1 --omega 1 --bound 1e10 --newton 0. paper2: --alpha 0.6 --eps 4.\n"
+                "Changed in 1.2: the default --grid is compact (1e-6), no longer paper;\n"
+                "  --preset paper1 | paper2 implies --grid paper (the paper, bit for bit)\n"
+                "  unless --grid is given. The compact bank needs --t-end > --dt and\n"
+                "  0.02 <= a <= 0.98: otherwise give --grid paper | log or --method gl.\n"
                 "Grid compact: the fewest states whose kernel is within TOL (default 1e-6)\n"
                 "  of t^-a / Gamma(1-a) on [dt, t-end], for the history older than one step;\n"
                 "  the last step is integrated exactly (split bank, order >= 2 in dt).\n"
@@ -158,8 +164,13 @@ int cli_apply_preset(const char *cmd, int argc, char **argv, int first, cli_run 
     const char *p = preset_value(argc, argv, first, &twice);
     if (twice)
         return cli_repeated(cmd, "preset");
-    if (!p || strcmp(p, "paper1") == 0)
-        return CLI_EXIT_OK; /* the defaults are paper1 */
+    if (!p)
+        return CLI_EXIT_OK;
+    /* A preset is the paper: its grid too, unless --grid follows (parsed later). */
+    if (strcmp(p, "paper1") == 0 || strcmp(p, "paper2") == 0)
+        run->grid = "paper";
+    if (strcmp(p, "paper1") == 0)
+        return CLI_EXIT_OK; /* the other defaults are paper1's */
     if (strcmp(p, "paper2") == 0) {
         run->alpha = 0.6;
         run->eps = 4.0;
@@ -286,10 +297,14 @@ int cli_check(const char *cmd, const cli_run *run, cli_specs *specs)
         return cli_usage_error(cmd, "S0", "does not apply to --psd file: (the file sets the "
                                           "level)");
     if (specs->grid.kind == CLI_GRID_COMPACT && !is_gl && !(run->t_end > run->dt))
-        return cli_usage_error(cmd, "grid", "a compact bank needs --t-end > --dt");
+        return cli_usage_error(cmd, "grid", "a compact bank%s needs --t-end > --dt (give "
+                                            "--grid paper | log or --method gl)",
+                               run->given.grid ? "" : " (the default --grid)");
     if (specs->grid.kind == CLI_GRID_COMPACT && !is_gl && !run->model &&
         !(run->alpha >= FD_FRAC_COMPACT_MIN_ALPHA && run->alpha <= FD_FRAC_COMPACT_MAX_ALPHA))
-        return cli_usage_error(cmd, "alpha", "a compact bank needs %g <= a <= %g, got %g",
+        return cli_usage_error(cmd, "alpha", "a compact bank%s needs %g <= a <= %g, got %g "
+                                             "(give --grid paper | log or --method gl)",
+                               run->given.grid ? "" : " (the default --grid)",
                                FD_FRAC_COMPACT_MIN_ALPHA, FD_FRAC_COMPACT_MAX_ALPHA,
                                run->alpha);
     return CLI_EXIT_OK;

@@ -231,9 +231,12 @@ def build_structure(cmd, run, grid, desc, hs):
                 if grid.kind == "compact" and run.method != "gl" and \
                         not _options.COMPACT_MIN_ALPHA <= e.alpha <= _options.COMPACT_MAX_ALPHA:
                     raise option_error(cmd, "model", f"{run.model}:{e.line}: a compact bank "
-                                       f"(grid {run.grid}) needs {_options.COMPACT_MIN_ALPHA:g} "
+                                       f"(grid {run.grid}"
+                                       f"{'' if 'grid' in run.given else ', the default'}) "
+                                       f"needs {_options.COMPACT_MIN_ALPHA:g} "
                                        f"<= alpha <= {_options.COMPACT_MAX_ALPHA:g}, got "
-                                       f"{e.alpha:g}")
+                                       f"{e.alpha:g} (give grid='paper' | 'log' or "
+                                       "method='gl')")
                 ops[e.alpha] = _options.build_operator(cmd, hs, run.method, grid, e.alpha,
                                                        run.dt, run.t_end, run.grid)
             _options.check_rk4(cmd, run, grid, ops[e.alpha])

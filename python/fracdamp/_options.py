@@ -27,7 +27,7 @@ COMPACT_MIN_ALPHA, COMPACT_MAX_ALPHA = 0.02, 0.98
 RUN_OPTIONS = [
     ("preset", "text", "paper1"), ("alpha", "real", 0.3), ("c", "real", 1.0),
     ("omega0", "real", 1.0), ("eps", "real", 2.0), ("x0", "real", 0.0), ("v0", "real", 0.0),
-    ("method", "text", "maxwell"), ("grid", "text", "paper"), ("dt", "real", 0.002),
+    ("method", "text", "maxwell"), ("grid", "text", "compact"), ("dt", "real", 0.002),
     ("t_end", "real", 200.0), ("every", "count", 1), ("forcing", "load", "spectral"),
     ("scale", "real", 1.0), ("base", "flag", False), ("amp", "real", 1.0),
     ("omega", "real", 1.0), ("S0", "real", 1.0 / (2.0 * PI)), ("psd", "load", "white"),
@@ -161,6 +161,10 @@ def parse(cmd, options, extra=()):
     run.given = set(options)
     for name, (kind, default) in table.items():
         setattr(run, name, _convert(cmd, name, kind, options.get(name, default)))
+    # A preset named is the paper: its grid too, unless grid is given
+    # (cli_apply_preset; 1.2: the default grid is otherwise "compact").
+    if "preset" in options and run.preset in ("paper1", "paper2") and "grid" not in options:
+        run.grid = "paper"
     if run.preset == "paper2":
         if "alpha" not in options:
             run.alpha = 0.6
@@ -173,6 +177,11 @@ def parse(cmd, options, extra=()):
 
 def is_file(value):
     return not isinstance(value, str) or value.startswith("file:")
+
+
+def default_grid(run):
+    """' (the default grid)' when grid was not given, as the CLI says it."""
+    return "" if "grid" in run.given else " (the default grid)"
 
 
 def check(cmd, run):
@@ -251,11 +260,14 @@ def check(cmd, run):
                                       f"{'road class' if psd.kind == 'iso8608' else 'file'} "
                                       "sets the level)")
     if grid.kind == "compact" and not is_gl and not run.t_end > run.dt:
-        raise option_error(cmd, "grid", "a compact bank needs t_end > dt")
+        raise option_error(cmd, "grid", f"a compact bank{default_grid(run)} needs t_end > dt "
+                                        "(give grid='paper' | 'log' or method='gl')")
     if grid.kind == "compact" and not is_gl and run.model is None and \
             not COMPACT_MIN_ALPHA <= run.alpha <= COMPACT_MAX_ALPHA:
-        raise option_error(cmd, "alpha", f"a compact bank needs {COMPACT_MIN_ALPHA:g} <= a <= "
-                                         f"{COMPACT_MAX_ALPHA:g}, got {run.alpha:g}")
+        raise option_error(cmd, "alpha", f"a compact bank{default_grid(run)} needs "
+                                         f"{COMPACT_MIN_ALPHA:g} <= a <= "
+                                         f"{COMPACT_MAX_ALPHA:g}, got {run.alpha:g} (give "
+                                         "grid='paper' | 'log' or method='gl')")
     return grid, psd, envelope
 
 

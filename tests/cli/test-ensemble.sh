@@ -73,7 +73,7 @@ expect_usage "t-stat negative" "--t-stat" $small --t-stat -1
 expect_usage "unknown option" "--frobnicate" $small --frobnicate 1
 expect_usage "alpha out of range" "--alpha" $small --alpha 2
 expect_usage "pdf directory missing" "--pdf" $small --pdf "$tmp/none/p.csv"
-expect_usage "dt beyond RK4 stability" "--dt" $small --dt 0.01
+expect_usage "dt beyond RK4 stability" "--dt" $small --grid paper --dt 0.01
 
 # A modulated load through the ensemble: reproducible for any thread count,
 # and once the trapezoid has ended (t = 30) the variance decays: at t = 60

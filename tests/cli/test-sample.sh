@@ -102,7 +102,7 @@ expect_usage "seed not a number" "--seed" $h --seed x
 expect_usage "seed beyond 64 bits" "--seed" $h --seed 18446744073709551616
 expect_usage "step count overflows" "--t-end" --forcing harmonic --t-end 1e300
 expect_usage "GL step count needs absurd memory" "--t-end" --forcing harmonic --method gl --t-end 1e5 --dt 1e-4
-expect_usage "dt beyond RK4 stability" "--dt" $h --dt 0.01
+expect_usage "dt beyond RK4 stability" "--dt" $h --grid paper --dt 0.01
 expect_usage "newton with RK4" "--newton" $h --newton 3
 expect_usage "output directory missing" "--out" $h --out "$tmp/no/such/dir/x.csv"
 expect_usage "empty output name" "--out" $h --out ""
@@ -151,10 +151,11 @@ fi
 cmp -s "$tmp/stdout.csv" "$tmp/ok.csv" && pass "standard output by default" ||
     fail "standard output by default"
 "$bin" sample --preset paper2 --forcing harmonic --t-end 1 --every 50 >"$tmp/p2.csv"
-"$bin" sample --alpha 0.6 --eps 4 --forcing harmonic --t-end 1 --every 50 >"$tmp/p2b.csv"
+"$bin" sample --alpha 0.6 --eps 4 --grid paper --forcing harmonic --t-end 1 --every 50 >"$tmp/p2b.csv"
 cmp -s "$tmp/p2.csv" "$tmp/p2b.csv" && ! cmp -s "$tmp/p2.csv" "$tmp/ok.csv" &&
     pass "preset paper2 is a = 0.6, eps = 4" || fail "preset paper2 is a = 0.6, eps = 4"
-"$bin" sample --preset paper2 --alpha 0.3 --eps 2 --forcing harmonic --t-end 1 --every 50 >"$tmp/p1.csv"
+"$bin" sample --preset paper2 --alpha 0.3 --eps 2 --grid compact --forcing harmonic --t-end 1 --every 50 \
+    >"$tmp/p1.csv" # a preset implies --grid paper, a --grid given overrides it too
 cmp -s "$tmp/p1.csv" "$tmp/ok.csv" && pass "explicit options override the preset" ||
     fail "explicit options override the preset"
 

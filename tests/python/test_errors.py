@@ -13,7 +13,7 @@ from support import cli_status
 class LibraryStatuses(unittest.TestCase):
     def test_domain_error_is_a_value_error_with_the_detail(self):
         with self.assertRaises(ValueError) as cm:
-            fracdamp.frac_apply([0.0, 1.0, 2.0], alpha=1.5, dt=0.1)
+            fracdamp.frac_apply([0.0, 1.0, 2.0], alpha=1.5, dt=0.1, grid="paper")
         e = cm.exception
         self.assertIsInstance(e, fracdamp.FracdampError)
         self.assertIsInstance(e, fracdamp.FracdampValueError)

@@ -66,16 +66,73 @@ class GrunwaldLetnikov(unittest.TestCase):
 
 class PaperGrid(unittest.TestCase):
     def test_bias_as_documented(self):
-        # The paper's 300-state grid (the default, as the CLI's --grid
-        # paper) is biased low by 8-57 % on D^a t^p over t in [1, 100]
+        # The paper's 300-state grid (grid="paper", the default before
+        # 1.2, as the CLI's --grid paper) is biased low by 8-57 % on D^a t^p over t in [1, 100]
         # (frac.h, docs/operator-accuracy.md): every value in t in [1, 10]
         # is 5-60 % below the closed form.
         dt = 0.01
         t = np.arange(1001) * dt
         for a in ALPHAS:
-            d = fracdamp.frac_apply(t, alpha=a, dt=dt)
+            d = fracdamp.frac_apply(t, alpha=a, dt=dt, grid="paper")
             rel = d[100:] / exact(t[100:], 1, a) - 1
             self.assertTrue(np.all(rel < -0.05) and np.all(rel > -0.60), f"alpha {a}")
+
+
+def caputo_sin(t, a):
+    """D^a sin t (Caputo, from 0) = t^(1-a) E_{2,2-a}(-t^2), the Mittag-Leffler
+    series summed in double precision: its largest term at t <= 10 is
+    ~e^t / sqrt(t) < 1e4, so cancellation costs at most ~1e-12."""
+    if t == 0.0:
+        return 0.0
+    s, k = 0.0, 0
+    while True:
+        term = math.exp(2 * k * math.log(t) - math.lgamma(2 * k + 2 - a))
+        s += -term if k % 2 else term
+        if k > t and term < 1e-17:
+            return t ** (1 - a) * s
+        k += 1
+
+
+class DefaultGrid(unittest.TestCase):
+    """Since 1.2 the default grid is the split compact bank (issue 27)."""
+
+    def test_sin_within_1e_5(self):
+        # frac_apply(np.sin(t), alpha=0.5, dt=0.01) against the closed form
+        # on t in [0, 10]: the kernel fit (1e-6 relative) and the L1-2
+        # reading (O(dt^2.5)) give 1.4e-6 measured; the paper grid, the
+        # pre-1.2 default, is 7e-2 off.
+        dt = 0.01
+        t = np.arange(1001) * dt
+        ref = np.array([caputo_sin(x, 0.5) for x in t])
+        d = fracdamp.frac_apply(np.sin(t), alpha=0.5, dt=dt)
+        self.assertLess(np.max(np.abs(d - ref)), 1e-5)
+        self.assertTrue(np.array_equal(d, fracdamp.frac_apply(np.sin(t), alpha=0.5, dt=dt,
+                                                              grid="compact")))
+        paper = fracdamp.frac_apply(np.sin(t), alpha=0.5, dt=dt, grid="paper")
+        self.assertGreater(np.max(np.abs(paper - ref)), 1e-2)
+
+    def test_short_signals_and_the_way_out(self):
+        # One or two samples: the fit spans two steps (compact needs > dt).
+        self.assertEqual(list(fracdamp.frac_apply([1.0], alpha=0.5, dt=0.1)), [0.0])
+        self.assertEqual(fracdamp.frac_apply([0.0, 1.0], alpha=0.5, dt=0.1).shape, (2,))
+        with self.assertRaises(ValueError) as cm:
+            fracdamp.frac_apply([0.0, 1.0, 2.0], alpha=0.01, dt=0.1)
+        self.assertIn("grid='paper' | 'log' or backend='gl'", str(cm.exception))
+        fracdamp.frac_apply([0.0, 1.0, 2.0], alpha=0.01, dt=0.1, grid="paper")
+
+    def test_run_functions_default_to_compact(self):
+        a = fracdamp.sample(t_end=2.0, seed=3)
+        b = fracdamp.sample(t_end=2.0, seed=3, grid="compact")
+        c = fracdamp.sample(t_end=2.0, seed=3, preset="paper1")
+        d = fracdamp.sample(t_end=2.0, seed=3, grid="paper")
+        for u, v in zip(a, b):
+            self.assertTrue(np.array_equal(u, v))
+        for u, v in zip(c, d):
+            self.assertTrue(np.array_equal(u, v))
+        self.assertFalse(np.array_equal(list(a)[1], list(d)[1]))
+        with self.assertRaises(ValueError) as cm:
+            fracdamp.sample(t_end=1.0, alpha=0.01)
+        self.assertIn("the default grid", str(cm.exception))
 
 
 class Arguments(unittest.TestCase):

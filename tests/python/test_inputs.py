@@ -30,12 +30,15 @@ CHILD = r"""
 import signal, sys, time
 signal.signal(signal.SIGINT, signal.default_int_handler)
 import fracdamp
+# Runs of hours on the paper grid (named: the default compact bank is not
+# fitted beyond t_end / dt = 1e9, and its fit over 1e7 s is itself long).
 calls = {
-    "sample": lambda: fracdamp.sample(t_end=1e7, every=1000),
-    "sample_model": lambda: fracdamp.sample(model=sys.argv[2], t_end=1e7, every=1000),
+    "sample": lambda: fracdamp.sample(t_end=1e7, every=1000, grid="paper"),
+    "sample_model": lambda: fracdamp.sample(model=sys.argv[2], t_end=1e7, every=1000,
+                                            grid="paper"),
     "ensemble": lambda: fracdamp.ensemble(samples=10**6, t_end=200.0, every=100, threads=2),
     "moments": lambda: fracdamp.moments(transient=True, forcing="white", eps=0.0,
-                                        t_end=1e7, every=1),
+                                        t_end=1e7, every=1, grid="paper"),
 }
 print("ready", flush=True)
 start = time.monotonic()
