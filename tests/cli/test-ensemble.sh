@@ -238,5 +238,25 @@ expect_none "an overflowing variance, a model's --stats: exit 1 naming DOF a" 1 
     "--stats: var_x of 'a' is not finite" --S0 1e305 --bound 1e308 --samples 64 --t-end 5 \
     --model "$tmp/one.model" --stats "$tmp/nf/s.csv" --out "$tmp/nf/o.csv"
 
+# Issue 27: --crossings over a window that is not stationary (an envelope
+# that varies in it) warns in one line on stderr, exit 0, the files written;
+# inside a trapezoid's hold, or without an envelope, it says nothing.
+cross="--samples 4 --t-end 10 --every 10 --grid compact --barrier 1"
+for case in "shinozuka-sato:0.13,0.5 5 1" "trapezoid:2,12,14 1 1" "trapezoid:2,12,14 5 0" "trapezoid:2,8,12 5 1" "none 5 0"; do
+    set -- $case
+    rm -f "$tmp/cw.csv" "$tmp/cwo.csv"
+    # shellcheck disable=SC2086
+    "$bin" ensemble $cross --envelope "$1" --t-stat "$2" --out "$tmp/cwo.csv" --crossings "$tmp/cw.csv" \
+        --quiet 2>"$tmp/cw.err"
+    rc=$?
+    lines=$(wc -l <"$tmp/cw.err")
+    if [ $rc -eq 0 ] && [ -s "$tmp/cw.csv" ] && [ -s "$tmp/cwo.csv" ] && [ "$lines" -eq "$3" ] &&
+        { [ "$3" -eq 0 ] || grep -q -- "warning: --crossings: the window \[$2, 10\] is not stationary" "$tmp/cw.err"; }; then
+        pass "--crossings --envelope $1 --t-stat $2: $3 warning line(s), exit 0, files written"
+    else
+        fail "--crossings --envelope $1 --t-stat $2: $3 warning line(s)" "exit $rc" "$(cat "$tmp/cw.err")"
+    fi
+done
+
 echo "1..$n"
 [ $failed -eq 0 ]
