@@ -103,6 +103,10 @@ static int moments_options(int argc, char **argv, cli_run *run, moments_opts *mo
         return cli_usage_error(CMD, "spectrum", "white noise has no harmonics; use continuous");
     if (strcmp(mo->op, "exact") != 0 && strcmp(mo->op, "bank") != 0)
         return cli_usage_error(CMD, "operator", "unknown operator '%s' (exact | bank)", mo->op);
+    /* The exact stationary moments use no bank: the default compact one's
+     * limits (0.02 <= a <= 0.98, t-end > dt) must not refuse them. */
+    if (!run->given.grid && !mo->transient && strcmp(mo->op, "exact") == 0)
+        run->grid = "paper";
     if (!(mo->tol >= 1e-13 && mo->tol < 0.1))
         return cli_usage_error(CMD, "tol", "must be in [1e-13, 0.1), got %g", mo->tol);
     if (mo->max_iter < 1 || mo->max_iter > MAX_ITER)

@@ -47,6 +47,10 @@ def _check(run):
     if run.operator not in ("exact", "bank"):
         raise option_error("moments", "operator", f"unknown operator '{run.operator}' "
                                                   "(exact | bank)")
+    # The exact stationary moments use no bank, as the CLI: the default
+    # compact one's limits must not refuse them.
+    if "grid" not in run.given and not run.transient and run.operator == "exact":
+        run.grid = "paper"
     if not 1e-13 <= run.tol < 0.1:
         raise option_error("moments", "tol", f"must be in [1e-13, 0.1), got {run.tol:g}")
     if not 1 <= run.max_iter <= MAX_ITER:

@@ -63,6 +63,13 @@ done
     "$bin" moments --eps 0 --operator bank --grid compact --out "$tmp/c.csv" &&
     cmp -s "$tmp/d.csv" "$tmp/c.csv" && pass "moments --operator bank: no --grid is --grid compact" ||
     fail "moments --operator bank: no --grid is --grid compact"
+# The exact stationary moments use no bank: the compact bank's limits
+# (alpha >= 0.02, t-end > dt) do not refuse them, as in 1.1.
+"$bin" moments --eps 0 --alpha 0.01 --out "$tmp/e.csv" 2>"$tmp/err" &&
+    "$bin" moments --eps 0 --alpha 0.01 --grid paper --out "$tmp/p.csv" &&
+    cmp -s "$tmp/e.csv" "$tmp/p.csv" && "$bin" moments --eps 0 --t-end 0.001 --out "$tmp/t.csv" &&
+    pass "moments (exact operator): no bank's limits refuse alpha 0.01 or t-end 0.001" ||
+    fail "moments (exact operator): no bank's limits refuse alpha 0.01 or t-end 0.001" "$(cat "$tmp/err")"
 
 # A 2-DOF model file, two orders: each DOF's amplitude against |X_i(W)|,
 # X = Z(W)^-1 p, Z = -W^2 M + K + sum c (iW)^a B (docs/structures.md).

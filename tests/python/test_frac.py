@@ -96,6 +96,13 @@ def caputo_sin(t, a):
 class DefaultGrid(unittest.TestCase):
     """Since 1.2 the default grid is the split compact bank (issue 27)."""
 
+    def test_exact_moments_need_no_bank(self):
+        # The exact stationary moments use no bank: the compact bank's
+        # alpha >= 0.02 must not refuse them (as fracdamp moments).
+        r = fracdamp.moments(eps=0.0, alpha=0.01)
+        p = fracdamp.moments(eps=0.0, alpha=0.01, grid="paper")
+        self.assertEqual(list(r.var_x), list(p.var_x))
+
     def test_sin_within_1e_5(self):
         # frac_apply(np.sin(t), alpha=0.5, dt=0.01) against the closed form
         # on t in [0, 10]: the kernel fit (1e-6 relative) and the L1-2
