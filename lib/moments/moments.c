@@ -410,37 +410,34 @@ fd_status fd_moments_variances(const fd_moments *moments, size_t dofs, double *v
     return FD_OK;
 }
 
-fd_status fd_moments_observed_variances(const fd_moments *moments, size_t count, double *var)
+/* The observed quantities' results from `first` on, for getter `fn`. */
+static fd_status observed_results(const fd_moments *moments, size_t count, double *var,
+                                  size_t first, const char *fn)
 {
     if (!moments)
-        return FD_FAIL_NULLS(moments);
+        return fd__fail(FD_ENULL, fn, "moments is NULL");
     if (!var && count > 0)
-        return FD_FAIL(FD_ENULL, "var is NULL with count = %zu", count);
+        return fd__fail(FD_ENULL, fn, "var is NULL with count = %zu", count);
     if (count != moments->m)
-        return FD_FAIL(FD_ESIZE, "count = %zu must be the system's %zu observed quantities", count,
-                       moments->m);
+        return fd__fail(FD_ESIZE, fn, "count = %zu must be the system's %zu observed quantities",
+                        count, moments->m);
     if (!moments->computed)
-        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
+        return fd__fail(FD_ESTATE, fn, FD__MOMENTS_NOTHING_COMPUTED);
     for (size_t o = 0; o < count; ++o)
-        var[o] = moments->result[2 * moments->n + o];
+        var[o] = moments->result[first + o];
     return FD_OK;
+}
+
+fd_status fd_moments_observed_variances(const fd_moments *moments, size_t count, double *var)
+{
+    return observed_results(moments, count, var, moments ? 2 * moments->n : 0, __func__);
 }
 
 fd_status fd_moments_observed_rate_variances(const fd_moments *moments, size_t count,
                                              double *var)
 {
-    if (!moments)
-        return FD_FAIL_NULLS(moments);
-    if (!var && count > 0)
-        return FD_FAIL(FD_ENULL, "var is NULL with count = %zu", count);
-    if (count != moments->m)
-        return FD_FAIL(FD_ESIZE, "count = %zu must be the system's %zu observed quantities", count,
-                       moments->m);
-    if (!moments->computed)
-        return FD_FAIL(FD_ESTATE, FD__MOMENTS_NOTHING_COMPUTED);
-    for (size_t o = 0; o < count; ++o)
-        var[o] = moments->result[FD__MOMENTS_RATES(moments) + o];
-    return FD_OK;
+    return observed_results(moments, count, var, moments ? FD__MOMENTS_RATES(moments) : 0,
+                            __func__);
 }
 
 fd_status fd_moments_linearization_info(const fd_moments *moments, unsigned *iterations,
