@@ -362,6 +362,14 @@ int cli_checkpoint_save(const char *cmd, const char *path, const char *tag, cons
     cli_outputs set;
     FILE *fp = NULL;
     cli_outputs_init(&set, cmd);
+    /* One temporary name per checkpoint (the run holds its lock): a save
+     * that SIGKILL stopped half-way is replaced by the next one. */
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    char temp[CLI_TRACKED_NAME];
+    snprintf(temp, sizeof temp, CLI_TEMP_PREFIX "ckpt-%016llx",
+             (unsigned long long)fnv1a((const unsigned char *)base, strlen(base), FNV_START));
+    set.fixed_temp = temp;
     int rc = plain_file(cmd, path);
     if (rc == CLI_EXIT_OK)
         rc = cli_outputs_add(&set, "checkpoint", path, &fp);

@@ -325,11 +325,15 @@ static int ensemble_main(int argc, char **argv, const cli_merge_input *mi, const
         return rc;
     cli_ckpt_lock lock = {-1, -1, ""};
     if (eo.checkpoint) {
-        rc = cli_checkpoint_check(CMD, eo.checkpoint);
+        /* The lock first: the check's trial save uses the checkpoint's own
+         * temporary name, which only the lock's holder may touch. */
+        rc = cli_checkpoint_lock(CMD, eo.checkpoint, &lock);
         if (rc == CLI_EXIT_OK)
-            rc = cli_checkpoint_lock(CMD, eo.checkpoint, &lock);
-        if (rc != CLI_EXIT_OK)
+            rc = cli_checkpoint_check(CMD, eo.checkpoint);
+        if (rc != CLI_EXIT_OK) {
+            cli_checkpoint_unlock(&lock);
             return rc;
+        }
     }
     cli_chunks chunks = {0, NULL, NULL}; /* --checkpoint */
     char *tag = NULL;

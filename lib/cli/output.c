@@ -10,6 +10,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -84,8 +85,13 @@ static void temp_name(char *out, unsigned attempt)
 static int open_temp(cli_outputs *set, cli_output *o, const struct stat *old)
 {
     int fd = -1;
-    for (unsigned attempt = 0; fd < 0 && attempt < 100; ++attempt) {
-        temp_name(o->temp, attempt);
+    if (set->fixed_temp) {
+        snprintf(o->temp, sizeof o->temp, "%s", set->fixed_temp);
+        unlinkat(o->dirfd, o->temp, 0); /* a killed save's leftover */
+    }
+    for (unsigned attempt = 0; fd < 0 && attempt < (set->fixed_temp ? 1u : 100u); ++attempt) {
+        if (!set->fixed_temp)
+            temp_name(o->temp, attempt);
         /* 0666: the kernel takes the umask off, as for any new file. */
         fd = openat(o->dirfd, o->temp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
                     0666);

@@ -52,6 +52,12 @@ typedef struct cli_output {
 
 typedef struct cli_outputs {
     const char *cmd;
+    /* NULL, or the one temporary name to use (< CLI_TRACKED_NAME chars): a
+     * caller holding a lock on its output (the checkpoint) names it, so
+     * that what a killed save left there is replaced, never left behind.
+     * Whatever is at that name is unlinked first (a link, not its target);
+     * the file is then created with O_EXCL | O_NOFOLLOW as any other. */
+    const char *fixed_temp;
     size_t n;
     cli_output item[CLI_MAX_OUTPUTS];
 } cli_outputs;
