@@ -239,10 +239,129 @@ FD_API fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt,
                                          uint64_t sample, const fd_allocator *alloc);
 
 /**
+ * @brief Spectral representation with Gaussian amplitudes: exactly Gaussian.
+ *
+ *     w(t) = sum_{k=1..M} sqrt(S(k dw) dw) (a_k cos(k dw t) + b_k sin(k dw t)),
+ * a_k, b_k independent N(0, 1): a Gaussian process for any M (the random
+ * phase sum of fd_forcing_create_spectral_psd() is Gaussian only as M grows,
+ * and bounded by the sum of its amplitudes: the wrong model for the tails).
+ * Same variance sum_k S(k dw) dw, PSD, period 2 pi / dw and evaluation
+ * paths. Seeded: (a_k, b_k) is the pair k - 1 of the counter-based normals of
+ * (seed, sample), the same generator as fd_forcing_create_white()'s;
+ * fd_forcing_reseed() draws another sample, fd_forcing_set_theta() sets
+ * theta = (a_1, b_1, a_2, b_2, ...) (2 M values).
+ * @param[out] out receives the new load, owned by the caller; not NULL. Set
+ *        only on FD_OK.
+ * @param psd the spectrum; not NULL; called M times during this call only,
+ *        at omega = dw, 2 dw, ..., M dw.
+ * @param user passed to `psd`; may be NULL; used during this call only.
+ * @param dw frequency step, > 0, in rad per time unit.
+ * @param M number of harmonics, 1 .. FD_FORCING_MAX_HARMONICS.
+ * @param seed seed of the amplitudes' random stream.
+ * @param sample sample number within the seed.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return FD_OK; FD_ENULL (out or psd); FD_ENOTFINITE (dw); FD_EDOMAIN
+ *         (dw <= 0, M dw overflows, or S(k dw) negative or not finite, or
+ *         sqrt(S dw) overflows); FD_ESIZE (M == 0 or
+ *         M > FD_FORCING_MAX_HARMONICS); FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_create_spectral_gaussian(fd_forcing **out, fd_psd_fn psd,
+                                                     void *user, double dw, size_t M,
+                                                     uint64_t seed, uint64_t sample,
+                                                     const fd_allocator *alloc);
+
+/**
+ * @name Loads as functions of standard-normal variables
+ *
+ * Every random load is a documented function of a vector theta of d
+ * independent N(0, 1) variables (docs/excitations.md), for methods that move
+ * theta themselves (subset simulation, importance sampling):
+ * - white noise (fd_forcing_create_white()): d = round(t_end / dt) + 1, one
+ *   per step 0 .. N (RK4 reads steps 0 .. N - 1, Newmark's nodes 0 .. N),
+ *   w_i = sigma theta_i, sigma = sqrt(2 pi S0 / dt). The seeded sample's
+ *   theta_i are exactly the normals its values come from, so setting that
+ *   theta reproduces the values bit for bit. A load set from d values is 0
+ *   at steps i >= d.
+ * - spectral, random phase (fd_forcing_create_spectral() and
+ *   fd_forcing_create_spectral_psd()): d = M, phi_k = 2 pi U(theta_k), where
+ *   U is the standard normal CDF Phi rounded down to the grid j 2^-53
+ *   (j = 0 .. 2^53 - 1) of the stream's uniforms (u = 1 - 2^-53 above it),
+ *   computed from the smaller tail, 0.5 erfc(|t| / sqrt 2), so that both
+ *   tails resolve. fd_forcing_theta() gives each seeded uniform u_k a
+ *   theta_k with U(theta_k) == u_k exactly: a load set from it has the
+ *   seed's phases bit for bit, hence the same values on every path. U uses
+ *   the C library's erfc: a theta carried to another platform may land one
+ *   grid step (1.1e-16) away.
+ * - spectral, Gaussian amplitudes (fd_forcing_create_spectral_gaussian()):
+ *   d = 2 M, harmonic k from (theta_2k-2, theta_2k-1) = (a_k, b_k).
+ * - modulated loads: the inner load's theta (the envelope is fixed).
+ * - deterministic loads (callback, harmonic, table): FD_EBACKEND.
+ * fd_forcing_reseed() drops a set theta (back to the seeded stream);
+ * fd_forcing_clone() and the modulated creators copy it.
+ * @{
+ */
+
+/** Largest number of standard-normal variables of a white-noise load. */
+#define FD_FORCING_MAX_THETA ((size_t)0xFFFFFFFFu)
+
+/**
+ * @brief The number d of standard-normal variables a random load sample is
+ *        a function of, over [0, t_end].
+ * @param[in] load a white, spectral or modulated load; not NULL.
+ * @param t_end the end of the time span, >= 0 (a spectral load's d does not
+ *        depend on it).
+ * @param[out] dim receives d; not NULL.
+ * @return FD_OK; FD_ENULL (load or dim); FD_ENOTFINITE (t_end); FD_EDOMAIN
+ *         (t_end < 0); FD_EBACKEND (a deterministic load); FD_ESIZE (white
+ *         noise would need more than FD_FORCING_MAX_THETA variables).
+ */
+FD_API fd_status fd_forcing_dimension(const fd_forcing *load, double t_end, size_t *dim);
+
+/**
+ * @brief Make the handle the sample of theta.
+ *
+ * The values are copied (fd_forcing_theta() gives them back); the grid
+ * caches are emptied. No allocation where the handle already holds dim
+ * values or more (a spectral load allocates its M or 2 M at the first call
+ * only): setting a new theta once per sample is allocation-free. On failure
+ * the handle is unchanged.
+ * @param[in,out] load a white, spectral or modulated load; not NULL.
+ * @param[in] theta the dim values, all finite; not NULL.
+ * @param dim M (random phase), 2 M (Gaussian amplitudes), or for white noise
+ *        1 .. FD_FORCING_MAX_THETA (steps >= dim have load 0).
+ * @return FD_OK; FD_ENULL (load or theta); FD_EBACKEND (a deterministic
+ *         load); FD_ESIZE (dim); FD_ENOTFINITE (a theta value);
+ *         FD_EDOMAIN (a Gaussian harmonic's amplitude overflows); FD_ENOMEM.
+ */
+FD_API fd_status fd_forcing_set_theta(fd_forcing *load, const double *theta, size_t dim);
+
+/**
+ * @brief The theta of the handle's current sample: its seeded sample's, or
+ *        the theta it was set to.
+ *
+ * Seeded white noise and Gaussian amplitudes give the stream's normals,
+ * random phases the inverse of U above; a white load set from fewer values
+ * gives 0 after them. No allocation.
+ * @param[in] load a white, spectral or modulated load; not NULL.
+ * @param t_end the end of the time span, >= 0, as for fd_forcing_dimension().
+ * @param[out] theta receives dim values; not NULL.
+ * @param dim exactly fd_forcing_dimension()'s d for t_end.
+ * @return FD_OK; FD_ENULL (load or theta); FD_ENOTFINITE (t_end);
+ *         FD_EDOMAIN (t_end < 0); FD_EBACKEND (a deterministic load);
+ *         FD_ESIZE (dim is not d, or d too large).
+ */
+FD_API fd_status fd_forcing_theta(const fd_forcing *load, double t_end, double *theta,
+                                  size_t dim);
+
+/** @} */
+
+/**
  * @brief Make the load another sample of its process.
  *
  * No allocation. A deterministic load (callback, harmonic, table) is
- * unchanged; a modulated load reseeds its copy of the inner load.
+ * unchanged; a modulated load reseeds its copy of the inner load. A theta
+ * set by fd_forcing_set_theta() is dropped: the load is the seeded sample
+ * (seed, sample).
  * @param[in,out] forcing the load; not NULL.
  * @param seed the new seed.
  * @param sample the new sample number.
@@ -253,7 +372,7 @@ FD_API fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t 
 /**
  * @brief Independent copy of a load, e.g. one per thread.
  *
- * Same kind, parameters, sample and allocator hook. A callback copy (or a
+ * Same kind, parameters, sample (a set theta too) and allocator hook. A callback copy (or a
  * modulated load's envelope callback) calls the same function with the
  * same `user`, which must then be safe to call from several threads.
  * @param[in] src the load to copy; not NULL.

@@ -88,7 +88,7 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_spectral sp;
-    fd_status st = fd__spectral_init(&sp, &fns, dw, M, 0);
+    fd_status st = fd__spectral_init(&sp, &fns, dw, M, FD_SPECTRAL_FLAT);
     if (st != FD_OK)
         return FD_FAIL(st, "out of memory"); /* its only failure */
     fd_forcing *f;
@@ -106,36 +106,39 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
     return FD_OK;
 }
 
-fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *user, double dw,
-                                         size_t M, uint64_t seed, uint64_t sample,
-                                         const fd_allocator *alloc)
+/* A spectral load of PSD psd: random phases (mode FD_SPECTRAL_COLOURED,
+ * A_k = sqrt(2 S dw)) or Gaussian amplitudes (FD_SPECTRAL_GAUSSIAN,
+ * sd_k = sqrt(S dw)); api names the public caller. */
+static fd_status spectral_psd_new(fd_forcing **out, fd_psd_fn psd, void *user, double dw,
+                                  size_t M, uint64_t seed, uint64_t sample,
+                                  const fd_allocator *alloc, int mode, const char *api)
 {
-    if (!out || !psd)
-        return FD_FAIL_NULLS(out, psd);
     if (!isfinite(dw))
-        return FD_FAIL(FD_ENOTFINITE, "dw is NaN or infinite (%g)", dw);
+        return fd__fail(FD_ENOTFINITE, api, "dw is NaN or infinite (%g)", dw);
     if (!(dw > 0.0))
-        return FD_FAIL(FD_EDOMAIN, "dw = %g must be > 0", dw);
+        return fd__fail(FD_EDOMAIN, api, "dw = %g must be > 0", dw);
     if (M == 0 || M > FD_FORCING_MAX_HARMONICS)
-        return FD_FAIL(FD_ESIZE, "M = %zu outside [1, %zu]", M, FD_FORCING_MAX_HARMONICS);
+        return fd__fail(FD_ESIZE, api, "M = %zu outside [1, %zu]", M, FD_FORCING_MAX_HARMONICS);
     if (!isfinite((double)M * dw))
-        return FD_FAIL(FD_EDOMAIN, "M dw = %zu * %g overflows", M, dw);
+        return fd__fail(FD_EDOMAIN, api, "M dw = %zu * %g overflows", M, dw);
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     fd_spectral sp;
-    fd_status st = fd__spectral_init(&sp, &fns, dw, M, 1);
+    fd_status st = fd__spectral_init(&sp, &fns, dw, M, mode);
     if (st != FD_OK)
-        return FD_FAIL(st, "out of memory"); /* its only failure */
+        return fd__fail(st, api, "out of memory"); /* its only failure */
+    double *amp = mode == FD_SPECTRAL_GAUSSIAN ? sp.sd_k : sp.amp_k;
+    const double scale = mode == FD_SPECTRAL_GAUSSIAN ? 1.0 : 2.0;
     for (size_t k = 0; k < M; ++k) {
         const double w = (double)(k + 1) * dw, S = psd(w, user);
-        sp.amp_k[k] = sqrt(2.0 * S * dw);
-        if (!(S >= 0.0) || !isfinite(sp.amp_k[k])) {
+        amp[k] = sqrt(scale * S * dw);
+        if (!(S >= 0.0) || !isfinite(amp[k])) {
             fd__spectral_release(&sp, &fns);
-            return FD_FAIL(FD_EDOMAIN, "psd(%g) = %g must be finite and >= 0", w, S);
+            return fd__fail(FD_EDOMAIN, api, "psd(%g) = %g must be finite and >= 0", w, S);
         }
     }
     fd_forcing *f;
-    st = fd__forcing_new(&f, FD_FORCING_SPECTRAL, &fns, __func__);
+    st = fd__forcing_new(&f, FD_FORCING_SPECTRAL, &fns, api);
     if (st != FD_OK) {
         fd__spectral_release(&sp, &fns);
         return st;
@@ -147,6 +150,26 @@ fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *
     f->sample = sample;
     *out = f;
     return FD_OK;
+}
+
+fd_status fd_forcing_create_spectral_psd(fd_forcing **out, fd_psd_fn psd, void *user, double dw,
+                                         size_t M, uint64_t seed, uint64_t sample,
+                                         const fd_allocator *alloc)
+{
+    if (!out || !psd)
+        return FD_FAIL_NULLS(out, psd);
+    return spectral_psd_new(out, psd, user, dw, M, seed, sample, alloc, FD_SPECTRAL_COLOURED,
+                            __func__);
+}
+
+fd_status fd_forcing_create_spectral_gaussian(fd_forcing **out, fd_psd_fn psd, void *user,
+                                              double dw, size_t M, uint64_t seed,
+                                              uint64_t sample, const fd_allocator *alloc)
+{
+    if (!out || !psd)
+        return FD_FAIL_NULLS(out, psd);
+    return spectral_psd_new(out, psd, user, dw, M, seed, sample, alloc, FD_SPECTRAL_GAUSSIAN,
+                            __func__);
 }
 
 /* ---- Band-limited white noise ---- */
@@ -182,9 +205,13 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
     return FD_OK;
 }
 
-/* The value of step i: a pure function of (seed, sample, i). */
-static double white_step(const fd_white *w, uint64_t i)
+/* The value of step i, sigma theta_i: theta_i a pure function of (seed,
+ * sample, i), or the theta set (0 past its end). */
+static double white_step(const fd_forcing *f, uint64_t i)
 {
+    const fd_white *w = &f->p.white;
+    if (f->theta.set)
+        return i < f->theta.n ? w->sigma * f->theta.v[i] : 0.0;
     double n0, n1;
     fd__rng_normal_pair(w->key, i / 2, &n0, &n1);
     return w->sigma * ((i & 1) ? n1 : n0);
@@ -305,6 +332,7 @@ void fd_forcing_free(fd_forcing **forcing)
         fd__free(&fns, f->p.table.t);
     if (f->kind == FD_FORCING_MODULATED)
         fd_forcing_free(&f->p.modulated.inner);
+    fd__free(&fns, f->theta.v);
     fns.free_fn(f, fns.user);
     *forcing = NULL;
 }
@@ -338,6 +366,11 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
         *f = *src;
         f->alloc = *fns;
         f->p.spectral = sp;
+        st = fd__theta_copy(f, src, api);
+        if (st != FD_OK) {
+            fd_forcing_free(&f);
+            return st;
+        }
         *out = f;
         return FD_OK;
     }
@@ -363,6 +396,11 @@ static fd_status forcing_clone(const fd_forcing *src, const fd_alloc_fns *fns, f
         f->p.table.m = block + 2 * n;
         f->p.table.last = 0;
     }
+    st = fd__theta_copy(f, src, api);
+    if (st != FD_OK) {
+        fd_forcing_free(&f);
+        return st;
+    }
     *out = f;
     return FD_OK;
 }
@@ -380,6 +418,7 @@ fd_status fd_forcing_reseed(fd_forcing *forcing, uint64_t seed, uint64_t sample)
         return FD_FAIL_NULLS(forcing);
     forcing->seed = seed;
     forcing->sample = sample;
+    forcing->theta.set = 0; /* back to the seeded stream; the buffer stays */
     if (forcing->kind == FD_FORCING_SPECTRAL)
         fd__spectral_draw(&forcing->p.spectral, seed, sample);
     else if (forcing->kind == FD_FORCING_WHITE)
@@ -399,7 +438,7 @@ double fd__forcing_value(fd_forcing *forcing, double t)
     case FD_FORCING_SPECTRAL:
         return fd__spectral_direct(&forcing->p.spectral, t);
     case FD_FORCING_WHITE:
-        return white_step(&forcing->p.white, white_index(&forcing->p.white, t));
+        return white_step(forcing, white_index(&forcing->p.white, t));
     case FD_FORCING_TABLE:
         return fd__table_value(&forcing->p.table, t);
     case FD_FORCING_MODULATED:
@@ -447,7 +486,7 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
         return fd__spectral_grid(&forcing->p.spectral, h, i);
     case FD_FORCING_WHITE:
         if (h == forcing->p.white.dt)
-            return white_step(&forcing->p.white, i);
+            return white_step(forcing, i);
         break;
     case FD_FORCING_MODULATED:
         return fd__envelope_value(&forcing->p.modulated, (double)i * h) *
@@ -513,8 +552,9 @@ fd_status fd__forcing_spectrum(const fd_forcing *forcing, size_t *M, double *ome
         const double amp = sp->amp_k ? sp->amp_k[k] : sp->amp;
         if (omega)
             omega[k] = (double)(k + 1) * sp->dw;
+        /* A Gaussian sum's process, not its sample: E[sd^2 (a^2 + b^2)] / 2. */
         if (power)
-            power[k] = 0.5 * amp * amp;
+            power[k] = sp->sd_k ? sp->sd_k[k] * sp->sd_k[k] : 0.5 * amp * amp;
     }
     return FD_OK;
 }

@@ -42,8 +42,9 @@ typedef struct fd_spectral {
     double dw;     /* frequency step; w_k = k dw, k = 1..M */
     double period; /* 2 pi / dw: the sample repeats with it */
     size_t M;
-    double *phase; /* M phases in [0, 2 pi); one block with the arrays below */
+    double *phase; /* M phases; one block with the arrays below */
     double *amp_k; /* per-harmonic amplitudes, or NULL: all equal to amp */
+    double *sd_k;  /* Gaussian amplitudes: sqrt(S(w_k) dw), amp_k = sd_k hypot(a, b); else NULL */
     int use_fft;
     fd_simd simd;
     size_t block;  /* grid points per block: FD_SPECTRAL_BLOCK or 2 (P - 2M) */
@@ -67,14 +68,30 @@ typedef struct fd_spectral {
     double *small_re[2], *small_im[2], *big_re[2], *big_im[2]; /* per half-block */
 } fd_spectral;
 
-/* Allocate the arrays for M harmonics (amp_k too if `coloured`); the caller
- * then sets amp or fills amp_k, and draws the phases. */
+/* The amplitudes of a spectral sum (fd__spectral_init). */
+enum {
+    FD_SPECTRAL_FLAT = 0,     /* one amplitude amp (white noise) */
+    FD_SPECTRAL_COLOURED = 1, /* amp_k per harmonic, random phases */
+    FD_SPECTRAL_GAUSSIAN = 2, /* amp_k and phase from two normals per harmonic, sd_k */
+};
+
+/* Allocate the arrays for M harmonics of `mode` (above); the caller then
+ * sets amp or fills amp_k (sd_k), and draws the phases. */
 fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw, size_t M,
-                            int coloured);
+                            int mode);
 void fd__spectral_release(fd_spectral *sp, const fd_alloc_fns *fns);
 /* A copy of src with its own arrays (caches empty). */
 fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_alloc_fns *fns);
+/* The sample (seed, sample): phases 2 pi u_k from the stream
+ * fd__rng_seed(seed, sample), or for a Gaussian sum harmonic k from
+ * fd__rng_normal_pair(fd__rng_key(seed, sample), k). */
 void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample);
+/* Harmonic k of a Gaussian sum from its two normals: sd_k (a cos + b sin)
+ * as amp_k = sd_k hypot(a, b), phase = atan2(-b, a). The caller empties
+ * the caches (fd__spectral_changed). */
+void fd__spectral_gaussian_harmonic(fd_spectral *sp, size_t k, double a, double b);
+/* New phases or amplitudes: the grid cache and the chirp's inputs are stale. */
+void fd__spectral_changed(fd_spectral *sp);
 /* The direct sum at any t (reduced modulo the period first). */
 double fd__spectral_direct(const fd_spectral *sp, double t);
 /* The value at the grid point n delta, from the block cache: inline, as
@@ -131,10 +148,20 @@ typedef struct fd_modulated {
     void *user;
 } fd_modulated;
 
+/* The theta a white or spectral load was set to (fd_forcing_set_theta):
+ * kept so fd_forcing_theta can give it back; the buffer stays for the
+ * next set (no allocation while cap suffices). set = 0: the seeded sample. */
+typedef struct fd_theta {
+    double *v;
+    size_t n, cap;
+    int set;
+} fd_theta;
+
 struct fd_forcing {
     fd_forcing_kind kind;
     fd_alloc_fns alloc;
     uint64_t seed, sample; /* random kinds */
+    fd_theta theta;        /* white and spectral kinds; a modulated load's is its inner's */
     union {
         struct {
             fd_forcing_fn fn;
@@ -184,6 +211,10 @@ size_t fd__forcing_lanes_scratch(fd_forcing *const *loads, size_t W);
  * other load. */
 fd_status fd__forcing_spectrum(const fd_forcing *forcing, size_t *M, double *omega,
                                double *power);
+
+/* A copy of src's theta state into dst (whose own is overwritten, not
+ * freed): FD_OK or FD_ENOMEM (dst then holds none), `fn` naming the caller. */
+fd_status fd__theta_copy(fd_forcing *dst, const fd_forcing *src, const char *fn);
 
 /* An empty handle of `kind` on `fns`; `fn` names the public caller in an
  * out-of-memory message. */

@@ -21,7 +21,7 @@ static size_t chirp_length(size_t M)
 }
 
 /* Point the arrays into `block` (if not NULL); return the doubles needed. */
-static size_t spectral_layout(fd_spectral *sp, int coloured, double *block)
+static size_t spectral_layout(fd_spectral *sp, int mode, double *block)
 {
     const size_t M = sp->M;
     size_t off = 0;
@@ -32,10 +32,14 @@ static size_t spectral_layout(fd_spectral *sp, int coloured, double *block)
         off += (len);                                    \
     } while (0)
     TAKE(sp->phase, M);
-    if (coloured)
+    if (mode != FD_SPECTRAL_FLAT)
         TAKE(sp->amp_k, M);
     else if (block)
         sp->amp_k = NULL;
+    if (mode == FD_SPECTRAL_GAUSSIAN)
+        TAKE(sp->sd_k, M);
+    else if (block)
+        sp->sd_k = NULL;
     TAKE(sp->values, sp->block);
     if (!sp->use_fft) {
         TAKE(sp->z_re, M);
@@ -72,7 +76,7 @@ static size_t spectral_layout(fd_spectral *sp, int coloured, double *block)
 }
 
 fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw, size_t M,
-                            int coloured)
+                            int mode)
 {
     memset(sp, 0, sizeof *sp);
     sp->dw = dw;
@@ -83,11 +87,16 @@ fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw,
                   M <= FD_SPECTRAL_FFT_MAX;
     sp->P = sp->use_fft ? chirp_length(M) : 0;
     sp->block = sp->use_fft ? 2 * (sp->P - 2 * M) : FD_SPECTRAL_BLOCK;
-    double *block = fd__alloc_array(fns, spectral_layout(sp, coloured, NULL), sizeof(double));
+    double *block = fd__alloc_array(fns, spectral_layout(sp, mode, NULL), sizeof(double));
     if (!block)
         return FD_ENOMEM;
-    spectral_layout(sp, coloured, block);
+    spectral_layout(sp, mode, block);
     return FD_OK;
+}
+
+static int spectral_mode(const fd_spectral *sp)
+{
+    return sp->sd_k ? FD_SPECTRAL_GAUSSIAN : sp->amp_k ? FD_SPECTRAL_COLOURED : FD_SPECTRAL_FLAT;
 }
 
 void fd__spectral_release(fd_spectral *sp, const fd_alloc_fns *fns)
@@ -98,15 +107,17 @@ void fd__spectral_release(fd_spectral *sp, const fd_alloc_fns *fns)
 
 fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_alloc_fns *fns)
 {
-    const int coloured = src->amp_k != NULL;
+    const int mode = spectral_mode(src);
     fd_spectral copy = *src;
-    double *block = fd__alloc_array(fns, spectral_layout(&copy, coloured, NULL), sizeof(double));
+    double *block = fd__alloc_array(fns, spectral_layout(&copy, mode, NULL), sizeof(double));
     if (!block)
         return FD_ENOMEM;
-    spectral_layout(&copy, coloured, block);
+    spectral_layout(&copy, mode, block);
     memcpy(copy.phase, src->phase, src->M * sizeof(double));
-    if (coloured)
+    if (src->amp_k)
         memcpy(copy.amp_k, src->amp_k, src->M * sizeof(double));
+    if (src->sd_k)
+        memcpy(copy.sd_k, src->sd_k, src->M * sizeof(double));
     copy.delta = 0.0;
     copy.filled = 0;
     copy.pre_ready = 0;
@@ -114,14 +125,35 @@ fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_a
     return FD_OK;
 }
 
-void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample)
+void fd__spectral_changed(fd_spectral *sp)
 {
-    fd_rng rng;
-    fd__rng_seed(&rng, seed, sample);
-    for (size_t k = 0; k < sp->M; ++k)
-        sp->phase[k] = 2.0 * FD_PI * fd__rng_uniform(&rng);
     sp->filled = 0;
     sp->pre_ready = 0;
+}
+
+void fd__spectral_gaussian_harmonic(fd_spectral *sp, size_t k, double a, double b)
+{
+    /* sd (a cos wt + b sin wt) = sd r cos(wt + phi), r cos phi = a, r sin phi = -b. */
+    sp->amp_k[k] = sp->sd_k[k] * hypot(a, b);
+    sp->phase[k] = atan2(-b, a);
+}
+
+void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample)
+{
+    if (sp->sd_k) {
+        const fd_rng_key key = fd__rng_key(seed, sample);
+        for (size_t k = 0; k < sp->M; ++k) {
+            double a, b;
+            fd__rng_normal_pair(key, k, &a, &b);
+            fd__spectral_gaussian_harmonic(sp, k, a, b);
+        }
+    } else {
+        fd_rng rng;
+        fd__rng_seed(&rng, seed, sample);
+        for (size_t k = 0; k < sp->M; ++k)
+            sp->phase[k] = 2.0 * FD_PI * fd__rng_uniform(&rng);
+    }
+    fd__spectral_changed(sp);
 }
 
 static double amplitude(const fd_spectral *sp, size_t k)
