@@ -45,6 +45,8 @@ numerics_tests = {
   'lanes': 'unit/test_lanes.c',
   'shards': 'unit/test_shards.c',
   'merge_stream': 'unit/test_merge_stream.c',
+  # With the grid CDF's own source: its round trip is checked on that code.
+  'theta': ['unit/test_theta.c', '../lib/forcing/normal.c'],
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.
