@@ -246,7 +246,8 @@ FD_API fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt,
  * phase sum of fd_forcing_create_spectral_psd() is Gaussian only as M grows,
  * and bounded by the sum of its amplitudes: the wrong model for the tails).
  * Same variance sum_k S(k dw) dw, PSD, period 2 pi / dw and evaluation
- * paths. Seeded: (a_k, b_k) is the pair k - 1 of the counter-based normals of
+ * paths (fd_moments_stationary_spectral() gives the random-phase load's
+ * numbers, bit for bit). Seeded: (a_k, b_k) is the pair k - 1 of the counter-based normals of
  * (seed, sample), the same generator as fd_forcing_create_white()'s;
  * fd_forcing_reseed() draws another sample, fd_forcing_set_theta() sets
  * theta = (a_1, b_1, a_2, b_2, ...) (2 M values).
@@ -262,7 +263,7 @@ FD_API fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt,
  * @param alloc allocator hook, or NULL for the C library's; copied.
  * @return FD_OK; FD_ENULL (out or psd); FD_ENOTFINITE (dw); FD_EDOMAIN
  *         (dw <= 0, M dw overflows, or S(k dw) negative or not finite, or
- *         sqrt(S dw) overflows); FD_ESIZE (M == 0 or
+ *         sqrt(2 S dw) overflows); FD_ESIZE (M == 0 or
  *         M > FD_FORCING_MAX_HARMONICS); FD_ENOMEM.
  */
 FD_API fd_status fd_forcing_create_spectral_gaussian(fd_forcing **out, fd_psd_fn psd,

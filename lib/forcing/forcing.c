@@ -106,9 +106,9 @@ fd_status fd_forcing_create_spectral(fd_forcing **out, double S0, double dw, siz
     return FD_OK;
 }
 
-/* A spectral load of PSD psd: random phases (mode FD_SPECTRAL_COLOURED,
- * A_k = sqrt(2 S dw)) or Gaussian amplitudes (FD_SPECTRAL_GAUSSIAN,
- * sd_k = sqrt(S dw)); api names the public caller. */
+/* A spectral load of PSD psd with A_k = sqrt(2 S dw): random phases (mode
+ * FD_SPECTRAL_COLOURED, amp_k = A_k) or Gaussian amplitudes
+ * (FD_SPECTRAL_GAUSSIAN, base_k = A_k); api names the public caller. */
 static fd_status spectral_psd_new(fd_forcing **out, fd_psd_fn psd, void *user, double dw,
                                   size_t M, uint64_t seed, uint64_t sample,
                                   const fd_allocator *alloc, int mode, const char *api)
@@ -127,11 +127,10 @@ static fd_status spectral_psd_new(fd_forcing **out, fd_psd_fn psd, void *user, d
     fd_status st = fd__spectral_init(&sp, &fns, dw, M, mode);
     if (st != FD_OK)
         return fd__fail(st, api, "out of memory"); /* its only failure */
-    double *amp = mode == FD_SPECTRAL_GAUSSIAN ? sp.sd_k : sp.amp_k;
-    const double scale = mode == FD_SPECTRAL_GAUSSIAN ? 1.0 : 2.0;
+    double *amp = mode == FD_SPECTRAL_GAUSSIAN ? sp.base_k : sp.amp_k;
     for (size_t k = 0; k < M; ++k) {
         const double w = (double)(k + 1) * dw, S = psd(w, user);
-        amp[k] = sqrt(scale * S * dw);
+        amp[k] = sqrt(2.0 * S * dw);
         if (!(S >= 0.0) || !isfinite(amp[k])) {
             fd__spectral_release(&sp, &fns);
             return fd__fail(FD_EDOMAIN, api, "psd(%g) = %g must be finite and >= 0", w, S);
@@ -549,12 +548,12 @@ fd_status fd__forcing_spectrum(const fd_forcing *forcing, size_t *M, double *ome
     const fd_spectral *sp = &forcing->p.spectral;
     *M = sp->M;
     for (size_t k = 0; k < sp->M; ++k) {
-        const double amp = sp->amp_k ? sp->amp_k[k] : sp->amp;
+        /* A Gaussian sum's process, not its sample: the random phase's A_k. */
+        const double amp = sp->base_k ? sp->base_k[k] : sp->amp_k ? sp->amp_k[k] : sp->amp;
         if (omega)
             omega[k] = (double)(k + 1) * sp->dw;
-        /* A Gaussian sum's process, not its sample: E[sd^2 (a^2 + b^2)] / 2. */
         if (power)
-            power[k] = sp->sd_k ? sp->sd_k[k] * sp->sd_k[k] : 0.5 * amp * amp;
+            power[k] = 0.5 * amp * amp;
     }
     return FD_OK;
 }

@@ -4,6 +4,7 @@
 #ifndef FD_FORCING_IMPL_H
 #define FD_FORCING_IMPL_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -44,7 +45,7 @@ typedef struct fd_spectral {
     size_t M;
     double *phase; /* M phases; one block with the arrays below */
     double *amp_k; /* per-harmonic amplitudes, or NULL: all equal to amp */
-    double *sd_k;  /* Gaussian amplitudes: sqrt(S(w_k) dw), amp_k = sd_k hypot(a, b); else NULL */
+    double *base_k; /* Gaussian sums: the random-phase A_k = sqrt(2 S(w_k) dw); else NULL */
     int use_fft;
     fd_simd simd;
     size_t block;  /* grid points per block: FD_SPECTRAL_BLOCK or 2 (P - 2M) */
@@ -72,11 +73,11 @@ typedef struct fd_spectral {
 enum {
     FD_SPECTRAL_FLAT = 0,     /* one amplitude amp (white noise) */
     FD_SPECTRAL_COLOURED = 1, /* amp_k per harmonic, random phases */
-    FD_SPECTRAL_GAUSSIAN = 2, /* amp_k and phase from two normals per harmonic, sd_k */
+    FD_SPECTRAL_GAUSSIAN = 2, /* amp_k and phase from two normals per harmonic, base_k */
 };
 
 /* Allocate the arrays for M harmonics of `mode` (above); the caller then
- * sets amp or fills amp_k (sd_k), and draws the phases. */
+ * sets amp or fills amp_k (base_k), and draws the phases. */
 fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw, size_t M,
                             int mode);
 void fd__spectral_release(fd_spectral *sp, const fd_alloc_fns *fns);
@@ -86,8 +87,15 @@ fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_a
  * fd__rng_seed(seed, sample), or for a Gaussian sum harmonic k from
  * fd__rng_normal_pair(fd__rng_key(seed, sample), k). */
 void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample);
-/* Harmonic k of a Gaussian sum from its two normals: sd_k (a cos + b sin)
- * as amp_k = sd_k hypot(a, b), phase = atan2(-b, a). The caller empties
+/* A Gaussian harmonic's amplitude sqrt(S dw) hypot(a, b) from A = sqrt(2 S dw):
+ * the random-phase load's A, so both report the same spectrum, bit for
+ * bit (fd__forcing_spectrum, hence fd_moments_stationary_spectral). */
+static inline double fd__gaussian_amplitude(double A, double a, double b)
+{
+    return A * (hypot(a, b) * 0.70710678118654752440);
+}
+/* Harmonic k of a Gaussian sum from its two normals: sqrt(S dw) (a cos +
+ * b sin) as amp_k = fd__gaussian_amplitude, phase = atan2(-b, a). The caller empties
  * the caches (fd__spectral_changed). */
 void fd__spectral_gaussian_harmonic(fd_spectral *sp, size_t k, double a, double b);
 /* New phases or amplitudes: the grid cache and the chirp's inputs are stale. */

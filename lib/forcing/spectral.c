@@ -37,9 +37,9 @@ static size_t spectral_layout(fd_spectral *sp, int mode, double *block)
     else if (block)
         sp->amp_k = NULL;
     if (mode == FD_SPECTRAL_GAUSSIAN)
-        TAKE(sp->sd_k, M);
+        TAKE(sp->base_k, M);
     else if (block)
-        sp->sd_k = NULL;
+        sp->base_k = NULL;
     TAKE(sp->values, sp->block);
     if (!sp->use_fft) {
         TAKE(sp->z_re, M);
@@ -96,7 +96,7 @@ fd_status fd__spectral_init(fd_spectral *sp, const fd_alloc_fns *fns, double dw,
 
 static int spectral_mode(const fd_spectral *sp)
 {
-    return sp->sd_k ? FD_SPECTRAL_GAUSSIAN : sp->amp_k ? FD_SPECTRAL_COLOURED : FD_SPECTRAL_FLAT;
+    return sp->base_k ? FD_SPECTRAL_GAUSSIAN : sp->amp_k ? FD_SPECTRAL_COLOURED : FD_SPECTRAL_FLAT;
 }
 
 void fd__spectral_release(fd_spectral *sp, const fd_alloc_fns *fns)
@@ -116,8 +116,8 @@ fd_status fd__spectral_copy(fd_spectral *dst, const fd_spectral *src, const fd_a
     memcpy(copy.phase, src->phase, src->M * sizeof(double));
     if (src->amp_k)
         memcpy(copy.amp_k, src->amp_k, src->M * sizeof(double));
-    if (src->sd_k)
-        memcpy(copy.sd_k, src->sd_k, src->M * sizeof(double));
+    if (src->base_k)
+        memcpy(copy.base_k, src->base_k, src->M * sizeof(double));
     copy.delta = 0.0;
     copy.filled = 0;
     copy.pre_ready = 0;
@@ -134,13 +134,13 @@ void fd__spectral_changed(fd_spectral *sp)
 void fd__spectral_gaussian_harmonic(fd_spectral *sp, size_t k, double a, double b)
 {
     /* sd (a cos wt + b sin wt) = sd r cos(wt + phi), r cos phi = a, r sin phi = -b. */
-    sp->amp_k[k] = sp->sd_k[k] * hypot(a, b);
+    sp->amp_k[k] = fd__gaussian_amplitude(sp->base_k[k], a, b);
     sp->phase[k] = atan2(-b, a);
 }
 
 void fd__spectral_draw(fd_spectral *sp, uint64_t seed, uint64_t sample)
 {
-    if (sp->sd_k) {
+    if (sp->base_k) {
         const fd_rng_key key = fd__rng_key(seed, sample);
         for (size_t k = 0; k < sp->M; ++k) {
             double a, b;

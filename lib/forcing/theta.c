@@ -62,7 +62,7 @@ static fd_status dimension(const fd_forcing *core, double t_end, size_t *dim, co
 {
     if (core->kind == FD_FORCING_SPECTRAL) {
         const fd_spectral *sp = &core->p.spectral;
-        *dim = sp->sd_k ? 2 * sp->M : sp->M;
+        *dim = sp->base_k ? 2 * sp->M : sp->M;
         return FD_OK;
     }
     /* Steps 0 .. N, N = round(t_end / dt): RK4 reads 0 .. N - 1, Newmark's
@@ -90,7 +90,7 @@ fd_status fd_forcing_dimension(const fd_forcing *load, double t_end, size_t *dim
 /* The seeded sample's theta: the normals and uniforms the creators draw. */
 static void seeded_theta(const fd_forcing *core, double *theta, size_t dim)
 {
-    if (core->kind == FD_FORCING_SPECTRAL && !core->p.spectral.sd_k) {
+    if (core->kind == FD_FORCING_SPECTRAL && !core->p.spectral.base_k) {
         /* fd__spectral_draw's uniforms u = (next >> 11) 2^-53, cell by cell. */
         fd_rng rng;
         fd__rng_seed(&rng, core->seed, core->sample);
@@ -146,7 +146,7 @@ static fd_status check_theta(const fd_forcing *core, const double *theta, size_t
 {
     if (core->kind == FD_FORCING_SPECTRAL) {
         const fd_spectral *sp = &core->p.spectral;
-        const size_t need = sp->sd_k ? 2 * sp->M : sp->M;
+        const size_t need = sp->base_k ? 2 * sp->M : sp->M;
         if (dim != need)
             return fd__fail(FD_ESIZE, fn, "dim = %zu, but the spectral load has %zu variables",
                             dim, need);
@@ -157,10 +157,10 @@ static fd_status check_theta(const fd_forcing *core, const double *theta, size_t
         if (!isfinite(theta[i]))
             return fd__fail(FD_ENOTFINITE, fn, "theta[%zu] is NaN or infinite (%g)", i,
                             theta[i]);
-    if (core->kind == FD_FORCING_SPECTRAL && core->p.spectral.sd_k) {
-        const double *sd = core->p.spectral.sd_k;
+    if (core->kind == FD_FORCING_SPECTRAL && core->p.spectral.base_k) {
+        const double *sd = core->p.spectral.base_k;
         for (size_t k = 0; 2 * k < dim; ++k)
-            if (!isfinite(sd[k] * hypot(theta[2 * k], theta[2 * k + 1])))
+            if (!isfinite(fd__gaussian_amplitude(sd[k], theta[2 * k], theta[2 * k + 1])))
                 return fd__fail(FD_EDOMAIN, fn,
                                 "theta[%zu], theta[%zu] = %g, %g overflow harmonic %zu's "
                                 "amplitude",
@@ -196,7 +196,7 @@ fd_status fd_forcing_set_theta(fd_forcing *load, const double *theta, size_t dim
     if (core->kind != FD_FORCING_SPECTRAL)
         return FD_OK;
     fd_spectral *sp = &core->p.spectral;
-    if (sp->sd_k) {
+    if (sp->base_k) {
         for (size_t k = 0; k < sp->M; ++k)
             fd__spectral_gaussian_harmonic(sp, k, theta[2 * k], theta[2 * k + 1]);
     } else {

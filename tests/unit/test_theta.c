@@ -394,7 +394,8 @@ static void gaussian_has_the_same_moments(void **state)
 {
     (void)state;
     /* The exact stationary variance needs the process's spectrum: the
-     * same under both amplitudes (S dw per harmonic, to rounding). */
+     * same under both amplitudes, bit for bit (fracdamp moments'
+     * --amplitudes changes nothing). */
     fd_frac *op;
     fd_duffing *m;
     assert_ok(fd_frac_create_maxwell_grid(&op, 0.5, FD_FRAC_GRID_PAPER, NULL));
@@ -411,8 +412,7 @@ static void gaussian_has_the_same_moments(void **state)
         assert_ok(fd_moments_variances(mo, 1, &var[i][0], &var[i][1]));
         fd_moments_free(&mo);
     }
-    assert_close(var[0][0], var[1][0], 0.0, 1e-14);
-    assert_close(var[0][1], var[1][1], 0.0, 1e-14);
+    assert_true(var[0][0] == var[1][0] && var[0][1] == var[1][1]);
     fd_forcing_free(&g);
     fd_forcing_free(&r);
     fd_duffing_free(&m);
