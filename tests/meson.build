@@ -174,6 +174,10 @@ test('cli_default_grid', sh,
   args: [files('cli/test-default-grid.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
+test('cli_amplitudes', sh,
+  args: [files('cli/test-amplitudes.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
 test('cli_moments', sh,
   args: [files('cli/test-moments.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)

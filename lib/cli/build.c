@@ -160,6 +160,11 @@ static fd_status build_load(const cli_run *run, cli_psd *psd, fd_forcing **forci
 {
     if (strcmp(run->forcing, "spectral") == 0) {
         *option = psd->kind == CLI_PSD_WHITE ? "S0" : "psd";
+        /* cli_psd_value gives --psd white as S = 2 S0: the same harmonics. */
+        if (run->amplitudes && strcmp(run->amplitudes, "gaussian") == 0)
+            return fd_forcing_create_spectral_gaussian(forcing, cli_psd_value, psd, run->dw,
+                                                       run->M, run->seed, run->sample_index,
+                                                       NULL);
         return psd->kind == CLI_PSD_WHITE
                    ? fd_forcing_create_spectral(forcing, run->S0, run->dw, run->M, run->seed,
                                                  run->sample_index,

@@ -111,6 +111,7 @@ typedef struct cli_run {
     uint64_t sample_index; /* sample --sample-index: the ensemble's sample I */
     int base; /* --base: the record is a ground acceleration; load = -a_g */
     const char *after_record; /* --after-record refuse | zero; NULL: refuse */
+    const char *amplitudes;   /* --amplitudes random-phase | gaussian; NULL: random-phase */
     struct {  /* options that appeared (those --model excludes) */
         int preset, alpha, c, omega0, eps, x0, v0, base;
         int grid; /* --grid appeared (else the default compact, or --preset's paper) */

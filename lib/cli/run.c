@@ -97,6 +97,10 @@ size_t cli_run_options(cli_run *run, cli_option *opts, size_t cap)
                    "modulation g(t) of the load: none | shinozuka-sato:B1,B2 (0 < B1 < B2,\n"
                    "             peak 1) | trapezoid:T1,T2,T3 (0 <= T1 <= T2 < T3: rise, hold, "
                    "end)"),
+        CLI_OPTION("amplitudes", CLI_TEXT, &run->amplitudes,
+                   "spectral loads: random-phase (default: A_k cos(w_k t + phi_k)) |\n"
+                   "             gaussian (two normals per harmonic: exactly Gaussian, for\n"
+                   "             the tails; the same PSD, so moments are unchanged)"),
         CLI_OPTION("dw", CLI_DOUBLE, &run->dw, "spectral frequency step, > 0"),
         CLI_OPTION("M", CLI_COUNT, &run->M, "number of spectral harmonics, 1 .. 1000000"),
         CLI_OPTION("seed", CLI_U64, &run->seed,
@@ -271,6 +275,12 @@ int cli_check(const char *cmd, const cli_run *run, cli_specs *specs)
                                run->after_record);
     if (run->after_record && !from_file)
         return cli_usage_error(cmd, "after-record", "applies to --forcing file:PATH only");
+    if (run->amplitudes && strcmp(run->amplitudes, "random-phase") != 0 &&
+        strcmp(run->amplitudes, "gaussian") != 0)
+        return cli_usage_error(cmd, "amplitudes", "unknown value '%s' (random-phase | gaussian)",
+                               run->amplitudes);
+    if (run->amplitudes && !spectral)
+        return cli_usage_error(cmd, "amplitudes", "applies to --forcing spectral only");
     if (spectral && run->M > CLI_MAX_HARMONICS)
         return cli_usage_error(cmd, "M", "at most %d harmonics, got %zu", CLI_MAX_HARMONICS,
                                run->M);

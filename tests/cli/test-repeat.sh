@@ -52,6 +52,7 @@ value() {
     *:after-record) echo "zero --forcing=file:$tmp/rec.csv" ;;
     *:S0) echo 0.1 ;;
     *:psd) echo white ;;
+    *:amplitudes) echo gaussian ;;
     *:envelope) echo none ;;
     *:dw) echo 0.05 ;;
     *:M) echo 10 ;;
