@@ -40,6 +40,13 @@ rc=$?
 [ $rc -eq 0 ] && cmp -s "$tmp/t1.out" "$tmp/t2.out" && cmp -s "$tmp/t1.trace" "$tmp/t2.trace" &&
     cmp -s "$tmp/t1.ccdf" "$tmp/t2.ccdf"
 check "--threads 1 and 2: --out, --trace, --ccdf byte-identical" $? "exit $rc"
+for t in 1 2; do
+    "$bin" rare --model "$model" --forcing spectral --M 50 --dt 0.02 --t-end 4 --level-samples 100 \
+        --move mma --barrier d3=2.2 --seed 5 --quiet --threads $t $(files s$t) || echo "exit $?"
+done >"$tmp/why" 2>&1
+[ ! -s "$tmp/why" ] && cmp -s "$tmp/s1.out" "$tmp/s2.out" && cmp -s "$tmp/s1.trace" "$tmp/s2.trace" &&
+    cmp -s "$tmp/s1.ccdf" "$tmp/s2.ccdf"
+check "--model, spectral, --move mma: --threads 1 and 2 byte-identical" $? "$(cat "$tmp/why")"
 [ "$(head -n 1 "$tmp/t1.out")" = "quantity,barrier,pf,cov,lo,hi,levels,samples" ]
 check "--out header" $? "$(head -n 1 "$tmp/t1.out")"
 [ "$(head -n 1 "$tmp/t1.trace")" = "quantity,barrier,level,threshold,p_level,cov_level,acceptance" ]
