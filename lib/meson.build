@@ -48,6 +48,11 @@ fd_sources = files(
   'moments/lyapunov.c',
   'moments/moments.c',
   'moments/quadrature.c',
+  'rare/evaluate.c',
+  'rare/mc.c',
+  'rare/moves.c',
+  'rare/subset.c',
+  'rare/sus.c',
   'rng/rng.c',
   'step/bank_kernel.c',
   'step/dense_lu.c',
@@ -94,7 +99,7 @@ fd_cli_sources = files(
   'cli/paths.c', 'cli/sha256.c', 'cli/signals.c', 'cli/spec.c',
 )
 fd_cli_command_sources = files('cli/bench.c', 'cli/bench_ensemble.c', 'cli/chunked.c',
-  'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/merge.c', 'cli/progress.c', 'cli/tag.c', 'cli/moments.c', 'cli/reliability_csv.c', 'cli/sample.c')
+  'cli/ensemble.c', 'cli/ensemble_csv.c', 'cli/merge.c', 'cli/progress.c', 'cli/tag.c', 'cli/moments.c', 'cli/rare.c', 'cli/rare_csv.c', 'cli/reliability_csv.c', 'cli/sample.c')
 fracdamp_exe = executable('fracdamp',
   fd_cli_sources,
   fd_cli_command_sources, files('cli/main.c'),

@@ -24,5 +24,6 @@
 #include "driver.h"
 #include "ensemble.h"
 #include "moments.h"
+#include "rare.h"
 
 #endif /* FRACDAMP_FRACDAMP_H */

@@ -24,6 +24,7 @@ fd_public_headers = files(
   'moments.h',
   'fracdamp.h',
   'newmark.h',
+  'rare.h',
   'rk4.h',
   'status.h',
   'system.h',
