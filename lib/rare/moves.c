@@ -60,41 +60,14 @@ void fd__sus_mma(const double *u, double *v, size_t dim, uint64_t level_seed, ui
     }
 }
 
-void fd__sus_acs(const double *u, double *v, size_t dim, const double *sigma, const double *rho,
+void fd__sus_acs(const double *u, double *v, size_t dim, double sigma, double rho,
                  uint64_t level_seed, uint64_t stream)
 {
+    /* Componentwise N(rho u_i, sigma^2) with rho^2 + sigma^2 = 1: an AR(1)
+     * step that leaves N(0, 1) invariant, so accepting exactly the
+     * candidates in the level's event keeps the conditional law. */
     normals g = {.have_spare = 0};
     fd__rng_seed(&g.rng, level_seed, stream);
     for (size_t i = 0; i < dim; ++i)
-        v[i] = rho[i] * u[i] + sigma[i] * next_normal(&g);
-}
-
-void fd__sus_seed_spread(const double *theta, size_t dim, const size_t *row, size_t count,
-                         double *mean, double *sd)
-{
-    if (count < 2) { /* no spread to estimate: the unit proposal */
-        for (size_t i = 0; i < dim; ++i)
-            sd[i] = 1.0;
-        return;
-    }
-    /* Two passes over the rows (each row-major, in row order): the mean,
-     * then the squared deviations from it. */
-    for (size_t i = 0; i < dim; ++i)
-        mean[i] = sd[i] = 0.0;
-    for (size_t k = 0; k < count; ++k) {
-        const double *x = theta + row[k] * dim;
-        for (size_t i = 0; i < dim; ++i)
-            mean[i] += x[i];
-    }
-    for (size_t i = 0; i < dim; ++i)
-        mean[i] /= (double)count;
-    for (size_t k = 0; k < count; ++k) {
-        const double *x = theta + row[k] * dim;
-        for (size_t i = 0; i < dim; ++i) {
-            const double e = x[i] - mean[i];
-            sd[i] += e * e;
-        }
-    }
-    for (size_t i = 0; i < dim; ++i)
-        sd[i] = sqrt(sd[i] / (double)(count - 1));
+        v[i] = rho * u[i] + sigma * next_normal(&g);
 }

@@ -10,27 +10,33 @@
  * k Ns + c, so the candidates of one step (one per chain) are one
  * contiguous block evaluated in ONE call of the response, a model's lanes
  * batching the chains. Memory: two copies of N x dim doubles (this level
- * and the next), the ranking (16 N bytes) and O(Ns + dim).
+ * and the next), the ranking (16 N bytes) and O(Ns).
  *
  * Ties. The next threshold is the midpoint of the Ns-th and (Ns+1)-th
  * largest responses a > b (b where a and b are neighbouring doubles): then
  * exactly the Ns largest are above it and p_j = p0. Where they are equal
- * (a == b == v, a step response), no threshold separates Ns samples; the
- * level then conditions on {Y > v} (threshold v, p_j = #(Y > v) / N < p0)
- * or on {Y >= v} (threshold the double below v, p_j = #(Y >= v) / N >
- * p0), whichever p_j is nearer p0 in ratio, {Y >= v} on a tie of the
- * ratios; {Y > v} needs a sample above v, {Y >= v} a sample below it (else
- * it conditions on what the level already holds; where all N samples are
- * equal it is still taken, with p_j = 1: the chains may walk out of the
- * flat region, and max_levels ends the run otherwise). Either way p_j is
- * the exact fraction of the level's samples in the next conditioning event,
- * and Pf = prod_j p_j N_F / N: unbiased as the midpoint's estimator is (up
- * to the O(1/N) bias of a threshold taken from the samples). The n_s
- * samples above the threshold seed the Ns chains: chain c starts from the
- * one at rank floor(c n_s / Ns) (n_s == Ns: seed c is chain c; n_s > Ns:
- * a subsample spread evenly over the ranks; n_s < Ns: seeds shared by
- * several chains, whose correlation the chains' gamma does not see: the
- * c.o.v. is then optimistic).
+ * (a == b == v: a step response, or the repeated states of a chain whose
+ * moves were rejected), no threshold separates Ns samples. The level then
+ * conditions on {Y >= v} (threshold the double below v, p_j = #(Y >= v) /
+ * N > p0), unless every sample is >= v (it would condition on what the
+ * level already holds): then on {Y > v} (threshold v, p_j = #(Y > v) / N <
+ * p0) if a sample is above v, else (all N equal) still on {Y >= v} with
+ * p_j = 1 (the chains may walk out of the flat region; max_levels ends the
+ * run otherwise). Either way p_j is the exact fraction of the level's
+ * samples in the next conditioning event, and Pf = prod_j p_j N_F / N.
+ * Measured over 300 seeds (Y linear in 10 normals, Pf = 1e-4, N = 500,
+ * p0 = 0.5, MMA, where rejected chains tie often): mean Pf / exact 1.11
+ * +- 0.03 with this rule, 1.33 +- 0.04 with {Y > v} always, 1.17 with
+ * the nearer p_j of the two; the rest is the O(1/N) bias of thresholds
+ * taken from the samples (1.07 at N = 1000, 1.01 at N = 4000, p0 = 0.1,
+ * Pf = 1e-6). The n_s samples above the threshold seed the Ns chains:
+ * chain c starts from the one at rank floor(c n_s / Ns) (n_s == Ns: seed
+ * c is chain c; n_s > Ns: a subsample spread evenly over the ranks; n_s <
+ * Ns: seeds shared by several chains, whose correlation the chains' gamma
+ * does not see: the c.o.v. is then optimistic).
+ *
+ * The c.o.v. of a level costs O(N L) (fd_subset_chain_cov), negligible
+ * beside N model evaluations for any practical p0.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -155,7 +161,6 @@ typedef struct sus_work {
     unsigned char *ind;      /* N: [chain][state] */
     double *ynew;            /* Ns: one step's candidates' responses */
     size_t *moved;           /* Ns: the chains whose candidate moved */
-    double *vec;             /* 4 dim: aCS's mean, sd, sigma, rho */
     ccdf_point *pts;
     size_t npts, cap;
 } sus_work;
@@ -170,7 +175,6 @@ static void work_free(const fd_alloc_fns *a, sus_work *w)
     fd__free(a, w->ind);
     fd__free(a, w->ynew);
     fd__free(a, w->moved);
-    fd__free(a, w->vec);
     fd__free(a, w->pts);
 }
 
@@ -191,8 +195,7 @@ static void next_threshold(const ranked *rk, size_t n, size_t ns, double *t, siz
         --gt;
     while (ge < n && rk[ge].y == a)
         ++ge;
-    /* |ln(gt / ns)| < |ln(ge / ns)| iff gt ge > ns^2. */
-    const int strict = gt > 0 && (ge == n || (double)gt * (double)ge > (double)ns * (double)ns);
+    const int strict = ge == n && gt > 0;
     *t = strict ? a : nextafter(a, -INFINITY);
     *above = strict ? gt : ge;
 }
@@ -225,33 +228,27 @@ static fd_status grow(fd_rare_run *r, sus_work *w, size_t ns, size_t len, size_t
 {
     const fd_subset *s = r->s;
     const size_t dim = s->dim, row_bytes = dim * sizeof(double);
-    size_t distinct = 0;
-    for (size_t c = 0, last = SIZE_MAX; c < ns; ++c) {
-        const size_t pos = (size_t)((uint64_t)c * above / ns), src = w->rank[pos].i;
+    for (size_t c = 0; c < ns; ++c) {
+        const size_t src = w->rank[(size_t)((uint64_t)c * above / ns)].i;
         memcpy(th1 + c * dim, th0 + src * dim, row_bytes);
         y1[c] = y0[src];
-        if (pos != last)
-            w->moved[distinct++] = src; /* the seeds, once each, for aCS */
-        last = pos;
     }
     const int acs = s->move == FD_SUBSET_MOVE_ACS;
-    double *mean = w->vec, *sd = mean + dim, *sigma = sd + dim, *rho = sigma + dim;
     /* aCS (Papaioannou et al. 2015, Algorithm 5) with the chains advancing
      * in parallel: the "group" after which lambda is adapted is one step
      * of all Ns chains, step k the k-th group (zeta_k = 1 / sqrt(k));
-     * lambda restarts at 0.6 each level, sigma_hat from the level's seeds. */
+     * lambda restarts at 0.6 each level. sigma_i = min(lambda sigma_0i, 1)
+     * with sigma_0i = 1, the ERA group's default ("option a" of their
+     * aCS): the seeds' sample deviations ("option b") make the proposal a
+     * function of the chains' own starting states, and on the Au & Beck
+     * oscillator (1500 white-noise variables) that biased Pf low: mean
+     * over 40 seeds 0.72 +- 0.05 of the reference at b = 2.1 (12 seeds:
+     * 0.40 at b = 2.5), against 1.00 +- 0.05 (0.98) with sigma_0 = 1. */
     double lambda = 0.6;
-    if (acs)
-        fd__sus_seed_spread(th0, dim, w->moved, distinct, mean, sd);
     const uint64_t level_seed = fd__sus_level_seed(s->seed, level);
     size_t accepted = 0;
     for (size_t k = 1; k < len; ++k) {
-        if (acs)
-            for (size_t i = 0; i < dim; ++i) {
-                const double sg = fmin(lambda * sd[i], 1.0);
-                sigma[i] = sg;
-                rho[i] = sqrt((1.0 - sg) * (1.0 + sg));
-            }
+        const double sigma = fmin(lambda, 1.0), rho = sqrt((1.0 - sigma) * (1.0 + sigma));
         const double *cur = th1 + (k - 1) * ns * dim, *ycur = y1 + (k - 1) * ns;
         double *next = th1 + k * ns * dim, *ynext = y1 + k * ns;
         size_t moved = 0;
@@ -330,7 +327,7 @@ fd_status fd__sus_run(fd_subset *s, size_t ns, size_t len, const char *fn)
     const fd_alloc_fns *a = &s->alloc;
     const size_t n = s->level_samples, dim = s->dim, max_levels = s->max_levels;
     fd_rare_run r = {s, 0, n + (max_levels - 1) * (n - ns), fn};
-    sus_work w = {{NULL, NULL}, {NULL, NULL}, NULL, NULL, NULL, NULL, NULL, NULL, 0, 0};
+    sus_work w = {{NULL, NULL}, {NULL, NULL}, NULL, NULL, NULL, NULL, NULL, 0, 0};
     for (int k = 0; k < 2; ++k) {
         w.theta[k] = fd__alloc_array(a, n * dim, sizeof(double));
         w.y[k] = fd__alloc_array(a, n, sizeof(double));
@@ -339,11 +336,10 @@ fd_status fd__sus_run(fd_subset *s, size_t ns, size_t len, const char *fn)
     w.ind = fd__alloc_array(a, n, 1);
     w.ynew = fd__alloc_array(a, ns, sizeof(double));
     w.moved = fd__alloc_array(a, ns, sizeof(size_t));
-    w.vec = fd__alloc_array(a, 4 * dim, sizeof(double));
     s->level = fd__alloc_array(a, max_levels, sizeof *s->level);
     fd_status st = FD_OK;
     if (!w.theta[0] || !w.theta[1] || !w.y[0] || !w.y[1] || !w.rank || !w.ind || !w.ynew ||
-        !w.moved || !w.vec || !s->level)
+        !w.moved || !s->level)
         st = fd__fail(FD_ENOMEM, fn, "out of memory");
     const size_t batch = fd__rare_batch(dim);
     for (size_t first = 0; first < n && st == FD_OK; first += batch) {

@@ -68,13 +68,9 @@ uint64_t fd__sus_level_seed(uint64_t seed, size_t level);
  * state u into v (dim components; v != u). */
 void fd__sus_mma(const double *u, double *v, size_t dim, uint64_t level_seed, uint64_t stream);
 
-/* An adaptive conditional sampling candidate v ~ N(rho u, sigma^2). */
-void fd__sus_acs(const double *u, double *v, size_t dim, const double *sigma, const double *rho,
+/* An adaptive conditional sampling candidate v ~ N(rho u, sigma^2), each
+ * component (rho = sqrt(1 - sigma^2)). */
+void fd__sus_acs(const double *u, double *v, size_t dim, double sigma, double rho,
                  uint64_t level_seed, uint64_t stream);
-
-/* sd[i]: the sample standard deviation of component i over `count` rows
- * of theta picked by row[] (1 where count < 2). */
-void fd__sus_seed_spread(const double *theta, size_t dim, const size_t *row, size_t count,
-                         double *mean, double *sd);
 
 #endif /* FD_RARE_SUS_H */

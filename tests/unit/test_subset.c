@@ -188,7 +188,10 @@ static void check_stats(const char *what, const seeds_stats *st, double exact, i
                   "levels %.1f  evaluations <= %zu\n",
                   what, st->mean / exact, spread, st->cov, st->acceptance, st->levels,
                   st->max_evaluations);
-    assert_true(fabs(st->mean - exact) <= 3.0 * st->sd / sqrt((double)seeds) + 0.1 * exact);
+    /* --quick: 6 seeds' spread alone can come out far below the true one
+     * (0.07 against a reported 0.24 once): the larger of the two. */
+    const double sd = quick ? fmax(st->sd, st->cov * st->mean) : st->sd;
+    assert_true(fabs(st->mean - exact) <= 3.0 * sd / sqrt((double)seeds) + 0.1 * exact);
     if (cov_factor > 0.0 && !quick) { /* 6 seeds' spread is too rough to judge it */
         assert_true(st->cov <= cov_factor * spread);
         assert_true(st->cov >= spread / cov_factor);
@@ -308,7 +311,7 @@ static void other_level_probabilities(void **state)
     /* With p0 = 0.5 half of each level's samples are the seeds again
      * (state 0 of every chain), so consecutive levels are strongly
      * correlated and sqrt(sum delta_j^2) is low by about 2: over 300
-     * seeds, spread 0.43 against a reported 0.21 (aCS). Checked to a
+     * seeds, spread 0.41 against a reported 0.21 (aCS). Checked to a
      * factor 3. */
     over_seeds(linear, 10, beta, FD_SUBSET_MOVE_ACS, 0.5, 500, seeds, &st);
     check_stats("aCS p0 = 0.5 N = 500 Pf 1e-4", &st, upper_tail(beta), seeds, 3.0);
