@@ -23,6 +23,7 @@ unit_tests = {
   'versions': 'unit/test_versions.c',
   'moments_finite': 'unit/test_moments_finite.c',
   'moments_linearize': 'unit/test_moments_linearize.c',
+  'subset_api': 'unit/test_subset_api.c',
 }
 foreach name, source : unit_tests
   exe = executable('test_' + name, source,
@@ -47,6 +48,7 @@ numerics_tests = {
   'merge_stream': 'unit/test_merge_stream.c',
   # With the grid CDF's own source: its round trip is checked on that code.
   'theta': ['unit/test_theta.c', '../lib/forcing/normal.c'],
+  'subset': 'unit/test_subset.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.
@@ -55,7 +57,7 @@ foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep],
     include_directories: include_directories('../examples'))
   test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300,
-    args: name in ['structures', 'system_ensemble', 'split', 'reliability'] ? numerics_quick : [])
+    args: name in ['structures', 'system_ensemble', 'split', 'reliability', 'subset'] ? numerics_quick : [])
 endforeach
 
 # The public headers, compiled by strict consumers in the build tree.
@@ -184,6 +186,10 @@ test('cli_moments', sh,
 
 test('cli_ensemble', sh,
   args: [files('cli/test-ensemble.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
+test('cli_rare', sh,
+  args: [files('cli/test-rare.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
 test('paper_pipeline', sh,
