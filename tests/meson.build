@@ -188,6 +188,10 @@ test('cli_ensemble', sh,
   args: [files('cli/test-ensemble.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'cli', protocol: 'tap', timeout: 300)
 
+test('cli_rare', sh,
+  args: [files('cli/test-rare.sh'), fracdamp_exe, meson.project_source_root()],
+  suite: 'cli', protocol: 'tap', timeout: 300)
+
 test('paper_pipeline', sh,
   args: [files('paper/test-reproduce.sh'), fracdamp_exe, meson.project_source_root()],
   suite: 'paper', timeout: 300, is_parallel: false)

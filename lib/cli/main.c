@@ -15,6 +15,7 @@ static void usage(FILE *to)
                 "  ensemble  Monte Carlo statistics over many random-load samples\n"
                 "  merge     the files of one ensemble from its shards' partials\n"
                 "  moments   exact (linear) or linearised stationary variances, no sampling\n"
+                "  rare      small first-passage probabilities by subset simulation\n"
                 "  bench     time the methods, the noise and ensembles on this machine\n"
                 "Run 'fracdamp COMMAND --help' for its options; 'fracdamp --version'.\n");
 }
@@ -57,7 +58,7 @@ static int dispatch(int argc, char **argv)
         const char *name;
         int (*run)(int, char **);
     } commands[] = {{"sample", cli_sample}, {"ensemble", cli_ensemble}, {"merge", cli_merge}, {"bench", cli_bench},
-                    {"moments", cli_moments}};
+                    {"moments", cli_moments}, {"rare", cli_rare}};
     for (size_t k = 0; k < sizeof commands / sizeof commands[0]; ++k)
         if (strcmp(cmd, commands[k].name) == 0) {
             cli_signals_install(commands[k].name);

@@ -79,6 +79,13 @@ value() {
     moments:tol) echo 1e-10 ;;
     moments:max-iter) echo 200 ;;
     moments:transient) echo - ;;
+    rare:series) echo - ;;
+    rare:estimator) echo mc ;;
+    rare:p0) echo 0.1 ;;
+    rare:level-samples) echo 100 ;;
+    rare:max-levels) echo 2 ;;
+    rare:move) echo mma ;;
+    rare:trace | rare:ccdf) echo "$o/$2.csv" ;;
     *) echo "?" ;;
     esac
 }
@@ -93,6 +100,7 @@ base() {
     moments) echo "--linearize --M=10 --t-end=0.01 --out=$tmp/o/out.csv" ;;
     bench) echo "--reps=1 --t-end=0.01 --M=10 --samples=1 --no-gl" ;;
     merge) echo "$tmp/none.partial" ;;
+    rare) echo "--barrier=1 --forcing=white --level-samples=100 --threads=1 --t-end=0.01 --out=$tmp/o/out.csv" ;;
     esac
 }
 
