@@ -49,6 +49,7 @@ numerics_tests = {
   # With the grid CDF's own source: its round trip is checked on that code.
   'theta': ['unit/test_theta.c', '../lib/forcing/normal.c'],
   'subset': 'unit/test_subset.c',
+  'rare_model': 'unit/test_rare_model.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.
@@ -57,7 +58,7 @@ foreach name, source : numerics_tests
   exe = executable('test_' + name, source, dependencies: [fracdamp_dep, cmocka_dep],
     include_directories: include_directories('../examples'))
   test(name, exe, suite: 'numerics', protocol: 'tap', env: cmocka_env, timeout: 300,
-    args: name in ['structures', 'system_ensemble', 'split', 'reliability', 'subset'] ? numerics_quick : [])
+    args: name in ['structures', 'system_ensemble', 'split', 'reliability', 'subset', 'rare_model'] ? numerics_quick : [])
 endforeach
 
 # The public headers, compiled by strict consumers in the build tree.
