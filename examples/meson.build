@@ -11,6 +11,7 @@ examples = {
   'quarter_car': 'quarter_car.c',
   'ensemble_api': 'ensemble_api.c',
   'user_system': 'user_system.c',
+  'rare_events': 'rare_events.c',
 }
 example_exes = {}
 foreach name, source : examples
