@@ -19,6 +19,7 @@ fracdamp_python_sources = files(
   'fracdamp/ensemble.py',
   'fracdamp/frac.py',
   'fracdamp/moments.py',
+  'fracdamp/rare.py',
   'fracdamp/sample.py',
 )
 python_opt = get_option('python')

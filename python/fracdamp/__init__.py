@@ -6,6 +6,7 @@
     s = fracdamp.sample(seed=7)                  # = fracdamp sample --seed 7
     e = fracdamp.ensemble(samples=200, t_end=50)  # = fracdamp ensemble ...
     m = fracdamp.moments(linearize=True)          # = fracdamp moments --linearize
+    r = fracdamp.rare(barrier=2.0, t_end=20)      # = fracdamp rare --barrier 2 ...
 
 Keyword arguments are the CLI's options with dashes as underscores, with
 the CLI's defaults; arrays come back as NumPy float64 arrays. A refused
@@ -19,11 +20,12 @@ from ._lib import lib as _lib, path as _path
 from .ensemble import EnsembleResult, ensemble
 from .frac import frac_apply
 from .moments import MomentsResult, moments
+from .rare import RareEstimate, RareResult, rare
 from .sample import Sample, sample
 
-__all__ = ["frac_apply", "sample", "ensemble", "moments", "Sample", "EnsembleResult",
-           "MomentsResult", "FracdampError", "FracdampValueError", "FracdampMemoryError",
-           "DivergedError", "status_string", "last_error_message", "library_path",
+__all__ = ["frac_apply", "sample", "ensemble", "moments", "rare", "Sample", "EnsembleResult",
+           "MomentsResult", "RareResult", "RareEstimate", "FracdampError", "FracdampValueError",
+           "FracdampMemoryError", "DivergedError", "status_string", "last_error_message", "library_path",
            "library_version", "kernel_name"]
 
 #: The package's version: that of the library it runs on (the two are

@@ -21,48 +21,49 @@ class Barrier:
         self.spec = text if spec is None else spec  # as given (a number: its repr)
 
 
-def parse(barriers, desc):
+def parse(barriers, desc, cmd="ensemble"):
     """The barrier keyword: one spec or a list. A spec is a level B (a
     number or its text) for the oscillator's x, "NAME=B" with a model
-    (NAME a DOF, meaning its x, or an observed quantity)."""
+    (NAME a DOF, meaning its x, or an observed quantity). `cmd` names the
+    function in the errors (ensemble, rare)."""
     if barriers is None:
         return []
     if isinstance(barriers, (str, numbers.Real)):
         barriers = [barriers]
     barriers = list(barriers)
     if len(barriers) > MAX_BARRIERS:
-        raise option_error("ensemble", "barrier", f"may be given at most {MAX_BARRIERS} times")
+        raise option_error(cmd, "barrier", f"may be given at most {MAX_BARRIERS} times")
     out = []
     for spec in barriers:
         if isinstance(spec, bool) or not isinstance(spec, (str, numbers.Real)):
-            raise TypeError(f"fracdamp.ensemble: barrier must be a number or a string, got "
+            raise TypeError(f"fracdamp.{cmd}: barrier must be a number or a string, got "
                             f"{spec!r}")
         text = spec if isinstance(spec, str) else repr(float(spec))
         if desc is not None:
             name, eq, text = text.partition("=")
             if not eq:
-                raise option_error("ensemble", "barrier", f"'{spec}': with model write "
+                raise option_error(cmd, "barrier", f"'{spec}': with model write "
                                    "NAME=B, NAME a DOF or observed quantity")
             q = _quantity(desc, name)
             if q is None:
-                raise option_error("ensemble", "barrier", f"'{spec}': no DOF or observed "
-                                                          f"quantity '{name}' in the model")
+                raise option_error(cmd, "barrier", f"'{spec}': no DOF or observed "
+                                                   f"quantity '{name}' in the model")
         else:
             if "=" in text:
-                raise option_error("ensemble", "barrier", f"'{spec}': the oscillator's "
+                raise option_error(cmd, "barrier", f"'{spec}': the oscillator's "
                                    "barrier is a level B of x, without a name")
             name, q = "x", 0
         level, why = _specs.real_text(text)
         if why:
-            raise option_error("ensemble", "barrier", f"'{spec}': '{text}' {why}")
+            raise option_error(cmd, "barrier", f"'{spec}': '{text}' {why}")
         if not level > 0.0:
-            raise option_error("ensemble", "barrier", f"'{spec}': the level must be > 0")
+            raise option_error(cmd, "barrier", f"'{spec}': the level must be > 0")
         # The same quantity at the same level as a number (1, 1.0 and "1e0"
         # are one) is refused, as the CLI refuses a repeated --barrier: its
         # columns would be there twice (here: one key, silently collapsed).
         for b in out:
             if b.q == q and b.level == level:
-                raise option_error("ensemble", "barrier", f"'{spec}' is the same barrier as "
+                raise option_error(cmd, "barrier", f"'{spec}' is the same barrier as "
                                    f"'{b.spec}' ({name} at level {level:g}): give each once")
         out.append(Barrier(q, name, text, level, spec))
     return out

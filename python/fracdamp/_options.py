@@ -31,7 +31,8 @@ RUN_OPTIONS = [
     ("t_end", "real", 200.0), ("every", "count", 1), ("forcing", "load", "spectral"),
     ("scale", "real", 1.0), ("base", "flag", False), ("amp", "real", 1.0),
     ("omega", "real", 1.0), ("S0", "real", 1.0 / (2.0 * PI)), ("psd", "load", "white"),
-    ("envelope", "text", "none"), ("dw", "real", 0.05), ("M", "count", 500),
+    ("envelope", "text", "none"), ("amplitudes", "text?", None), ("dw", "real", 0.05),
+    ("M", "count", 500),
     ("seed", "u64", 1), ("bound", "real", 1e10), ("newton", "count", 0),
     ("model", "path", None),
 ]
@@ -244,6 +245,11 @@ def check(cmd, run):
     if (run.base or run.scale != 1.0) and not from_file:
         raise option_error(cmd, "base" if run.base else "scale",
                            "applies to a file load (forcing 'file:PATH' or arrays) only")
+    if run.amplitudes is not None and run.amplitudes not in ("random-phase", "gaussian"):
+        raise option_error(cmd, "amplitudes", f"unknown value '{run.amplitudes}' (random-phase "
+                                              "| gaussian)")
+    if run.amplitudes is not None and not spectral:
+        raise option_error(cmd, "amplitudes", "applies to forcing 'spectral' only")
     if spectral and run.M > MAX_HARMONICS:
         raise option_error(cmd, "M", f"at most {MAX_HARMONICS} harmonics, got {run.M}")
     if spectral and not math.isfinite(run.M * run.dw):
@@ -418,7 +424,12 @@ def check_spectrum(cmd, run, psd):
 def finish_load(run, psd, envelope, hs, load):
     """The load (unless a record already is) wrapped in its envelope."""
     if load is None:
-        if run.forcing == "spectral" and psd.kind == "white":
+        if run.forcing == "spectral" and run.amplitudes == "gaussian":
+            # psd_value gives psd white as S = 2 S0: the harmonics of the CLI.
+            fn = hs.keep(PSD_FN(lambda w, user: psd_value(psd, w)))
+            load = hs.new("fd_forcing_create_spectral_gaussian", "fd_forcing_free", fn, None,
+                          run.dw, run.M, run.seed, run.sample_index, None)
+        elif run.forcing == "spectral" and psd.kind == "white":
             load = hs.new("fd_forcing_create_spectral", "fd_forcing_free", run.S0, run.dw,
                           run.M, run.seed, run.sample_index, None)
         elif run.forcing == "spectral":
