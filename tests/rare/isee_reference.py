@@ -36,7 +36,11 @@ import math
 import sys
 import time
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError as exc:  # exit 77: a skip to meson
+    print("%s: skipped (%s)" % (sys.argv[0], exc))
+    sys.exit(77)
 
 W = 7.85
 ZETA = 0.02
@@ -169,6 +173,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--samples", type=int, default=100000, help="ISEE samples per barrier")
     ap.add_argument("--mc", type=int, default=1000000, help="plain MC samples at b = 1.6 (0: skip)")
+    ap.add_argument("--barriers", default=",".join("%g" % b for b in BARRIERS),
+                    help="comma-separated barriers of the table")
+    ap.add_argument("--csv", help="also write the table as CSV 'barrier,pf,se' to this file")
     ap.add_argument("--mc-barrier", type=float, default=BARRIERS[0],
                     help="the barrier of the plain MC check (one of the table's)")
     ap.add_argument("--seed", type=int, default=20010416)
@@ -197,17 +204,24 @@ def main():
     print()
     print("%-6s %-13s %-11s %-8s %-11s %-8s" % ("b", "Pf_ISEE", "SE", "cov", "sum P(E_k)", "time_s"))
     results = {}
-    for bar in BARRIERS:
+    for bar in [float(v) for v in args.barriers.split(",")]:
         t0 = time.perf_counter()
         pf, se, total = isee(hmat, cov, bar, args.samples, rng)
         results[bar] = (pf, se)
         print("%-6g %-13.6e %-11.4e %-8.4f %-11.4e %-8.1f"
               % (bar, pf, se, se / pf, total, time.perf_counter() - t0))
+    if args.csv:
+        with open(args.csv, "w") as out:
+            out.write("barrier,pf,se\n")
+            for bar, (pf, se) in results.items():
+                out.write("%.10g,%.6e,%.4e\n" % (bar, pf, se))
     status = 0
     if args.mc > 0:
         bar = args.mc_barrier
         t0 = time.perf_counter()
         pf, se, fails = monte_carlo(a, b, bar, args.mc, rng)
+        if bar not in results:
+            results[bar] = isee(hmat, cov, bar, args.samples, rng)[:2]
         ref, rse = results[bar]
         z = (pf - ref) / math.sqrt(se * se + rse * rse)
         print()

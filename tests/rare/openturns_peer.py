@@ -20,13 +20,14 @@ chains, the layout computeVarianceGamma assumes). --block picks another.
 
 For each barrier, over the seeds (RandomGenerator.SetSeed): the mean Pf,
 the spread (std / mean over the seeds, ddof = 1), the mean reported c.o.v.
-(getCoefficientOfVariation), the mean wall time of run() (the model's
-share included, interpreter start and import not), the mean number of
+(getCoefficientOfVariation), the mean and the least wall time of run()
+(the model's share included, interpreter start and import not), the mean number of
 model evaluations (counted in the model) and of levels. Exit 77 (skip)
 when openturns or numpy cannot be imported.
 
 Usage: python3 tests/rare/openturns_peer.py [--seeds 12] [--block 100]
                                             [--barriers 2.1,2.5] [--runs FILE]
+                                            [--trace FILE]
 """
 import argparse
 import math
@@ -57,6 +58,7 @@ def main():
     ap.add_argument("--block", type=int, default=0, help="block size (0: p0 N)")
     ap.add_argument("--barriers", default="2.1,2.5")
     ap.add_argument("--runs", help="write every run to this CSV file")
+    ap.add_argument("--trace", help="write every level (barrier,seed,level,threshold,pf) to this CSV file")
     args = ap.parse_args()
     block = args.block if args.block > 0 else int(round(args.p0 * args.samples))
     if args.samples % block:
@@ -86,11 +88,15 @@ def main():
 
     print("# OpenTURNS %s SubsetSampling, N = %d per level (%d x block %d), p0 = %g, %d seeds"
           % (ot.__version__, args.samples, args.samples // block, block, args.p0, args.seeds))
-    print("%-5s %-11s %-10s %-7s %-8s %-8s %-7s %-8s %-6s"
-          % ("b", "mean_Pf", "reference", "ratio", "spread", "rep_cov", "time_s", "evals", "levels"))
+    print("%-5s %-11s %-10s %-7s %-8s %-8s %-7s %-7s %-8s %-6s"
+          % ("b", "mean_Pf", "reference", "ratio", "spread", "rep_cov", "time_s", "min_s", "evals",
+             "levels"))
     runs = open(args.runs, "w") if args.runs else None
     if runs:
         runs.write("barrier,seed,pf,cov,levels,evaluations,time_s\n")
+    trace = open(args.trace, "w") if args.trace else None
+    if trace:
+        trace.write("barrier,seed,level,threshold,pf\n")
     for bar in barriers:
         event = ot.ThresholdEvent(output, ot.GreaterOrEqual(), bar)
         pf, cov, wall, evals, levels = [], [], [], [], []
@@ -109,6 +115,10 @@ def main():
             cov.append(res.getCoefficientOfVariation())
             evals.append(calls[0])
             levels.append(algo.getStepsNumber())
+            if trace:  # the running estimate P(Y >= threshold_j), level by level
+                for j, (y, p) in enumerate(zip(algo.getThresholdPerStep(),
+                                               algo.getProbabilityEstimatePerStep())):
+                    trace.write("%g,%d,%d,%.10g,%.6e\n" % (bar, seed, j, y, p))
             if runs:
                 runs.write("%g,%d,%.6e,%.4f,%d,%d,%.3f\n"
                            % (bar, seed, pf[-1], cov[-1], levels[-1], evals[-1], wall[-1]))
@@ -116,12 +126,13 @@ def main():
         mean = pf.mean()
         spread = pf.std(ddof=1) / mean if mean > 0 else math.inf
         ref = REFERENCE.get(bar, math.nan)
-        print("%-5g %-11.4e %-10.2e %-7.3f %-8.3f %-8.3f %-7.3f %-8.0f %-6.1f"
-              % (bar, mean, ref, mean / ref, spread, np.mean(cov), np.mean(wall),
+        print("%-5g %-11.4e %-10.3e %-7.3f %-8.3f %-8.3f %-7.3f %-7.3f %-8.0f %-6.2f"
+              % (bar, mean, ref, mean / ref, spread, np.mean(cov), np.mean(wall), np.min(wall),
                  np.mean(evals), np.mean(levels)))
         sys.stdout.flush()
-    if runs:
-        runs.close()
+    for f in (runs, trace):
+        if f:
+            f.close()
     return 0
 
 
