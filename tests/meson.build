@@ -159,6 +159,16 @@ if build_examples
            meson.project_source_root() / 'examples' / 'golden' / 'reliability.out'],
     depends: [fracdamp_exe],
     suite: 'examples', timeout: 300)
+  # Subset simulation on a 4-storey building, at N = 200 per level (the
+  # docs' figures are N = 1000): the answer, the check against plain Monte
+  # Carlo, and the three quick estimates it corrects.
+  test('example_rare_building', find_program('bash'),
+    args: ['-c', '"$1" "$2" "$3" 200 200 > "$3.now" && diff -u "$4" "$3.now"', 'golden',
+           files('../examples/rare_building.sh'), meson.project_build_root(),
+           meson.current_build_dir() / 'rare_building',
+           meson.project_source_root() / 'examples' / 'golden' / 'rare_building.out'],
+    depends: [fracdamp_exe],
+    suite: 'examples', timeout: 300)
   # The structures tutorial at the command line: a 10-storey building.
   test('example_building', find_program('bash'),
     args: ['-c', '"$1" "$2" > "$3.now" && diff -u "$4" "$3.now"', 'golden',

@@ -146,9 +146,18 @@ FD_API fd_status fd_subset_create_system(fd_subset **out, const fd_system *syste
                                          const fd_allocator *alloc);
 
 /**
- * @brief An estimator of first passage of a Duffing model: its quantities
- *        are q = 0 (x) and q = 1 (x'); otherwise as
- *        fd_subset_create_system().
+ * @brief An estimator of first passage of a Duffing model.
+ *
+ * Its quantities are q = 0 (x) and q = 1 (x'); each sample is integrated
+ * as fd_ensemble_create() would (lane-batched for a Maxwell bank).
+ * @param[out] out receives the new estimator; not NULL. Set only on FD_OK.
+ * @param[in] model the model; not NULL; borrowed: it must outlive the
+ *        estimator and stay unchanged while a run is in progress.
+ * @param[in] load a random load; not NULL; borrowed like the model.
+ * @param dt the step, > 0.
+ * @param t_end the end of every sample, > 0.
+ * @param alloc allocator hook, or NULL for the C library's; copied.
+ * @return as fd_subset_create_system() (FD_ENULL for out, model or load).
  */
 FD_API fd_status fd_subset_create_duffing(fd_subset **out, const fd_duffing *model,
                                           const fd_forcing *load, double dt, double t_end,
@@ -180,12 +189,16 @@ FD_API fd_status fd_subset_add_barrier(fd_subset *subset, size_t quantity, doubl
 
 /**
  * @brief q >= b instead of |q| >= b for every barrier (default 0: two-sided).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param one_sided non-zero: one-sided; 0: two-sided.
  * @return FD_OK; FD_ENULL; FD_EBACKEND (a user's response).
  */
 FD_API fd_status fd_subset_set_one_sided(fd_subset *subset, int one_sided);
 
 /**
  * @brief Compare with the barriers every K-th step (default 1).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param every K, >= 1.
  * @return FD_OK; FD_ENULL; FD_ESIZE (K == 0); FD_EBACKEND (a user's
  *         response).
  */
@@ -194,6 +207,8 @@ FD_API fd_status fd_subset_set_every(fd_subset *subset, size_t every);
 /**
  * @brief Divergence bound of every sample, as fd_driver_set_bound (default
  *        1e10). A sample past it stops the run with FD_EDIVERGED.
+ * @param[in,out] subset the estimator; not NULL.
+ * @param bound the bound on |x| and |x'|, finite and > 0.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN (bound <= 0);
  *         FD_EBACKEND (a user's response).
  */
@@ -201,6 +216,8 @@ FD_API fd_status fd_subset_set_bound(fd_subset *subset, double bound);
 
 /**
  * @brief Subset simulation or plain Monte Carlo.
+ * @param[in,out] subset the estimator; not NULL.
+ * @param estimator FD_SUBSET_SUBSET or FD_SUBSET_MONTE_CARLO.
  * @return FD_OK; FD_ENULL; FD_EDOMAIN (another value).
  */
 FD_API fd_status fd_subset_set_estimator(fd_subset *subset, fd_subset_estimator estimator);
@@ -210,12 +227,16 @@ FD_API fd_status fd_subset_set_estimator(fd_subset *subset, fd_subset_estimator 
  *
  * fd_subset_run() needs p0 N and 1 / p0 to be integers (the chains' count
  * and length) and N >= 10 / p0.
+ * @param[in,out] subset the estimator; not NULL.
+ * @param p0 the level probability, 0 < p0 <= 0.5.
  * @return FD_OK; FD_ENULL; FD_ENOTFINITE; FD_EDOMAIN.
  */
 FD_API fd_status fd_subset_set_p0(fd_subset *subset, double p0);
 
 /**
  * @brief Samples per level N (default 1000), 1 .. 2^32.
+ * @param[in,out] subset the estimator; not NULL.
+ * @param samples N, 1 .. 2^32.
  * @return FD_OK; FD_ENULL; FD_ESIZE.
  */
 FD_API fd_status fd_subset_set_level_samples(fd_subset *subset, size_t samples);
@@ -224,29 +245,44 @@ FD_API fd_status fd_subset_set_level_samples(fd_subset *subset, size_t samples);
  * @brief The most levels of subset simulation, 1 .. 1000 (default 20). A
  *        run that reaches it without N_F >= p0 N estimates with the last
  *        level's N_F (0 included: Pf 0 and the stated upper bound).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param levels the most levels, 1 .. 1000.
  * @return FD_OK; FD_ENULL; FD_ESIZE.
  */
 FD_API fd_status fd_subset_set_max_levels(fd_subset *subset, size_t levels);
 
 /**
  * @brief How the chains move (default FD_SUBSET_MOVE_ACS).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param move FD_SUBSET_MOVE_ACS or FD_SUBSET_MOVE_MMA.
  * @return FD_OK; FD_ENULL; FD_EDOMAIN (another value).
  */
 FD_API fd_status fd_subset_set_move(fd_subset *subset, fd_subset_move move);
 
 /**
  * @brief Samples of plain Monte Carlo (default 10000), 1 .. 2^53.
+ * @param[in,out] subset the estimator; not NULL.
+ * @param samples the samples, 1 .. 2^53.
  * @return FD_OK; FD_ENULL; FD_ESIZE.
  */
 FD_API fd_status fd_subset_set_samples(fd_subset *subset, size_t samples);
 
-/** @brief The seed (default 1). @return FD_OK; FD_ENULL. */
+/**
+ * @brief The seed (default 1): level 0's sample i is the load reseeded to
+ *        (seed, i); the chains' moves are a function of (seed, level,
+ *        chain, step).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param seed any value.
+ * @return FD_OK; FD_ENULL.
+ */
 FD_API fd_status fd_subset_set_seed(fd_subset *subset, uint64_t seed);
 
 /**
  * @brief Worker threads of a model's estimator, as
  *        fd_ensemble_set_threads() (0: all online cores, the default;
  *        results do not depend on it).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param threads 0 (all online cores) .. 4096.
  * @return FD_OK; FD_ENULL; FD_ESIZE (more than 4096).
  */
 FD_API fd_status fd_subset_set_threads(fd_subset *subset, size_t threads);
@@ -256,12 +292,16 @@ FD_API fd_status fd_subset_set_threads(fd_subset *subset, size_t threads);
  *        `total` (plain Monte Carlo: its samples; subset simulation:
  *        N (1 + (1 - p0) (max_levels - 1)), an upper bound). Called on the
  *        run's thread between batches; non-zero cancels (FD_ECANCELLED).
+ * @param[in,out] subset the estimator; not NULL.
+ * @param fn the callback (fd_progress_fn), or NULL for none.
+ * @param user passed to `fn`; may be NULL.
  * @return FD_OK; FD_ENULL.
  */
 FD_API fd_status fd_subset_set_progress(fd_subset *subset, fd_progress_fn fn, void *user);
 
 /**
  * @brief Run the estimator; earlier results are discarded.
+ * @param[in,out] subset the estimator; not NULL.
  * @return FD_OK; FD_ENULL; FD_EDOMAIN (p0 N or 1 / p0 not an integer, N <
  *         10 / p0); FD_ESIZE (N dim above 2^30 for subset simulation);
  *         FD_EBACKEND (a model's estimator without barriers);
@@ -306,6 +346,8 @@ FD_API fd_status fd_subset_result(const fd_subset *subset, double *pf, double *c
  * @param[out] gamma receives gamma_j (0 at level 0), or NULL.
  * @param[out] acceptance receives the fraction of accepted moves that made
  *        this level (NaN at level 0), or NULL.
+ * @param[in] subset the estimator; not NULL.
+ * @param level j, 0 .. m-1.
  * @return FD_OK; FD_ENULL (subset); FD_ESTATE (no results); FD_ESIZE (j
  *         >= m).
  */
@@ -320,6 +362,7 @@ FD_API fd_status fd_subset_level(const fd_subset *subset, size_t level, double *
  *        P decreasing. Plain Monte Carlo: the largest min(N, 2^20)
  *        responses at P = k / N.
  * @param[out] count receives the number of points. Not NULL.
+ * @param[in] subset the estimator; not NULL.
  * @return FD_OK; FD_ENULL; FD_ESTATE (no results).
  */
 FD_API fd_status fd_subset_ccdf_size(const fd_subset *subset, size_t *count);
@@ -329,6 +372,7 @@ FD_API fd_status fd_subset_ccdf_size(const fd_subset *subset, size_t *count);
  * @param count must equal fd_subset_ccdf_size()'s.
  * @param[out] y receives the responses, or NULL.
  * @param[out] p receives P(Y > y), or NULL.
+ * @param[in] subset the estimator; not NULL.
  * @return FD_OK; FD_ENULL (subset); FD_ESTATE; FD_ESIZE (count).
  */
 FD_API fd_status fd_subset_ccdf(const fd_subset *subset, size_t count, double *y, double *p);
