@@ -12,6 +12,7 @@ fd_sources = files(
   'core/caputo.c',
   'core/error.c',
   'core/fft.c',
+  'core/grid.c',
   'core/simd.c',
   'core/status.c',
   'core/version.c',

@@ -21,6 +21,7 @@
 #include "../step/step_internal.h"
 #include "ensemble_impl.h"
 #include "../core/error.h"
+#include "../core/grid.h"
 
 
 /* fn: the public function that was called (for its error message). */
@@ -28,16 +29,9 @@ static fd_status ensemble_new(fd_ensemble **out, const fd_duffing *model, const 
                               const fd_forcing *load, double dt, double t_end,
                               const fd_allocator *alloc, const char *fn)
 {
-    if (!isfinite(dt))
-        return fd__fail(FD_ENOTFINITE, fn, "dt is NaN or infinite (%g)", dt);
-    if (!isfinite(t_end))
-        return fd__fail(FD_ENOTFINITE, fn, "t_end is NaN or infinite (%g)", t_end);
-    if (!(dt > 0.0))
-        return fd__fail(FD_EDOMAIN, fn, "dt = %g must be > 0", dt);
-    if (t_end < 0.0)
-        return fd__fail(FD_EDOMAIN, fn, "t_end = %g must be >= 0", t_end);
-    if (!(round(t_end / dt) <= FD_MAX_STEPS))
-        return fd__fail(FD_ESIZE, fn, "t_end / dt = %g steps exceeds 2^53", t_end / dt);
+    const fd_status grid = fd__check_grid(dt, t_end, 0, fn);
+    if (grid != FD_OK)
+        return grid;
     fd_alloc_fns fns;
     fd__alloc_init(&fns, alloc);
     const size_t n = system ? system->n : 1;

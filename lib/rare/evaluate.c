@@ -13,11 +13,11 @@
 #include <unistd.h>
 
 #include "../core/error.h"
+#include "../core/grid.h"
 #include "../driver/driver_lanes.h"
 #include "../ensemble/engine.h"
 #include "../model/system_impl.h"
 #include "../step/lanes_kernel.h"
-#include "../step/step_internal.h"
 #include "fracdamp/driver.h"
 #include "rare_impl.h"
 
@@ -259,16 +259,9 @@ static fd_status model_new(fd_subset **out, const fd_duffing *duffing, const fd_
                            const fd_forcing *load, double dt, double t_end,
                            const fd_allocator *alloc, const char *fn)
 {
-    if (!isfinite(dt))
-        return fd__fail(FD_ENOTFINITE, fn, "dt is NaN or infinite (%g)", dt);
-    if (!isfinite(t_end))
-        return fd__fail(FD_ENOTFINITE, fn, "t_end is NaN or infinite (%g)", t_end);
-    if (!(dt > 0.0))
-        return fd__fail(FD_EDOMAIN, fn, "dt = %g must be > 0", dt);
-    if (!(t_end > 0.0))
-        return fd__fail(FD_EDOMAIN, fn, "t_end = %g must be > 0", t_end);
-    if (!(round(t_end / dt) <= FD_MAX_STEPS))
-        return fd__fail(FD_ESIZE, fn, "t_end / dt = %g steps exceeds 2^53", t_end / dt);
+    const fd_status grid = fd__check_grid(dt, t_end, 1, fn);
+    if (grid != FD_OK)
+        return grid;
     size_t dim = 0;
     fd_status st = fd_forcing_dimension(load, t_end, &dim);
     if (st == FD_EBACKEND)
@@ -318,9 +311,14 @@ fd_status fd_subset_create_duffing(fd_subset **out, const fd_duffing *model,
     return model_new(out, model, NULL, load, dt, t_end, alloc, __func__);
 }
 
-/* The checks every model-only setter starts with; NULL when it may go on. */
+/* The checks every model-only setter starts with: the model to set, or
+ * NULL with the status to return. */
 static fd_rare_model *model_of(fd_subset *s, const char *fn, fd_status *st)
 {
+    if (!s) {
+        *st = fd__fail(FD_ENULL, fn, "subset is NULL");
+        return NULL;
+    }
     if (s->running) {
         *st = fd__subset_busy(fn);
         return NULL;
@@ -335,8 +333,6 @@ static fd_rare_model *model_of(fd_subset *s, const char *fn, fd_status *st)
 
 fd_status fd_subset_add_barrier(fd_subset *subset, size_t quantity, double barrier)
 {
-    if (!subset)
-        return FD_FAIL(FD_ENULL, "subset is NULL");
     fd_status st;
     fd_rare_model *m = model_of(subset, __func__, &st);
     if (!m)
@@ -358,8 +354,6 @@ fd_status fd_subset_add_barrier(fd_subset *subset, size_t quantity, double barri
 
 fd_status fd_subset_set_one_sided(fd_subset *subset, int one_sided)
 {
-    if (!subset)
-        return FD_FAIL(FD_ENULL, "subset is NULL");
     fd_status st;
     fd_rare_model *m = model_of(subset, __func__, &st);
     if (!m)
@@ -371,8 +365,6 @@ fd_status fd_subset_set_one_sided(fd_subset *subset, int one_sided)
 
 fd_status fd_subset_set_every(fd_subset *subset, size_t every)
 {
-    if (!subset)
-        return FD_FAIL(FD_ENULL, "subset is NULL");
     fd_status st;
     fd_rare_model *m = model_of(subset, __func__, &st);
     if (!m)
@@ -386,8 +378,6 @@ fd_status fd_subset_set_every(fd_subset *subset, size_t every)
 
 fd_status fd_subset_set_bound(fd_subset *subset, double bound)
 {
-    if (!subset)
-        return FD_FAIL(FD_ENULL, "subset is NULL");
     fd_status st;
     fd_rare_model *m = model_of(subset, __func__, &st);
     if (!m)
