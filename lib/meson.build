@@ -60,6 +60,7 @@ fd_sources = files(
   'step/duffing_kernel.c',
   'step/etd4.c',
   'step/newmark.c',
+  'step/oscillator_kernel.c',
   'step/rk4.c',
   'step/lanes_kernel.c',
   'step/split_kernel.c',

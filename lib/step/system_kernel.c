@@ -161,6 +161,7 @@ fd_status fd__syskernel_create(fd_syskernel **out, const fd_system *sys, fd_sk_s
         k->spring_k = k->element[1].k;
         k->spring_e3 = k->element[1].e3;
     }
+    k->oscillator = fd__oscillator_shape(k, &k->springs);
     if (scheme == FD_SK_ETD4) {
         k->ua = p, p += states;
         k->ub = p, p += states;
@@ -591,6 +592,10 @@ fd_status fd__syskernel_step(fd_syskernel *k, double t, double h, double *z)
             fd__duffing_rk4(k, h, w, z);
         else
             fd__duffing_etd4(k, h, w, z);
+        return FD_OK;
+    }
+    if (k->oscillator && k->simd != FD_SIMD_REFERENCE) { /* where rk4/etd4_fused would run */
+        fd__oscillator_rk4(k, h, w, z);
         return FD_OK;
     }
     if (k->min_step > 0.0) /* split banks have one form, the fused one */

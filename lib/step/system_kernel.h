@@ -81,6 +81,11 @@ typedef struct fd_syskernel {
      * measured in the commit). */
     int duffing;
     double spring_k, spring_e3;
+    /* The viscous oscillator shape - one DOF, no springpot, `springs`
+     * springs then dashpots - likewise (oscillator_kernel.c): the general
+     * step's loops and stage arrays cost it ~2x (measured in the commit). */
+    int oscillator;
+    size_t springs;
 } fd_syskernel;
 
 /* Compile `system` (every springpot on a Maxwell bank: checked by the
@@ -106,5 +111,10 @@ fd_status fd__syskernel_prepare(fd_syskernel *k, double h, double hp);
 void fd__duffing_rk4(fd_syskernel *k, double h, const double w[3], double *z);
 void fd__duffing_etd4(fd_syskernel *k, double h, const double w[3], double *z);
 void fd__duffing_split(fd_syskernel *k, double h, const double w[3], double *z);
+
+/* The oscillator shape (oscillator_kernel.c): 1 if k has it, with its
+ * spring count; its step, RK4's and (without banks the same) ETD-RK4's. */
+int fd__oscillator_shape(const fd_syskernel *k, size_t *springs);
+void fd__oscillator_rk4(const fd_syskernel *k, double h, const double w[3], double *z);
 
 #endif /* FD_SYSTEM_KERNEL_H */
