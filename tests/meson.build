@@ -50,6 +50,7 @@ numerics_tests = {
   'theta': ['unit/test_theta.c', '../lib/forcing/normal.c'],
   'subset': 'unit/test_subset.c',
   'rare_model': 'unit/test_rare_model.c',
+  'oscillator_kernel': 'unit/test_oscillator_kernel.c',
 }
 # Under a sanitizer (10x slower) the costliest ones run a reduced set: the
 # same code paths, fewer cases; the plain builds check every number.
