@@ -172,7 +172,7 @@ static fd_status model_lanes(const fd_rare_model *m, const fd_alloc_fns *fns, si
     return st;
 }
 
-static size_t online_threads(size_t threads)
+size_t fd__rare_online_threads(size_t threads)
 {
     if (threads > 0)
         return threads;
@@ -191,7 +191,7 @@ fd_status fd__rare_model_evaluate(fd_rare_model *m, size_t threads, size_t count
     fd_status st = model_lanes(m, &fns, &lanes);
     if (st != FD_OK)
         return fd__fail_as(st, fn);
-    const size_t nthreads0 = online_threads(threads);
+    const size_t nthreads0 = fd__rare_online_threads(threads);
     /* Narrower batches where the vectors would not keep every thread busy:
      * the width changes only the speed, never a response. */
     const size_t share = (count + nthreads0 - 1) / nthreads0;

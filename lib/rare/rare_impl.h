@@ -58,6 +58,9 @@ fd_status fd__subset_new(fd_subset **out, size_t dim, double threshold,
 
 /* ---- evaluate.c ---- */
 
+/* `threads`, or all online cores for 0. */
+size_t fd__rare_online_threads(size_t threads);
+
 /* The response of `count` vectors theta (row-major count x dim) into y,
  * on `threads` workers (0: all cores); the same bits for any thread count.
  * FD_EDIVERGED (a sample diverged; said in the error message), a driver's

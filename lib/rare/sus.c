@@ -245,27 +245,21 @@ static fd_status grow(fd_rare_run *r, sus_work *w, size_t ns, size_t len, size_t
      * over 40 seeds 0.72 +- 0.05 of the reference at b = 2.1 (12 seeds:
      * 0.40 at b = 2.5), against 1.00 +- 0.05 (0.98) with sigma_0 = 1. */
     double lambda = 0.6;
+    const size_t threads = fd__rare_online_threads(s->threads);
     const uint64_t level_seed = fd__sus_level_seed(s->seed, level);
     size_t accepted = 0;
     for (size_t k = 1; k < len; ++k) {
         const double sigma = fmin(lambda, 1.0), rho = sqrt((1.0 - sigma) * (1.0 + sigma));
         const double *cur = th1 + (k - 1) * ns * dim, *ycur = y1 + (k - 1) * ns;
         double *next = th1 + k * ns * dim, *ynext = y1 + k * ns;
+        fd__sus_propose(cur, next, ns, dim, len, k, acs, sigma, rho, level_seed, threads);
+        /* A candidate equal to its state (MMA rejected every component)
+         * would give the same response: not evaluated, counted as a
+         * rejection. */
         size_t moved = 0;
-        for (size_t c = 0; c < ns; ++c) {
-            const double *u = cur + c * dim;
-            double *v = next + c * dim;
-            const uint64_t stream = (uint64_t)c * len + k;
-            if (acs)
-                fd__sus_acs(u, v, dim, sigma, rho, level_seed, stream);
-            else
-                fd__sus_mma(u, v, dim, level_seed, stream);
-            /* A candidate equal to its state (MMA rejected every
-             * component) would give the same response: not evaluated,
-             * counted as a rejection. */
-            if (memcmp(u, v, row_bytes) != 0)
+        for (size_t c = 0; c < ns; ++c)
+            if (memcmp(cur + c * dim, next + c * dim, row_bytes) != 0)
                 w->moved[moved++] = c;
-        }
         /* The moved candidates, in chain order, packed at the block's
          * start for one call; then put back (rows only move down when
          * packed, so unpacking from the end overwrites nothing pending). */

@@ -73,4 +73,14 @@ void fd__sus_mma(const double *u, double *v, size_t dim, uint64_t level_seed, ui
 void fd__sus_acs(const double *u, double *v, size_t dim, double sigma, double rho,
                  uint64_t level_seed, uint64_t stream);
 
+/* Most threads one step's candidates are made on. */
+#define PROPOSE_MAX_THREADS 64
+
+/* The candidates of step `step` of all `chains` chains (state rows cur,
+ * candidates into next; chain c's stream c len + step), by aCS or MMA, on
+ * up to `threads` threads (>= 1): the same bits for any count. */
+void fd__sus_propose(const double *cur, double *next, size_t chains, size_t dim, size_t len,
+                     size_t step, int acs, double sigma, double rho, uint64_t level_seed,
+                     size_t threads);
+
 #endif /* FD_RARE_SUS_H */
