@@ -25,29 +25,41 @@ int fd__oscillator_shape(const fd_syskernel *k, size_t *springs)
 /* x'' of the one DOF: accelerations()'s operations - the load, each
  * element's force subtracted in turn (every element joins DOF 0 to the
  * ground: a system refuses a == b, so d = x and d' = v), the mass. */
-static inline double oscillator_accel(const fd_syskernel *k, double w, double x, double v)
+static inline double oscillator_accel(const fd_syskernel *k, size_t springs, size_t elements,
+                                      double w, double x, double v)
 {
     const fd_sk_element *el = k->element;
     double acc = k->load_p[0] * w;
     size_t e = 0;
-    for (; e < k->springs; ++e)
+    for (; e < springs; ++e)
         acc -= (el[e].k + el[e].e3 * x * x) * x;
-    for (; e < k->elements; ++e)
+    for (; e < elements; ++e)
         acc -= el[e].c * v;
     return acc / k->mass[0];
 }
 
-void fd__oscillator_rk4(const fd_syskernel *k, double h, const double w[3], double *z)
+/* The step for `springs` springs of `elements`: inlined with constants for
+ * the common shape, its loops vanish. */
+static inline void oscillator_step(const fd_syskernel *k, size_t springs, size_t elements,
+                                   double h, const double w[3], double *z)
 {
     const double x = z[0], v = z[1], half = 0.5 * h;
-    const double a1 = oscillator_accel(k, w[0], x, v);
+    const double a1 = oscillator_accel(k, springs, elements, w[0], x, v);
     const double x2 = x + half * v, v2 = v + half * a1;
-    const double a2 = oscillator_accel(k, w[1], x2, v2);
+    const double a2 = oscillator_accel(k, springs, elements, w[1], x2, v2);
     const double x3 = x + half * v2, v3 = v + half * a2;
-    const double a3 = oscillator_accel(k, w[1], x3, v3);
+    const double a3 = oscillator_accel(k, springs, elements, w[1], x3, v3);
     const double x4 = x + h * v3, v4 = v + h * a3;
-    const double a4 = oscillator_accel(k, w[2], x4, v4);
+    const double a4 = oscillator_accel(k, springs, elements, w[2], x4, v4);
     const double sixth = h / 6.0;
     z[0] = x + sixth * (v + 2.0 * (v2 + v3) + v4);
     z[1] = v + sixth * (a1 + 2.0 * (a2 + a3) + a4);
+}
+
+void fd__oscillator_rk4(const fd_syskernel *k, double h, const double w[3], double *z)
+{
+    if (k->springs == 1 && k->elements == 2) /* one spring, one dashpot */
+        oscillator_step(k, 1, 2, h, w, z);
+    else
+        oscillator_step(k, k->springs, k->elements, h, w, z);
 }
