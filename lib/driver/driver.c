@@ -299,7 +299,7 @@ static fd_status driver_visit(fd_driver *d, const fd_system *sys, size_t step, c
             return fd__fail(FD_EDIVERGED, fn,
                             "the state diverged at t = %g (DOF %zu: x = %g, v = %g, bound %g)",
                             d->t, i, x[i], v[i], d->bound);
-    if (step % d->every != 0)
+    if (d->every != 1 && step % d->every != 0) /* no 64-bit division per step for K = 1 */
         return FD_OK;
     if (d->output && d->output(d->t, x[0], v[0], d->user) != 0)
         return fd__fail(FD_ECANCELLED, fn, "the output callback stopped the run at t = %g",
