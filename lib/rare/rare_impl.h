@@ -69,9 +69,10 @@ fd_status fd__rare_model_evaluate(fd_rare_model *m, size_t threads, size_t count
                                   const double *theta, double *y);
 
 /* Level 0's theta of samples first .. first + count - 1: the load
- * reseeded to (seed, i), as fd_forcing_theta() gives it. */
-fd_status fd__rare_model_initial(fd_rare_model *m, uint64_t seed, size_t first, size_t count,
-                                 double *theta);
+ * reseeded to (seed, i), as fd_forcing_theta() gives it; on `threads`
+ * threads (0: all cores), the same bits for any count. */
+fd_status fd__rare_model_initial(fd_rare_model *m, size_t threads, uint64_t seed, size_t first,
+                                 size_t count, double *theta);
 
 /* Whether the model's response is defined (at least one barrier). */
 int fd__rare_model_ready(const fd_rare_model *m);

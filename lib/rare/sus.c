@@ -75,7 +75,7 @@ fd_status fd__rare_initial(fd_rare_run *r, size_t first, size_t count, double *t
 {
     const fd_subset *s = r->s;
     if (s->model)
-        return fd__fail_as(fd__rare_model_initial(s->model, s->seed, first, count, theta), r->fn);
+        return fd__fail_as(fd__rare_model_initial(s->model, s->threads, s->seed, first, count, theta), r->fn);
     const size_t dim = s->dim;
     for (size_t i = 0; i < count; ++i) {
         /* Sample i's components are the counter-based normals of the
