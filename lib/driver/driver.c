@@ -469,6 +469,15 @@ static fd_status lanes_kernel(fd_driver *d, fd_system **own, const fd_system **s
     return st;
 }
 
+/* Whether the lanes kernel steps this model: the Duffing shape, or the
+ * oscillator shape without observed quantities (lane_visit gives none),
+ * with any kernel but the reference. */
+static int batched(const fd_syskernel *k, const fd_system *sys)
+{
+    return k->simd != FD_SIMD_REFERENCE &&
+           (k->duffing || (k->oscillator && sys->observed_count == 0));
+}
+
 size_t fd__driver_lanes(fd_driver *driver, fd_status *st)
 {
     fd_system *own = NULL;
@@ -477,8 +486,8 @@ size_t fd__driver_lanes(fd_driver *driver, fd_status *st)
     *st = lanes_kernel(driver, &own, &sys, &k);
     size_t W = 0;
     if (*st == FD_OK)
-        W = k && k->duffing && k->simd != FD_SIMD_REFERENCE && !driver->output
-                ? fd__lanes_width(k->simd, k->bank[0].n)
+        W = k && batched(k, sys) && !driver->output
+                ? fd__lanes_width(k->simd, k->duffing ? k->bank[0].n : 0)
                 : 1;
     fd__syskernel_free(&k);
     fd_system_free(&own);
@@ -515,8 +524,7 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
     const fd_system *sys = NULL;
     fd_syskernel *k = NULL;
     fd_status st = lanes_kernel(driver, &own, &sys, &k);
-    if (st == FD_OK && (W < 1 || W > FD_LANES_MAX || !k || !k->duffing ||
-                        k->simd == FD_SIMD_REFERENCE || driver->output))
+    if (st == FD_OK && (W < 1 || W > FD_LANES_MAX || !k || !batched(k, sys) || driver->output))
         st = fd__fail(FD_EBACKEND, LANES_FN, "this driver cannot run W = %zu samples at once",
                       W);
     /* Room for the widest batch whatever W: a run's memory does not

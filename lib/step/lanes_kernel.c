@@ -24,7 +24,7 @@ size_t fd__lanes_width(fd_simd simd, size_t states)
 
 void fd__lanes_spread(const fd_syskernel *k, size_t W, const double *z, double *Z)
 {
-    const size_t n = k->bank[0].n;
+    const size_t n = k->banks ? k->bank[0].n : 0; /* the oscillator shape has none */
     for (size_t i = 0; i < k->dim; ++i)
         for (size_t w = 0; w < W; ++w) {
             const int in_bank = i >= 2 && i < 2 + n;
@@ -408,6 +408,12 @@ FD_SIMD_KERNELS(FD_LANES_STEPS)
 
 fd_status fd__lanes_step(fd_syskernel *k, size_t W, double h, const double *w, double *Z)
 {
+    if (k->oscillator) { /* no bank: RK4 and ETD-RK4 are one step (oscillator_kernel.c) */
+        const fd_status st = fd__syskernel_prepare(k, h, 0.0);
+        if (st == FD_OK)
+            fd__oscillator_lanes(k, W, h, w, Z);
+        return st;
+    }
     fd_sk_bank *bk = &k->bank[0];
     if (bk->split) {
         /* fd__syskernel_step's split_begin, from lane 0's previous step

@@ -5,6 +5,7 @@
  * first_stage, advance, accelerations, combine), so both give the same
  * bits. Without banks ETD-RK4's x and v follow classic RK4 with the same
  * operations (etd4_fused), so this one step serves both schemes. */
+#include "lanes_kernel.h"
 #include "system_kernel.h"
 
 int fd__oscillator_shape(const fd_syskernel *k, size_t *springs)
@@ -62,4 +63,50 @@ void fd__oscillator_rk4(const fd_syskernel *k, double h, const double w[3], doub
         oscillator_step(k, 1, 2, h, w, z);
     else
         oscillator_step(k, k->springs, k->elements, h, w, z);
+}
+
+/* W <= FD_LANES_MAX samples at once (lanes_kernel.h's layout without a
+ * bank: x[W], v[W]; loads w[s W + l]): each lane performs oscillator_step's
+ * operations in its order, so its bits are those of the unbatched step,
+ * and the stage loops over the lanes let the W independent dependency
+ * chains overlap (the scalar step is latency-bound). */
+static inline void oscillator_lanes(const fd_syskernel *k, size_t springs, size_t elements,
+                                    size_t W, double h, const double *w, double *Z)
+{
+    double x2[FD_LANES_MAX], v2[FD_LANES_MAX], x3[FD_LANES_MAX], v3[FD_LANES_MAX];
+    double x4[FD_LANES_MAX], v4[FD_LANES_MAX], a1[FD_LANES_MAX], a2[FD_LANES_MAX];
+    double a3[FD_LANES_MAX], a4[FD_LANES_MAX];
+    const double half = 0.5 * h, sixth = h / 6.0;
+    double *x = Z, *v = Z + W;
+    for (size_t l = 0; l < W; ++l)
+        a1[l] = oscillator_accel(k, springs, elements, w[l], x[l], v[l]);
+    for (size_t l = 0; l < W; ++l) {
+        x2[l] = x[l] + half * v[l];
+        v2[l] = v[l] + half * a1[l];
+        a2[l] = oscillator_accel(k, springs, elements, w[W + l], x2[l], v2[l]);
+    }
+    for (size_t l = 0; l < W; ++l) {
+        x3[l] = x[l] + half * v2[l];
+        v3[l] = v[l] + half * a2[l];
+        a3[l] = oscillator_accel(k, springs, elements, w[W + l], x3[l], v3[l]);
+    }
+    for (size_t l = 0; l < W; ++l) {
+        x4[l] = x[l] + h * v3[l];
+        v4[l] = v[l] + h * a3[l];
+        a4[l] = oscillator_accel(k, springs, elements, w[2 * W + l], x4[l], v4[l]);
+    }
+    for (size_t l = 0; l < W; ++l) {
+        const double xl = x[l], vl = v[l];
+        x[l] = xl + sixth * (vl + 2.0 * (v2[l] + v3[l]) + v4[l]);
+        v[l] = vl + sixth * (a1[l] + 2.0 * (a2[l] + a3[l]) + a4[l]);
+    }
+}
+
+void fd__oscillator_lanes(const fd_syskernel *k, size_t W, double h, const double *w,
+                          double *Z)
+{
+    if (k->springs == 1 && k->elements == 2)
+        oscillator_lanes(k, 1, 2, W, h, w, Z);
+    else
+        oscillator_lanes(k, k->springs, k->elements, W, h, w, Z);
 }

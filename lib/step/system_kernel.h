@@ -117,5 +117,8 @@ void fd__duffing_split(fd_syskernel *k, double h, const double w[3], double *z);
  * spring count; its step, RK4's and (without banks the same) ETD-RK4's. */
 int fd__oscillator_shape(const fd_syskernel *k, size_t *springs);
 void fd__oscillator_rk4(const fd_syskernel *k, double h, const double w[3], double *z);
+/* W <= 16 oscillators at once, lane-major (lanes_kernel.h): each lane
+ * fd__oscillator_rk4's bits. */
+void fd__oscillator_lanes(const fd_syskernel *k, size_t W, double h, const double *w, double *Z);
 
 #endif /* FD_SYSTEM_KERNEL_H */

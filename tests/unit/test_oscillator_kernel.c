@@ -174,11 +174,73 @@ static void same_bytes_on_the_portable_kernel(void **state)
     unsetenv("FRACDAMP_KERNEL");
 }
 
+
+/* ---- Lanes: an ensemble steps W oscillators at once ---- */
+
+#define SAMPLES 37 /* batches of 16, 16 and 5 */
+
+/* The ensemble's per-row moments of `system` under `load`, FRACDAMP_LANES
+ * set to `lanes` (NULL: the kernel's own width). */
+static double *ensemble_rows(const fd_system *system, const fd_forcing *load, const char *lanes,
+                             size_t *count)
+{
+    if (lanes)
+        setenv("FRACDAMP_LANES", lanes, 1);
+    else
+        unsetenv("FRACDAMP_LANES");
+    fd_ensemble *e = NULL;
+    assert_ok(fd_ensemble_create_system(&e, system, load, DT, T_END, NULL));
+    assert_ok(fd_ensemble_set_samples(e, SAMPLES));
+    assert_ok(fd_ensemble_set_threads(e, 2));
+    size_t rows = 0;
+    assert_ok(fd_ensemble_rows(e, &rows));
+    double *m = malloc(5 * rows * sizeof *m);
+    assert_non_null(m);
+    assert_ok(fd_ensemble_run(e));
+    assert_ok(fd_ensemble_moments(e, rows, m, m + rows, m + 2 * rows, m + 3 * rows,
+                                  m + 4 * rows));
+    fd_ensemble_free(&e);
+    unsetenv("FRACDAMP_LANES");
+    *count = 5 * rows;
+    return m;
+}
+
+/* Batched and unbatched, and the general path (the zero user element keeps
+ * a model off both the fast step and the lanes), give an ensemble the same
+ * bytes. */
+static void lanes_give_the_same_bytes(void **state)
+{
+    (void)state;
+    unsetenv("FRACDAMP_KERNEL");
+    for (int m = 0; m < MODELS; ++m)
+        for (int l = 0; l < LOADS; ++l) {
+            size_t calls = 0, n1, n4, n16, ng;
+            fd_system *fast = make_system(m, NULL), *general = make_system(m, &calls);
+            fd_forcing *load = make_load(l);
+            double *one = ensemble_rows(fast, load, "1", &n1);
+            double *four = ensemble_rows(fast, load, "4", &n4);
+            double *sixteen = ensemble_rows(fast, load, "16", &n16);
+            double *ref = ensemble_rows(general, load, "16", &ng);
+            assert_true(calls > 0); /* the general path ran */
+            assert_memory_equal(one, ref, ng * sizeof *ref);
+            assert_memory_equal(four, ref, ng * sizeof *ref);
+            assert_memory_equal(sixteen, ref, ng * sizeof *ref);
+            free(one);
+            free(four);
+            free(sixteen);
+            free(ref);
+            fd_forcing_free(&load);
+            fd_system_free(&fast);
+            fd_system_free(&general);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(same_bytes_as_the_general_step),
         cmocka_unit_test(same_bytes_on_the_portable_kernel),
+        cmocka_unit_test(lanes_give_the_same_bytes),
     };
     return cmocka_run_group_tests_name("oscillator_kernel", tests, NULL, NULL);
 }
