@@ -204,17 +204,7 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
     return FD_OK;
 }
 
-/* The value of step i, sigma theta_i: theta_i a pure function of (seed,
- * sample, i), or the theta set (0 past its end). */
-static double white_step(const fd_forcing *f, uint64_t i)
-{
-    const fd_white *w = &f->p.white;
-    if (f->theta.set)
-        return i < f->theta.n ? w->sigma * f->theta.v[i] : 0.0;
-    double n0, n1;
-    fd__rng_normal_pair(w->key, i / 2, &n0, &n1);
-    return w->sigma * ((i & 1) ? n1 : n0);
-}
+static double white_step(const fd_forcing *f, uint64_t i) { return fd__white_step(f, i); }
 
 static uint64_t white_index(const fd_white *w, double t)
 {

@@ -247,9 +247,28 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h);
  * recovering i from t: inline for the spectral load, which lane-batched
  * ensembles read W times per step. round((i h) / h) == i below 2^52, so
  * the values are those fd__forcing_step_loads reads. */
+/* The value of white noise's step i, sigma theta_i: theta_i a pure
+ * function of (seed, sample, i), or the theta set (0 past its end). */
+static inline double fd__white_step(const fd_forcing *f, uint64_t i)
+{
+    const fd_white *w = &f->p.white;
+    if (f->theta.set)
+        return i < f->theta.n ? w->sigma * f->theta.v[i] : 0.0;
+    double n0, n1;
+    fd__rng_normal_pair(w->key, i / 2, &n0, &n1);
+    return w->sigma * ((i & 1) ? n1 : n0);
+}
+
 static inline void fd__forcing_step_loads_at(fd_forcing *forcing, uint64_t i, double h,
                                              double out[3])
 {
+    /* White noise held over the step: its index is i itself where the step
+     * is the noise's (floor(i h / h + 1e-6) == i exactly for i < 4e9:
+     * i h / h is within i 2^-52 of i), without the division. */
+    if (forcing->kind == FD_FORCING_WHITE && h == forcing->p.white.dt && i < (uint64_t)4e9) {
+        out[0] = out[1] = out[2] = fd__white_step(forcing, i);
+        return;
+    }
     if (forcing->kind == FD_FORCING_SPECTRAL && i < (uint64_t)4e15) {
         fd_spectral *sp = &forcing->p.spectral;
         out[0] = fd__spectral_grid(sp, 0.5 * h, 2 * i);
