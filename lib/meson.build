@@ -13,6 +13,7 @@ fd_sources = files(
   'core/error.c',
   'core/fft.c',
   'core/grid.c',
+  'core/parallel.c',
   'core/simd.c',
   'core/status.c',
   'core/version.c',

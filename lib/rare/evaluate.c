@@ -9,12 +9,12 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <math.h>
-#include <pthread.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "../core/error.h"
 #include "../core/grid.h"
+#include "../core/parallel.h"
 #include "../driver/driver_lanes.h"
 #include "../ensemble/engine.h"
 #include "../model/system_impl.h"
@@ -236,62 +236,45 @@ fd_status fd__rare_model_evaluate(fd_rare_model *m, size_t threads, size_t count
     return st == FD_ENOMEM ? fd__fail(st, fn, "out of memory") : st;
 }
 
-/* Level 0's theta of a range of samples, on one thread: its own load copy. */
+/* Level 0's theta of a range of samples, on one thread: its own load
+ * copy; the status of each range in st[part]. */
 typedef struct initial_job {
     const fd_rare_model *m;
     uint64_t seed;
-    size_t first, begin, end; /* samples first + [begin, end) */
+    size_t first;
     double *theta;
-    fd_status st;
+    fd_status st[FD_PARALLEL_MAX_THREADS];
 } initial_job;
 
-static void *initial_range(void *arg)
+static void initial_range(void *ctx, size_t begin, size_t end, size_t part)
 {
-    initial_job *j = arg;
+    initial_job *j = ctx;
     const fd_rare_model *m = j->m;
     fd_forcing *load = NULL;
-    j->st = fd_forcing_clone(m->load, &load);
-    for (size_t i = j->begin; i < j->end && j->st == FD_OK; ++i) {
-        j->st = fd_forcing_reseed(load, j->seed, j->first + i);
-        if (j->st == FD_OK)
-            j->st = fd_forcing_theta(load, m->t_end, j->theta + i * m->dim, m->dim);
+    fd_status st = fd_forcing_clone(m->load, &load);
+    for (size_t i = begin; i < end && st == FD_OK; ++i) {
+        st = fd_forcing_reseed(load, j->seed, j->first + i);
+        if (st == FD_OK)
+            st = fd_forcing_theta(load, m->t_end, j->theta + i * m->dim, m->dim);
     }
     fd_forcing_free(&load);
-    return NULL;
+    j->st[part] = st;
 }
-
-#define INITIAL_MAX_THREADS 64
 
 fd_status fd__rare_model_initial(fd_rare_model *m, size_t threads, uint64_t seed, size_t first,
                                  size_t count, double *theta)
 {
     /* Each sample's theta is a function of (seed, sample) alone: split over
      * threads for speed only (1501 Box-Muller pairs a sample of the Au &
-     * Beck benchmark). A thread that cannot start leaves its share to the
-     * calling thread. */
-    initial_job job[INITIAL_MAX_THREADS];
-    pthread_t tid[INITIAL_MAX_THREADS];
-    int started[INITIAL_MAX_THREADS] = {0};
-    size_t n = fd__rare_online_threads(threads);
-    n = n < INITIAL_MAX_THREADS ? n : INITIAL_MAX_THREADS;
-    if (n > count)
-        n = count;
-    if (n == 0 || count * m->dim < 65536)
-        n = 1; /* too little work to share */
-    for (size_t t = 0; t < n; ++t)
-        job[t] = (initial_job){m, seed, first, count * t / n, count * (t + 1) / n, theta, FD_OK};
-    for (size_t t = 1; t < n; ++t)
-        started[t] = pthread_create(&tid[t], NULL, initial_range, &job[t]) == 0;
-    initial_range(&job[0]);
-    fd_status st = job[0].st;
-    for (size_t t = 1; t < n; ++t) {
-        if (started[t])
-            pthread_join(tid[t], NULL);
-        else
-            initial_range(&job[t]);
-        if (st == FD_OK)
-            st = job[t].st; /* the first range's failure: the smallest sample's */
-    }
+     * Beck benchmark). */
+    initial_job job = {.m = m, .seed = seed, .first = first, .theta = theta};
+    for (size_t t = 0; t < FD_PARALLEL_MAX_THREADS; ++t)
+        job.st[t] = FD_OK;
+    fd__parallel_ranges(count, fd__rare_online_threads(threads), count * m->dim, initial_range,
+                        &job);
+    fd_status st = FD_OK;
+    for (size_t t = 0; t < FD_PARALLEL_MAX_THREADS && st == FD_OK; ++t)
+        st = job.st[t]; /* the first range's failure: the smallest sample's */
     return st == FD_OK ? FD_OK : fd__fail_as(st, "fd_subset_run");
 }
 

@@ -5,11 +5,9 @@
  * component by component in a fixed order: a pure function of (seed,
  * level, chain, step, component), whatever the batching or the threads.
  */
-#define _POSIX_C_SOURCE 200809L
-
 #include <math.h>
-#include <pthread.h>
 
+#include "../core/parallel.h"
 #include "../rng/rng.h"
 #include "sus.h"
 
@@ -80,16 +78,17 @@ void fd__sus_acs(const double *u, double *v, size_t dim, double sigma, double rh
 typedef struct propose_job {
     const double *cur;
     double *next;
-    size_t dim, len, step, first, end;
+    size_t dim, len, step;
     int acs;
     double sigma, rho;
     uint64_t level_seed;
 } propose_job;
 
-static void *propose_range(void *arg)
+static void propose_range(void *ctx, size_t begin, size_t end, size_t part)
 {
-    const propose_job *j = arg;
-    for (size_t c = j->first; c < j->end; ++c) {
+    (void)part;
+    const propose_job *j = ctx;
+    for (size_t c = begin; c < end; ++c) {
         const uint64_t stream = (uint64_t)c * j->len + j->step;
         const double *u = j->cur + c * j->dim;
         double *v = j->next + c * j->dim;
@@ -98,35 +97,15 @@ static void *propose_range(void *arg)
         else
             fd__sus_mma(u, v, j->dim, j->level_seed, stream);
     }
-    return NULL;
 }
 
 void fd__sus_propose(const double *cur, double *next, size_t chains, size_t dim, size_t len,
                      size_t step, int acs, double sigma, double rho, uint64_t level_seed,
                      size_t threads)
 {
-    /* Each chain's candidate is a function of its own stream: a split over
-     * threads changes the speed only (1500 normals a candidate were a
-     * tenth of a run on one thread). A thread that cannot be started only
-     * means that the calling thread does its share. */
-    propose_job job[PROPOSE_MAX_THREADS];
-    pthread_t tid[PROPOSE_MAX_THREADS];
-    int started[PROPOSE_MAX_THREADS] = {0};
-    size_t n = threads < PROPOSE_MAX_THREADS ? threads : PROPOSE_MAX_THREADS;
-    if (n > chains)
-        n = chains;
-    if (n == 0 || chains * dim < 65536)
-        n = 1; /* too little work to share */
-    for (size_t t = 0; t < n; ++t)
-        job[t] = (propose_job){cur,  next, dim, len, step, chains * t / n, chains * (t + 1) / n,
-                               acs, sigma, rho, level_seed};
-    for (size_t t = 1; t < n; ++t)
-        started[t] = pthread_create(&tid[t], NULL, propose_range, &job[t]) == 0;
-    propose_range(&job[0]);
-    for (size_t t = 1; t < n; ++t) {
-        if (started[t])
-            pthread_join(tid[t], NULL);
-        else
-            propose_range(&job[t]);
-    }
+    /* Each chain's candidate is a function of its own stream: the split
+     * over threads changes the speed only (1500 normals a candidate were a
+     * tenth of a run on one thread). */
+    propose_job job = {cur, next, dim, len, step, acs, sigma, rho, level_seed};
+    fd__parallel_ranges(chains, threads, chains * dim, propose_range, &job);
 }

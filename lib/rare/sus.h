@@ -73,9 +73,6 @@ void fd__sus_mma(const double *u, double *v, size_t dim, uint64_t level_seed, ui
 void fd__sus_acs(const double *u, double *v, size_t dim, double sigma, double rho,
                  uint64_t level_seed, uint64_t stream);
 
-/* Most threads one step's candidates are made on. */
-#define PROPOSE_MAX_THREADS 64
-
 /* The candidates of step `step` of all `chains` chains (state rows cur,
  * candidates into next; chain c's stream c len + step), by aCS or MMA, on
  * up to `threads` threads (>= 1): the same bits for any count. */
