@@ -287,6 +287,13 @@ fd_status fd_driver_set_system_output(fd_driver *driver, size_t every, fd_system
 }
 
 /* One state after a step: record it, check it, maybe output it. */
+/* Whether step `step` is an output row: every K-th, without a 64-bit
+ * division per step where every step is one (K = 1, the usual case). */
+static inline int output_due(const fd_driver *d, size_t step)
+{
+    return d->every == 1 || step % d->every == 0;
+}
+
 static fd_status driver_visit(fd_driver *d, const fd_system *sys, size_t step, const double *x,
                               const double *v, const char *fn)
 {
@@ -299,7 +306,7 @@ static fd_status driver_visit(fd_driver *d, const fd_system *sys, size_t step, c
             return fd__fail(FD_EDIVERGED, fn,
                             "the state diverged at t = %g (DOF %zu: x = %g, v = %g, bound %g)",
                             d->t, i, x[i], v[i], d->bound);
-    if (d->every != 1 && step % d->every != 0) /* no 64-bit division per step for K = 1 */
+    if (!output_due(d, step))
         return FD_OK;
     if (d->output && d->output(d->t, x[0], v[0], d->user) != 0)
         return fd__fail(FD_ECANCELLED, fn, "the output callback stopped the run at t = %g",
@@ -501,7 +508,7 @@ static fd_status lane_visit(fd_driver *d, size_t step, size_t l, size_t W, const
     const double x = Z[l], v = Z[W + l], t = (double)step * d->dt;
     if (!isfinite(x) || !isfinite(v) || fabs(x) > d->bound || fabs(v) > d->bound)
         return FD_EDIVERGED;
-    if (step % d->every != 0 || !d->system_output)
+    if (!output_due(d, step) || !d->system_output)
         return FD_OK;
     return d->system_output(t, &x, &v, d->obs, user) != 0 ? FD_ECANCELLED : FD_OK;
 }
@@ -558,7 +565,7 @@ fd_status fd__driver_run_lanes(fd_driver *driver, fd_forcing *const *loads, size
             st = fd__lanes_step(k, W, driver->dt, w, Z);
             /* All lanes in bounds (NaN fails the test) and no output due:
              * nothing to visit. */
-            int quiet = i % driver->every != 0 || !driver->system_output;
+            int quiet = !output_due(driver, i) || !driver->system_output;
             for (size_t l = 0; l < W; ++l)
                 quiet &= fabs(Z[l]) <= bound && fabs(Z[W + l]) <= bound;
             for (size_t l = 0; l < W && st == FD_OK && !quiet; ++l)

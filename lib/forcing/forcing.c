@@ -204,8 +204,6 @@ fd_status fd_forcing_create_white(fd_forcing **out, double S0, double dt, uint64
     return FD_OK;
 }
 
-static double white_step(const fd_forcing *f, uint64_t i) { return fd__white_step(f, i); }
-
 static uint64_t white_index(const fd_white *w, double t)
 {
     const double s = floor(t / w->dt + WHITE_INDEX_SLACK);
@@ -427,7 +425,7 @@ double fd__forcing_value(fd_forcing *forcing, double t)
     case FD_FORCING_SPECTRAL:
         return fd__spectral_direct(&forcing->p.spectral, t);
     case FD_FORCING_WHITE:
-        return white_step(forcing, white_index(&forcing->p.white, t));
+        return fd__white_step(forcing, white_index(&forcing->p.white, t));
     case FD_FORCING_TABLE:
         return fd__table_value(&forcing->p.table, t);
     case FD_FORCING_MODULATED:
@@ -475,7 +473,7 @@ double fd__forcing_node_load(fd_forcing *forcing, uint64_t i, double h)
         return fd__spectral_grid(&forcing->p.spectral, h, i);
     case FD_FORCING_WHITE:
         if (h == forcing->p.white.dt)
-            return white_step(forcing, i);
+            return fd__white_step(forcing, i);
         break;
     case FD_FORCING_MODULATED:
         return fd__envelope_value(&forcing->p.modulated, (double)i * h) *
